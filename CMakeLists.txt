@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(monofrontier VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra)
+
+option(MONOFRONTIER_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+find_package(PkgConfig REQUIRED)
+# OSMesa and EGL only: never -lGL / OpenGL::GL (DESIGN §9). GL entry points
+# are loaded at run time through each backend's GetProcAddress.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(assimp 5.2 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(core)
+add_subdirectory(worlds)
+add_subdirectory(renderer)
+add_subdirectory(tools)
+
+if(MONOFRONTIER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

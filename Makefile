@@ -1,0 +1,54 @@
+# MonoFrontier — quick start: `make demo`, `make test`.
+# Debian 12 packages only, installed by `make deps` (idempotent).
+
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+PACKAGES := build-essential cmake ninja-build pkg-config \
+  libopencv-dev libopencv-contrib-dev libeigen3-dev \
+  libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglm-dev \
+  libassimp-dev libyaml-cpp-dev libcli11-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev
+
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps build test demo bench clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(PACKAGES); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; \
+	  done); \
+	if [ -z "$$missing" ]; then echo "deps: all Debian packages present"; exit 0; fi; \
+	echo "deps: installing:" $$missing; \
+	if [ "$$(id -u)" != 0 ] && ! command -v sudo >/dev/null; then \
+	  echo "deps: not root and no sudo; run as root:"; \
+	  echo "  apt-get update && apt-get install -y $$missing"; exit 1; fi; \
+	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing || \
+	{ echo "deps: apt failed; install by hand:"; echo "  apt-get install -y $$missing"; exit 1; }
+
+$(BUILD_DIR)/build.ninja:
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+build: deps $(BUILD_DIR)/build.ninja
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+demo: build
+	$(BUILD_DIR)/bin/monofrontier demo --worlds worlds --out out/demo
+
+bench: build
+	@for w in corridor_t corridor_l door_open door_closed desk window office; do \
+	  for gl in osmesa egl; do \
+	    printf '%-12s %-7s ' $$w $$gl; \
+	    $(BUILD_DIR)/bin/monofrontier bench render worlds/$$w.yaml --gl $$gl --frames 500 | tail -n 1; \
+	  done; \
+	done
+
+clean:
+	rm -rf $(BUILD_DIR)

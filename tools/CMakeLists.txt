@@ -1,0 +1,12 @@
+# The command implementations (RunXxx(options), callable from tests) and the
+# thin dispatcher binary `monofrontier`.
+add_library(monofrontier_commands
+  commands.cc
+)
+add_library(monofrontier::commands ALIAS monofrontier_commands)
+target_link_libraries(monofrontier_commands
+  PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer
+  PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp)
+
+add_executable(monofrontier monofrontier_main.cc)
+target_link_libraries(monofrontier PRIVATE monofrontier::commands CLI11::CLI11)

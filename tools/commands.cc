@@ -1,0 +1,333 @@
+#include "tools/commands.h"
+
+#include <assimp/version.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/version.hpp>
+
+#include "core/files.h"
+#include "renderer/scene_renderer.h"
+#include "worlds/mesh_export.h"
+#include "worlds/plan_image.h"
+#include "worlds/scene_mesh.h"
+#include "worlds/world_loader.h"
+
+namespace monofrontier::tools {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+Result<double> ParseNumber(const std::string& text, const std::string& what) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  return Error{what + ": expected a number, got '" + text + "'"};
+}
+
+Result<worlds::World> Load(const std::string& path, const std::map<std::string, double>& params) {
+  worlds::WorldLoadOptions options;
+  options.parameter_overrides = params;
+  return worlds::LoadWorld(path, options);
+}
+
+// TUM RGB-D depth: uint16, metres x 5000, 0 = no return (also beyond
+// 65535 / 5000 = 13.107 m, which a Kinect does not measure either).
+cv::Mat DepthToTum(const cv::Mat& depth) {
+  cv::Mat out(depth.size(), CV_16UC1);
+  for (int r = 0; r < depth.rows; ++r) {
+    const float* in = depth.ptr<float>(r);
+    uint16_t* o = out.ptr<uint16_t>(r);
+    for (int c = 0; c < depth.cols; ++c) {
+      const double scaled = std::round(static_cast<double>(in[c]) * 5000.0);
+      o[c] = (scaled <= 0.0 || scaled > 65535.0) ? 0 : static_cast<uint16_t>(scaled);
+    }
+  }
+  return out;
+}
+
+std::string CameraYaml(const RenderCommandOptions& options, const Pose2& pose,
+                       const Eigen::Isometry3d& world_from_camera) {
+  YAML::Emitter y;
+  y.SetDoublePrecision(10);
+  y << YAML::BeginMap;
+  y << YAML::Key << "world" << YAML::Value << options.world_path;
+  y << YAML::Key << "seed" << YAML::Value << options.seed;
+  const CameraIntrinsics& c = options.camera;
+  y << YAML::Key << "intrinsics" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "width" << YAML::Value << c.width;
+  y << YAML::Key << "height" << YAML::Value << c.height;
+  y << YAML::Key << "fx" << YAML::Value << c.fx << YAML::Key << "fy" << YAML::Value << c.fy;
+  y << YAML::Key << "cx" << YAML::Value << c.cx << YAML::Key << "cy" << YAML::Value << c.cy;
+  y << YAML::EndMap;
+  y << YAML::Key << "distortion" << YAML::Value << YAML::Flow << YAML::BeginSeq
+    << c.distortion.k1 << c.distortion.k2 << c.distortion.p1 << c.distortion.p2
+    << c.distortion.k3 << YAML::EndSeq;
+  y << YAML::Comment("Brown k1, k2, p1, p2, k3 (OpenCV order)");
+  y << YAML::Key << "mount" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "height" << YAML::Value << options.mount.height;
+  y << YAML::Key << "pitch_deg" << YAML::Value << options.mount.pitch / kDegToRad;
+  y << YAML::EndMap;
+  y << YAML::Key << "base_pose" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "x" << YAML::Value << pose.x << YAML::Key << "y" << YAML::Value << pose.y;
+  y << YAML::Key << "yaw_deg" << YAML::Value << pose.yaw / kDegToRad << YAML::EndMap;
+  const Eigen::Quaterniond q(world_from_camera.linear());
+  const Eigen::Vector3d t = world_from_camera.translation();
+  y << YAML::Key << "world_from_camera" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "translation" << YAML::Value << YAML::Flow << YAML::BeginSeq << t.x()
+    << t.y() << t.z() << YAML::EndSeq;
+  y << YAML::Key << "quaternion_xyzw" << YAML::Value << YAML::Flow << YAML::BeginSeq << q.x()
+    << q.y() << q.z() << q.w() << YAML::EndSeq;
+  y << YAML::EndMap;
+  y << YAML::Key << "depth_png" << YAML::Value << "uint16, metres x 5000, 0 = no return";
+  y << YAML::EndMap;
+  return std::string(y.c_str()) + "\n";
+}
+
+std::string InstancesYaml(const worlds::SceneMesh& mesh) {
+  YAML::Emitter y;
+  y << YAML::BeginSeq;
+  for (const worlds::InstanceInfo& i : mesh.instances) {
+    y << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << i.id << YAML::Key
+      << "class" << YAML::Value << worlds::ClassName(i.class_id) << YAML::Key << "class_id"
+      << YAML::Value << static_cast<int>(i.class_id) << YAML::Key << "name" << YAML::Value
+      << i.name << YAML::EndMap;
+  }
+  y << YAML::EndSeq;
+  return std::string(y.c_str()) + "\n";
+}
+
+Status WritePlan(const worlds::World& world, double pixels_per_metre, const std::string& path,
+                 std::ostream& log) {
+  worlds::PlanImageOptions plan;
+  plan.pixels_per_metre = pixels_per_metre;
+  auto image = worlds::RenderPlanImage(world, plan);
+  if (!image.ok()) return image.error();
+  MF_RETURN_IF_ERROR(WriteImageAtomic(path, *image));
+  log << "wrote " << path << "\n";
+  return Status::Ok();
+}
+
+struct LiveRenderer {
+  std::unique_ptr<renderer::GlContext> context;
+  std::unique_ptr<renderer::SceneRenderer> renderer;
+};
+
+Result<LiveRenderer> MakeRenderer(const worlds::World& world, renderer::GlBackend gl,
+                                  const renderer::RendererOptions& options,
+                                  worlds::SceneMesh* mesh_out = nullptr) {
+  auto mesh = worlds::BuildSceneMesh(world);
+  if (!mesh.ok()) return mesh.error();
+  auto context = renderer::TryCreateGlContext(gl);
+  if (!context.ok()) return context.error();
+  LiveRenderer live;
+  live.context = std::move(context).value();
+  auto r = renderer::SceneRenderer::Create(live.context.get(), world, *mesh, options);
+  if (!r.ok()) return r.error();
+  live.renderer = std::move(r).value();
+  if (mesh_out != nullptr) *mesh_out = std::move(mesh).value();
+  return live;
+}
+
+}  // namespace
+
+Result<Pose2> ParsePose(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) parts.push_back(item);
+  if (parts.size() != 3) {
+    return Error{"--pose: expected X,Y,YAW_DEG (metres, metres, degrees), got '" + text + "'"};
+  }
+  Pose2 pose;
+  auto x = ParseNumber(parts[0], "--pose X");
+  if (!x.ok()) return x.error();
+  auto y = ParseNumber(parts[1], "--pose Y");
+  if (!y.ok()) return y.error();
+  auto yaw = ParseNumber(parts[2], "--pose YAW_DEG");
+  if (!yaw.ok()) return yaw.error();
+  pose.x = *x;
+  pose.y = *y;
+  pose.yaw = *yaw * kDegToRad;
+  return pose;
+}
+
+Result<std::pair<std::string, double>> ParseParameterOverride(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    return Error{"--set: expected NAME=VALUE, got '" + text + "'"};
+  }
+  auto value = ParseNumber(text.substr(eq + 1), "--set " + text.substr(0, eq));
+  if (!value.ok()) return value.error();
+  return std::make_pair(text.substr(0, eq), *value);
+}
+
+Status RenderCommandOptions::Check() const {
+  if (world_path.empty()) return Error{"render: a WORLD file is required"};
+  if (out.empty()) return Error{"render: --out must not be empty"};
+  if (!(pixels_per_metre > 0.0)) {
+    return Error{"render: --pixels-per-metre must be > 0"};
+  }
+  MF_RETURN_IF_ERROR(camera.Check());
+  return mount.Check();
+}
+
+Status RunRender(const RenderCommandOptions& options, std::ostream& log) {
+  MF_RETURN_IF_ERROR(options.Check());
+  auto world = Load(options.world_path, options.parameters);
+  if (!world.ok()) return world.error();
+  if (options.topdown) return WritePlan(*world, options.pixels_per_metre, options.out, log);
+
+  renderer::RendererOptions ropts;
+  ropts.camera = options.camera;
+  ropts.seed = options.seed;
+  worlds::SceneMesh mesh;
+  auto live = MakeRenderer(*world, options.gl, ropts, &mesh);
+  if (!live.ok()) return live.error();
+  const Pose2 pose = options.pose.value_or(world->start);
+  const Eigen::Isometry3d world_from_camera = WorldFromCamera(pose, options.mount);
+  renderer::RenderBuffers buffers;
+  MF_RETURN_IF_ERROR(live->renderer->Render(world_from_camera, &buffers));
+
+  const fs::path dir(options.out);
+  const std::vector<std::pair<std::string, cv::Mat>> images = {
+      {"rgb.png", buffers.rgb},
+      {"depth.png", DepthToTum(buffers.depth)},
+      {"class.png", buffers.class_mask},
+      {"instance.png", buffers.instance}};
+  for (const auto& [name, image] : images) {
+    const std::string path = (dir / name).string();
+    MF_RETURN_IF_ERROR(WriteImageAtomic(path, image));
+    log << "wrote " << path << "\n";
+  }
+  const std::string camera_path = (dir / "camera.yaml").string();
+  MF_RETURN_IF_ERROR(WriteFileAtomic(camera_path, CameraYaml(options, pose, world_from_camera)));
+  log << "wrote " << camera_path << "\n";
+  const std::string instances_path = (dir / "instances.yaml").string();
+  MF_RETURN_IF_ERROR(WriteFileAtomic(instances_path, InstancesYaml(mesh)));
+  log << "wrote " << instances_path << "\n";
+  return Status::Ok();
+}
+
+Status BenchRenderOptions::Check() const {
+  if (world_path.empty()) return Error{"bench render: a WORLD file is required"};
+  if (frames < 1) {
+    return Error{"bench render: --frames must be >= 1, got " + std::to_string(frames)};
+  }
+  return Status::Ok();
+}
+
+Result<BenchRenderResult> RunBenchRender(const BenchRenderOptions& options, std::ostream& log) {
+  MF_RETURN_IF_ERROR(options.Check());
+  auto world = Load(options.world_path, {});
+  if (!world.ok()) return world.error();
+  renderer::RendererOptions ropts;
+  ropts.seed = options.seed;
+  auto live = MakeRenderer(*world, options.gl, ropts);
+  if (!live.ok()) return live.error();
+  const CameraMount mount;
+  renderer::RenderBuffers buffers;
+  // One warm-up frame (shader compilation, first allocation).
+  MF_RETURN_IF_ERROR(live->renderer->Render(WorldFromCamera(world->start, mount), &buffers));
+  const auto t0 = std::chrono::steady_clock::now();
+  const int step = std::max(1, options.frames / 10);
+  for (int i = 0; i < options.frames; ++i) {
+    Pose2 pose = world->start;
+    pose.yaw += 15.0 * kDegToRad * std::sin(2.0 * M_PI * i / 120.0);
+    MF_RETURN_IF_ERROR(live->renderer->Render(WorldFromCamera(pose, mount), &buffers));
+    if ((i + 1) % step == 0 || i + 1 == options.frames) {
+      log << "bench render: " << (i + 1) << "/" << options.frames << " frames\n" << std::flush;
+    }
+  }
+  BenchRenderResult result;
+  result.frames = options.frames;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.frames_per_s = options.frames / result.seconds;
+  log << "world=" << world->name << " gl=" << renderer::GlBackendName(options.gl)
+      << " size=" << ropts.camera.width << "x" << ropts.camera.height
+      << " buffers=rgb,depth,class,instance\n";
+  log << "frames_per_s=" << std::fixed << std::setprecision(1) << result.frames_per_s << "\n";
+  return result;
+}
+
+Status ExportCommandOptions::Check() const {
+  if (world_path.empty()) return Error{"export: a WORLD file is required"};
+  if (out.empty()) return Error{"export: --out FILE is required (.glb, .gltf, .obj or .ply)"};
+  return Status::Ok();
+}
+
+Status RunExport(const ExportCommandOptions& options, std::ostream& log) {
+  MF_RETURN_IF_ERROR(options.Check());
+  auto world = Load(options.world_path, options.parameters);
+  if (!world.ok()) return world.error();
+  auto mesh = worlds::BuildSceneMesh(*world);
+  if (!mesh.ok()) return mesh.error();
+  MF_RETURN_IF_ERROR(worlds::ExportSceneMesh(*world, *mesh, options.out));
+  log << "wrote " << options.out << "\n";
+  return Status::Ok();
+}
+
+Status RunInfo(std::ostream& log) {
+  log << "monofrontier " << MONOFRONTIER_VERSION << "\n";
+  int working = 0;
+  for (renderer::GlBackend backend : {renderer::GlBackend::kOsMesa, renderer::GlBackend::kEgl}) {
+    auto ctx = renderer::TryCreateGlContext(backend);
+    log << "gl " << renderer::GlBackendName(backend) << ": ";
+    if (!ctx.ok()) {
+      log << "unavailable (" << ctx.error().message << ")\n";
+      continue;
+    }
+    ++working;
+    log << "vendor=\"" << (*ctx)->Vendor() << "\" renderer=\"" << (*ctx)->Renderer()
+        << "\" version=\"" << (*ctx)->Version() << "\"\n";
+  }
+  log << "opencv " << CV_VERSION << "\n";
+  log << "eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "."
+      << EIGEN_MINOR_VERSION << "\n";
+  log << "assimp " << aiGetVersionMajor() << "." << aiGetVersionMinor() << "."
+      << aiGetVersionPatch() << "\n";
+  log << "yaml-cpp 0.7 (Debian 12)\n";
+  if (working == 0) return Error{"info: no OpenGL backend works on this machine"};
+  return Status::Ok();
+}
+
+const std::vector<std::string>& CanonicalWorlds() {
+  static const std::vector<std::string> kWorlds = {"corridor_t", "corridor_l", "door_open",
+                                                   "door_closed", "desk", "window", "office"};
+  return kWorlds;
+}
+
+Status DemoOptions::Check() const {
+  if (worlds_dir.empty()) return Error{"demo: --worlds DIR is required"};
+  if (out.empty()) return Error{"demo: --out must not be empty"};
+  return Status::Ok();
+}
+
+Status RunDemo(const DemoOptions& options, std::ostream& log) {
+  MF_RETURN_IF_ERROR(options.Check());
+  for (const std::string& name : CanonicalWorlds()) {
+    RenderCommandOptions r;
+    r.world_path = (fs::path(options.worlds_dir) / (name + ".yaml")).string();
+    r.gl = options.gl;
+    r.out = (fs::path(options.out) / name).string();
+    log << "demo: " << name << "\n";
+    MF_RETURN_IF_ERROR(RunRender(r, log));
+    r.topdown = true;
+    r.out = (fs::path(options.out) / (name + "_topdown.png")).string();
+    MF_RETURN_IF_ERROR(RunRender(r, log));
+  }
+  return Status::Ok();
+}
+
+}  // namespace monofrontier::tools

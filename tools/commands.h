@@ -1,0 +1,86 @@
+#pragma once
+
+// The `monofrontier` subcommands as library functions: the binary only
+// parses flags into these options structs and calls RunXxx (DESIGN §8.9),
+// so tests call exactly what users run.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "core/camera.h"
+#include "core/status.h"
+#include "renderer/gl_context.h"
+
+namespace monofrontier::tools {
+
+// Parses "X,Y,YAW_DEG" (metres, metres, degrees) into a pose.
+Result<Pose2> ParsePose(const std::string& text);
+// Parses "name=value" parameter overrides.
+Result<std::pair<std::string, double>> ParseParameterOverride(const std::string& text);
+
+struct RenderCommandOptions {
+  std::string world_path;                       // world YAML file
+  std::optional<Pose2> pose;                    // default: the world's start
+  renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
+  std::string out = "out/render";               // directory (file with topdown)
+  uint64_t seed = 0;                            // material textures
+  std::map<std::string, double> parameters;     // world parameter overrides
+  bool topdown = false;                         // write the plan image instead
+  double pixels_per_metre = 50.0;               // plan image scale
+  CameraIntrinsics camera;                      // default Kinect v1 RGB
+  CameraMount mount;                            // default TurtleBot 1 Kinect
+
+  Status Check() const;
+};
+// Writes rgb.png, depth.png, class.png, instance.png, camera.yaml and
+// instances.yaml into `out` (each atomically), or the plan image to `out`.
+Status RunRender(const RenderCommandOptions& options, std::ostream& log);
+
+struct BenchRenderOptions {
+  std::string world_path;
+  int frames = 300;                             // rendered frames, >= 1
+  renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
+  uint64_t seed = 0;
+
+  Status Check() const;
+};
+struct BenchRenderResult {
+  int frames = 0;
+  double seconds = 0.0;       // wall time of the render+readback loop
+  double frames_per_s = 0.0;
+};
+// Renders `frames` frames from the start pose, sweeping the heading by
+// +-15 degrees so no two consecutive frames are identical, every buffer read
+// back; prints progress and, last, "frames_per_s=<number>".
+Result<BenchRenderResult> RunBenchRender(const BenchRenderOptions& options, std::ostream& log);
+
+struct ExportCommandOptions {
+  std::string world_path;
+  std::string out;                              // .glb, .gltf, .obj or .ply
+  std::map<std::string, double> parameters;
+
+  Status Check() const;
+};
+Status RunExport(const ExportCommandOptions& options, std::ostream& log);
+
+// GL vendor/renderer/version of each backend that works, library versions.
+Status RunInfo(std::ostream& log);
+
+struct DemoOptions {
+  std::string worlds_dir;                       // folder of the canonical worlds
+  std::string out = "out/demo";
+  renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
+
+  Status Check() const;
+};
+// Renders every canonical world from its start pose and its plan image into
+// `out`, printing each file written.
+Status RunDemo(const DemoOptions& options, std::ostream& log);
+
+// The canonical world names, in demo order.
+const std::vector<std::string>& CanonicalWorlds();
+
+}  // namespace monofrontier::tools

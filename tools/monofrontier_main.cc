@@ -1,0 +1,152 @@
+// monofrontier: one dispatcher binary; each subcommand parses its flags into
+// an options struct and calls the matching tools::RunXxx.
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "tools/commands.h"
+
+namespace mf = monofrontier;
+
+namespace {
+
+int Fail(const mf::Error& error) {
+  std::cerr << "error: " << error.message << "\n";
+  return 1;
+}
+
+// Adds --set NAME=VALUE (repeatable) to `cmd`.
+void AddParameterFlag(CLI::App* cmd, std::vector<std::string>* sets) {
+  cmd->add_option("--set", *sets,
+                  "Override a world parameter, NAME=VALUE (repeatable), e.g. "
+                  "--set door_angle_deg=45")
+      ->type_name("NAME=VALUE");
+}
+
+mf::Result<std::map<std::string, double>> ParseSets(const std::vector<std::string>& sets) {
+  std::map<std::string, double> out;
+  for (const std::string& s : sets) {
+    auto kv = mf::tools::ParseParameterOverride(s);
+    if (!kv.ok()) return kv.error();
+    out[kv->first] = kv->second;
+  }
+  return out;
+}
+
+void AddGlFlag(CLI::App* cmd, std::string* gl) {
+  cmd->add_option("--gl", *gl, "OpenGL backend: osmesa (default) or egl (surfaceless)")
+      ->check(CLI::IsMember({"osmesa", "egl"}))
+      ->capture_default_str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "MonoFrontier: monocular CRF frontier detection and its simulation harness.\n"
+      "Run 'monofrontier <command> --help' for a command's flags."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(MONOFRONTIER_VERSION));
+
+  // info
+  CLI::App* info = app.add_subcommand("info", "GL backends that work and library versions");
+
+  // render
+  mf::tools::RenderCommandOptions render;
+  std::string render_pose, render_gl = "osmesa";
+  std::vector<std::string> render_sets;
+  CLI::App* render_cmd = app.add_subcommand(
+      "render", "Render a world from a pose (rgb, depth, class, instance, camera.yaml), or its "
+                "top-down plan with --topdown");
+  render_cmd->add_option("world", render.world_path, "World YAML file")->required();
+  render_cmd->add_option("--pose", render_pose,
+                         "Robot pose X,Y,YAW_DEG (metres, metres, degrees); default: the "
+                         "world's start pose")
+      ->type_name("X,Y,YAW_DEG");
+  AddGlFlag(render_cmd, &render_gl);
+  render_cmd->add_option("--out", render.out,
+                         "Output directory (with --topdown: the PNG file)")
+      ->capture_default_str();
+  render_cmd->add_option("--seed", render.seed, "Seed of the procedural materials")
+      ->capture_default_str();
+  render_cmd->add_flag("--topdown", render.topdown, "Write the floor plan picture to --out");
+  render_cmd->add_option("--pixels-per-metre", render.pixels_per_metre,
+                         "Scale of the --topdown plan")
+      ->capture_default_str();
+  AddParameterFlag(render_cmd, &render_sets);
+
+  // bench render
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print numbers");
+  bench->require_subcommand(1);
+  mf::tools::BenchRenderOptions bench_render;
+  std::string bench_gl = "osmesa";
+  CLI::App* bench_render_cmd = bench->add_subcommand(
+      "render", "Render N frames with every buffer read back; last line frames_per_s=<n>");
+  bench_render_cmd->add_option("world", bench_render.world_path, "World YAML file")->required();
+  bench_render_cmd->add_option("--frames", bench_render.frames, "Frames to render")
+      ->capture_default_str();
+  AddGlFlag(bench_render_cmd, &bench_gl);
+  bench_render_cmd->add_option("--seed", bench_render.seed, "Seed of the procedural materials")
+      ->capture_default_str();
+
+  // export
+  mf::tools::ExportCommandOptions export_opts;
+  std::vector<std::string> export_sets;
+  CLI::App* export_cmd =
+      app.add_subcommand("export", "Write a world as a mesh file for Blender or MeshLab");
+  export_cmd->add_option("world", export_opts.world_path, "World YAML file")->required();
+  export_cmd->add_option("--out", export_opts.out, "Output mesh: .glb, .gltf, .obj or .ply")
+      ->required();
+  AddParameterFlag(export_cmd, &export_sets);
+
+  // demo
+  mf::tools::DemoOptions demo;
+  std::string demo_gl = "osmesa";
+  CLI::App* demo_cmd = app.add_subcommand(
+      "demo", "Render every canonical world from its start pose, and its plan");
+  demo_cmd->add_option("--worlds", demo.worlds_dir, "Folder holding the canonical worlds")
+      ->required();
+  demo_cmd->add_option("--out", demo.out, "Output directory")->capture_default_str();
+  AddGlFlag(demo_cmd, &demo_gl);
+
+  CLI11_PARSE(app, argc, argv);
+
+  if (info->parsed()) {
+    const mf::Status s = mf::tools::RunInfo(std::cout);
+    return s.ok() ? 0 : Fail(s.error());
+  }
+  if (render_cmd->parsed()) {
+    if (!render_pose.empty()) {
+      auto pose = mf::tools::ParsePose(render_pose);
+      if (!pose.ok()) return Fail(pose.error());
+      render.pose = *pose;
+    }
+    auto sets = ParseSets(render_sets);
+    if (!sets.ok()) return Fail(sets.error());
+    render.parameters = *sets;
+    render.gl = *mf::renderer::ParseGlBackend(render_gl);
+    const mf::Status s = mf::tools::RunRender(render, std::cout);
+    return s.ok() ? 0 : Fail(s.error());
+  }
+  if (bench_render_cmd->parsed()) {
+    bench_render.gl = *mf::renderer::ParseGlBackend(bench_gl);
+    auto r = mf::tools::RunBenchRender(bench_render, std::cout);
+    return r.ok() ? 0 : Fail(r.error());
+  }
+  if (export_cmd->parsed()) {
+    auto sets = ParseSets(export_sets);
+    if (!sets.ok()) return Fail(sets.error());
+    export_opts.parameters = *sets;
+    const mf::Status s = mf::tools::RunExport(export_opts, std::cout);
+    return s.ok() ? 0 : Fail(s.error());
+  }
+  if (demo_cmd->parsed()) {
+    demo.gl = *mf::renderer::ParseGlBackend(demo_gl);
+    const mf::Status s = mf::tools::RunDemo(demo, std::cout);
+    return s.ok() ? 0 : Fail(s.error());
+  }
+  return 0;
+}
