@@ -27,13 +27,11 @@ uniform vec2 u_depth_coeffs;  // z_clip = a * z + b, w_clip = z
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;
-out float v_depth;
 void main() {
   vec4 p = u_cam_from_world * vec4(a_position, 1.0);
   v_world = a_position;
   v_normal = a_normal;
   v_uv = a_uv;
-  v_depth = p.z;
   gl_Position = vec4(u_projection.x * p.x + u_projection.z * p.z,
                      u_projection.y * p.y + u_projection.w * p.z,
                      u_depth_coeffs.x * p.z + u_depth_coeffs.y, p.z);
@@ -44,11 +42,10 @@ const char* kFragmentShader = R"(#version 330 core
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
-in float v_depth;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out float o_depth;
-layout(location = 2) out uint o_class;
-layout(location = 3) out uint o_instance;
+// One packed integer target (llvmpipe's cost grows with every colour
+// attachment): x = b | g << 8 | r << 16 | class << 24 (bytes B, G, R, class
+// in memory), y = instance id. Depth comes from the depth buffer.
+layout(location = 0) out uvec2 o_packed;
 uniform sampler2D u_texture;
 uniform float u_uv_scale;
 uniform vec3 u_base_color;
@@ -80,10 +77,8 @@ void main() {
     light += u_light_color[i] * attenuation * max(dot(n, l), 0.0);
   }
   vec3 c = clamp(albedo * light, 0.0, 1.0);
-  o_color = vec4(pow(c, vec3(1.0 / 2.2)), 1.0);
-  o_depth = v_depth;
-  o_class = u_class;
-  o_instance = u_instance;
+  uvec3 q = uvec3(pow(c, vec3(1.0 / 2.2)) * 255.0 + 0.5);
+  o_packed = uvec2(q.b | (q.g << 8) | (q.r << 16) | (u_class << 24), u_instance);
 }
 )";
 
@@ -135,7 +130,9 @@ struct SceneRenderer::Impl {
   const GlApi* gl = nullptr;
   GLuint program = 0;
   GLuint fbo = 0;
-  GLuint renderbuffers[5] = {0, 0, 0, 0, 0};  // color, depth(f32), class, instance, z-buffer
+  GLuint renderbuffers[2] = {0, 0};  // packed colour/class/instance, depth
+  cv::Mat packed;                    // CV_32SC2 read-back of the packed target
+  cv::Mat window_depth;              // CV_32FC1 read-back of the depth buffer
   std::vector<GpuBatch> batches;
   std::vector<GLuint> textures;
 
@@ -167,7 +164,7 @@ struct SceneRenderer::Impl {
       gl->DeleteVertexArrays(1, &b.vao);
     }
     if (!textures.empty()) gl->DeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
-    gl->DeleteRenderbuffers(5, renderbuffers);
+    gl->DeleteRenderbuffers(2, renderbuffers);
     gl->DeleteFramebuffers(1, &fbo);
     gl->DeleteProgram(program);
   }
@@ -212,18 +209,18 @@ struct SceneRenderer::Impl {
     const int w = render_camera.width, h = render_camera.height;
     gl->GenFramebuffers(1, &fbo);
     gl->BindFramebuffer(GL_FRAMEBUFFER, fbo);
-    gl->GenRenderbuffers(5, renderbuffers);
-    const GLenum formats[5] = {GL_RGBA8, GL_R32F, GL_R8UI, GL_R16UI, GL_DEPTH_COMPONENT24};
-    for (int i = 0; i < 5; ++i) {
-      gl->BindRenderbuffer(GL_RENDERBUFFER, renderbuffers[i]);
-      gl->RenderbufferStorage(GL_RENDERBUFFER, formats[i], w, h);
-      gl->FramebufferRenderbuffer(GL_FRAMEBUFFER,
-                                  i < 4 ? GL_COLOR_ATTACHMENT0 + i : GL_DEPTH_ATTACHMENT,
-                                  GL_RENDERBUFFER, renderbuffers[i]);
-    }
-    const GLenum draw[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
-                            GL_COLOR_ATTACHMENT3};
-    gl->DrawBuffers(4, draw);
+    gl->GenRenderbuffers(2, renderbuffers);
+    gl->BindRenderbuffer(GL_RENDERBUFFER, renderbuffers[0]);
+    gl->RenderbufferStorage(GL_RENDERBUFFER, GL_RG32UI, w, h);
+    gl->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                renderbuffers[0]);
+    gl->BindRenderbuffer(GL_RENDERBUFFER, renderbuffers[1]);
+    gl->RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
+    gl->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                renderbuffers[1]);
+    const GLenum draw[1] = {GL_COLOR_ATTACHMENT0};
+    gl->DrawBuffers(1, draw);
+    gl->ReadBuffer(GL_COLOR_ATTACHMENT0);
     const GLenum status = gl->CheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       std::ostringstream s;
@@ -390,21 +387,38 @@ struct SceneRenderer::Impl {
     return Status::Ok();
   }
 
-  void ReadBack(RenderBuffers* out) {
+  void ReadBack(double near_m, double far_m, RenderBuffers* out) {
     const int w = render_camera.width, h = render_camera.height;
     out->rgb.create(h, w, CV_8UC3);
     out->depth.create(h, w, CV_32FC1);
     out->class_mask.create(h, w, CV_8UC1);
     out->instance.create(h, w, CV_16UC1);
-    gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl->ReadBuffer(GL_COLOR_ATTACHMENT0);
-    gl->ReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, out->rgb.data);
-    gl->ReadBuffer(GL_COLOR_ATTACHMENT1);
-    gl->ReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, out->depth.data);
-    gl->ReadBuffer(GL_COLOR_ATTACHMENT2);
-    gl->ReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_BYTE, out->class_mask.data);
-    gl->ReadBuffer(GL_COLOR_ATTACHMENT3);
-    gl->ReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_SHORT, out->instance.data);
+    packed.create(h, w, CV_32SC2);
+    window_depth.create(h, w, CV_32FC1);
+    gl->PixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl->ReadPixels(0, 0, w, h, GL_RG_INTEGER, GL_UNSIGNED_INT, packed.data);
+    gl->ReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, window_depth.data);
+    // Window depth d in [0, 1] back to camera z: z = 2fn / ((f + n) - (2d - 1)(f - n)).
+    const float two_fn = static_cast<float>(2.0 * far_m * near_m);
+    const float f_plus_n = static_cast<float>(far_m + near_m);
+    const float f_minus_n = static_cast<float>(far_m - near_m);
+    for (int r = 0; r < h; ++r) {
+      const uint32_t* p = packed.ptr<uint32_t>(r);
+      const float* d = window_depth.ptr<float>(r);
+      uint8_t* rgb = out->rgb.ptr<uint8_t>(r);
+      uint8_t* cls = out->class_mask.ptr<uint8_t>(r);
+      uint16_t* inst = out->instance.ptr<uint16_t>(r);
+      float* depth = out->depth.ptr<float>(r);
+      for (int c = 0; c < w; ++c) {
+        const uint32_t colour = p[2 * c];
+        rgb[3 * c + 0] = static_cast<uint8_t>(colour);
+        rgb[3 * c + 1] = static_cast<uint8_t>(colour >> 8);
+        rgb[3 * c + 2] = static_cast<uint8_t>(colour >> 16);
+        cls[c] = static_cast<uint8_t>(colour >> 24);
+        inst[c] = static_cast<uint16_t>(p[2 * c + 1]);
+        depth[c] = d[c] >= 1.0f ? 0.0f : two_fn / (f_plus_n - (2.0f * d[c] - 1.0f) * f_minus_n);
+      }
+    }
   }
 };
 
@@ -447,14 +461,9 @@ Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderB
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
   gl.Disable(GL_CULL_FACE);
-  const GLfloat background[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-  const GLfloat zero_f[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  const GLuint zero_u[4] = {0, 0, 0, 0};
+  const GLuint background[4] = {0, 0, 0, 0};  // black, class none, instance 0
   const GLfloat far_depth = 1.0f;
-  gl.ClearBufferfv(GL_COLOR, 0, background);
-  gl.ClearBufferfv(GL_COLOR, 1, zero_f);
-  gl.ClearBufferuiv(GL_COLOR, 2, zero_u);
-  gl.ClearBufferuiv(GL_COLOR, 3, zero_u);
+  gl.ClearBufferuiv(GL_COLOR, 0, background);
   gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
 
   gl.UseProgram(s.program);
@@ -494,9 +503,9 @@ Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderB
   gl.BindVertexArray(0);
 
   if (!s.resample) {
-    s.ReadBack(out);
+    s.ReadBack(options_.near_m, options_.far_m, out);
   } else {
-    s.ReadBack(&s.virtual_buffers);
+    s.ReadBack(options_.near_m, options_.far_m, &s.virtual_buffers);
     const RenderBuffers& v = s.virtual_buffers;
     cv::remap(v.rgb, out->rgb, s.map_fixed, s.map_interp, cv::INTER_LINEAR,
               cv::BORDER_CONSTANT);
