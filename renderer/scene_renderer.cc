@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -56,28 +57,27 @@ uniform float u_ambient;
 uniform int u_num_lights;
 uniform vec4 u_light_position[8];  // w = 1 point light, w = 0 directional (xyz = -direction)
 uniform vec3 u_light_color[8];     // colour * intensity
-uniform float u_light_range[8];
+uniform float u_light_range[8];    // 1 / range^2
 void main() {
   vec3 albedo = texture(u_texture, v_uv * u_uv_scale).rgb * u_base_color;
   vec3 n = normalize(v_normal);
   if (dot(n, u_camera_position - v_world) < 0.0) n = -n;  // two-sided
   vec3 light = vec3(u_ambient);
   for (int i = 0; i < u_num_lights; ++i) {
-    vec3 l;
-    float attenuation = 1.0;
-    if (u_light_position[i].w > 0.5) {
-      l = u_light_position[i].xyz - v_world;
-      float d = length(l);
-      l /= d;
-      float window = clamp(1.0 - pow(d / u_light_range[i], 4.0), 0.0, 1.0);
-      attenuation = window * window / max(d * d, 0.25);
-    } else {
-      l = u_light_position[i].xyz;
-    }
-    light += u_light_color[i] * attenuation * max(dot(n, l), 0.0);
+    vec4 lp = u_light_position[i];
+    // Point light (w = 1): direction to the light, inverse-square falloff
+    // with a smooth window reaching 0 at the range. Directional (w = 0):
+    // xyz is the direction towards the light, no falloff.
+    vec3 l = lp.xyz - v_world * lp.w;
+    float d2 = max(dot(l, l), 1e-6);
+    float inv_d = inversesqrt(d2);
+    float r2 = d2 * u_light_range[i];  // (d / range)^2; u_light_range = 1 / range^2
+    float window = clamp(1.0 - r2 * r2, 0.0, 1.0);
+    float attenuation = mix(1.0, window * window / max(d2, 0.25), lp.w);
+    light += u_light_color[i] * (attenuation * max(dot(n, l) * inv_d, 0.0));
   }
-  vec3 c = clamp(albedo * light, 0.0, 1.0);
-  uvec3 q = uvec3(pow(c, vec3(1.0 / 2.2)) * 255.0 + 0.5);
+  // Display gamma 2.0 (sqrt is one instruction; pow() doubled the shader).
+  uvec3 q = uvec3(sqrt(clamp(albedo * light, 0.0, 1.0)) * 255.0 + 0.5);
   o_packed = uvec2(q.b | (q.g << 8) | (q.r << 16) | (u_class << 24), u_instance);
 }
 )";
@@ -90,6 +90,8 @@ struct GpuBatch {
   Eigen::Vector3f base_color{1, 1, 1};
   GLuint class_id = 0;
   GLuint instance_id = 0;
+  Eigen::AlignedBox3f bounds;  // world frame
+  bool background = false;     // floor / ceiling: drawn after everything else
 };
 
 Result<GLuint> CompileShader(const GlApi& gl, GLenum type, const char* source) {
@@ -134,6 +136,7 @@ struct SceneRenderer::Impl {
   cv::Mat packed;                    // CV_32SC2 read-back of the packed target
   cv::Mat window_depth;              // CV_32FC1 read-back of the depth buffer
   std::vector<GpuBatch> batches;
+  std::vector<std::pair<float, int>> draw_order;  // (distance, batch), per frame
   std::vector<GLuint> textures;
 
   // Virtual pinhole camera actually rendered (== the real one without
@@ -268,6 +271,10 @@ struct SceneRenderer::Impl {
       g.class_id = static_cast<GLuint>(b.class_id);
       g.instance_id = b.instance_id;
       g.index_count = static_cast<GLsizei>(b.indices.size());
+      for (const worlds::MeshVertex& v : b.vertices) {
+        g.bounds.extend(Eigen::Vector3f(v.position[0], v.position[1], v.position[2]));
+      }
+      g.background = b.class_id == worlds::ClassId::kFloor || b.class_id == worlds::ClassId::kCeiling;
       gl->GenVertexArrays(1, &g.vao);
       gl->BindVertexArray(g.vao);
       gl->GenBuffers(1, &g.vbo);
@@ -293,9 +300,7 @@ struct SceneRenderer::Impl {
       batches.push_back(g);
     }
     gl->BindVertexArray(0);
-    // Fewer texture binds: draw batches grouped by texture (stable order).
-    std::stable_sort(batches.begin(), batches.end(),
-                     [](const GpuBatch& a, const GpuBatch& b) { return a.texture < b.texture; });
+    draw_order.resize(batches.size());
     return Status::Ok();
   }
 
@@ -311,7 +316,7 @@ struct SceneRenderer::Impl {
         light_color[3 * i + k] = static_cast<float>(l.color[k] * l.intensity);
       }
       light_position[4 * i + 3] = point ? 1.0f : 0.0f;
-      light_range[i] = static_cast<float>(l.range);
+      light_range[i] = static_cast<float>(1.0 / (l.range * l.range));
     }
   }
 
@@ -487,8 +492,17 @@ Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderB
   }
   gl.Uniform1i(s.loc.texture, 0);
   gl.ActiveTexture(GL_TEXTURE0);
+  // Front to back, floor and ceiling last: llvmpipe tests depth before
+  // shading, so occluded fragments of far rooms are never shaded.
+  for (size_t i = 0; i < s.batches.size(); ++i) {
+    const GpuBatch& b = s.batches[i];
+    const float d = b.background ? std::numeric_limits<float>::max() : b.bounds.exteriorDistance(eye);
+    s.draw_order[i] = {d, static_cast<int>(i)};
+  }
+  std::sort(s.draw_order.begin(), s.draw_order.end());
   GLuint bound = 0;
-  for (const GpuBatch& b : s.batches) {
+  for (const auto& [distance, index] : s.draw_order) {
+    const GpuBatch& b = s.batches[index];
     if (b.texture != bound) {
       gl.BindTexture(GL_TEXTURE_2D, b.texture);
       bound = b.texture;

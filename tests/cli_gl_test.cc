@@ -1,0 +1,155 @@
+// The `monofrontier` program as a user runs it: outputs, formats, errors.
+// Driver: Mesa 22.3 llvmpipe through OSMesa, Debian 12.
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "tests/test_util.h"
+#include "tools/commands.h"
+
+namespace monofrontier {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+RunResult RunProgram(const std::string& args) {
+  RunResult r;
+  const std::string cmd = testing::ProgramPath() + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(CliRender, WritesTheFiveOutputsInTumFormats) {
+  testing::TempDir tmp;
+  const RunResult r = RunProgram("render " + testing::SourcePath("worlds/corridor_t.yaml") +
+                          " --pose 1,1,0 --out " + tmp.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat rgb = cv::imread(tmp.File("out/rgb.png"), cv::IMREAD_UNCHANGED);
+  const cv::Mat depth = cv::imread(tmp.File("out/depth.png"), cv::IMREAD_UNCHANGED);
+  const cv::Mat cls = cv::imread(tmp.File("out/class.png"), cv::IMREAD_UNCHANGED);
+  const cv::Mat inst = cv::imread(tmp.File("out/instance.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(rgb.type(), CV_8UC3);
+  ASSERT_EQ(depth.type(), CV_16UC1);
+  ASSERT_EQ(cls.type(), CV_8UC1);
+  ASSERT_EQ(inst.type(), CV_16UC1);
+  EXPECT_EQ(rgb.size(), cv::Size(640, 480));
+  // TUM depth: metres x 5000. Bottom row floor at 0.30 * 525 / 239.5 m.
+  EXPECT_NEAR(depth.at<uint16_t>(479, 320) / 5000.0, 0.30 * 525.0 / 239.5, 2e-4);
+  EXPECT_EQ(cls.at<uint8_t>(479, 320), 1);  // floor
+  const YAML::Node camera = YAML::LoadFile(tmp.File("out/camera.yaml"));
+  EXPECT_EQ(camera["intrinsics"]["width"].as<int>(), 640);
+  EXPECT_DOUBLE_EQ(camera["intrinsics"]["fx"].as<double>(), 525.0);
+  EXPECT_DOUBLE_EQ(camera["base_pose"]["x"].as<double>(), 1.0);
+  // Camera optical centre 0.30 m above the floor at the robot's position.
+  EXPECT_NEAR(camera["world_from_camera"]["translation"][2].as<double>(), 0.30, 1e-12);
+  const YAML::Node instances = YAML::LoadFile(tmp.File("out/instances.yaml"));
+  ASSERT_TRUE(instances.IsSequence());
+  EXPECT_EQ(instances[0]["id"].as<int>(), 1);
+  // No temporary files are left behind by the atomic writes.
+  for (const auto& entry : fs::directory_iterator(tmp.File("out"))) {
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+}
+
+TEST(CliRender, TopdownWritesThePlan) {
+  testing::TempDir tmp;
+  const RunResult r = RunProgram("render " + testing::SourcePath("worlds/office.yaml") +
+                          " --topdown --out " + tmp.File("plan.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, "wrote " + tmp.File("plan.png") + "\n");
+  const cv::Mat plan = cv::imread(tmp.File("plan.png"));
+  EXPECT_GT(plan.cols, 200);
+}
+
+TEST(CliRender, MissingWorldFileIsAClearError) {
+  const RunResult r = RunProgram("render /nonexistent/world.yaml");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: cannot read /nonexistent/world.yaml: No such file or directory\n");
+}
+
+TEST(CliRender, BadPoseIsAClearError) {
+  const RunResult r =
+      RunProgram("render " + testing::SourcePath("worlds/desk.yaml") + " --pose 1,2");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: --pose: expected X,Y,YAW_DEG (metres, metres, degrees), got '1,2'\n");
+  const RunResult nan = RunProgram("render " + testing::SourcePath("worlds/desk.yaml") + " --pose 1,a,0");
+  EXPECT_EQ(nan.output, "error: --pose Y: expected a number, got 'a'\n");
+}
+
+TEST(CliRender, UnknownBackendIsRejectedByTheParser) {
+  const RunResult r = RunProgram("render " + testing::SourcePath("worlds/desk.yaml") + " --gl glx");
+  EXPECT_EQ(r.exit_code, 105);  // CLI11's validation error code
+  EXPECT_NE(r.output.find("--gl: glx not in {osmesa,egl}"), std::string::npos) << r.output;
+}
+
+TEST(CliBench, LastLineIsFramesPerSecond) {
+  const RunResult r =
+      RunProgram("bench render " + testing::SourcePath("worlds/corridor_t.yaml") + " --frames 5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const size_t last = r.output.rfind("frames_per_s=");
+  ASSERT_NE(last, std::string::npos);
+  EXPECT_EQ(r.output.back(), '\n');
+  EXPECT_GT(std::stod(r.output.substr(last + 13)), 0.0);
+  EXPECT_EQ(r.output.find('\n', last), r.output.size() - 1);
+}
+
+TEST(CliBench, ZeroFramesIsAnError) {
+  const RunResult r =
+      RunProgram("bench render " + testing::SourcePath("worlds/corridor_t.yaml") + " --frames 0");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: bench render: --frames must be >= 1, got 0\n");
+}
+
+TEST(CliExport, WritesGlbAndRejectsUnknownExtension) {
+  testing::TempDir tmp;
+  const RunResult ok = RunProgram("export " + testing::SourcePath("worlds/door_open.yaml") +
+                           " --out " + tmp.File("door.glb"));
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_GT(fs::file_size(tmp.File("door.glb")), 1000u);
+  const RunResult bad = RunProgram("export " + testing::SourcePath("worlds/door_open.yaml") +
+                            " --out " + tmp.File("door.stl"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_FALSE(fs::exists(tmp.File("door.stl")));
+}
+
+TEST(CliSet, ParameterOverrideChangesTheRender) {
+  testing::TempDir tmp;
+  const std::string world = testing::SourcePath("worlds/door_open.yaml");
+  ASSERT_EQ(RunProgram("render " + world + " --out " + tmp.File("a")).exit_code, 0);
+  const RunResult r = RunProgram("render " + world + " --set corridor_width=2.3 --out " + tmp.File("b"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat a = cv::imread(tmp.File("a/class.png"), cv::IMREAD_UNCHANGED);
+  const cv::Mat b = cv::imread(tmp.File("b/class.png"), cv::IMREAD_UNCHANGED);
+  EXPECT_GT(cv::countNonZero(a != b), 100);
+  const RunResult bad = RunProgram("render " + world + " --set corridor_width");
+  EXPECT_EQ(bad.output, "error: --set: expected NAME=VALUE, got 'corridor_width'\n");
+}
+
+TEST(CliInfo, ListsBothBackends) {
+  const RunResult r = RunProgram("info");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("gl osmesa: vendor="), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("gl egl: vendor="), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("llvmpipe"), std::string::npos);
+  EXPECT_NE(r.output.find("assimp 5.2"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace monofrontier
