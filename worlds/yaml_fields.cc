@@ -1,0 +1,451 @@
+#include "worlds/yaml_fields.h"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "worlds/expression.h"
+
+namespace monofrontier::worlds::yaml_fields {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Parses a YAML number literal: optional sign, decimal or scientific
+// notation, or the YAML specials .inf / .nan. Returns false if `text` is
+// not a number literal (it may still be an expression).
+bool ParseNumberLiteral(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  std::string body = text;
+  bool negative = false;
+  if (body[0] == '+' || body[0] == '-') {
+    negative = body[0] == '-';
+    body = body.substr(1);
+  }
+  if (body == ".inf" || body == ".Inf" || body == ".INF") {
+    *out = negative ? -std::numeric_limits<double>::infinity()
+                    : std::numeric_limits<double>::infinity();
+    return true;
+  }
+  if (body == ".nan" || body == ".NaN" || body == ".NAN") {
+    *out = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  // Only digits, '.', exponents: keeps names like "nan" or "inf" out.
+  if (body.empty() || !(std::isdigit(static_cast<unsigned char>(body[0])) || body[0] == '.')) {
+    return false;
+  }
+  double value = 0.0;
+  const char* begin = body.data();
+  const char* end = body.data() + body.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ptr != end) return false;
+  if (ec == std::errc::result_out_of_range) {
+    // Let the caller report it as not finite.
+    value = std::numeric_limits<double>::infinity();
+  } else if (ec != std::errc()) {
+    return false;
+  }
+  *out = negative ? -value : value;
+  return true;
+}
+
+bool HasExpressionCharacters(const std::string& text) {
+  return text.find_first_of("0123456789+-*/(),.") != std::string::npos;
+}
+
+}  // namespace
+
+std::string FormatNumber(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  if (value == 0.0) value = 0.0;  // no "-0"
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.12g", value);
+  return buffer;
+}
+
+std::string FormatMetres(double value) {
+  std::string text = FormatNumber(value);
+  if (text.find_first_of(".einf") == std::string::npos) text += ".0";
+  return text;
+}
+
+std::string QuoteText(const std::string& text) {
+  constexpr size_t kMaxShown = 40;
+  std::string shown;
+  for (size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      shown += static_cast<char>(c);
+    } else {
+      char buffer[8];
+      std::snprintf(buffer, sizeof(buffer), "\\x%02X", c);
+      shown += buffer;
+    }
+  }
+  if (text.size() > kMaxShown) shown += "...";
+  return "'" + shown + "'";
+}
+
+std::string Describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Scalar: return QuoteText(node.Scalar());
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+std::string Position(const Source& source, const YAML::Mark& mark) {
+  if (mark.is_null() || mark.line < 0 || mark.column < 0) return source.path;
+  return source.path + ":" + std::to_string(mark.line + 1) + ":" +
+         std::to_string(mark.column + 1);
+}
+
+Error MakeError(const Source& source, const YAML::Mark& mark, const std::string& field,
+                const std::string& message) {
+  std::string text = Position(source, mark) + ": ";
+  if (!field.empty()) text += field + ": ";
+  return Error{text + message};
+}
+
+std::string BoundViolation(double value, const Bound& bound) {
+  switch (bound.kind) {
+    case Bound::Kind::kAny:
+      return "";
+    case Bound::Kind::kPositive:
+      return value > 0.0 ? "" : "must be > 0, got " + FormatNumber(value);
+    case Bound::Kind::kNonNegative:
+      return value >= 0.0 ? "" : "must be >= 0, got " + FormatNumber(value);
+    case Bound::Kind::kClosed:
+      return value >= bound.lo && value <= bound.hi
+                 ? ""
+                 : "must be in [" + FormatNumber(bound.lo) + ", " + FormatNumber(bound.hi) +
+                       "], got " + FormatNumber(value);
+  }
+  return "";
+}
+
+Status ReadNumber(const Source& source, const YAML::Node& node, const std::string& field,
+                  double* out, const Bound& bound) {
+  if (!node.IsScalar()) {
+    return MakeError(source, node.Mark(), field, "must be a number, got " + Describe(node));
+  }
+  const std::string& text = node.Scalar();
+  double value = 0.0;
+  if (ParseNumberLiteral(text, &value)) {
+    if (!std::isfinite(value)) {
+      return MakeError(source, node.Mark(), field,
+                       "must be a finite number, got " + QuoteText(text));
+    }
+  } else {
+    Result<double> result = EvaluateExpression(text, source.variables);
+    if (!result.ok()) {
+      const std::string& message = result.error().message;
+      const bool suggested = message.rfind("unknown parameter", 0) == 0 &&
+                             message.find("(did you mean") != std::string::npos;
+      if (!suggested && !HasExpressionCharacters(text)) {
+        return MakeError(source, node.Mark(), field, "must be a number, got " + QuoteText(text));
+      }
+      return MakeError(source, node.Mark(), field, message);
+    }
+    value = *result;
+    if (!std::isfinite(value)) {
+      return MakeError(source, node.Mark(), field,
+                       "must be a finite number, got " + FormatNumber(value) + " from " +
+                           QuoteText(text));
+    }
+  }
+  const std::string violation = BoundViolation(value, bound);
+  if (!violation.empty()) return MakeError(source, node.Mark(), field, violation);
+  *out = value;
+  return Status::Ok();
+}
+
+Status ReadPlainNumber(const Source& source, const YAML::Node& node, const std::string& field,
+                       double* out) {
+  double value = 0.0;
+  if (!node.IsScalar() || !ParseNumberLiteral(node.Scalar(), &value)) {
+    return MakeError(source, node.Mark(), field,
+                     "must be a plain number (no expressions here), got " + Describe(node));
+  }
+  if (!std::isfinite(value)) {
+    return MakeError(source, node.Mark(), field,
+                     "must be a finite number, got " + QuoteText(node.Scalar()));
+  }
+  *out = value;
+  return Status::Ok();
+}
+
+Status ReadInteger(const Source& source, const YAML::Node& node, const std::string& field,
+                   int* out) {
+  double value = 0.0;
+  MF_RETURN_IF_ERROR(ReadNumber(source, node, field, &value));
+  if (value != std::floor(value)) {
+    return MakeError(source, node.Mark(), field,
+                     "must be an integer, got " + FormatNumber(value));
+  }
+  if (std::abs(value) > 1e9) {
+    return MakeError(source, node.Mark(), field,
+                     "must be in [-1e9, 1e9], got " + FormatNumber(value));
+  }
+  *out = static_cast<int>(value);
+  return Status::Ok();
+}
+
+Status ReadBool(const Source& source, const YAML::Node& node, const std::string& field,
+                bool* out) {
+  if (node.IsScalar()) {
+    const std::string& text = node.Scalar();
+    if (text == "true" || text == "True" || text == "TRUE") {
+      *out = true;
+      return Status::Ok();
+    }
+    if (text == "false" || text == "False" || text == "FALSE") {
+      *out = false;
+      return Status::Ok();
+    }
+  }
+  return MakeError(source, node.Mark(), field, "must be true or false, got " + Describe(node));
+}
+
+Status ReadString(const Source& source, const YAML::Node& node, const std::string& field,
+                  std::string* out) {
+  if (!node.IsScalar()) {
+    return MakeError(source, node.Mark(), field, "must be a string, got " + Describe(node));
+  }
+  *out = node.Scalar();
+  return Status::Ok();
+}
+
+Status ReadEnum(const Source& source, const YAML::Node& node, const std::string& field,
+                const std::vector<std::string>& allowed, int* out) {
+  std::string list;
+  for (size_t i = 0; i < allowed.size(); ++i) list += (i ? ", " : "") + allowed[i];
+  if (node.IsScalar()) {
+    for (size_t i = 0; i < allowed.size(); ++i) {
+      if (node.Scalar() == allowed[i]) {
+        *out = static_cast<int>(i);
+        return Status::Ok();
+      }
+    }
+  }
+  return MakeError(source, node.Mark(), field,
+                   "must be one of: " + list + "; got " + Describe(node));
+}
+
+Status ReadVec2(const Source& source, const YAML::Node& node, const std::string& field,
+                Eigen::Vector2d* out, const Bound& bound) {
+  if (!node.IsSequence() || node.size() != 2) {
+    return MakeError(source, node.Mark(), field, "must be a list of 2 numbers [x, y]");
+  }
+  Eigen::Vector2d value;
+  for (size_t i = 0; i < 2; ++i) {
+    MF_RETURN_IF_ERROR(
+        ReadNumber(source, node[i], field + "[" + std::to_string(i) + "]", &value[i], bound));
+  }
+  *out = value;
+  return Status::Ok();
+}
+
+Status ReadVec3(const Source& source, const YAML::Node& node, const std::string& field,
+                const std::string& form, Eigen::Vector3d* out, const Bound& bound) {
+  if (!node.IsSequence() || node.size() != 3) {
+    return MakeError(source, node.Mark(), field, "must be a list of 3 numbers " + form);
+  }
+  Eigen::Vector3d value;
+  for (size_t i = 0; i < 3; ++i) {
+    MF_RETURN_IF_ERROR(
+        ReadNumber(source, node[i], field + "[" + std::to_string(i) + "]", &value[i], bound));
+  }
+  *out = value;
+  return Status::Ok();
+}
+
+Status CheckList(const Source& source, const YAML::Node& node, const std::string& field,
+                 size_t max_items) {
+  if (node.IsNull()) return Status::Ok();
+  if (!node.IsSequence()) {
+    return MakeError(source, node.Mark(), field, "must be a list, got " + Describe(node));
+  }
+  if (node.size() > max_items) {
+    return MakeError(source, node.Mark(), field,
+                     "too many items (" + std::to_string(node.size()) + ", limit " +
+                         std::to_string(max_items) + ")");
+  }
+  return Status::Ok();
+}
+
+namespace {
+
+Status OpenMap(const Source& source, const YAML::Node& node, const std::string& path,
+               const std::vector<std::string>* allowed, size_t max_entries,
+               std::vector<MapFields::Entry>* entries) {
+  if (node.IsNull()) return Status::Ok();
+  if (!node.IsMap()) {
+    if (path.empty()) {
+      return MakeError(source, node.Mark(), "",
+                       "the document must be a map of world keys, got " + Describe(node));
+    }
+    return MakeError(source, node.Mark(), path, "must be a map, got " + Describe(node));
+  }
+  if (node.size() > max_entries) {
+    return MakeError(source, node.Mark(), path,
+                     "too many entries (" + std::to_string(node.size()) + ", limit " +
+                         std::to_string(max_entries) + ")");
+  }
+  std::map<std::string, int> first_line;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const YAML::Node& key = it->first;
+    const YAML::Node& value = it->second;
+    if (!key.IsScalar()) {
+      return MakeError(source, key.Mark(), path,
+                       "keys must be plain strings, got " + Describe(key) + " as a key");
+    }
+    const std::string& name = key.Scalar();
+    const std::string field = path.empty() ? name : path + "." + name;
+    const auto seen = first_line.find(name);
+    if (seen != first_line.end()) {
+      return MakeError(source, key.Mark(), field,
+                       "duplicate key (first at line " + std::to_string(seen->second) + ")");
+    }
+    first_line[name] = key.Mark().line + 1;
+    if (allowed != nullptr) {
+      bool known = false;
+      for (const std::string& candidate : *allowed) known = known || candidate == name;
+      if (!known) {
+        const std::string suggestion = DidYouMean(name, *allowed);
+        if (!suggestion.empty()) {
+          return MakeError(source, key.Mark(), field,
+                           "unknown key (did you mean '" + suggestion + "'?)");
+        }
+        std::string list;
+        for (size_t i = 0; i < allowed->size(); ++i) list += (i ? ", " : "") + (*allowed)[i];
+        return MakeError(source, key.Mark(), field, "unknown key (expected one of: " + list + ")");
+      }
+    } else if (name.empty()) {
+      return MakeError(source, key.Mark(), path, "names must not be empty");
+    }
+    entries->push_back({name, key, value});
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status MapFields::Open(const Source& source, const YAML::Node& node, const std::string& path,
+                       const std::vector<std::string>& allowed, MapFields* out,
+                       const YAML::Mark& mark_if_null) {
+  MapFields fields;
+  fields.source_ = &source;
+  fields.path_ = path;
+  fields.mark_ = node.IsNull() && !mark_if_null.is_null() ? mark_if_null : node.Mark();
+  MF_RETURN_IF_ERROR(OpenMap(source, node, path, &allowed, std::numeric_limits<size_t>::max(),
+                             &fields.entries_));
+  for (size_t i = 0; i < fields.entries_.size(); ++i) fields.index_[fields.entries_[i].key] = i;
+  *out = std::move(fields);
+  return Status::Ok();
+}
+
+Status MapFields::OpenNamed(const Source& source, const YAML::Node& node,
+                            const std::string& path, size_t max_entries, MapFields* out) {
+  MapFields fields;
+  fields.source_ = &source;
+  fields.path_ = path;
+  fields.mark_ = node.Mark();
+  MF_RETURN_IF_ERROR(
+      OpenMap(source, node, path, nullptr, max_entries, &fields.entries_));
+  for (size_t i = 0; i < fields.entries_.size(); ++i) fields.index_[fields.entries_[i].key] = i;
+  *out = std::move(fields);
+  return Status::Ok();
+}
+
+bool MapFields::Has(const std::string& key) const { return index_.count(key) > 0; }
+
+const YAML::Node& MapFields::Value(const std::string& key) const {
+  const auto it = index_.find(key);
+  MF_CHECK(it != index_.end());
+  return entries_[it->second].value;
+}
+
+YAML::Mark MapFields::MarkOf(const std::string& key) const {
+  const auto it = index_.find(key);
+  if (it == index_.end()) return mark_;
+  const Entry& entry = entries_[it->second];
+  // yaml-cpp marks an empty value ("width:") at the token after it.
+  if (entry.value.IsNull() || entry.value.Mark().is_null()) return entry.key_node.Mark();
+  return entry.value.Mark();
+}
+
+std::string MapFields::Path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+Error MapFields::Missing(const std::string& key, const std::string& detail) const {
+  return MakeError(*source_, mark_, Path(key), "missing (required" + detail + ")");
+}
+
+Status MapFields::Relocate(const std::string& key, Status status) const {
+  if (status.ok() || !Value(key).IsNull()) return status;
+  // The error is about the null value itself: point at its key instead.
+  const std::string old_prefix = Position(*source_, Value(key).Mark());
+  const std::string& message = status.error().message;
+  if (message.compare(0, old_prefix.size(), old_prefix) != 0) return status;
+  return Error{Position(*source_, MarkOf(key)) + message.substr(old_prefix.size())};
+}
+
+Status MapFields::Number(const std::string& key, double* out, const Bound& bound,
+                         bool required) const {
+  if (!Has(key)) return required ? Status(Missing(key)) : Status::Ok();
+  return Relocate(key, ReadNumber(*source_, Value(key), Path(key), out, bound));
+}
+
+Status MapFields::Degrees(const std::string& key, double* out_radians,
+                          const Bound& bound_deg) const {
+  if (!Has(key)) return Status::Ok();
+  double degrees = 0.0;
+  MF_RETURN_IF_ERROR(
+      Relocate(key, ReadNumber(*source_, Value(key), Path(key), &degrees, bound_deg)));
+  *out_radians = degrees * kPi / 180.0;
+  return Status::Ok();
+}
+
+Status MapFields::Integer(const std::string& key, int* out, bool required) const {
+  if (!Has(key)) return required ? Status(Missing(key)) : Status::Ok();
+  return Relocate(key, ReadInteger(*source_, Value(key), Path(key), out));
+}
+
+Status MapFields::Bool(const std::string& key, bool* out) const {
+  if (!Has(key)) return Status::Ok();
+  return Relocate(key, ReadBool(*source_, Value(key), Path(key), out));
+}
+
+Status MapFields::String(const std::string& key, std::string* out, bool required) const {
+  if (!Has(key)) return required ? Status(Missing(key)) : Status::Ok();
+  return Relocate(key, ReadString(*source_, Value(key), Path(key), out));
+}
+
+Status MapFields::Enum(const std::string& key, const std::vector<std::string>& allowed,
+                       int* out) const {
+  if (!Has(key)) return Status::Ok();
+  return Relocate(key, ReadEnum(*source_, Value(key), Path(key), allowed, out));
+}
+
+Status MapFields::Vec2(const std::string& key, Eigen::Vector2d* out, bool required,
+                       const Bound& bound) const {
+  if (!Has(key)) return required ? Status(Missing(key)) : Status::Ok();
+  return Relocate(key, ReadVec2(*source_, Value(key), Path(key), out, bound));
+}
+
+Status MapFields::Vec3(const std::string& key, const std::string& form, Eigen::Vector3d* out,
+                       const Bound& bound) const {
+  if (!Has(key)) return Status::Ok();
+  return Relocate(key, ReadVec3(*source_, Value(key), Path(key), form, out, bound));
+}
+
+}  // namespace monofrontier::worlds::yaml_fields
