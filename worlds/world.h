@@ -150,7 +150,9 @@ struct Parameter {
 };
 
 struct Floor {
-  std::vector<Eigen::Vector2d> polygon;  // building outline, >= 3 points
+  std::vector<Eigen::Vector2d> polygon;  // building outline, >= 3 points, any
+                                         // winding (default: the walls'
+                                         // bounding box, counter-clockwise)
   std::string material;
 };
 
@@ -162,7 +164,8 @@ struct Ceiling {
 
 struct World {
   std::string name;
-  std::string source_path;  // the YAML file it came from ("" if built in code)
+  std::string source_path;  // the YAML file it came from, as passed to the
+                            // loader ("" if built in code)
   std::vector<Parameter> parameters;   // with overrides already applied
   std::map<std::string, Material> materials;
   std::vector<Wall> walls;
@@ -180,7 +183,7 @@ struct World {
 };
 
 // Geometry helpers shared by the mesh builder, the plan image and the oracle.
-// Unit direction of segment `segment` of `wall` (points[i] -> points[i+1]).
+// Segment i of a wall runs from points[i] to points[(i + 1) % size].
 Eigen::Vector2d SegmentStart(const Wall& wall, int segment);
 Eigen::Vector2d SegmentEnd(const Wall& wall, int segment);
 double SegmentLength(const Wall& wall, int segment);
