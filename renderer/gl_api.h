@@ -78,9 +78,11 @@ namespace monofrontier::renderer {
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                              \
   X(PFNGLBINDBUFFERPROC, BindBuffer)                                    \
   X(PFNGLBUFFERDATAPROC, BufferData)                                    \
+  X(PFNGLMAPBUFFERRANGEPROC, MapBufferRange)                            \
+  X(PFNGLUNMAPBUFFERPROC, UnmapBuffer)                                  \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                  \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)          \
-  X(PFNGLDRAWELEMENTSPROC, DrawElements)
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)
 
 // Function table; members are named like the GL functions without "gl":
 // gl.Clear(...), gl.ReadPixels(...).

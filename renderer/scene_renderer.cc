@@ -4,35 +4,37 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <tuple>
 #include <sstream>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
+#include "renderer/light_baking.h"
 #include "renderer/material_textures.h"
 
 namespace monofrontier::renderer {
 namespace {
 
-constexpr int kMaxLights = 8;
-
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec3 a_light_front;
+layout(location = 4) in vec3 a_light_back;
 uniform mat4 u_cam_from_world;
 // x_ndc = p.x * x/z + p.z, y_ndc = p.y * y/z + p.w (OpenCV optical frame;
 // y_ndc grows downwards so that framebuffer row 0 is the image's top row).
 uniform vec4 u_projection;
 uniform vec2 u_depth_coeffs;  // z_clip = a * z + b, w_clip = z
-out vec3 v_world;
-out vec3 v_normal;
+uniform vec3 u_camera_position;
 out vec2 v_uv;
+out vec3 v_light;
 void main() {
   vec4 p = u_cam_from_world * vec4(a_position, 1.0);
-  v_world = a_position;
-  v_normal = a_normal;
   v_uv = a_uv;
+  // Baked light of the side the camera sees (constant over a flat face).
+  v_light = dot(a_normal, u_camera_position - a_position) >= 0.0 ? a_light_front : a_light_back;
   gl_Position = vec4(u_projection.x * p.x + u_projection.z * p.z,
                      u_projection.y * p.y + u_projection.w * p.z,
                      u_depth_coeffs.x * p.z + u_depth_coeffs.y, p.z);
@@ -40,9 +42,8 @@ void main() {
 )";
 
 const char* kFragmentShader = R"(#version 330 core
-in vec3 v_world;
-in vec3 v_normal;
 in vec2 v_uv;
+in vec3 v_light;
 // One packed integer target (llvmpipe's cost grows with every colour
 // attachment): x = b | g << 8 | r << 16 | class << 24 (bytes B, G, R, class
 // in memory), y = instance id. Depth comes from the depth buffer.
@@ -52,47 +53,64 @@ uniform float u_uv_scale;
 uniform vec3 u_base_color;
 uniform uint u_class;
 uniform uint u_instance;
-uniform vec3 u_camera_position;
-uniform float u_ambient;
-uniform int u_num_lights;
-uniform vec4 u_light_position[8];  // w = 1 point light, w = 0 directional (xyz = -direction)
-uniform vec3 u_light_color[8];     // colour * intensity
-uniform float u_light_range[8];    // 1 / range^2
 void main() {
   vec3 albedo = texture(u_texture, v_uv * u_uv_scale).rgb * u_base_color;
-  vec3 n = normalize(v_normal);
-  if (dot(n, u_camera_position - v_world) < 0.0) n = -n;  // two-sided
-  vec3 light = vec3(u_ambient);
-  for (int i = 0; i < u_num_lights; ++i) {
-    vec4 lp = u_light_position[i];
-    // Point light (w = 1): direction to the light, inverse-square falloff
-    // with a smooth window reaching 0 at the range. Directional (w = 0):
-    // xyz is the direction towards the light, no falloff.
-    vec3 l = lp.xyz - v_world * lp.w;
-    float d2 = max(dot(l, l), 1e-6);
-    float inv_d = inversesqrt(d2);
-    float r2 = d2 * u_light_range[i];  // (d / range)^2; u_light_range = 1 / range^2
-    float window = clamp(1.0 - r2 * r2, 0.0, 1.0);
-    float attenuation = mix(1.0, window * window / max(d2, 0.25), lp.w);
-    light += u_light_color[i] * (attenuation * max(dot(n, l) * inv_d, 0.0));
-  }
   // Display gamma 2.0 (sqrt is one instruction; pow() doubled the shader).
-  uvec3 q = uvec3(sqrt(clamp(albedo * light, 0.0, 1.0)) * 255.0 + 0.5);
+  uvec3 q = uvec3(sqrt(clamp(albedo * v_light, 0.0, 1.0)) * 255.0 + 0.5);
   o_packed = uvec2(q.b | (q.g << 8) | (q.r << 16) | (u_class << 24), u_instance);
 }
 )";
 
+// A spatial chunk of a batch's triangles: a contiguous vertex range with its
+// bounds, culled against the view frustum and depth-sorted on its own.
+struct Chunk {
+  GLint first = 0;
+  GLsizei count = 0;
+  Eigen::AlignedBox3f bounds;
+};
+
 struct GpuBatch {
-  GLuint vao = 0, vbo = 0, ibo = 0;
-  GLsizei index_count = 0;
+  GLuint vao = 0, vbo = 0;
+  std::vector<Chunk> chunks;
   GLuint texture = 0;
   float uv_scale = 1.0f;
   Eigen::Vector3f base_color{1, 1, 1};
   GLuint class_id = 0;
   GLuint instance_id = 0;
-  Eigen::AlignedBox3f bounds;  // world frame
   bool background = false;     // floor / ceiling: drawn after everything else
 };
+
+// Groups triangles by the kChunkMetres square (in x, y) holding their
+// centroid; returns the reordered vertices and fills `chunks`.
+constexpr double kChunkMetres = 6.0;
+std::vector<LitVertex> ChunkTriangles(const std::vector<LitVertex>& lit, std::vector<Chunk>* chunks) {
+  std::map<std::pair<long, long>, std::vector<size_t>> cells;  // ordered: deterministic
+  for (size_t t = 0; t + 2 < lit.size(); t += 3) {
+    double cx = 0, cy = 0;
+    for (size_t k = 0; k < 3; ++k) {
+      cx += lit[t + k].position[0] / 3.0;
+      cy += lit[t + k].position[1] / 3.0;
+    }
+    cells[{std::lround(std::floor(cx / kChunkMetres)), std::lround(std::floor(cy / kChunkMetres))}]
+        .push_back(t);
+  }
+  std::vector<LitVertex> out;
+  out.reserve(lit.size());
+  for (const auto& [cell, triangles] : cells) {
+    Chunk chunk;
+    chunk.first = static_cast<GLint>(out.size());
+    for (size_t t : triangles) {
+      for (size_t k = 0; k < 3; ++k) {
+        const LitVertex& v = lit[t + k];
+        chunk.bounds.extend(Eigen::Vector3f(v.position[0], v.position[1], v.position[2]));
+        out.push_back(v);
+      }
+    }
+    chunk.count = static_cast<GLsizei>(out.size()) - chunk.first;
+    chunks->push_back(chunk);
+  }
+  return out;
+}
 
 Result<GLuint> CompileShader(const GlApi& gl, GLenum type, const char* source) {
   const GLuint shader = gl.CreateShader(type);
@@ -118,6 +136,8 @@ Status RendererOptions::Check() const {
     err << "renderer texture_size: must be within 4..4096, got " << texture_size;
   } else if (!(near_m > 0.0) || !(far_m > near_m)) {
     err << "renderer clip planes: need 0 < near < far, got near " << near_m << ", far " << far_m;
+  } else if (!(light_cell_m >= 0.05)) {
+    err << "renderer light_cell_m: must be >= 0.05 m, got " << light_cell_m;
   } else if (distortion_supersample < 1 || distortion_supersample > 4) {
     err << "renderer distortion_supersample: must be within 1..4, got " << distortion_supersample;
   } else if (!(max_virtual_scale >= 1.0)) {
@@ -133,10 +153,20 @@ struct SceneRenderer::Impl {
   GLuint program = 0;
   GLuint fbo = 0;
   GLuint renderbuffers[2] = {0, 0};  // packed colour/class/instance, depth
-  cv::Mat packed;                    // CV_32SC2 read-back of the packed target
-  cv::Mat window_depth;              // CV_32FC1 read-back of the depth buffer
+  // Pixel-pack buffers the two targets are read into; mapping them lets the
+  // unpacking loop read llvmpipe's copy directly (one copy fewer, and no
+  // per-frame allocation inside glReadPixels).
+  GLuint pack_buffers[2] = {0, 0};
   std::vector<GpuBatch> batches;
-  std::vector<std::pair<float, int>> draw_order;  // (distance, batch), per frame
+  struct Draw {
+    float distance;
+    int batch;
+    int chunk;
+    bool operator<(const Draw& o) const {
+      return std::tie(distance, batch, chunk) < std::tie(o.distance, o.batch, o.chunk);
+    }
+  };
+  std::vector<Draw> draw_order;  // per frame
   std::vector<GLuint> textures;
 
   // Virtual pinhole camera actually rendered (== the real one without
@@ -147,27 +177,20 @@ struct SceneRenderer::Impl {
   cv::Mat map_fixed, map_interp;   // fixed-point maps for bilinear rgb
   RenderBuffers virtual_buffers;
 
-  double ambient = 0.35;
-  int num_lights = 0;
-  float light_position[kMaxLights * 4] = {0};
-  float light_color[kMaxLights * 3] = {0};
-  float light_range[kMaxLights] = {0};
-
   struct {
     GLint cam_from_world, projection, depth_coeffs, texture, uv_scale, base_color, class_id,
-        instance_id, camera_position, ambient, num_lights, light_position, light_color,
-        light_range;
+        instance_id, camera_position;
   } loc{};
 
   ~Impl() {
     if (gl == nullptr) return;
     for (const GpuBatch& b : batches) {
       gl->DeleteBuffers(1, &b.vbo);
-      gl->DeleteBuffers(1, &b.ibo);
       gl->DeleteVertexArrays(1, &b.vao);
     }
     if (!textures.empty()) gl->DeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
     gl->DeleteRenderbuffers(2, renderbuffers);
+    gl->DeleteBuffers(2, pack_buffers);
     gl->DeleteFramebuffers(1, &fbo);
     gl->DeleteProgram(program);
   }
@@ -200,11 +223,6 @@ struct SceneRenderer::Impl {
     loc.class_id = u("u_class");
     loc.instance_id = u("u_instance");
     loc.camera_position = u("u_camera_position");
-    loc.ambient = u("u_ambient");
-    loc.num_lights = u("u_num_lights");
-    loc.light_position = u("u_light_position");
-    loc.light_color = u("u_light_color");
-    loc.light_range = u("u_light_range");
     return Status::Ok();
   }
 
@@ -224,6 +242,14 @@ struct SceneRenderer::Impl {
     const GLenum draw[1] = {GL_COLOR_ATTACHMENT0};
     gl->DrawBuffers(1, draw);
     gl->ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl->GenBuffers(2, pack_buffers);
+    gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[0]);
+    gl->BufferData(GL_PIXEL_PACK_BUFFER, static_cast<GLsizeiptr>(w) * h * 8, nullptr,
+                   GL_STREAM_READ);
+    gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[1]);
+    gl->BufferData(GL_PIXEL_PACK_BUFFER, static_cast<GLsizeiptr>(w) * h * 4, nullptr,
+                   GL_STREAM_READ);
+    gl->BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
     const GLenum status = gl->CheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       std::ostringstream s;
@@ -270,54 +296,35 @@ struct SceneRenderer::Impl {
       g.base_color = b.base_color;
       g.class_id = static_cast<GLuint>(b.class_id);
       g.instance_id = b.instance_id;
-      g.index_count = static_cast<GLsizei>(b.indices.size());
-      for (const worlds::MeshVertex& v : b.vertices) {
-        g.bounds.extend(Eigen::Vector3f(v.position[0], v.position[1], v.position[2]));
-      }
+      const std::vector<LitVertex> lit =
+          ChunkTriangles(TessellateAndLight(b, world.lighting, options.light_cell_m), &g.chunks);
+      if (lit.empty()) continue;
       g.background = b.class_id == worlds::ClassId::kFloor || b.class_id == worlds::ClassId::kCeiling;
       gl->GenVertexArrays(1, &g.vao);
       gl->BindVertexArray(g.vao);
       gl->GenBuffers(1, &g.vbo);
       gl->BindBuffer(GL_ARRAY_BUFFER, g.vbo);
-      gl->BufferData(GL_ARRAY_BUFFER,
-                     static_cast<GLsizeiptr>(b.vertices.size() * sizeof(worlds::MeshVertex)),
-                     b.vertices.data(), GL_STATIC_DRAW);
-      gl->GenBuffers(1, &g.ibo);
-      gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
-      gl->BufferData(GL_ELEMENT_ARRAY_BUFFER,
-                     static_cast<GLsizeiptr>(b.indices.size() * sizeof(uint32_t)),
-                     b.indices.data(), GL_STATIC_DRAW);
-      const GLsizei stride = sizeof(worlds::MeshVertex);
-      gl->EnableVertexAttribArray(0);
-      gl->VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
-                              reinterpret_cast<void*>(offsetof(worlds::MeshVertex, position)));
-      gl->EnableVertexAttribArray(1);
-      gl->VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                              reinterpret_cast<void*>(offsetof(worlds::MeshVertex, normal)));
-      gl->EnableVertexAttribArray(2);
-      gl->VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
-                              reinterpret_cast<void*>(offsetof(worlds::MeshVertex, uv)));
+      gl->BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lit.size() * sizeof(LitVertex)),
+                     lit.data(), GL_STATIC_DRAW);
+      const GLsizei stride = sizeof(LitVertex);
+      const struct {
+        GLuint location;
+        GLint size;
+        size_t offset;
+      } attributes[] = {{0, 3, offsetof(LitVertex, position)},
+                        {1, 3, offsetof(LitVertex, normal)},
+                        {2, 2, offsetof(LitVertex, uv)},
+                        {3, 3, offsetof(LitVertex, light_front)},
+                        {4, 3, offsetof(LitVertex, light_back)}};
+      for (const auto& a : attributes) {
+        gl->EnableVertexAttribArray(a.location);
+        gl->VertexAttribPointer(a.location, a.size, GL_FLOAT, GL_FALSE, stride,
+                                reinterpret_cast<void*>(a.offset));
+      }
       batches.push_back(g);
     }
     gl->BindVertexArray(0);
-    draw_order.resize(batches.size());
     return Status::Ok();
-  }
-
-  void SetLighting(const worlds::Lighting& lighting) {
-    ambient = lighting.ambient;
-    num_lights = std::min<int>(kMaxLights, static_cast<int>(lighting.lights.size()));
-    for (int i = 0; i < num_lights; ++i) {
-      const worlds::Light& l = lighting.lights[i];
-      const bool point = l.type == worlds::Light::Type::kPoint;
-      const Eigen::Vector3d p = point ? l.position : Eigen::Vector3d(-l.direction.normalized());
-      for (int k = 0; k < 3; ++k) {
-        light_position[4 * i + k] = static_cast<float>(p[k]);
-        light_color[3 * i + k] = static_cast<float>(l.color[k] * l.intensity);
-      }
-      light_position[4 * i + 3] = point ? 1.0f : 0.0f;
-      light_range[i] = static_cast<float>(1.0 / (l.range * l.range));
-    }
   }
 
   // Chooses the virtual pinhole camera covering every distorted pixel's ray
@@ -398,18 +405,26 @@ struct SceneRenderer::Impl {
     out->depth.create(h, w, CV_32FC1);
     out->class_mask.create(h, w, CV_8UC1);
     out->instance.create(h, w, CV_16UC1);
-    packed.create(h, w, CV_32SC2);
-    window_depth.create(h, w, CV_32FC1);
     gl->PixelStorei(GL_PACK_ALIGNMENT, 4);
-    gl->ReadPixels(0, 0, w, h, GL_RG_INTEGER, GL_UNSIGNED_INT, packed.data);
-    gl->ReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, window_depth.data);
+    gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[0]);
+    gl->ReadPixels(0, 0, w, h, GL_RG_INTEGER, GL_UNSIGNED_INT, nullptr);
+    gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[1]);
+    gl->ReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+    const auto* depth_data = static_cast<const float*>(
+        gl->MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(w) * h * 4,
+                           GL_MAP_READ_BIT));
+    gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[0]);
+    const auto* packed_data = static_cast<const uint32_t*>(
+        gl->MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(w) * h * 8,
+                           GL_MAP_READ_BIT));
+    MF_CHECK(depth_data != nullptr && packed_data != nullptr);
     // Window depth d in [0, 1] back to camera z: z = 2fn / ((f + n) - (2d - 1)(f - n)).
     const float two_fn = static_cast<float>(2.0 * far_m * near_m);
     const float f_plus_n = static_cast<float>(far_m + near_m);
     const float f_minus_n = static_cast<float>(far_m - near_m);
     for (int r = 0; r < h; ++r) {
-      const uint32_t* p = packed.ptr<uint32_t>(r);
-      const float* d = window_depth.ptr<float>(r);
+      const uint32_t* p = packed_data + static_cast<size_t>(r) * w * 2;
+      const float* d = depth_data + static_cast<size_t>(r) * w;
       uint8_t* rgb = out->rgb.ptr<uint8_t>(r);
       uint8_t* cls = out->class_mask.ptr<uint8_t>(r);
       uint16_t* inst = out->instance.ptr<uint16_t>(r);
@@ -424,6 +439,10 @@ struct SceneRenderer::Impl {
         depth[c] = d[c] >= 1.0f ? 0.0f : two_fn / (f_plus_n - (2.0f * d[c] - 1.0f) * f_minus_n);
       }
     }
+    gl->UnmapBuffer(GL_PIXEL_PACK_BUFFER);
+    gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[1]);
+    gl->UnmapBuffer(GL_PIXEL_PACK_BUFFER);
+    gl->BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
   }
 };
 
@@ -448,7 +467,6 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::Create(GlContext* context,
   MF_RETURN_IF_ERROR(impl->BuildProgram());
   MF_RETURN_IF_ERROR(impl->BuildFramebuffer());
   MF_RETURN_IF_ERROR(impl->UploadMesh(world, mesh, options));
-  impl->SetLighting(world.lighting);
   if (const GLenum e = impl->gl->GetError(); e != GL_NO_ERROR) {
     return Error{"renderer: OpenGL error " + std::to_string(e) + " while uploading the scene"};
   }
@@ -483,26 +501,51 @@ Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderB
                static_cast<float>(-2.0 * f * n / (f - n)));
   const Eigen::Vector3f eye = world_from_camera.translation().cast<float>();
   gl.Uniform3f(s.loc.camera_position, eye.x(), eye.y(), eye.z());
-  gl.Uniform1f(s.loc.ambient, static_cast<float>(s.ambient));
-  gl.Uniform1i(s.loc.num_lights, s.num_lights);
-  if (s.num_lights > 0) {
-    gl.Uniform4fv(s.loc.light_position, s.num_lights, s.light_position);
-    gl.Uniform3fv(s.loc.light_color, s.num_lights, s.light_color);
-    gl.Uniform1fv(s.loc.light_range, s.num_lights, s.light_range);
-  }
   gl.Uniform1i(s.loc.texture, 0);
   gl.ActiveTexture(GL_TEXTURE0);
-  // Front to back, floor and ceiling last: llvmpipe tests depth before
-  // shading, so occluded fragments of far rooms are never shaded.
+  // Chunks outside the view frustum are skipped; the rest are drawn front
+  // to back, floor and ceiling last: llvmpipe tests depth before shading,
+  // so occluded fragments of far rooms are never shaded.
+  const Eigen::Isometry3f cam_from_world_f = world_from_camera.inverse().cast<float>();
+  const float left = static_cast<float>(-(cam.cx + 0.5) / cam.fx);
+  const float right = static_cast<float>((cam.width - cam.cx - 0.5) / cam.fx);
+  const float top = static_cast<float>(-(cam.cy + 0.5) / cam.fy);
+  const float bottom = static_cast<float>((cam.height - cam.cy - 0.5) / cam.fy);
+  auto visible = [&](const Eigen::AlignedBox3f& box) {
+    // Outside if all 8 corners lie beyond one frustum plane.
+    int out_near = 0, out_left = 0, out_right = 0, out_top = 0, out_bottom = 0;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3f p =
+          cam_from_world_f * box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(i));
+      out_near += p.z() < static_cast<float>(options_.near_m);
+      out_left += p.x() < left * p.z();
+      out_right += p.x() > right * p.z();
+      out_top += p.y() < top * p.z();
+      out_bottom += p.y() > bottom * p.z();
+    }
+    return out_near < 8 && out_left < 8 && out_right < 8 && out_top < 8 && out_bottom < 8;
+  };
+  s.draw_order.clear();
   for (size_t i = 0; i < s.batches.size(); ++i) {
     const GpuBatch& b = s.batches[i];
-    const float d = b.background ? std::numeric_limits<float>::max() : b.bounds.exteriorDistance(eye);
-    s.draw_order[i] = {d, static_cast<int>(i)};
+    for (size_t c = 0; c < b.chunks.size(); ++c) {
+      const Eigen::AlignedBox3f& box = b.chunks[c].bounds;
+      if (!visible(box)) continue;
+      const float d = b.background ? std::numeric_limits<float>::max() : box.exteriorDistance(eye);
+      s.draw_order.push_back({d, static_cast<int>(i), static_cast<int>(c)});
+    }
   }
   std::sort(s.draw_order.begin(), s.draw_order.end());
   GLuint bound = 0;
-  for (const auto& [distance, index] : s.draw_order) {
-    const GpuBatch& b = s.batches[index];
+  int last_batch = -1;
+  for (const Impl::Draw& draw : s.draw_order) {
+    const GpuBatch& b = s.batches[draw.batch];
+    const Chunk& chunk = b.chunks[draw.chunk];
+    if (draw.batch == last_batch) {
+      gl.DrawArrays(GL_TRIANGLES, chunk.first, chunk.count);
+      continue;
+    }
+    last_batch = draw.batch;
     if (b.texture != bound) {
       gl.BindTexture(GL_TEXTURE_2D, b.texture);
       bound = b.texture;
@@ -512,7 +555,7 @@ Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderB
     gl.Uniform1ui(s.loc.class_id, b.class_id);
     gl.Uniform1ui(s.loc.instance_id, b.instance_id);
     gl.BindVertexArray(b.vao);
-    gl.DrawElements(GL_TRIANGLES, b.index_count, GL_UNSIGNED_INT, nullptr);
+    gl.DrawArrays(GL_TRIANGLES, chunk.first, chunk.count);
   }
   gl.BindVertexArray(0);
 

@@ -33,6 +33,7 @@ struct RendererOptions {
   CameraIntrinsics camera;   // default Kinect v1 RGB, 640x480
   uint64_t seed = 0;         // seeds the procedural material textures
   int texture_size = 256;    // pixels per side of each material texture
+  double light_cell_m = 1.0;  // metres, grid spacing of the baked vertex lighting
   double near_m = 0.05;      // metres, near clip plane
   double far_m = 100.0;      // metres, far clip plane
   // Largest virtual-camera size, as a multiple of the image size, that
