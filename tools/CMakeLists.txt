@@ -7,6 +7,8 @@ add_library(monofrontier::commands ALIAS monofrontier_commands)
 target_link_libraries(monofrontier_commands
   PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer
   PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp)
+target_compile_definitions(monofrontier_commands PRIVATE
+  MONOFRONTIER_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 
 add_executable(monofrontier monofrontier_main.cc)
 target_link_libraries(monofrontier PRIVATE monofrontier::commands CLI11::CLI11)

@@ -12,6 +12,8 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/version.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/files.h"
 #include "renderer/scene_renderer.h"
@@ -138,6 +140,45 @@ Result<LiveRenderer> MakeRenderer(const worlds::World& world, renderer::GlBacken
   live.renderer = std::move(r).value();
   if (mesh_out != nullptr) *mesh_out = std::move(mesh).value();
   return live;
+}
+
+// Fixed BGR colours of the class ids (README "Class ids").
+const cv::Vec3b kClassColours[worlds::kNumClasses] = {
+    {0, 0, 0},        {180, 180, 180}, {90, 160, 230}, {40, 80, 160},  {20, 40, 90},
+    {60, 120, 200},   {230, 180, 60},  {160, 60, 200}, {240, 240, 200}, {200, 120, 40}};
+
+cv::Mat ColourClasses(const cv::Mat& classes) {
+  cv::Mat out(classes.size(), CV_8UC3);
+  for (int r = 0; r < classes.rows; ++r) {
+    for (int c = 0; c < classes.cols; ++c) {
+      const uint8_t id = classes.at<uint8_t>(r, c);
+      out.at<cv::Vec3b>(r, c) = id < worlds::kNumClasses ? kClassColours[id] : cv::Vec3b(255, 0, 255);
+    }
+  }
+  return out;
+}
+
+// Depth (metres) as a turbo colour map over 0..8 m; no return is black.
+cv::Mat ColourDepth(const cv::Mat& depth) {
+  cv::Mat scaled;
+  depth.convertTo(scaled, CV_8UC1, 255.0 / 8.0);
+  cv::Mat out;
+  cv::applyColorMap(scaled, out, cv::COLORMAP_TURBO);
+  out.setTo(cv::Scalar(0, 0, 0), depth <= 0.0f);
+  return out;
+}
+
+// `image` scaled to fit a w x h tile (letterboxed on white), with a caption.
+cv::Mat Tile(const cv::Mat& image, int w, int h, const std::string& caption) {
+  cv::Mat tile(h + 22, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double scale = std::min(static_cast<double>(w) / image.cols, static_cast<double>(h) / image.rows);
+  cv::Mat resized;
+  cv::resize(image, resized, cv::Size(), scale, scale, cv::INTER_AREA);
+  resized.copyTo(tile(cv::Rect((w - resized.cols) / 2, 22 + (h - resized.rows) / 2, resized.cols,
+                               resized.rows)));
+  cv::putText(tile, caption, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
+  return tile;
 }
 
 }  // namespace
@@ -297,7 +338,7 @@ Status RunInfo(std::ostream& log) {
       << EIGEN_MINOR_VERSION << "\n";
   log << "assimp " << aiGetVersionMajor() << "." << aiGetVersionMinor() << "."
       << aiGetVersionPatch() << "\n";
-  log << "yaml-cpp 0.7 (Debian 12)\n";
+  log << "yaml-cpp " << MONOFRONTIER_YAML_CPP_VERSION << "\n";
   if (working == 0) return Error{"info: no OpenGL backend works on this machine"};
   return Status::Ok();
 }
@@ -316,6 +357,7 @@ Status DemoOptions::Check() const {
 
 Status RunDemo(const DemoOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
+  std::vector<cv::Mat> rows;
   for (const std::string& name : CanonicalWorlds()) {
     RenderCommandOptions r;
     r.world_path = (fs::path(options.worlds_dir) / (name + ".yaml")).string();
@@ -324,9 +366,33 @@ Status RunDemo(const DemoOptions& options, std::ostream& log) {
     log << "demo: " << name << "\n";
     MF_RETURN_IF_ERROR(RunRender(r, log));
     r.topdown = true;
-    r.out = (fs::path(options.out) / (name + "_topdown.png")).string();
+    const std::string plan_path = (fs::path(options.out) / (name + "_topdown.png")).string();
+    r.out = plan_path;
     MF_RETURN_IF_ERROR(RunRender(r, log));
+    // One overview row per world: colour, classes, depth, plan.
+    const fs::path dir = fs::path(options.out) / name;
+    const cv::Mat rgb = cv::imread((dir / "rgb.png").string(), cv::IMREAD_COLOR);
+    const cv::Mat classes = cv::imread((dir / "class.png").string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat depth_mm = cv::imread((dir / "depth.png").string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat plan = cv::imread(plan_path, cv::IMREAD_COLOR);
+    if (rgb.empty() || classes.empty() || depth_mm.empty() || plan.empty()) {
+      return Error{"demo: cannot read back the images of " + name + " in " + dir.string()};
+    }
+    cv::Mat depth;
+    depth_mm.convertTo(depth, CV_32FC1, 1.0 / 5000.0);
+    std::vector<cv::Mat> tiles = {Tile(rgb, 320, 240, name + ": rgb.png"),
+                                  Tile(ColourClasses(classes), 320, 240, "class.png"),
+                                  Tile(ColourDepth(depth), 320, 240, "depth.png (0-8 m)"),
+                                  Tile(plan, 420, 240, name + "_topdown.png")};
+    cv::Mat row;
+    cv::hconcat(tiles, row);
+    rows.push_back(row);
   }
+  cv::Mat overview;
+  cv::vconcat(rows, overview);
+  const std::string overview_path = (fs::path(options.out) / "overview.png").string();
+  MF_RETURN_IF_ERROR(WriteImageAtomic(overview_path, overview));
+  log << "wrote " << overview_path << "  (every world: rgb, classes, depth, plan)\n";
   return Status::Ok();
 }
 
