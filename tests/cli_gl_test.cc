@@ -153,3 +153,51 @@ TEST(CliInfo, ListsBothBackends) {
 
 }  // namespace
 }  // namespace monofrontier
+
+namespace monofrontier {
+namespace {
+
+TEST(CliRenderCamera, DistortionAndMountFlagsReachTheRender) {
+  testing::TempDir tmp;
+  const std::string world = testing::SourcePath("worlds/corridor_l.yaml");
+  const RunResult r = RunProgram("render " + world + " --distortion -0.3,0.1,0.001,0,0 " +
+                                 "--camera-height 0.5 --pitch-deg 10 --out " + tmp.File("d"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const YAML::Node camera = YAML::LoadFile(tmp.File("d/camera.yaml"));
+  EXPECT_DOUBLE_EQ(camera["distortion"][0].as<double>(), -0.3);
+  EXPECT_DOUBLE_EQ(camera["distortion"][2].as<double>(), 0.001);
+  EXPECT_DOUBLE_EQ(camera["mount"]["height"].as<double>(), 0.5);
+  EXPECT_NEAR(camera["mount"]["pitch_deg"].as<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(camera["world_from_camera"]["translation"][2].as<double>(), 0.5, 1e-12);
+  const cv::Mat rgb = cv::imread(tmp.File("d/rgb.png"));
+  EXPECT_EQ(rgb.size(), cv::Size(640, 480));
+}
+
+TEST(CliRenderCamera, IntrinsicsFlagChangesImageSize) {
+  testing::TempDir tmp;
+  const std::string world = testing::SourcePath("worlds/corridor_l.yaml");
+  const RunResult r = RunProgram("render " + world + " --intrinsics 262.5,262.5,159.5,119.5,320,240 --out " +
+                                 tmp.File("small"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat depth = cv::imread(tmp.File("small/depth.png"), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(depth.size(), cv::Size(320, 240));
+  // Half the focal length, half the rows: the bottom-row floor depth is
+  // 0.30 * fy / (v - cy) = 0.30 * 262.5 / 119.5 m.
+  EXPECT_NEAR(depth.at<uint16_t>(239, 160) / 5000.0, 0.30 * 262.5 / 119.5, 2e-4);
+}
+
+TEST(CliRenderCamera, MalformedCameraFlagsAreClearErrors) {
+  const std::string world = testing::SourcePath("worlds/corridor_l.yaml");
+  EXPECT_EQ(RunProgram("render " + world + " --distortion 1,2").output,
+            "error: --distortion: expected K1,K2,P1,P2,K3 (OpenCV order), got '1,2'\n");
+  EXPECT_EQ(RunProgram("render " + world + " --intrinsics 525,525,319.5,239.5,640.5,480").output,
+            "error: --intrinsics: WIDTH and HEIGHT must be whole pixels, got "
+            "'525,525,319.5,239.5,640.5,480'\n");
+  EXPECT_EQ(RunProgram("render " + world + " --intrinsics -1,525,319.5,239.5,640,480").output,
+            "error: camera focal length: fx and fy must be > 0, got -1, 525\n");
+  EXPECT_EQ(RunProgram("render " + world + " --camera-height 0").output,
+            "error: mount.height: must be > 0 metres, got 0\n");
+}
+
+}  // namespace
+}  // namespace monofrontier

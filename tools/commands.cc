@@ -204,6 +204,46 @@ Result<Pose2> ParsePose(const std::string& text) {
   return pose;
 }
 
+namespace {
+Result<std::vector<double>> ParseNumberList(const std::string& text, size_t count,
+                                            const std::string& flag, const std::string& shape) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) parts.push_back(item);
+  if (parts.size() != count) return Error{flag + ": expected " + shape + ", got '" + text + "'"};
+  std::vector<double> values;
+  for (const std::string& p : parts) {
+    auto v = ParseNumber(p, flag);
+    if (!v.ok()) return v.error();
+    values.push_back(*v);
+  }
+  return values;
+}
+}  // namespace
+
+Status ParseIntrinsics(const std::string& text, CameraIntrinsics* camera) {
+  auto v = ParseNumberList(text, 6, "--intrinsics", "FX,FY,CX,CY,WIDTH,HEIGHT (pixels)");
+  if (!v.ok()) return v.error();
+  const std::vector<double>& x = *v;
+  if (x[4] != std::floor(x[4]) || x[5] != std::floor(x[5])) {
+    return Error{"--intrinsics: WIDTH and HEIGHT must be whole pixels, got '" + text + "'"};
+  }
+  camera->fx = x[0];
+  camera->fy = x[1];
+  camera->cx = x[2];
+  camera->cy = x[3];
+  camera->width = static_cast<int>(x[4]);
+  camera->height = static_cast<int>(x[5]);
+  return camera->Check();
+}
+
+Result<Distortion> ParseDistortion(const std::string& text) {
+  auto v = ParseNumberList(text, 5, "--distortion", "K1,K2,P1,P2,K3 (OpenCV order)");
+  if (!v.ok()) return v.error();
+  return Distortion{(*v)[0], (*v)[1], (*v)[2], (*v)[3], (*v)[4]};
+}
+
 Result<std::pair<std::string, double>> ParseParameterOverride(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {

@@ -18,6 +18,10 @@ namespace monofrontier::tools {
 
 // Parses "X,Y,YAW_DEG" (metres, metres, degrees) into a pose.
 Result<Pose2> ParsePose(const std::string& text);
+// Parses "FX,FY,CX,CY,WIDTH,HEIGHT" (pixels) into pinhole intrinsics.
+Status ParseIntrinsics(const std::string& text, CameraIntrinsics* camera);
+// Parses "K1,K2,P1,P2,K3" (OpenCV's Brown order) into a distortion model.
+Result<Distortion> ParseDistortion(const std::string& text);
 // Parses "name=value" parameter overrides.
 Result<std::pair<std::string, double>> ParseParameterOverride(const std::string& text);
 

@@ -1,6 +1,7 @@
 // monofrontier: one dispatcher binary; each subcommand parses its flags into
 // an options struct and calls the matching tools::RunXxx.
 
+#include <cmath>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -77,6 +78,22 @@ int main(int argc, char** argv) {
                          "Scale of the --topdown plan")
       ->capture_default_str();
   AddParameterFlag(render_cmd, &render_sets);
+  std::string render_intrinsics, render_distortion;
+  render_cmd->add_option("--intrinsics", render_intrinsics,
+                         "Pinhole camera FX,FY,CX,CY,WIDTH,HEIGHT in pixels; default "
+                         "525,525,319.5,239.5,640,480 (Kinect v1 RGB)")
+      ->type_name("FX,FY,CX,CY,W,H");
+  render_cmd->add_option("--distortion", render_distortion,
+                         "Brown lens distortion K1,K2,P1,P2,K3 (OpenCV order), applied exactly; "
+                         "default none")
+      ->type_name("K1,K2,P1,P2,K3");
+  double render_pitch_deg = 0.0;
+  render_cmd->add_option("--camera-height", render.mount.height,
+                         "Optical centre above the floor, metres")
+      ->capture_default_str();
+  render_cmd->add_option("--pitch-deg", render_pitch_deg,
+                         "Camera pitch in degrees, positive looks down")
+      ->capture_default_str();
 
   // bench render
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print numbers");
@@ -128,6 +145,16 @@ int main(int argc, char** argv) {
     if (!sets.ok()) return Fail(sets.error());
     render.parameters = *sets;
     render.gl = *mf::renderer::ParseGlBackend(render_gl);
+    if (!render_intrinsics.empty()) {
+      const mf::Status s = mf::tools::ParseIntrinsics(render_intrinsics, &render.camera);
+      if (!s.ok()) return Fail(s.error());
+    }
+    if (!render_distortion.empty()) {
+      auto d = mf::tools::ParseDistortion(render_distortion);
+      if (!d.ok()) return Fail(d.error());
+      render.camera.distortion = *d;
+    }
+    render.mount.pitch = render_pitch_deg * M_PI / 180.0;
     const mf::Status s = mf::tools::RunRender(render, std::cout);
     return s.ok() ? 0 : Fail(s.error());
   }
