@@ -175,14 +175,8 @@ Result<cv::Mat> RenderPlanImage(const World& world, const PlanImageOptions& opti
     const Prop& prop = world.props[i];
     auto parts = LoadPropParts(prop, static_cast<int>(i));
     if (!parts.ok()) return parts.error();
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector3d hi = -lo;
-    for (const PropPart& part : *parts) {
-      for (const Eigen::Vector3d& p : part.positions) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-    }
+    Eigen::Vector3d lo, hi;
+    PropPartsBounds(*parts, &lo, &hi);
     PlanBox box;
     box.origin = prop.position.head<2>();
     box.x_axis = {std::cos(prop.yaw), std::sin(prop.yaw)};

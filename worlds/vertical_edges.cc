@@ -367,6 +367,18 @@ std::vector<PlanBox> DeskBoxes(const Desk& desk) {
 // ---------------------------------------------------------------------------
 // Props.
 
+void PropPartsBounds(const std::vector<PropPart>& parts, Eigen::Vector3d* lo,
+                     Eigen::Vector3d* hi) {
+  *lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  *hi = -*lo;
+  for (const PropPart& part : parts) {
+    for (const Eigen::Vector3d& p : part.positions) {
+      *lo = lo->cwiseMin(p);
+      *hi = hi->cwiseMax(p);
+    }
+  }
+}
+
 Result<std::vector<PropPart>> LoadPropParts(const Prop& prop, int index) {
   const std::string field = Indexed("props", index) + ".mesh: ";
   Assimp::Importer importer;
@@ -542,14 +554,8 @@ std::vector<VerticalEdge> CandidateVerticalEdges(const World& world, double min_
                    parts.error().message.c_str());
       continue;
     }
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector3d hi = -lo;
-    for (const PropPart& part : *parts) {
-      for (const Eigen::Vector3d& p : part.positions) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-    }
+    Eigen::Vector3d lo, hi;
+    PropPartsBounds(*parts, &lo, &hi);
     const double z_bottom = prop.position.z() + lo.z();
     const double z_top = prop.position.z() + hi.z();
     if (z_bottom > kFloorTolerance || z_top < min_height) continue;

@@ -149,6 +149,8 @@ struct PropPart {
 // Loads props[index]; errors: "props[0].mesh: cannot load /abs/path:
 // <assimp error>" and "props[0].mesh: /abs/path has no triangles".
 Result<std::vector<PropPart>> LoadPropParts(const Prop& prop, int index);
+// Bounding box of all parts' positions (in the parts' frame).
+void PropPartsBounds(const std::vector<PropPart>& parts, Eigen::Vector3d* lo, Eigen::Vector3d* hi);
 // Prop frame -> world: yaw about z, then position.
 Eigen::Vector3d PropToWorld(const Prop& prop, const Eigen::Vector3d& p);
 
