@@ -5,6 +5,11 @@ include(GoogleTest)
 file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 list(FILTER UNIT_TEST_SOURCES EXCLUDE REGEX "_gl_test\\.cc$")
 add_executable(monofrontier_tests test_main.cc ${UNIT_TEST_SOURCES})
+foreach(lib scenarios oracle dataset)
+  if(TARGET monofrontier::${lib})
+    target_link_libraries(monofrontier_tests PRIVATE monofrontier::${lib})
+  endif()
+endforeach()
 target_link_libraries(monofrontier_tests PRIVATE
   monofrontier::core monofrontier::worlds monofrontier::commands
   GTest::gtest GTest::gmock ${OpenCV_LIBS} yaml-cpp assimp::assimp)
