@@ -6,5 +6,5 @@ if(DATASET_SOURCES)
   add_library(monofrontier::dataset ALIAS monofrontier_dataset)
   target_link_libraries(monofrontier_dataset
     PUBLIC monofrontier::core Eigen3::Eigen opencv_core
-    PRIVATE yaml-cpp opencv_imgcodecs)
+    PRIVATE yaml-cpp opencv_imgcodecs nlohmann_json::nlohmann_json)
 endif()

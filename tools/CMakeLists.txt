@@ -5,7 +5,7 @@ add_library(monofrontier_commands
 )
 add_library(monofrontier::commands ALIAS monofrontier_commands)
 target_link_libraries(monofrontier_commands
-  PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer
+  PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::dataset
   PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp)
 target_compile_definitions(monofrontier_commands PRIVATE
   MONOFRONTIER_YAML_CPP_VERSION="${yaml-cpp_VERSION}")

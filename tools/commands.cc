@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/files.h"
+#include "dataset/dataset.h"
 #include "renderer/scene_renderer.h"
 #include "worlds/mesh_export.h"
 #include "worlds/plan_image.h"
@@ -42,21 +43,6 @@ Result<worlds::World> Load(const std::string& path, const std::map<std::string, 
   worlds::WorldLoadOptions options;
   options.parameter_overrides = params;
   return worlds::LoadWorld(path, options);
-}
-
-// TUM RGB-D depth: uint16, metres x 5000, 0 = no return (also beyond
-// 65535 / 5000 = 13.107 m, which a Kinect does not measure either).
-cv::Mat DepthToTum(const cv::Mat& depth) {
-  cv::Mat out(depth.size(), CV_16UC1);
-  for (int r = 0; r < depth.rows; ++r) {
-    const float* in = depth.ptr<float>(r);
-    uint16_t* o = out.ptr<uint16_t>(r);
-    for (int c = 0; c < depth.cols; ++c) {
-      const double scaled = std::round(static_cast<double>(in[c]) * 5000.0);
-      o[c] = (scaled <= 0.0 || scaled > 65535.0) ? 0 : static_cast<uint16_t>(scaled);
-    }
-  }
-  return out;
 }
 
 std::string CameraYaml(const RenderCommandOptions& options, const Pose2& pose,
@@ -284,7 +270,7 @@ Status RunRender(const RenderCommandOptions& options, std::ostream& log) {
   const fs::path dir(options.out);
   const std::vector<std::pair<std::string, cv::Mat>> images = {
       {"rgb.png", buffers.rgb},
-      {"depth.png", DepthToTum(buffers.depth)},
+      {"depth.png", dataset::DepthToTum(buffers.depth)},
       {"class.png", buffers.class_mask},
       {"instance.png", buffers.instance}};
   for (const auto& [name, image] : images) {
