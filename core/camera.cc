@@ -13,25 +13,34 @@ Eigen::Vector2d Distortion::Distort(const Eigen::Vector2d& p) const {
           y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y};
 }
 
+Eigen::Matrix2d Distortion::Jacobian(const Eigen::Vector2d& p) const {
+  const double x = p.x(), y = p.y();
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+  const double dradial = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);  // d radial / d r2
+  Eigen::Matrix2d J;
+  J(0, 0) = radial + x * dradial * 2.0 * x + 2.0 * p1 * y + p2 * 6.0 * x;
+  J(0, 1) = x * dradial * 2.0 * y + 2.0 * p1 * x + p2 * 2.0 * y;
+  J(1, 0) = y * dradial * 2.0 * x + p1 * 2.0 * x + 2.0 * p2 * y;
+  J(1, 1) = radial + y * dradial * 2.0 * y + p1 * 6.0 * y + 2.0 * p2 * x;
+  return J;
+}
+
 bool Distortion::Undistort(const Eigen::Vector2d& distorted,
                            Eigen::Vector2d* undistorted) const {
   Eigen::Vector2d p = distorted;
   for (int iter = 0; iter < 50; ++iter) {
     const Eigen::Vector2d residual = Distort(p) - distorted;
     if (residual.norm() < 1e-12) {
+      // Accept only the root in the model's invertible region: the same side
+      // of the centre as the distorted point, where the map is orientation-
+      // preserving (barrel models fold back beyond their extreme radius).
+      if (distorted.squaredNorm() > 0.0 && p.dot(distorted) <= 0.0) return false;
+      if (!(Jacobian(p).determinant() > 0.0)) return false;
       *undistorted = p;
       return true;
     }
-    // Analytic Jacobian of Distort().
-    const double x = p.x(), y = p.y();
-    const double r2 = x * x + y * y;
-    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double dradial = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);  // d radial / d r2
-    Eigen::Matrix2d J;
-    J(0, 0) = radial + x * dradial * 2.0 * x + 2.0 * p1 * y + p2 * 6.0 * x;
-    J(0, 1) = x * dradial * 2.0 * y + 2.0 * p1 * x + p2 * 2.0 * y;
-    J(1, 0) = y * dradial * 2.0 * x + p1 * 2.0 * x + 2.0 * p2 * y;
-    J(1, 1) = radial + y * dradial * 2.0 * y + p1 * 6.0 * y + 2.0 * p2 * x;
+    const Eigen::Matrix2d J = Jacobian(p);
     const double det = J.determinant();
     if (!std::isfinite(det) || std::abs(det) < 1e-9) return false;
     p -= J.inverse() * residual;

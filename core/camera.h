@@ -31,6 +31,8 @@ struct Distortion {
   // Inverts Distort() by Newton iteration to |residual| < 1e-12; returns false
   // when it does not converge (outside the model's invertible region).
   bool Undistort(const Eigen::Vector2d& distorted, Eigen::Vector2d* undistorted) const;
+  // d Distort / d undistorted at `p`.
+  Eigen::Matrix2d Jacobian(const Eigen::Vector2d& p) const;
 };
 
 struct CameraIntrinsics {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -25,7 +26,11 @@ Status MakeDirs(const std::string& dir) {
 Status WriteFileAtomic(const std::string& path, const std::string& bytes) {
   const fs::path target(path);
   MF_RETURN_IF_ERROR(MakeDirs(target.parent_path().string()));
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  // Unique per process and per call: threads writing the same path never
+  // share a temporary.
+  static std::atomic<uint64_t> counter{0};
+  const std::string tmp =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return Error{"cannot write " + path + ": " + std::strerror(errno)};
@@ -47,10 +52,14 @@ Status WriteFileAtomic(const std::string& path, const std::string& bytes) {
 
 Status WriteImageAtomic(const std::string& path, const cv::Mat& image) {
   const std::string ext = fs::path(path).extension().string();
+  const std::string format = ext.empty() ? ".png" : ext;  // no extension: PNG
+  if (!cv::haveImageWriter("image" + format)) {
+    return Error{"cannot encode " + path + " (unsupported extension '" + ext + "')"};
+  }
   std::vector<uchar> buffer;
   bool ok = false;
   try {
-    ok = cv::imencode(ext.empty() ? ".png" : ext, image, buffer);
+    ok = cv::imencode(format, image, buffer);
   } catch (const cv::Exception& e) {
     return Error{"cannot encode " + path + ": " + e.what()};
   }
@@ -59,10 +68,13 @@ Status WriteImageAtomic(const std::string& path, const cv::Mat& image) {
 }
 
 Result<std::string> ReadFile(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return Error{"cannot read " + path + ": Is a directory"};
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{"cannot read " + path + ": " + std::strerror(errno)};
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) return Error{"cannot read " + path + ": I/O error"};
   return ss.str();
 }
 

@@ -123,7 +123,7 @@ cv::Mat Wood(const Material& m, std::mt19937_64* rng, int size) {
   return Fill(size, [&](double x, double y) {
     // Grain runs along u; rings are bands in v perturbed by low noise.
     const double rings = 0.5 + 0.5 * std::sin(2.0 * M_PI * (12.0 * y + 3.0 * warp.At(x, y)));
-    const double t = std::clamp(0.5 * rings + 0.5 * fibre.At(x * 0.25, y), 0.0, 1.0);
+    const double t = std::clamp(0.5 * rings + 0.5 * fibre.At(x, y), 0.0, 1.0);
     const Eigen::Vector3d c = m.color + (m.color2 - m.color) * (t * m.contrast * 4.0);
     return Eigen::Vector3d(c);
   });

@@ -114,6 +114,7 @@ TEST(DatasetReader, RealFootageNeedsOnlyRgbOdometryAndCalibration) {
   WriteText(tmp.File("d/rgb.txt"), "# real camera\n10.0 img/a.png\n10.5 img/b.png\n");
   WriteText(tmp.File("d/odometry.txt"),
             "10.0 0 0 0 0 0 0 1\n10.45 1 0 0 0 0 0 1\n10.55 2 0 0 0 0 0 1\n");
+  fs::create_directories(tmp.File("d/img"));
   cv::imwrite(tmp.File("d/img/a.png"), cv::Mat(3, 4, CV_8UC3, cv::Scalar(9, 9, 9)));
   cv::imwrite(tmp.File("d/img/b.png"), cv::Mat(5, 4, CV_8UC3));
   auto reader = DatasetReader::Open(tmp.File("d"));
