@@ -1,6 +1,7 @@
 add_library(monofrontier_core
   camera.cc
   files.cc
+  progress.cc
 )
 add_library(monofrontier::core ALIAS monofrontier_core)
 target_link_libraries(monofrontier_core
