@@ -1,0 +1,336 @@
+#include "renderer/sensor_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+namespace monofrontier::renderer {
+namespace {
+
+constexpr int kMaxSubframes = 64;
+
+std::string Format(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+Error FieldError(const std::string& field, const std::string& what, double got) {
+  return Error{"sensor." + field + ": " + what + ", got " + Format(got)};
+}
+
+Status CheckNonNegative(const char* field, double v) {
+  if (!(v >= 0.0)) return FieldError(field, "must be >= 0", v);
+  if (!std::isfinite(v)) return FieldError(field, "must be finite", v);
+  return Status::Ok();
+}
+
+// Levenshtein distance, for "did you mean".
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::vector<SensorProfile> KnownProfiles() {
+  std::vector<SensorProfile> profiles;
+  SensorProfile ideal;
+  ideal.name = "ideal";
+  profiles.push_back(ideal);
+
+  // Kinect v1 RGB (MT9M112-class CMOS at 640x480, 30 Hz): visible noise in
+  // flat regions of a few levels, a slightly soft Bayer-demosaiced image, a
+  // sluggish auto-exposure (about a second to settle) and a full-frame
+  // rolling readout.
+  SensorProfile kinect;
+  kinect.name = "kinect_v1";
+  kinect.shot_noise = 0.3;  // 3.3 levels at mid-grey 118
+  kinect.read_noise = 2.0;
+  kinect.blur_sigma_px = 0.6;
+  kinect.exposure_target = 118.0;
+  kinect.exposure_time_constant_s = 0.3;
+  kinect.rolling_shutter_s = 1.0 / 30.0;
+  kinect.rolling_shutter_bands = 8;
+  profiles.push_back(kinect);
+
+  SensorProfile blur = kinect;
+  blur.name = "kinect_v1_motion_blur";
+  blur.exposure_s = 1.0 / 60.0;
+  blur.motion_blur_samples = 4;
+  profiles.push_back(blur);
+
+  SensorProfile dim = kinect;
+  dim.name = "low_light";
+  dim.shot_noise = 0.6;
+  dim.read_noise = 5.0;
+  dim.exposure_target = 70.0;
+  dim.max_gain = 16.0;
+  profiles.push_back(dim);
+  return profiles;
+}
+
+Error TimeWentBackwards(double t, double last_t) {
+  return Error{"sensor: frame time went backwards: " + Format(t) + " s after " + Format(last_t) +
+               " s"};
+}
+
+}  // namespace
+
+Status SensorProfile::Check() const {
+  MF_RETURN_IF_ERROR(CheckNonNegative("shot_noise", shot_noise));
+  MF_RETURN_IF_ERROR(CheckNonNegative("read_noise", read_noise));
+  MF_RETURN_IF_ERROR(CheckNonNegative("blur_sigma_px", blur_sigma_px));
+  if (!(exposure_target > 0.0 && exposure_target <= 255.0)) {
+    return FieldError("exposure_target", "must be within (0, 255] levels", exposure_target);
+  }
+  MF_RETURN_IF_ERROR(CheckNonNegative("exposure_time_constant_s", exposure_time_constant_s));
+  if (!(min_gain > 0.0) || !std::isfinite(min_gain)) {
+    return FieldError("min_gain", "must be > 0", min_gain);
+  }
+  if (!(max_gain >= min_gain) || !std::isfinite(max_gain)) {
+    return FieldError("max_gain", "must be >= min_gain (" + Format(min_gain) + ")", max_gain);
+  }
+  if (!(initial_gain >= min_gain && initial_gain <= max_gain)) {
+    return FieldError("initial_gain",
+                      "must be within [min_gain, max_gain] = [" + Format(min_gain) + ", " +
+                          Format(max_gain) + "]",
+                      initial_gain);
+  }
+  MF_RETURN_IF_ERROR(CheckNonNegative("exposure_s", exposure_s));
+  if (motion_blur_samples < 1 || motion_blur_samples > kMaxSubframes) {
+    return FieldError("motion_blur_samples", "must be within 1..64", motion_blur_samples);
+  }
+  if (motion_blur_samples > 1 && !(exposure_s > 0.0)) {
+    return FieldError("exposure_s", "must be > 0 when motion_blur_samples > 1", exposure_s);
+  }
+  MF_RETURN_IF_ERROR(CheckNonNegative("rolling_shutter_s", rolling_shutter_s));
+  if (rolling_shutter_bands < 2 || rolling_shutter_bands > kMaxSubframes) {
+    return FieldError("rolling_shutter_bands", "must be within 2..64", rolling_shutter_bands);
+  }
+  return Status::Ok();
+}
+
+bool SensorProfile::IsIdentity() const {
+  return !NeedsSubframes() && shot_noise == 0.0 && read_noise == 0.0 && blur_sigma_px == 0.0 &&
+         exposure_time_constant_s == 0.0 && initial_gain == 1.0;
+}
+
+int SensorProfile::SubframeCount() const {
+  if (!NeedsSubframes()) return 1;
+  int k = motion_blur_samples;
+  if (rolling_shutter_s > 0.0) {
+    k = std::max(k, rolling_shutter_bands);
+    if (motion_blur_samples > 1) {
+      const double span = (rolling_shutter_s + exposure_s) * (motion_blur_samples - 1) / exposure_s;
+      k = std::max(k, static_cast<int>(std::min(std::ceil(span - 1e-9), 1e6)) + 1);
+    }
+  }
+  return std::min(k, kMaxSubframes);
+}
+
+std::vector<double> SensorProfile::SubframeTimes(double t) const {
+  const int k = SubframeCount();
+  std::vector<double> times(k, t);
+  const double span = rolling_shutter_s + exposure_s;
+  for (int i = 1; i < k; ++i) times[i] = t + span * i / (k - 1);
+  return times;
+}
+
+Result<SensorProfile> SensorProfileByName(const std::string& name) {
+  const std::vector<SensorProfile> profiles = KnownProfiles();
+  for (const SensorProfile& p : profiles) {
+    if (p.name == name) return p;
+  }
+  std::string known, suggestion;
+  int best = 1 << 30;
+  for (const SensorProfile& p : profiles) {
+    known += (known.empty() ? "" : ", ") + p.name;
+    const int d = EditDistance(name, p.name);
+    // Suggest only names at most half different from the one given.
+    if (d < best && 2 * d <= static_cast<int>(std::max(name.size(), p.name.size()))) {
+      best = d;
+      suggestion = p.name;
+    }
+  }
+  std::string message = "unknown sensor profile '" + name + "' (known: " + known;
+  if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+  return Error{message + ")"};
+}
+
+std::vector<std::string> SensorProfileNames() {
+  std::vector<std::string> names;
+  for (const SensorProfile& p : KnownProfiles()) names.push_back(p.name);
+  return names;
+}
+
+SensorSimulator::SensorSimulator(const SensorProfile& profile, uint64_t seed)
+    : profile_(profile), rng_(seed), gain_(profile.initial_gain) {}
+
+Status SensorSimulator::BeginFrame(double t, const cv::Size& size) {
+  if (started_ && !(t >= last_t_)) return TimeWentBackwards(t, last_t_);
+  const int rows = size.height;
+  const std::vector<double> times = profile_.SubframeTimes(0.0);
+  const int k_count = static_cast<int>(times.size());
+  row_uses_.assign(k_count, std::vector<char>(rows, 0));
+  row_weight_.assign(rows, 1.0f);
+  const double span = profile_.rolling_shutter_s + profile_.exposure_s;
+  const double eps = 1e-9 * std::max(span, 1e-9);
+  for (int r = 0; r < rows; ++r) {
+    const double start = rows > 1 ? profile_.rolling_shutter_s * r / (rows - 1) : 0.0;
+    const double end = start + profile_.exposure_s;
+    int count = 0;
+    for (int k = 0; k < k_count; ++k) {
+      if (times[k] >= start - eps && times[k] <= end + eps) {
+        row_uses_[k][r] = 1;
+        ++count;
+      }
+    }
+    if (count == 0) {  // nearest to the window's centre
+      const double centre = 0.5 * (start + end);
+      int nearest = 0;
+      for (int k = 1; k < k_count; ++k) {
+        if (std::abs(times[k] - centre) < std::abs(times[nearest] - centre)) nearest = k;
+      }
+      row_uses_[nearest][r] = 1;
+      count = 1;
+    }
+    row_weight_[r] = 1.0f / static_cast<float>(count);
+  }
+  accum_.create(size, CV_32FC3);
+  accum_.setTo(cv::Scalar::all(0));
+  return Status::Ok();
+}
+
+void SensorSimulator::Accumulate(const std::vector<double>& times, int k,
+                                 const cv::Mat& subframe) {
+  MF_CHECK(k >= 0 && k < static_cast<int>(times.size()));
+  MF_CHECK(subframe.type() == CV_8UC3 && subframe.size() == accum_.size());
+  const int n = subframe.cols * 3;
+  for (int r = 0; r < subframe.rows; ++r) {
+    if (!row_uses_[k][r]) continue;
+    const uint8_t* src = subframe.ptr<uint8_t>(r);
+    float* dst = accum_.ptr<float>(r);
+    for (int i = 0; i < n; ++i) dst[i] += src[i];
+  }
+}
+
+void SensorSimulator::Finish(double t, cv::Mat* rgb) {
+  const SensorProfile& p = profile_;
+  if (p.NeedsSubframes()) {
+    for (int r = 0; r < accum_.rows; ++r) {
+      if (row_weight_[r] != 1.0f) accum_.row(r) *= row_weight_[r];
+    }
+  }
+  if (p.blur_sigma_px > 0.0) {
+    cv::GaussianBlur(accum_, accum_, cv::Size(0, 0), p.blur_sigma_px, p.blur_sigma_px,
+                     cv::BORDER_REFLECT_101);
+  }
+  if (p.exposure_time_constant_s > 0.0) {
+    const cv::Scalar m = cv::mean(accum_);
+    const double mean = (m[0] + m[1] + m[2]) / 3.0;
+    const double target_gain =
+        mean > 0.0 ? std::clamp(p.exposure_target / mean, p.min_gain, p.max_gain) : p.max_gain;
+    if (started_) {
+      const double alpha = 1.0 - std::exp(-(t - last_t_) / p.exposure_time_constant_s);
+      gain_ = std::exp(std::log(gain_) + alpha * (std::log(target_gain) - std::log(gain_)));
+    }
+  } else {
+    gain_ = p.initial_gain;
+  }
+  started_ = true;
+  last_t_ = t;
+
+  // One seed per frame from the run's generator, drawn whether or not there
+  // is noise; cv::RNG's Ziggurat fills the normals far faster than
+  // std::normal_distribution, and identically on every platform.
+  cv::RNG frame_rng(rng_());
+  const bool noisy = p.shot_noise > 0.0 || p.read_noise > 0.0;
+  if (noisy) {
+    noise_.create(accum_.size(), CV_32FC3);
+    frame_rng.fill(noise_, cv::RNG::NORMAL, cv::Scalar::all(0.0), cv::Scalar::all(1.0));
+  }
+  rgb->create(accum_.size(), CV_8UC3);
+  const float gain = static_cast<float>(gain_);
+  const float shot2 = static_cast<float>(p.shot_noise * p.shot_noise);
+  const float read2 = static_cast<float>(p.read_noise * p.read_noise);
+  const int n = accum_.cols * 3;
+  for (int r = 0; r < accum_.rows; ++r) {
+    const float* src = accum_.ptr<float>(r);
+    uint8_t* dst = rgb->ptr<uint8_t>(r);
+    if (noisy) {
+      const float* z = noise_.ptr<float>(r);
+      for (int i = 0; i < n; ++i) {
+        const float v = gain * src[i];
+        dst[i] = cv::saturate_cast<uint8_t>(v + std::sqrt(shot2 * std::max(v, 0.0f) + read2) * z[i]);
+      }
+    } else {
+      for (int i = 0; i < n; ++i) dst[i] = cv::saturate_cast<uint8_t>(gain * src[i]);
+    }
+  }
+}
+
+Status SensorSimulator::Capture(SceneRenderer* renderer,
+                                const std::function<Eigen::Isometry3d(double)>& pose_at, double t,
+                                RenderBuffers* out) {
+  MF_CHECK(renderer != nullptr && out != nullptr);
+  MF_RETURN_IF_ERROR(profile_.Check());
+  if (profile_.IsIdentity()) {
+    if (started_ && !(t >= last_t_)) return TimeWentBackwards(t, last_t_);
+    MF_RETURN_IF_ERROR(renderer->Render(pose_at(t), out));
+    started_ = true;
+    last_t_ = t;
+    return Status::Ok();
+  }
+  if (started_ && !(t >= last_t_)) return TimeWentBackwards(t, last_t_);
+  const std::vector<double> times = profile_.SubframeTimes(t);
+  // Sub-frame 0 is the render at t: its depth, class and instance are the
+  // frame's ground truth.
+  MF_RETURN_IF_ERROR(renderer->Render(pose_at(times[0]), out));
+  MF_RETURN_IF_ERROR(BeginFrame(t, out->rgb.size()));
+  Accumulate(times, 0, out->rgb);
+  for (size_t k = 1; k < times.size(); ++k) {
+    MF_RETURN_IF_ERROR(renderer->Render(pose_at(times[k]), &scratch_));
+    Accumulate(times, static_cast<int>(k), scratch_.rgb);
+  }
+  Finish(t, &out->rgb);
+  return Status::Ok();
+}
+
+Status SensorSimulator::Develop(const std::vector<cv::Mat>& subframes, double t, cv::Mat* rgb) {
+  MF_CHECK(rgb != nullptr);
+  MF_RETURN_IF_ERROR(profile_.Check());
+  const std::vector<double> times = profile_.SubframeTimes(t);
+  if (subframes.size() != times.size()) {
+    return Error{"sensor: Develop needs " + std::to_string(times.size()) + " sub-frames for '" +
+                 profile_.name + "', got " + std::to_string(subframes.size())};
+  }
+  for (const cv::Mat& s : subframes) {
+    if (s.type() != CV_8UC3 || s.size() != subframes[0].size() || s.empty()) {
+      return Error{"sensor: Develop needs non-empty CV_8UC3 sub-frames of one size"};
+    }
+  }
+  if (profile_.IsIdentity()) {
+    if (started_ && !(t >= last_t_)) return TimeWentBackwards(t, last_t_);
+    subframes[0].copyTo(*rgb);
+    started_ = true;
+    last_t_ = t;
+    return Status::Ok();
+  }
+  MF_RETURN_IF_ERROR(BeginFrame(t, subframes[0].size()));
+  for (size_t k = 0; k < subframes.size(); ++k) {
+    Accumulate(times, static_cast<int>(k), subframes[k]);
+  }
+  Finish(t, rgb);
+  return Status::Ok();
+}
+
+}  // namespace monofrontier::renderer

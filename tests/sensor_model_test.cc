@@ -1,0 +1,351 @@
+// Sensor profiles and the colour pipeline on synthetic sub-frames (no GL):
+// lookup and error messages, sub-frame timing and row composition, noise
+// statistics, auto-exposure response, determinism and the CPU cost.
+
+#include "renderer/sensor_model.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+namespace monofrontier::renderer {
+namespace {
+
+// A profile with no effect at all, to switch single effects on.
+SensorProfile Plain() {
+  SensorProfile p;
+  p.name = "test";
+  return p;
+}
+
+cv::Mat Flat(int value, int rows = 480, int cols = 640) {
+  return cv::Mat(rows, cols, CV_8UC3, cv::Scalar::all(value));
+}
+
+std::vector<cv::Mat> FlatSubframes(const SensorProfile& p, int value) {
+  return std::vector<cv::Mat>(p.SubframeCount(), Flat(value));
+}
+
+TEST(SensorProfileByName, KnowsTheNamedProfiles) {
+  const std::vector<std::string> expected = {"ideal", "kinect_v1", "kinect_v1_motion_blur",
+                                             "low_light"};
+  EXPECT_EQ(SensorProfileNames(), expected);
+  for (const std::string& name : expected) {
+    auto p = SensorProfileByName(name);
+    ASSERT_TRUE(p.ok()) << name;
+    EXPECT_EQ(p->name, name);
+    EXPECT_TRUE(p->Check().ok()) << name << ": " << p->Check().error().message;
+  }
+  EXPECT_TRUE(SensorProfileByName("ideal")->IsIdentity());
+  EXPECT_FALSE(SensorProfileByName("ideal")->NeedsSubframes());
+  const SensorProfile kinect = *SensorProfileByName("kinect_v1");
+  EXPECT_FALSE(kinect.IsIdentity());
+  EXPECT_EQ(kinect.read_noise, 2.0);
+  EXPECT_EQ(kinect.blur_sigma_px, 0.6);
+  EXPECT_EQ(kinect.exposure_time_constant_s, 0.3);
+  EXPECT_EQ(kinect.motion_blur_samples, 1);
+  EXPECT_DOUBLE_EQ(kinect.rolling_shutter_s, 1.0 / 30.0);
+  const SensorProfile blur = *SensorProfileByName("kinect_v1_motion_blur");
+  EXPECT_DOUBLE_EQ(blur.exposure_s, 1.0 / 60.0);
+  EXPECT_EQ(blur.motion_blur_samples, 4);
+}
+
+TEST(SensorProfileByName, UnknownNameListsKnownAndSuggests) {
+  auto p = SensorProfileByName("kinnect");
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.error().message,
+            "unknown sensor profile 'kinnect' (known: ideal, kinect_v1, kinect_v1_motion_blur, "
+            "low_light; did you mean 'kinect_v1'?)");
+  EXPECT_EQ(SensorProfileByName("lowlight").error().message,
+            "unknown sensor profile 'lowlight' (known: ideal, kinect_v1, kinect_v1_motion_blur, "
+            "low_light; did you mean 'low_light'?)");
+  // Nothing close: no suggestion.
+  EXPECT_EQ(SensorProfileByName("gopro").error().message,
+            "unknown sensor profile 'gopro' (known: ideal, kinect_v1, kinect_v1_motion_blur, "
+            "low_light)");
+  EXPECT_EQ(SensorProfileByName("").error().message,
+            "unknown sensor profile '' (known: ideal, kinect_v1, kinect_v1_motion_blur, "
+            "low_light)");
+}
+
+TEST(SensorProfile, CheckMessagesNameTheField) {
+  auto message = [](const std::function<void(SensorProfile*)>& edit) {
+    SensorProfile p = *SensorProfileByName("kinect_v1");
+    edit(&p);
+    const Status s = p.Check();
+    return s.ok() ? std::string("ok") : s.error().message;
+  };
+  EXPECT_EQ(message([](SensorProfile*) {}), "ok");
+  EXPECT_EQ(message([](SensorProfile* p) { p->shot_noise = -0.1; }),
+            "sensor.shot_noise: must be >= 0, got -0.1");
+  EXPECT_EQ(message([](SensorProfile* p) { p->read_noise = -1; }),
+            "sensor.read_noise: must be >= 0, got -1");
+  EXPECT_EQ(message([](SensorProfile* p) { p->read_noise = std::nan(""); }),
+            "sensor.read_noise: must be >= 0, got nan");
+  EXPECT_EQ(message([](SensorProfile* p) { p->blur_sigma_px = INFINITY; }),
+            "sensor.blur_sigma_px: must be finite, got inf");
+  EXPECT_EQ(message([](SensorProfile* p) { p->exposure_target = 0; }),
+            "sensor.exposure_target: must be within (0, 255] levels, got 0");
+  EXPECT_EQ(message([](SensorProfile* p) { p->exposure_target = 300; }),
+            "sensor.exposure_target: must be within (0, 255] levels, got 300");
+  EXPECT_EQ(message([](SensorProfile* p) { p->exposure_time_constant_s = -0.3; }),
+            "sensor.exposure_time_constant_s: must be >= 0, got -0.3");
+  EXPECT_EQ(message([](SensorProfile* p) { p->min_gain = 0; }),
+            "sensor.min_gain: must be > 0, got 0");
+  EXPECT_EQ(message([](SensorProfile* p) { p->max_gain = 0.1; }),
+            "sensor.max_gain: must be >= min_gain (0.25), got 0.1");
+  EXPECT_EQ(message([](SensorProfile* p) { p->initial_gain = 10; }),
+            "sensor.initial_gain: must be within [min_gain, max_gain] = [0.25, 8], got 10");
+  EXPECT_EQ(message([](SensorProfile* p) { p->exposure_s = -0.01; }),
+            "sensor.exposure_s: must be >= 0, got -0.01");
+  EXPECT_EQ(message([](SensorProfile* p) { p->motion_blur_samples = 0; }),
+            "sensor.motion_blur_samples: must be within 1..64, got 0");
+  EXPECT_EQ(message([](SensorProfile* p) { p->motion_blur_samples = 65; }),
+            "sensor.motion_blur_samples: must be within 1..64, got 65");
+  EXPECT_EQ(message([](SensorProfile* p) { p->motion_blur_samples = 4; }),
+            "sensor.exposure_s: must be > 0 when motion_blur_samples > 1, got 0");
+  EXPECT_EQ(message([](SensorProfile* p) { p->rolling_shutter_s = -1; }),
+            "sensor.rolling_shutter_s: must be >= 0, got -1");
+  EXPECT_EQ(message([](SensorProfile* p) { p->rolling_shutter_bands = 1; }),
+            "sensor.rolling_shutter_bands: must be within 2..64, got 1");
+}
+
+TEST(SensorSimulator, CaptureChecksTheProfileFirst) {
+  SensorProfile p = Plain();
+  p.read_noise = -1;
+  SensorSimulator sim(p, 1);
+  cv::Mat rgb;
+  const Status s = sim.Develop({Flat(10)}, 0.0, &rgb);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().message, "sensor.read_noise: must be >= 0, got -1");
+}
+
+TEST(SensorProfile, SubframeCountAndTimes) {
+  EXPECT_EQ(SensorProfileByName("ideal")->SubframeCount(), 1);
+  EXPECT_EQ(SensorProfileByName("kinect_v1")->SubframeCount(), 8);
+  // 1/30 s readout + 1/60 s exposure with ~4 samples per row window:
+  // ceil(0.05 * 3 / (1/60)) + 1 = 10.
+  EXPECT_EQ(SensorProfileByName("kinect_v1_motion_blur")->SubframeCount(), 10);
+  EXPECT_EQ(SensorProfileByName("low_light")->SubframeCount(), 8);
+  SensorProfile blur_only = Plain();
+  blur_only.exposure_s = 0.02;
+  blur_only.motion_blur_samples = 5;
+  EXPECT_EQ(blur_only.SubframeCount(), 5);
+  const std::vector<double> times = blur_only.SubframeTimes(2.0);
+  ASSERT_EQ(times.size(), 5u);
+  EXPECT_EQ(times.front(), 2.0);
+  EXPECT_DOUBLE_EQ(times.back(), 2.02);
+  EXPECT_DOUBLE_EQ(times[1], 2.005);
+  // Degenerate: no sub-frames, one render at t.
+  EXPECT_EQ(Plain().SubframeTimes(3.0), std::vector<double>{3.0});
+  // Capped at 64 renders however extreme the ratio.
+  SensorProfile extreme = Plain();
+  extreme.rolling_shutter_s = 1.0;
+  extreme.exposure_s = 1e-6;
+  extreme.motion_blur_samples = 4;
+  EXPECT_EQ(extreme.SubframeCount(), 64);
+}
+
+TEST(SensorSimulator, IdentityProfileReturnsTheInputBytes) {
+  cv::Mat input(480, 640, CV_8UC3);
+  cv::randu(input, cv::Scalar::all(0), cv::Scalar::all(256));
+  SensorSimulator sim(*SensorProfileByName("ideal"), 5);
+  cv::Mat rgb;
+  ASSERT_TRUE(sim.Develop({input}, 0.0, &rgb).ok());
+  EXPECT_EQ(cv::norm(rgb, input, cv::NORM_INF), 0.0);
+}
+
+TEST(SensorSimulator, RollingShutterRowsTakeTheNearestSubframe) {
+  SensorProfile p = Plain();
+  p.rolling_shutter_s = 1.0 / 30.0;
+  ASSERT_EQ(p.SubframeCount(), 8);
+  std::vector<cv::Mat> sub;
+  for (int k = 0; k < 8; ++k) sub.push_back(Flat(10 * k));
+  SensorSimulator sim(p, 1);
+  cv::Mat rgb;
+  ASSERT_TRUE(sim.Develop(sub, 0.0, &rgb).ok());
+  for (int r = 0; r < 480; ++r) {
+    // Row r starts exposing at r/479 of the readout; sub-frame k is at k/7.
+    const int k = static_cast<int>(std::lround(7.0 * r / 479.0));
+    ASSERT_EQ(rgb.at<cv::Vec3b>(r, 100)[1], 10 * k) << "row " << r;
+  }
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 0)[0], 0);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(479, 639)[2], 70);
+}
+
+TEST(SensorSimulator, MotionBlurAveragesTheSubframesInEachRowWindow) {
+  // Global shutter: every row averages all 4 sub-frames.
+  SensorProfile p = Plain();
+  p.exposure_s = 1.0 / 30.0;
+  p.motion_blur_samples = 4;
+  std::vector<cv::Mat> sub = {Flat(0), Flat(40), Flat(80), Flat(120)};
+  SensorSimulator sim(p, 1);
+  cv::Mat rgb;
+  ASSERT_TRUE(sim.Develop(sub, 0.0, &rgb).ok());
+  EXPECT_EQ(cv::norm(rgb, Flat(60), cv::NORM_INF), 0.0);
+
+  // Rolling shutter and exposure: 10 sub-frames 1/180 s apart; row 0
+  // averages those in [0, 1/60] (k = 0..3), the last row those in
+  // [1/30, 1/20] (k = 6..9).
+  const SensorProfile both = *SensorProfileByName("kinect_v1_motion_blur");
+  SensorProfile q = Plain();
+  q.rolling_shutter_s = both.rolling_shutter_s;
+  q.exposure_s = both.exposure_s;
+  q.motion_blur_samples = both.motion_blur_samples;
+  ASSERT_EQ(q.SubframeCount(), 10);
+  sub.clear();
+  for (int k = 0; k < 10; ++k) sub.push_back(Flat(10 * k));
+  SensorSimulator sim2(q, 1);
+  ASSERT_TRUE(sim2.Develop(sub, 0.0, &rgb).ok());
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 10)[0], 15);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(479, 10)[0], 75);
+  for (int r = 1; r < 480; ++r) {
+    ASSERT_GE(rgb.at<cv::Vec3b>(r, 10)[0], rgb.at<cv::Vec3b>(r - 1, 10)[0]) << "row " << r;
+  }
+}
+
+TEST(SensorSimulator, NoiseStdMatchesShotAndReadNoise) {
+  SensorProfile p = Plain();
+  p.shot_noise = 0.3;
+  p.read_noise = 2.0;
+  for (int level : {100, 200}) {
+    SensorSimulator sim(p, 11);
+    cv::Mat rgb;
+    ASSERT_TRUE(sim.Develop({Flat(level)}, 0.0, &rgb).ok());
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(rgb.reshape(1), mean, stddev);
+    // Gaussian of variance shot^2 I + read^2, plus 1/12 level^2 of rounding.
+    // 921,600 samples: the sample std's relative error is ~0.07 %; 1 %
+    // allows for the normal generator's tails.
+    const double expected = std::sqrt(0.09 * level + 4.0 + 1.0 / 12.0);
+    EXPECT_NEAR(stddev[0], expected, 0.01 * expected) << "level " << level;
+    EXPECT_NEAR(mean[0], level, 0.02) << "level " << level;
+  }
+  // Degenerate: read noise only on black clips at 0 (half the pixels).
+  SensorProfile read_only = Plain();
+  read_only.read_noise = 2.0;
+  SensorSimulator sim(read_only, 3);
+  cv::Mat rgb;
+  ASSERT_TRUE(sim.Develop({Flat(0)}, 0.0, &rgb).ok());
+  const double zeros = 1.0 - cv::countNonZero(rgb.reshape(1)) / (480.0 * 640.0 * 3.0);
+  EXPECT_NEAR(zeros, 0.5 + 0.0987, 0.01);  // P(n < 0.5 level) = Phi(0.25)
+}
+
+TEST(SensorSimulator, BlurSoftensAStepButKeepsFlatRegions) {
+  SensorProfile p = Plain();
+  p.blur_sigma_px = 0.6;
+  cv::Mat step = Flat(0, 20, 20);
+  step.colRange(10, 20).setTo(cv::Scalar::all(200));
+  SensorSimulator sim(p, 1);
+  cv::Mat rgb;
+  ASSERT_TRUE(sim.Develop({step}, 0.0, &rgb).ok());
+  // OpenCV samples the Gaussian of sigma 0.6 px at integer offsets (5 taps,
+  // weights 1, exp(-1/0.72), exp(-4/0.72), normalised): the pixel left of the
+  // step gets 200 * (0.2494 + 0.0039) / 1.5066 = 33.6, the one right of it
+  // 166.4; rounding to 8 bits gives 34 and 166.
+  EXPECT_NEAR(rgb.at<cv::Vec3b>(5, 9)[0], 33.6, 0.5);
+  EXPECT_NEAR(rgb.at<cv::Vec3b>(5, 10)[0], 166.4, 0.5);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(5, 2)[0], 0);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(5, 17)[0], 200);
+}
+
+TEST(SensorSimulator, AutoExposureFollowsTheFirstOrderResponse) {
+  SensorProfile p = Plain();
+  p.exposure_target = 118.0;
+  p.exposure_time_constant_s = 0.3;
+  SensorSimulator sim(p, 1);
+  const double target_gain = 118.0 / 30.0;
+  const double dt = 1.0 / 30.0;
+  cv::Mat rgb;
+  double previous = 0.0;
+  for (int frame = 0; frame <= 90; ++frame) {
+    ASSERT_TRUE(sim.Develop({Flat(30)}, frame * dt, &rgb).ok());
+    // log(gain) closes 1 - exp(-t / tau) of the way to log(target gain).
+    const double fraction = 1.0 - std::exp(-frame * dt / 0.3);
+    EXPECT_NEAR(std::log(sim.gain()), fraction * std::log(target_gain), 1e-9) << frame;
+    if (frame > 0) {
+      EXPECT_GT(sim.gain(), previous) << frame;
+    }
+    previous = sim.gain();
+  }
+  // After 3 s (10 time constants) the output mean is on target.
+  EXPECT_NEAR(cv::mean(rgb)[0], 118.0, 1.0);
+
+  // Degenerate: a black frame drives the gain to max_gain, a bright one
+  // below 1; a zero time constant keeps the gain fixed.
+  SensorSimulator dark(p, 1);
+  for (int frame = 0; frame < 300; ++frame) ASSERT_TRUE(dark.Develop({Flat(0)}, frame * dt, &rgb).ok());
+  EXPECT_NEAR(dark.gain(), p.max_gain, 1e-6);
+  SensorSimulator bright(p, 1);
+  for (int frame = 0; frame < 30; ++frame) ASSERT_TRUE(bright.Develop({Flat(240)}, frame * dt, &rgb).ok());
+  EXPECT_LT(bright.gain(), 0.6);
+  SensorSimulator fixed(Plain(), 1);
+  for (int frame = 0; frame < 5; ++frame) ASSERT_TRUE(fixed.Develop({Flat(30)}, frame * dt, &rgb).ok());
+  EXPECT_EQ(fixed.gain(), 1.0);
+}
+
+TEST(SensorSimulator, TimeMustNotGoBackwards) {
+  SensorSimulator sim(*SensorProfileByName("kinect_v1"), 1);
+  const SensorProfile& p = sim.profile();
+  cv::Mat rgb;
+  ASSERT_TRUE(sim.Develop(FlatSubframes(p, 50), 1.0, &rgb).ok());
+  ASSERT_TRUE(sim.Develop(FlatSubframes(p, 50), 1.0, &rgb).ok());  // equal is fine
+  const Status s = sim.Develop(FlatSubframes(p, 50), 0.5, &rgb);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().message, "sensor: frame time went backwards: 0.5 s after 1 s");
+  const Status wrong = sim.Develop({Flat(50)}, 2.0, &rgb);
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_EQ(wrong.error().message, "sensor: Develop needs 8 sub-frames for 'kinect_v1', got 1");
+}
+
+TEST(SensorSimulator, SameSeedSameBytesOtherSeedOtherBytes) {
+  const SensorProfile p = *SensorProfileByName("kinect_v1");
+  cv::Mat input(480, 640, CV_8UC3);
+  cv::randu(input, cv::Scalar::all(0), cv::Scalar::all(256));
+  auto run = [&](uint64_t seed) {
+    SensorSimulator sim(p, seed);
+    std::vector<cv::Mat> frames;
+    for (int f = 0; f < 3; ++f) {
+      cv::Mat rgb;
+      EXPECT_TRUE(sim.Develop(std::vector<cv::Mat>(8, input), f / 30.0, &rgb).ok());
+      frames.push_back(rgb);
+    }
+    return frames;
+  };
+  const auto a = run(9), b = run(9), c = run(10);
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_EQ(cv::norm(a[f], b[f], cv::NORM_INF), 0.0) << f;
+    EXPECT_GT(cv::norm(a[f], c[f], cv::NORM_INF), 0.0) << f;
+  }
+  // Successive frames of one run get fresh noise.
+  EXPECT_GT(cv::norm(a[1], a[2], cv::NORM_INF), 0.0);
+}
+
+// Prints the colour pipeline's cost per 640x480 frame (the renders excluded);
+// asserts nothing about time.
+TEST(SensorSimulator, ReportsDevelopCostPerFrame) {
+  cv::Mat input(480, 640, CV_8UC3);
+  cv::randu(input, cv::Scalar::all(0), cv::Scalar::all(256));
+  for (const std::string& name : SensorProfileNames()) {
+    const SensorProfile p = *SensorProfileByName(name);
+    SensorSimulator sim(p, 1);
+    const std::vector<cv::Mat> sub(p.SubframeCount(), input);
+    cv::Mat rgb;
+    const int frames = 20;
+    const auto start = std::chrono::steady_clock::now();
+    for (int f = 0; f < frames; ++f) ASSERT_TRUE(sim.Develop(sub, f / 30.0, &rgb).ok());
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count() /
+        frames;
+    std::printf("[ cost     ] Develop '%s' 640x480, %d sub-frames: %.2f ms/frame\n",
+                name.c_str(), p.SubframeCount(), ms);
+  }
+}
+
+}  // namespace
+}  // namespace monofrontier::renderer
