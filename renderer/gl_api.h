@@ -21,6 +21,7 @@ namespace monofrontier::renderer {
   X(PFNGLENABLEPROC, Enable)                                            \
   X(PFNGLDISABLEPROC, Disable)                                          \
   X(PFNGLDEPTHFUNCPROC, DepthFunc)                                      \
+  X(PFNGLSCISSORPROC, Scissor)                                          \
   X(PFNGLCLEARPROC, Clear)                                              \
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                              \
   X(PFNGLCLEARBUFFERUIVPROC, ClearBufferuiv)                            \

@@ -399,32 +399,35 @@ struct SceneRenderer::Impl {
     return Status::Ok();
   }
 
-  void ReadBack(double near_m, double far_m, RenderBuffers* out) {
+  // Reads rows [row_begin, row_end) of the targets into `out` (allocated
+  // full size; other rows are left as they were).
+  void ReadBack(double near_m, double far_m, int row_begin, int row_end, RenderBuffers* out) {
     const int w = render_camera.width, h = render_camera.height;
+    const int rows = row_end - row_begin;
     out->rgb.create(h, w, CV_8UC3);
     out->depth.create(h, w, CV_32FC1);
     out->class_mask.create(h, w, CV_8UC1);
     out->instance.create(h, w, CV_16UC1);
     gl->PixelStorei(GL_PACK_ALIGNMENT, 4);
     gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[0]);
-    gl->ReadPixels(0, 0, w, h, GL_RG_INTEGER, GL_UNSIGNED_INT, nullptr);
+    gl->ReadPixels(0, row_begin, w, rows, GL_RG_INTEGER, GL_UNSIGNED_INT, nullptr);
     gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[1]);
-    gl->ReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+    gl->ReadPixels(0, row_begin, w, rows, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
     const auto* depth_data = static_cast<const float*>(
-        gl->MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(w) * h * 4,
+        gl->MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(w) * rows * 4,
                            GL_MAP_READ_BIT));
     gl->BindBuffer(GL_PIXEL_PACK_BUFFER, pack_buffers[0]);
     const auto* packed_data = static_cast<const uint32_t*>(
-        gl->MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(w) * h * 8,
+        gl->MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(w) * rows * 8,
                            GL_MAP_READ_BIT));
     MF_CHECK(depth_data != nullptr && packed_data != nullptr);
     // Window depth d in [0, 1] back to camera z: z = 2fn / ((f + n) - (2d - 1)(f - n)).
     const float two_fn = static_cast<float>(2.0 * far_m * near_m);
     const float f_plus_n = static_cast<float>(far_m + near_m);
     const float f_minus_n = static_cast<float>(far_m - near_m);
-    for (int r = 0; r < h; ++r) {
-      const uint32_t* p = packed_data + static_cast<size_t>(r) * w * 2;
-      const float* d = depth_data + static_cast<size_t>(r) * w;
+    for (int r = row_begin; r < row_end; ++r) {
+      const uint32_t* p = packed_data + static_cast<size_t>(r - row_begin) * w * 2;
+      const float* d = depth_data + static_cast<size_t>(r - row_begin) * w;
       uint8_t* rgb = out->rgb.ptr<uint8_t>(r);
       uint8_t* cls = out->class_mask.ptr<uint8_t>(r);
       uint16_t* inst = out->instance.ptr<uint16_t>(r);
@@ -474,8 +477,21 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::Create(GlContext* context,
 }
 
 Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderBuffers* out) {
+  return RenderRows(world_from_camera, 0, options_.camera.height, out);
+}
+
+Status SceneRenderer::RenderRows(const Eigen::Isometry3d& world_from_camera, int row_begin,
+                                 int row_end, RenderBuffers* out) {
   MF_CHECK(out != nullptr);
+  MF_CHECK(0 <= row_begin && row_begin < row_end && row_end <= options_.camera.height);
   Impl& s = *impl_;
+  // Through distortion an image row maps to a curve of virtual rows: draw
+  // everything.
+  if (s.resample) {
+    row_begin = 0;
+    row_end = options_.camera.height;
+  }
+  const bool band = row_begin > 0 || row_end < options_.camera.height;
   const GlApi& gl = *s.gl;
   const CameraIntrinsics& cam = s.render_camera;
 
@@ -486,6 +502,13 @@ Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderB
   gl.Disable(GL_CULL_FACE);
   const GLuint background[4] = {0, 0, 0, 0};  // black, class none, instance 0
   const GLfloat far_depth = 1.0f;
+  // Framebuffer row y is image row y (the projection flips y).
+  if (band) {
+    gl.Enable(GL_SCISSOR_TEST);
+    gl.Scissor(0, row_begin, cam.width, row_end - row_begin);
+  } else {
+    gl.Disable(GL_SCISSOR_TEST);
+  }
   gl.ClearBufferuiv(GL_COLOR, 0, background);
   gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
 
@@ -509,8 +532,10 @@ Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderB
   const Eigen::Isometry3f cam_from_world_f = world_from_camera.inverse().cast<float>();
   const float left = static_cast<float>(-(cam.cx + 0.5) / cam.fx);
   const float right = static_cast<float>((cam.width - cam.cx - 0.5) / cam.fx);
-  const float top = static_cast<float>(-(cam.cy + 0.5) / cam.fy);
-  const float bottom = static_cast<float>((cam.height - cam.cy - 0.5) / cam.fy);
+  // Rows [row_begin, row_end) only (the whole image unless a band).
+  const int frustum_end = s.resample ? cam.height : row_end;
+  const float top = static_cast<float>((row_begin - 0.5 - cam.cy) / cam.fy);
+  const float bottom = static_cast<float>((frustum_end - 0.5 - cam.cy) / cam.fy);
   auto visible = [&](const Eigen::AlignedBox3f& box) {
     // Outside if all 8 corners lie beyond one frustum plane.
     int out_near = 0, out_left = 0, out_right = 0, out_top = 0, out_bottom = 0;
@@ -560,9 +585,9 @@ Status SceneRenderer::Render(const Eigen::Isometry3d& world_from_camera, RenderB
   gl.BindVertexArray(0);
 
   if (!s.resample) {
-    s.ReadBack(options_.near_m, options_.far_m, out);
+    s.ReadBack(options_.near_m, options_.far_m, row_begin, row_end, out);
   } else {
-    s.ReadBack(options_.near_m, options_.far_m, &s.virtual_buffers);
+    s.ReadBack(options_.near_m, options_.far_m, 0, cam.height, &s.virtual_buffers);
     const RenderBuffers& v = s.virtual_buffers;
     cv::remap(v.rgb, out->rgb, s.map_fixed, s.map_interp, cv::INTER_LINEAR,
               cv::BORDER_CONSTANT);

@@ -68,6 +68,12 @@ class SceneRenderer {
   // Renders from `world_from_camera` (camera optical frame in the world).
   // Reuses the Mats in `out` when their size and type already match.
   Status Render(const Eigen::Isometry3d& world_from_camera, RenderBuffers* out);
+  // Same, but only image rows [row_begin, row_end) are drawn (scissor) and
+  // read back; the other rows of `out` keep their previous content (they
+  // are allocated full size). Used for rolling-shutter bands. With lens
+  // distortion the whole image is rendered.
+  Status RenderRows(const Eigen::Isometry3d& world_from_camera, int row_begin, int row_end,
+                    RenderBuffers* out);
 
   const RendererOptions& options() const { return options_; }
 

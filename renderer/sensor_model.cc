@@ -298,7 +298,15 @@ Status SensorSimulator::Capture(SceneRenderer* renderer,
   MF_RETURN_IF_ERROR(BeginFrame(t, out->rgb.size()));
   Accumulate(times, 0, out->rgb);
   for (size_t k = 1; k < times.size(); ++k) {
-    MF_RETURN_IF_ERROR(renderer->Render(pose_at(times[k]), &scratch_));
+    // Only the rows this sub-frame contributes to are drawn and read back.
+    int first = -1, last = -1;
+    for (int r = 0; r < static_cast<int>(row_uses_[k].size()); ++r) {
+      if (!row_uses_[k][r]) continue;
+      if (first < 0) first = r;
+      last = r;
+    }
+    if (first < 0) continue;
+    MF_RETURN_IF_ERROR(renderer->RenderRows(pose_at(times[k]), first, last + 1, &scratch_));
     Accumulate(times, static_cast<int>(k), scratch_.rgb);
   }
   Finish(t, &out->rgb);

@@ -1,0 +1,20 @@
+# Base scenario of the paper's "desk" row: drive along the open front of the
+# desk row and approach the front-right corner of desk_right (side panels
+# and a back panel hide the floor behind the desk).
+name: desk_base
+world: ../worlds/desk.yaml
+jitter: {desk_row_y: [2.5, 2.8], room_width: [7.5, 9.0], room_depth: [5.5, 7.0]}
+frontier_type: desk
+seed: 0
+sensor: ideal
+trajectory:
+  approach:
+    # `near` lies east of the desk so that the panel's outer corner wins
+    # over its inner corner 3 cm away.
+    target: {kind: desk_edge, owner: desk_right, near: [6.0, 2.0]}
+    along_deg: 0           # along the desk's front side, driving +x
+    angle_deg: 0
+    distance: 2.0
+    speed: 0.3
+    stop_distance: 0.6
+    lateral_offset: 0.4

@@ -1,0 +1,17 @@
+# Base scenario of the paper's "door" row: drive along the corridor's north
+# wall towards the open office door and approach its west jamb (corridor
+# side). The office behind the door is the unseen space.
+name: door_base
+world: ../worlds/door_open.yaml
+jitter: {corridor_width: [2.2, 2.4], door_angle_deg: [80, 100], room_depth: [3.5, 5.0]}
+frontier_type: door
+seed: 0
+sensor: ideal
+trajectory:
+  approach:
+    target: {kind: door_jamb, owner: office_door, near: [5.0, 1.5]}
+    angle_deg: 0
+    distance: 2.0
+    speed: 0.3
+    stop_distance: 0.6
+    lateral_offset: 0.4
