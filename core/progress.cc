@@ -39,7 +39,7 @@ void Progress::Finish() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (finished_) return;
   finished_ = true;
-  Print(true);
+  if (!(total_ > 0 && done_ == total_ && printed_done_)) Print(true);
   if (tty_) std::fprintf(out_, "\n");
   std::fflush(out_);
 }
@@ -49,6 +49,7 @@ void Progress::Print(bool force) {
   const double since = std::chrono::duration<double>(now - last_print_).count();
   if (!force && since < (tty_ ? 0.1 : plain_interval_s_)) return;
   last_print_ = now;
+  printed_done_ = done_ == total_;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0 ? work_ / elapsed : 0.0;
   const double fraction = total_ > 0 ? static_cast<double>(done_) / total_ : 1.0;

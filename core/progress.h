@@ -32,7 +32,7 @@ class Progress {
   std::string label_, rate_name_;
   long total_ = 0, done_ = 0, work_ = 0;
   FILE* out_;
-  bool tty_ = false, finished_ = false;
+  bool tty_ = false, finished_ = false, printed_done_ = false;
   std::chrono::steady_clock::time_point start_, last_print_;
   double plain_interval_s_ = 5.0;
   mutable std::mutex mutex_;

@@ -926,7 +926,10 @@ const std::vector<std::string>& FrontierTypeNames() {
 }
 
 const std::vector<std::string>& KnownSensorProfiles() {
-  static const std::vector<std::string> kNames = {"ideal", "kinect_v1"};
+  // Kept equal to renderer::SensorProfileNames() (tested in sensor_profiles_test.cc;
+  // this library does not link the renderer).
+  static const std::vector<std::string> kNames = {"ideal", "kinect_v1", "kinect_v1_motion_blur",
+                                                  "low_light"};
   return kNames;
 }
 

@@ -2,10 +2,12 @@
 # thin dispatcher binary `monofrontier`.
 add_library(monofrontier_commands
   commands.cc
+  dataset_command.cc
 )
 add_library(monofrontier::commands ALIAS monofrontier_commands)
 target_link_libraries(monofrontier_commands
   PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::dataset
+         monofrontier::scenarios monofrontier::oracle
   PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp)
 target_compile_definitions(monofrontier_commands PRIVATE
   MONOFRONTIER_YAML_CPP_VERSION="${yaml-cpp_VERSION}")

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "tools/commands.h"
+#include "tools/dataset_command.h"
 
 namespace mf = monofrontier;
 
@@ -129,7 +130,46 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--out", demo.out, "Output directory")->capture_default_str();
   AddGlFlag(demo_cmd, &demo_gl);
 
+  // dataset
+  mf::tools::DatasetCommandOptions dataset_opts;
+  std::string dataset_gl = "osmesa";
+  CLI::App* dataset_cmd = app.add_subcommand(
+      "dataset", "Render scenario runs into TUM RGB-D-style datasets with ground truth");
+  dataset_cmd->add_option("input", dataset_opts.input, "Scenario or suite YAML file")->required();
+  dataset_cmd->add_option("--out", dataset_opts.out, "Output folder (one sub-folder per run)")
+      ->required();
+  dataset_cmd->add_option("--jobs", dataset_opts.jobs,
+                          "Parallel workers, one GL context each; output is identical for any "
+                          "value")
+      ->capture_default_str();
+  dataset_cmd->add_flag("--resume", dataset_opts.resume,
+                        "Skip runs already complete, redo partial ones");
+  dataset_cmd->add_option("--max-frames", dataset_opts.max_frames,
+                          "Stop each run after N frames (0 = the whole trajectory)")
+      ->capture_default_str();
+  dataset_cmd->add_flag("--no-sensor-effects{false}", dataset_opts.sensor_effects,
+                        "Use the ideal sensor whatever the scenario says");
+  AddGlFlag(dataset_cmd, &dataset_gl);
+
+  // oracle
+  mf::tools::OracleCommandOptions oracle_opts;
+  CLI::App* oracle_cmd = app.add_subcommand(
+      "oracle", "Top-down picture of the ground-truth frontiers at one frame of a scenario");
+  oracle_cmd->add_option("scenario", oracle_opts.scenario, "Scenario YAML file")->required();
+  oracle_cmd->add_option("--frame", oracle_opts.frame, "Frame to draw (default: the last)");
+  oracle_cmd->add_option("--out", oracle_opts.out, "Output PNG file")->required();
+
   CLI11_PARSE(app, argc, argv);
+
+  if (dataset_cmd->parsed()) {
+    dataset_opts.gl = *mf::renderer::ParseGlBackend(dataset_gl);
+    auto r = mf::tools::RunDataset(dataset_opts, std::cout);
+    return r.ok() ? 0 : Fail(r.error());
+  }
+  if (oracle_cmd->parsed()) {
+    const mf::Status s = mf::tools::RunOracle(oracle_opts, std::cout);
+    return s.ok() ? 0 : Fail(s.error());
+  }
 
   if (info->parsed()) {
     const mf::Status s = mf::tools::RunInfo(std::cout);
