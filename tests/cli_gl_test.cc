@@ -201,3 +201,36 @@ TEST(CliRenderCamera, MalformedCameraFlagsAreClearErrors) {
 
 }  // namespace
 }  // namespace monofrontier
+
+namespace monofrontier {
+namespace {
+
+TEST(CliOracle, DrawsAFrameAndRejectsAFramePastTheEnd) {
+  testing::TempDir tmp;
+  const std::string scenario = testing::SourcePath("scenarios/corridor_30deg_2m.yaml");
+  const RunResult r = RunProgram("oracle " + scenario + " --frame 40 --out " + tmp.File("o.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("oracle: frame 40 of "), std::string::npos) << r.output;
+  EXPECT_GT(cv::imread(tmp.File("o.png")).cols, 300);
+  const RunResult bad = RunProgram("oracle " + scenario + " --frame 100000 --out " + tmp.File("p.png"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("error: oracle: --frame 100000 is past the last frame ("),
+            std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(tmp.File("p.png")));
+}
+
+TEST(CliDataset, PlainProgressLinesWhenNotATerminal) {
+  testing::TempDir tmp;
+  const RunResult r = RunProgram("dataset " + testing::SourcePath("scenarios/corridor_30deg_2m.yaml") +
+                                 " --max-frames 3 --out " + tmp.File("d"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // stderr is a pipe here: no carriage returns, one final plain line.
+  EXPECT_EQ(r.output.find('\r'), std::string::npos);
+  EXPECT_NE(r.output.find("dataset: 1/1 done"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("frames_per_s="), std::string::npos);
+  EXPECT_TRUE(fs::exists(tmp.File("d/corridor_30deg_2m/scenario.yaml")));
+}
+
+}  // namespace
+}  // namespace monofrontier
