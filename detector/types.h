@@ -1,0 +1,46 @@
+#pragma once
+
+// Shared types of the frontier detector (DESIGN §2). Pixels follow OpenCV:
+// (u, v) = (0, 0) is the centre of the top-left pixel, v grows downwards.
+// The detector sees only images, odometry, intrinsics and the mount: no
+// OpenGL, renderer or oracle (it runs on real footage).
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace monofrontier::detector {
+
+// A line segment in the image; `bottom` is the end with the larger v.
+struct LineSegment {
+  Eigen::Vector2d bottom{0, 0};  // pixels
+  Eigen::Vector2d top{0, 0};     // pixels
+  double Length() const { return (bottom - top).norm(); }
+};
+
+// Per-frame observations of one track (DESIGN §2.4, §2.5).
+struct Observation {
+  // z1: observed minus homography-predicted floor fraction in the patches
+  // beside the edge, averaged over patches (dimensionless, [-1, 1]).
+  double floor_spread = 0.0;
+  // z2: change of the flow discontinuity across the line, pixels/frame.
+  double flow_spread = 0.0;
+  bool valid = false;  // false when the patches left the image or had no data
+};
+
+// One tracked vertical line at the current frame.
+struct Track {
+  int id = 0;              // stable over the track's life, >= 1
+  LineSegment line;        // current image line
+  int first_frame = 0;     // frame index of the birth
+  int last_seen = 0;       // last frame a detection was associated
+  int age = 0;             // frames since birth
+  int missed = 0;          // consecutive frames without a detection (coasting)
+  // Dense flow (CV_32FC2, previous -> current frame, pixels) inside `patch`
+  // (a rectangle of the current image around the line), computed this frame.
+  cv::Rect patch;
+  cv::Mat patch_flow;
+};
+
+}  // namespace monofrontier::detector
