@@ -34,6 +34,7 @@ add_subdirectory(scenarios)
 add_subdirectory(oracle)
 add_subdirectory(dataset)
 add_subdirectory(detector)
+add_subdirectory(scoring)
 add_subdirectory(tools)
 
 if(MONOFRONTIER_BUILD_TESTS)
