@@ -83,7 +83,9 @@ LitVertex Lit(const Vertex& v, const worlds::Lighting& lighting) {
 
 Eigen::Vector3d DiffuseLight(const worlds::Lighting& lighting, const Eigen::Vector3d& point,
                              const Eigen::Vector3d& normal) {
-  Eigen::Vector3d light = Eigen::Vector3d::Constant(lighting.ambient);
+  Eigen::Vector3d light = Eigen::Vector3d::Constant(
+      lighting.ambient *
+      (1.0 + lighting.ambient_anisotropy * normal.dot(lighting.ambient_direction.normalized())));
   for (const worlds::Light& l : lighting.lights) {
     const Eigen::Vector3d radiance = l.color * l.intensity;
     if (l.type == worlds::Light::Type::kDirectional) {

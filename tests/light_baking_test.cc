@@ -20,9 +20,12 @@ using worlds::MeshVertex;
 
 constexpr double kExact = 1e-12;  // light factors computed in double
 
+// Isotropic ambient keeps the expected values exact; the anisotropy has
+// its own test.
 Lighting AmbientOnly(double ambient) {
   Lighting lighting;
   lighting.ambient = ambient;
+  lighting.ambient_anisotropy = 0.0;
   return lighting;
 }
 
@@ -448,6 +451,27 @@ TEST(TessellateAndLight, EmptyBatchAndDanglingIndices) {
   MeshBatch batch = FloorQuad(0.1, 0.1, 0.5, 0.5);
   batch.indices = {0, 1, 2, 0, 2};
   EXPECT_EQ(TessellateAndLight(batch, TestLighting(), 1.0).size(), 3u);
+}
+
+}  // namespace
+}  // namespace monofrontier::renderer
+
+namespace monofrontier::renderer {
+namespace {
+
+TEST(DiffuseLight, AnisotropicAmbientSeparatesCornerFaces) {
+  worlds::Lighting lighting;
+  lighting.ambient = 0.4;
+  lighting.ambient_anisotropy = 0.25;
+  lighting.ambient_direction = Eigen::Vector3d(0.6, 0.8, 0.0);
+  // 0.4 * (1 + 0.25 * n.a): faces +x and -y of a corner differ by 0.07.
+  EXPECT_NEAR(DiffuseLight(lighting, Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0)).x(),
+              0.4 * (1 + 0.25 * 0.6), 1e-12);
+  EXPECT_NEAR(DiffuseLight(lighting, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, -1, 0)).x(),
+              0.4 * (1 - 0.25 * 0.8), 1e-12);
+  // A floor (normal up, perpendicular to the direction) sees the plain ambient.
+  EXPECT_NEAR(DiffuseLight(lighting, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1)).x(), 0.4,
+              1e-12);
 }
 
 }  // namespace

@@ -3,14 +3,17 @@
 add_library(monofrontier_commands
   commands.cc
   dataset_command.cc
+  detect_command.cc
 )
 add_library(monofrontier::commands ALIAS monofrontier_commands)
 target_link_libraries(monofrontier_commands
   PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::dataset
-         monofrontier::scenarios monofrontier::oracle
-  PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp)
+         monofrontier::scenarios monofrontier::oracle monofrontier::detector
+         monofrontier::scoring
+  PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp nlohmann_json::nlohmann_json)
 target_compile_definitions(monofrontier_commands PRIVATE
-  MONOFRONTIER_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
+  MONOFRONTIER_YAML_CPP_VERSION="${yaml-cpp_VERSION}"
+  MONOFRONTIER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(monofrontier monofrontier_main.cc)
 target_link_libraries(monofrontier PRIVATE monofrontier::commands CLI11::CLI11)

@@ -10,6 +10,7 @@
 
 #include "tools/commands.h"
 #include "tools/dataset_command.h"
+#include "tools/detect_command.h"
 
 namespace mf = monofrontier;
 
@@ -159,7 +160,74 @@ int main(int argc, char** argv) {
   oracle_cmd->add_option("--frame", oracle_opts.frame, "Frame to draw (default: the last)");
   oracle_cmd->add_option("--out", oracle_opts.out, "Output PNG file")->required();
 
+  // detect
+  mf::tools::DetectCommandOptions detect_opts;
+  CLI::App* detect_cmd = app.add_subcommand(
+      "detect", "Run the CRF frontier detector on a dataset, a video or images");
+  detect_cmd->add_option("--dataset", detect_opts.dataset,
+                         "Folder in the TUM RGB-D layout (rgb.txt, odometry.txt, calibration.yaml)");
+  detect_cmd->add_option("--video", detect_opts.video, "Video file (needs --odometry, --calibration)");
+  detect_cmd->add_option("--images", detect_opts.images,
+                         "Image glob, e.g. 'frames/*.png' (needs --odometry, --calibration); "
+                         "numeric file names are timestamps");
+  detect_cmd->add_option("--odometry", detect_opts.odometry,
+                         "TUM pose file 'timestamp tx ty tz qx qy qz qw' (camera in world, z up); "
+                         "with --dataset: a file name inside it replacing odometry.txt");
+  detect_cmd->add_option("--calibration", detect_opts.calibration, "calibration.yaml");
+  detect_cmd->add_option("--fps", detect_opts.fps,
+                         "Frame rate for video/images timestamps (default: the calibration's)");
+  detect_cmd->add_option("--max-odometry-gap", detect_opts.max_odometry_gap_s,
+                         "Largest odometry gap to interpolate across, seconds")
+      ->capture_default_str();
+  detect_cmd->add_option("--model", detect_opts.model,
+                         "CRF model YAML (default: detector/models/default.yaml)");
+  detect_cmd->add_option("--out", detect_opts.out, "Output folder")->capture_default_str();
+  detect_cmd->add_option("--flow", detect_opts.flow,
+                         "Optical flow: dis (fast default), deepflow, dualtvl1, farneback")
+      ->capture_default_str();
+  detect_cmd->add_flag("--no-overlays{false}", detect_opts.overlays,
+                       "Skip overlay images and overlay.avi");
+  detect_cmd->add_option("--max-frames", detect_opts.max_frames, "Stop after N frames (0 = all)");
+
+  // train
+  mf::tools::TrainCommandOptions train_opts;
+  CLI::App* train_cmd = app.add_subcommand(
+      "train", "Fit the CRF model (likelihoods, transitions, lambdas) on a training suite");
+  train_cmd->add_option("input", train_opts.input,
+                        "Suite or scenario YAML (rendered first), or a folder of dataset runs")
+      ->required();
+  train_cmd->add_option("--out", train_opts.out, "Model YAML to write")->required();
+  train_cmd->add_option("--data", train_opts.data, "Where a suite is rendered (reused)")
+      ->capture_default_str();
+  train_cmd->add_option("--jobs", train_opts.jobs, "Parallel render workers")->capture_default_str();
+  train_cmd->add_option("--max-frames", train_opts.max_frames, "Frames per run (0 = all)");
+  train_cmd->add_option("--flow", train_opts.flow, "Optical flow method")->capture_default_str();
+
+  // bench detect
+  mf::tools::BenchDetectOptions bench_detect;
+  CLI::App* bench_detect_cmd = bench->add_subcommand(
+      "detect", "Detector per-stage timing on a dataset, one thread; last line ms_per_frame=<n>");
+  bench_detect_cmd->add_option("dataset", bench_detect.dataset, "Dataset folder")->required();
+  bench_detect_cmd->add_option("--flow", bench_detect.flow, "Optical flow method")
+      ->capture_default_str();
+  bench_detect_cmd->add_option("--frames", bench_detect.frames, "Frames (0 = all)");
+  bench_detect_cmd->add_option("--model", bench_detect.model, "CRF model YAML");
+
   CLI11_PARSE(app, argc, argv);
+
+  if (detect_cmd->parsed()) {
+    auto r = mf::tools::RunDetect(detect_opts, std::cout);
+    return r.ok() ? 0 : Fail(r.error());
+  }
+  if (train_cmd->parsed()) {
+    for (int i = 0; i < argc; ++i) train_opts.command_line += (i ? " " : "") + std::string(argv[i]);
+    const mf::Status s = mf::tools::RunTrain(train_opts, std::cout);
+    return s.ok() ? 0 : Fail(s.error());
+  }
+  if (bench_detect_cmd->parsed()) {
+    auto r = mf::tools::RunBenchDetect(bench_detect, std::cout);
+    return r.ok() ? 0 : Fail(r.error());
+  }
 
   if (dataset_cmd->parsed()) {
     dataset_opts.gl = *mf::renderer::ParseGlBackend(dataset_gl);

@@ -138,6 +138,12 @@ struct Light {
 
 struct Lighting {
   double ambient = 0.35;  // ambient term, multiplies albedo
+  // Indirect light is not isotropic indoors: the ambient term is scaled by
+  // 1 + ambient_anisotropy * dot(normal, ambient_direction), so faces of a
+  // corner differ in brightness as they do in real rooms (with isotropic
+  // ambient two perpendicular walls can render identically).
+  double ambient_anisotropy = 0.25;                  // [0, 1)
+  Eigen::Vector3d ambient_direction{0.6, 0.8, 0.0};  // unit
   std::vector<Light> lights;
 };
 

@@ -1,0 +1,63 @@
+#pragma once
+
+// Inference in the linear-chain CRF of paper eqs. (1)-(12) (DESIGN §2.6):
+// stage 5 of the detector. The potentials are those documented in
+// detector/crf_model.h; for a chain z_0 .. z_{T-1} the unnormalised score
+// of a state sequence s_0 .. s_{T-1} is
+//   log prior[s_0] + sum_t log Psi_m(s_t, z_t) + sum_{t>=1} log Psi_p(s_t, s_{t-1})
+// and Z sums exp(score) over all 2^T sequences. Everything runs in log space
+// (log-sum-exp) with per-step normalisation, so arbitrarily long chains and
+// extreme observations neither underflow nor overflow.
+
+#include <array>
+#include <vector>
+
+#include "detector/crf_model.h"
+#include "detector/types.h"
+
+namespace monofrontier::detector {
+
+// log Psi_m(s, z) for both states: sum_k lambda_obs[k] * log p(x_k | s), 0
+// for an invalid observation and for a non-finite feature value.
+std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z);
+
+// Online filtering P(s_t | z_0..t) for one track (eqs. 7-8, normalised).
+// The model is copied; it must pass Check().
+class CrfFilter {
+ public:
+  explicit CrfFilter(const CrfModel& model);
+
+  // Adds the next observation and returns P(s_t = frontier | z_0..t).
+  double Step(const Observation& z);
+  // P(frontier | observations so far); the prior before the first Step().
+  double probability() const;
+  // Number of Step() calls.
+  int steps() const { return steps_; }
+  // log p(z_0..t) up to the model's (unnormalised) potentials: log Z of the
+  // chain so far (0 before the first step).
+  double log_partition() const { return log_z_; }
+
+ private:
+  CrfModel model_;
+  // lambda_p * log p(s_t | s_{t-1}), [from][to].
+  std::array<std::array<double, 2>, 2> log_transition_;
+  std::array<double, 2> log_alpha_;  // normalised: log P(s_t | z_0..t)
+  double log_z_ = 0.0;
+  int steps_ = 0;
+};
+
+// P(s_t = frontier | z_0..t) for every t (the CrfFilter outputs). Empty in,
+// empty out.
+std::vector<double> FilterMarginals(const CrfModel& model, const std::vector<Observation>& zs);
+
+// P(s_t = frontier | z_0..T-1) for every t by forward-backward (eqs. 6-12).
+// Empty in, empty out.
+std::vector<double> SmoothMarginals(const CrfModel& model, const std::vector<Observation>& zs);
+
+// log p(labels | z) = score(labels) - log Z (conditional, normalised), the
+// training objective. labels.size() must equal zs.size() and each label be 0
+// or 1 (checked: programmer error otherwise). 0 for empty sequences.
+double SequenceLogLikelihood(const CrfModel& model, const std::vector<Observation>& zs,
+                             const std::vector<int>& labels);
+
+}  // namespace monofrontier::detector

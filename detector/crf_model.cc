@@ -1,0 +1,666 @@
+#include "detector/crf_model.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/yaml.h>
+
+#include "core/files.h"
+
+namespace monofrontier::detector {
+namespace {
+
+constexpr const char* kFormat = "monofrontier-crf-model";
+constexpr int kVersion = 1;
+constexpr double kSumTolerance = 1e-6;
+constexpr size_t kMaxFileBytes = 16u << 20;
+constexpr size_t kMaxBins = 100000;
+const char* const kStateNames[2] = {"non_frontier", "frontier"};
+const char* const kFeatureNames[2] = {"floor_spread", "flow_spread"};
+
+// ---- Number formatting ------------------------------------------------------
+
+// For messages: up to 12 significant digits, no "-0".
+std::string Fmt(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  if (value == 0.0) value = 0.0;
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.12g", value);
+  return buffer;
+}
+
+// For the file: round-trips exactly through from_chars.
+std::string Exact(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
+  return buffer;
+}
+
+// ---- Constraints, shared by Check() and the loader ("" = satisfied) ---------
+
+std::string PositiveProbability(double p) {
+  return p > 0.0 && p <= 1.0 ? "" : "must be in (0, 1], got " + Fmt(p);
+}
+
+std::string SumsToOne(double sum) {
+  return std::abs(sum - 1.0) <= kSumTolerance ? "" : "must sum to 1, got " + Fmt(sum);
+}
+
+std::string Lambda(double lambda) {
+  return std::isfinite(lambda) && lambda >= 0.0 ? "" : "must be >= 0, got " + Fmt(lambda);
+}
+
+std::string Finite(double value) {
+  return std::isfinite(value) ? "" : "must be a finite number, got " + Fmt(value);
+}
+
+std::string EdgeAfter(double previous, double edge) {
+  if (!std::isfinite(edge)) return "must be a finite number, got " + Fmt(edge);
+  return edge > previous
+             ? ""
+             : "must be greater than the previous edge " + Fmt(previous) + ", got " + Fmt(edge);
+}
+
+double Integral(const std::vector<double>& edges, const std::vector<double>& log_density) {
+  double sum = 0.0;
+  for (size_t i = 0; i < log_density.size(); ++i) {
+    sum += std::exp(log_density[i]) * (edges[i + 1] - edges[i]);
+  }
+  return sum;
+}
+
+std::string Normalised(double integral) {
+  return std::abs(integral - 1.0) <= kSumTolerance
+             ? ""
+             : "densities must integrate to 1 over the bins, got " + Fmt(integral);
+}
+
+std::string BinCount(size_t count, int bins) {
+  return count == static_cast<size_t>(bins)
+             ? ""
+             : "must be a list of " + std::to_string(bins) + " numbers (one per bin), got " +
+                   std::to_string(count);
+}
+
+std::string HistogramPath(int feature) {
+  return std::string("likelihood.") + kFeatureNames[feature];
+}
+
+// ---- A small self-contained YAML reader (same message style as worlds/) -----
+
+std::string Quote(const std::string& text) {
+  constexpr size_t kMaxShown = 40;
+  std::string shown;
+  for (size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      shown += static_cast<char>(c);
+    } else {
+      char buffer[8];
+      std::snprintf(buffer, sizeof(buffer), "\\x%02X", c);
+      shown += buffer;
+    }
+  }
+  if (text.size() > kMaxShown) shown += "...";
+  return "'" + shown + "'";
+}
+
+std::string Describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Scalar: return Quote(node.Scalar());
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+bool ParseNumber(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  size_t start = 0;
+  bool negative = false;
+  if (text[0] == '+' || text[0] == '-') {
+    negative = text[0] == '-';
+    start = 1;
+  }
+  if (start >= text.size()) return false;
+  const char first = text[start];
+  if (!((first >= '0' && first <= '9') || first == '.')) return false;  // no "inf", "nan"
+  double value = 0.0;
+  const char* begin = text.data() + start;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ptr != end) return false;
+  if (ec == std::errc::result_out_of_range) {
+    value = HUGE_VAL;  // reported as not finite
+  } else if (ec != std::errc()) {
+    return false;
+  }
+  *out = negative ? -value : value;
+  return true;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  std::string Position(const YAML::Mark& mark) const {
+    if (mark.is_null() || mark.line < 0 || mark.column < 0) return path_;
+    return path_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  }
+
+  Error Make(const YAML::Mark& mark, const std::string& field, const std::string& message) const {
+    std::string text = Position(mark) + ": ";
+    if (!field.empty()) text += field + ": ";
+    return Error{text + message};
+  }
+
+  // The keys of one map, checked for type, duplicates and unknown keys.
+  struct Map {
+    struct Entry {
+      YAML::Node key;
+      YAML::Node value;
+    };
+    std::string path;
+    YAML::Mark mark;
+    std::map<std::string, Entry> entries;
+
+    std::string Field(const std::string& key) const {
+      return path.empty() ? key : path + "." + key;
+    }
+    // Where to report an error about `key`'s value: the key itself when the
+    // value is empty (yaml-cpp marks an empty value at the following token).
+    YAML::Mark MarkOf(const std::string& key) const {
+      const Entry& entry = entries.at(key);
+      if (entry.value.IsNull() || entry.value.Mark().is_null()) return entry.key.Mark();
+      return entry.value.Mark();
+    }
+  };
+
+  Status OpenMap(const YAML::Node& node, const std::string& path, const YAML::Mark& mark,
+                 const std::vector<std::string>& keys, Map* out) const {
+    out->path = path;
+    out->mark = mark;
+    if (!node.IsMap()) {
+      if (path.empty()) {
+        return Make(mark, "", "the document must be a map of CRF model keys, got " +
+                                  Describe(node));
+      }
+      return Make(mark, path, "must be a map, got " + Describe(node));
+    }
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;  // a copy: `it->` yields a temporary
+      if (!key.IsScalar()) {
+        return Make(key.Mark(), path, "keys must be plain strings, got " + Describe(key));
+      }
+      const std::string& name = key.Scalar();
+      const std::string field = out->Field(name);
+      const auto seen = out->entries.find(name);
+      if (seen != out->entries.end()) {
+        return Make(key.Mark(), field,
+                    "duplicate key (first at line " +
+                        std::to_string(seen->second.key.Mark().line + 1) + ")");
+      }
+      if (std::find(keys.begin(), keys.end(), name) == keys.end()) {
+        std::string list;
+        for (size_t i = 0; i < keys.size(); ++i) list += (i ? ", " : "") + keys[i];
+        return Make(key.Mark(), field, "unknown key (expected one of: " + list + ")");
+      }
+      out->entries[name] = Map::Entry{key, YAML::Node(it->second)};
+    }
+    for (const std::string& key : keys) {
+      if (out->entries.count(key) == 0) return Make(mark, out->Field(key), "missing (required)");
+    }
+    return Status::Ok();
+  }
+
+  Status Number(const YAML::Node& node, const YAML::Mark& mark, const std::string& field,
+                double* out) const {
+    double value = 0.0;
+    if (!node.IsScalar() || !ParseNumber(node.Scalar(), &value)) {
+      return Make(mark, field, "must be a number, got " + Describe(node));
+    }
+    if (!std::isfinite(value)) {
+      return Make(mark, field, "must be a finite number, got " + Quote(node.Scalar()));
+    }
+    *out = value;
+    return Status::Ok();
+  }
+
+  // A list of numbers; `expected` < 0 accepts any length up to kMaxBins + 1,
+  // otherwise `shape_message` is the error for a wrong shape.
+  Status Numbers(const YAML::Node& node, const YAML::Mark& mark, const std::string& field,
+                 int expected, const std::string& shape_message,
+                 std::vector<double>* out) const {
+    if (!node.IsSequence()) {
+      return Make(mark, field, shape_message + ", got " + Describe(node));
+    }
+    if ((expected >= 0 && node.size() != static_cast<size_t>(expected)) ||
+        node.size() > kMaxBins + 1) {
+      return Make(mark, field,
+                  shape_message + ", got " + std::to_string(node.size()) +
+                      (node.size() == 1 ? " item" : " items"));
+    }
+    out->assign(node.size(), 0.0);
+    for (size_t i = 0; i < node.size(); ++i) {
+      const YAML::Node& item = node[i];
+      MF_RETURN_IF_ERROR(Number(item, item.Mark().is_null() ? mark : item.Mark(),
+                                field + "[" + std::to_string(i) + "]", &(*out)[i]));
+    }
+    return Status::Ok();
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// ---- The loader ---------------------------------------------------------------
+
+class Loader {
+ public:
+  explicit Loader(const std::string& path) : r_(path) {}
+
+  Result<CrfModel> Load(const YAML::Node& root, std::string header) {
+    CrfModel model;
+    model.header_comment = std::move(header);
+    Reader::Map top;
+    MF_RETURN_IF_ERROR(r_.OpenMap(root, "", root.Mark(),
+                                  {"format", "version", "prior", "transition",
+                                   "lambda_transition", "lambda_obs", "likelihood"},
+                                  &top));
+    MF_RETURN_IF_ERROR(ReadHeaderKeys(top));
+    MF_RETURN_IF_ERROR(ReadPrior(top, &model));
+    MF_RETURN_IF_ERROR(ReadTransition(top, &model));
+    MF_RETURN_IF_ERROR(ReadLambdas(top, &model));
+    MF_RETURN_IF_ERROR(ReadLikelihoods(top, &model));
+    // Every constraint was checked above with its position; this is a last
+    // line of defence that the two sets of checks agree.
+    const Status status = model.Check();
+    if (!status.ok()) return Error{r_.path() + ": " + status.error().message};
+    return model;
+  }
+
+ private:
+  const YAML::Node& Value(const Reader::Map& map, const std::string& key) const {
+    return map.entries.at(key).value;
+  }
+
+  Status ReadHeaderKeys(const Reader::Map& top) const {
+    const YAML::Node& format = Value(top, "format");
+    if (!format.IsScalar() || format.Scalar() != kFormat) {
+      return r_.Make(top.MarkOf("format"), "format",
+                     std::string("must be '") + kFormat + "', got " + Describe(format));
+    }
+    double version = 0.0;
+    MF_RETURN_IF_ERROR(r_.Number(Value(top, "version"), top.MarkOf("version"), "version",
+                                 &version));
+    if (version != kVersion) {
+      return r_.Make(top.MarkOf("version"), "version",
+                     "unsupported version " + Fmt(version) + " (this build reads version " +
+                         std::to_string(kVersion) + ")");
+    }
+    return Status::Ok();
+  }
+
+  // Reports `violation` (if any) at the item `index` of the list `node`.
+  Status At(const YAML::Node& list, const YAML::Mark& list_mark, size_t index,
+            const std::string& field, const std::string& violation) const {
+    if (violation.empty()) return Status::Ok();
+    const YAML::Mark mark = list[index].Mark().is_null() ? list_mark : list[index].Mark();
+    return r_.Make(mark, field, violation);
+  }
+
+  Status ReadPrior(const Reader::Map& top, CrfModel* model) const {
+    const YAML::Node& node = Value(top, "prior");
+    const YAML::Mark mark = top.MarkOf("prior");
+    std::vector<double> prior;
+    MF_RETURN_IF_ERROR(r_.Numbers(node, mark, "prior", 2,
+                                  "must be a list of 2 numbers [non_frontier, frontier]", &prior));
+    for (size_t s = 0; s < 2; ++s) {
+      MF_RETURN_IF_ERROR(
+          At(node, mark, s, "prior[" + std::to_string(s) + "]", PositiveProbability(prior[s])));
+    }
+    const std::string sum = SumsToOne(prior[0] + prior[1]);
+    if (!sum.empty()) return r_.Make(mark, "prior", sum);
+    model->prior = {prior[0], prior[1]};
+    return Status::Ok();
+  }
+
+  Status ReadTransition(const Reader::Map& top, CrfModel* model) const {
+    const YAML::Node& node = Value(top, "transition");
+    const YAML::Mark mark = top.MarkOf("transition");
+    const std::string shape =
+        "must be a list of 2 rows [p(non_frontier|s), p(frontier|s)], one per previous state s";
+    if (!node.IsSequence()) return r_.Make(mark, "transition", shape + ", got " + Describe(node));
+    if (node.size() != 2) {
+      return r_.Make(mark, "transition", shape + ", got " + std::to_string(node.size()) +
+                                             (node.size() == 1 ? " row" : " rows"));
+    }
+    for (size_t from = 0; from < 2; ++from) {
+      const std::string field = "transition[" + std::to_string(from) + "]";
+      const YAML::Node& row = node[from];
+      const YAML::Mark row_mark = row.Mark().is_null() ? mark : row.Mark();
+      std::vector<double> values;
+      MF_RETURN_IF_ERROR(r_.Numbers(row, row_mark, field, 2,
+                                    "must be a list of 2 numbers [p(non_frontier|" +
+                                        std::string(kStateNames[from]) + "), p(frontier|" +
+                                        kStateNames[from] + ")]",
+                                    &values));
+      for (size_t to = 0; to < 2; ++to) {
+        MF_RETURN_IF_ERROR(At(row, row_mark, to, field + "[" + std::to_string(to) + "]",
+                              PositiveProbability(values[to])));
+        model->transition(from, to) = values[to];
+      }
+      const std::string sum = SumsToOne(values[0] + values[1]);
+      if (!sum.empty()) return r_.Make(row_mark, field, sum);
+    }
+    return Status::Ok();
+  }
+
+  Status ReadLambdas(const Reader::Map& top, CrfModel* model) const {
+    MF_RETURN_IF_ERROR(r_.Number(Value(top, "lambda_transition"), top.MarkOf("lambda_transition"),
+                                 "lambda_transition", &model->lambda_transition));
+    const std::string violation = Lambda(model->lambda_transition);
+    if (!violation.empty()) {
+      return r_.Make(top.MarkOf("lambda_transition"), "lambda_transition", violation);
+    }
+    const YAML::Node& node = Value(top, "lambda_obs");
+    const YAML::Mark mark = top.MarkOf("lambda_obs");
+    std::vector<double> lambdas;
+    MF_RETURN_IF_ERROR(r_.Numbers(node, mark, "lambda_obs", 2,
+                                  "must be a list of 2 numbers [floor_spread, flow_spread]",
+                                  &lambdas));
+    for (size_t k = 0; k < 2; ++k) {
+      MF_RETURN_IF_ERROR(
+          At(node, mark, k, "lambda_obs[" + std::to_string(k) + "]", Lambda(lambdas[k])));
+    }
+    model->lambda_obs = {lambdas[0], lambdas[1]};
+    return Status::Ok();
+  }
+
+  Status ReadLikelihoods(const Reader::Map& top, CrfModel* model) const {
+    Reader::Map likelihood;
+    MF_RETURN_IF_ERROR(r_.OpenMap(Value(top, "likelihood"), "likelihood",
+                                  top.MarkOf("likelihood"), {kFeatureNames[0], kFeatureNames[1]},
+                                  &likelihood));
+    for (int k = 0; k < kCrfFeatures; ++k) {
+      MF_RETURN_IF_ERROR(ReadHistogram(likelihood, k, &model->likelihood[k]));
+    }
+    return Status::Ok();
+  }
+
+  Status ReadHistogram(const Reader::Map& parent, int feature,
+                       CrfModel::Histogram* out) const {
+    const std::string name = kFeatureNames[feature];
+    Reader::Map map;
+    MF_RETURN_IF_ERROR(r_.OpenMap(parent.entries.at(name).value, parent.Field(name),
+                                  parent.MarkOf(name), {"edges", "log_density"}, &map));
+    const std::string edges_field = map.Field("edges");
+    const YAML::Node& edges_node = Value(map, "edges");
+    const YAML::Mark edges_mark = map.MarkOf("edges");
+    MF_RETURN_IF_ERROR(r_.Numbers(edges_node, edges_mark, edges_field, -1,
+                                  "must be a list of at least 2 increasing numbers (1 bin)",
+                                  &out->edges));
+    if (out->edges.size() < 2) {
+      return r_.Make(edges_mark, edges_field,
+                     "must be a list of at least 2 increasing numbers (1 bin), got " +
+                         std::to_string(out->edges.size()) +
+                         (out->edges.size() == 1 ? " item" : " items"));
+    }
+    for (size_t i = 1; i < out->edges.size(); ++i) {
+      MF_RETURN_IF_ERROR(At(edges_node, edges_mark, i, edges_field + "[" + std::to_string(i) + "]",
+                            EdgeAfter(out->edges[i - 1], out->edges[i])));
+    }
+    const int bins = out->bins();
+
+    Reader::Map density;
+    MF_RETURN_IF_ERROR(r_.OpenMap(Value(map, "log_density"), map.Field("log_density"),
+                                  map.MarkOf("log_density"), {kStateNames[0], kStateNames[1]},
+                                  &density));
+    for (int s = 0; s < kCrfStates; ++s) {
+      const std::string field = density.Field(kStateNames[s]);
+      const YAML::Node& node = Value(density, kStateNames[s]);
+      const YAML::Mark mark = density.MarkOf(kStateNames[s]);
+      MF_RETURN_IF_ERROR(r_.Numbers(
+          node, mark, field, bins,
+          "must be a list of " + std::to_string(bins) + " numbers (one per bin)",
+          &out->log_prob[s]));
+      const std::string violation = Normalised(Integral(out->edges, out->log_prob[s]));
+      if (!violation.empty()) return r_.Make(mark, field, violation);
+    }
+    return Status::Ok();
+  }
+
+  Reader r_;
+};
+
+// The leading "#" lines of the file, without "#" and one following space.
+std::string ReadHeader(const std::string& text) {
+  std::string header;
+  bool first = true;
+  size_t pos = 0;
+  while (pos < text.size() && text[pos] == '#') {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos + 1, end - pos - 1);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line[0] == ' ') line.erase(0, 1);
+    if (!first) header += '\n';
+    header += line;
+    first = false;
+    pos = end + 1;
+  }
+  return header;
+}
+
+void WriteList(std::ostringstream& out, const std::vector<double>& values) {
+  out << '[';
+  for (size_t i = 0; i < values.size(); ++i) out << (i ? ", " : "") << Exact(values[i]);
+  out << ']';
+}
+
+}  // namespace
+
+int CrfModel::Histogram::Bin(double x) const {
+  MF_CHECK(edges.size() >= 2);
+  // Interior edges e_1 .. e_{n-1}: the bin is the number of them <= x, so
+  // the end bins are open ended.
+  const auto first = edges.begin() + 1;
+  const auto last = edges.end() - 1;
+  return static_cast<int>(std::upper_bound(first, last, x) - first);
+}
+
+Status CrfModel::Check() const {
+  for (int s = 0; s < kCrfStates; ++s) {
+    const std::string violation = PositiveProbability(prior[s]);
+    if (!violation.empty()) return Error{"prior[" + std::to_string(s) + "]: " + violation};
+  }
+  if (const std::string v = SumsToOne(prior[0] + prior[1]); !v.empty()) {
+    return Error{"prior: " + v};
+  }
+  for (int from = 0; from < kCrfStates; ++from) {
+    const std::string row = "transition[" + std::to_string(from) + "]";
+    for (int to = 0; to < kCrfStates; ++to) {
+      const std::string v = PositiveProbability(transition(from, to));
+      if (!v.empty()) return Error{row + "[" + std::to_string(to) + "]: " + v};
+    }
+    if (const std::string v = SumsToOne(transition(from, 0) + transition(from, 1)); !v.empty()) {
+      return Error{row + ": " + v};
+    }
+  }
+  if (const std::string v = Lambda(lambda_transition); !v.empty()) {
+    return Error{"lambda_transition: " + v};
+  }
+  for (int k = 0; k < kCrfFeatures; ++k) {
+    if (const std::string v = Lambda(lambda_obs[k]); !v.empty()) {
+      return Error{"lambda_obs[" + std::to_string(k) + "]: " + v};
+    }
+  }
+  for (int k = 0; k < kCrfFeatures; ++k) {
+    const Histogram& h = likelihood[k];
+    const std::string path = HistogramPath(k);
+    if (h.edges.size() < 2) {
+      return Error{path + ".edges: must be a list of at least 2 increasing numbers (1 bin), got " +
+                   std::to_string(h.edges.size()) + (h.edges.size() == 1 ? " item" : " items")};
+    }
+    if (const std::string v = Finite(h.edges[0]); !v.empty()) {
+      return Error{path + ".edges[0]: " + v};
+    }
+    for (size_t i = 1; i < h.edges.size(); ++i) {
+      if (const std::string v = EdgeAfter(h.edges[i - 1], h.edges[i]); !v.empty()) {
+        return Error{path + ".edges[" + std::to_string(i) + "]: " + v};
+      }
+    }
+    for (int s = 0; s < kCrfStates; ++s) {
+      const std::string field = path + ".log_density." + kStateNames[s];
+      if (const std::string v = BinCount(h.log_prob[s].size(), h.bins()); !v.empty()) {
+        return Error{field + ": " + v};
+      }
+      for (size_t i = 0; i < h.log_prob[s].size(); ++i) {
+        if (const std::string v = Finite(h.log_prob[s][i]); !v.empty()) {
+          return Error{field + "[" + std::to_string(i) + "]: " + v};
+        }
+      }
+      if (const std::string v = Normalised(Integral(h.edges, h.log_prob[s])); !v.empty()) {
+        return Error{field + ": " + v};
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+Result<CrfModel> LoadCrfModelFromString(const std::string& yaml, const std::string& path) {
+  if (yaml.size() > kMaxFileBytes) {
+    return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
+                 std::to_string(kMaxFileBytes) + ")"};
+  }
+  Reader reader(path);
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(yaml);
+  } catch (const YAML::DeepRecursion& e) {
+    return reader.Make(e.mark, "", "YAML syntax error: nested too deeply");
+  } catch (const YAML::Exception& e) {
+    return reader.Make(e.mark, "", "YAML syntax error: " + e.msg);
+  } catch (const std::exception& e) {
+    return Error{path + ": YAML syntax error: " + e.what()};
+  }
+  if (documents.empty() || documents[0].IsNull()) {
+    return Error{path + ": empty document (expected a CRF model map with format, version, prior, "
+                        "transition, lambda_transition, lambda_obs, likelihood)"};
+  }
+  if (documents.size() > 1) {
+    return reader.Make(documents[1].Mark(), "",
+                       "more than one YAML document (a model file holds exactly one)");
+  }
+  try {
+    return Loader(path).Load(documents[0], ReadHeader(yaml));
+  } catch (const std::exception& e) {
+    // The reader never converts through throwing yaml-cpp calls; this is a
+    // last line of defence so that a malformed file can never crash.
+    return Error{path + ": cannot read the CRF model: " + e.what()};
+  }
+}
+
+Result<CrfModel> LoadCrfModel(const std::string& path) {
+  Result<std::string> text = ReadFile(path);
+  if (!text.ok()) return text.error();
+  return LoadCrfModelFromString(*text, path);
+}
+
+std::string CrfModelToString(const CrfModel& model) {
+  const Status status = model.Check();
+  MF_CHECK(status.ok());
+  std::ostringstream out;
+  if (!model.header_comment.empty()) {
+    std::string line;
+    size_t pos = 0;
+    // One "#" line per '\n'-separated piece, empty pieces included, exactly
+    // what ReadHeader gives back.
+    while (pos <= model.header_comment.size()) {
+      size_t end = model.header_comment.find('\n', pos);
+      if (end == std::string::npos) end = model.header_comment.size();
+      line = model.header_comment.substr(pos, end - pos);
+      out << (line.empty() ? "#" : "# " + line) << '\n';
+      pos = end + 1;
+    }
+    out << '\n';
+  }
+  out << "format: " << kFormat << '\n';
+  out << "version: " << kVersion << '\n';
+  out << "# states: 0 = non_frontier, 1 = frontier\n";
+  out << "prior: ";
+  WriteList(out, {model.prior[0], model.prior[1]});
+  out << '\n';
+  out << "# p(s_t | s_{t-1}): one row per previous state s_{t-1}, columns s_t\n";
+  out << "transition:\n";
+  for (int from = 0; from < kCrfStates; ++from) {
+    out << "  - ";
+    WriteList(out, {model.transition(from, 0), model.transition(from, 1)});
+    out << "  # from " << kStateNames[from] << '\n';
+  }
+  out << "lambda_transition: " << Exact(model.lambda_transition) << '\n';
+  out << "# [floor_spread z1, flow_spread z2]\n";
+  out << "lambda_obs: ";
+  WriteList(out, {model.lambda_obs[0], model.lambda_obs[1]});
+  out << '\n';
+  out << "# log p(x_k | s) as log densities on the bins [e_i, e_{i+1}); the end bins\n"
+         "# are open ended\n";
+  out << "likelihood:\n";
+  for (int k = 0; k < kCrfFeatures; ++k) {
+    const CrfModel::Histogram& h = model.likelihood[k];
+    out << "  " << kFeatureNames[k] << ":\n";
+    out << "    edges: ";
+    WriteList(out, h.edges);
+    out << "\n    log_density:\n";
+    for (int s = 0; s < kCrfStates; ++s) {
+      out << "      " << kStateNames[s] << ": ";
+      WriteList(out, h.log_prob[s]);
+      out << '\n';
+    }
+  }
+  return out.str();
+}
+
+Status SaveCrfModel(const CrfModel& model, const std::string& path) {
+  const Status status = model.Check();
+  if (!status.ok()) {
+    return Error{"cannot save the CRF model to " + path + ": " + status.error().message};
+  }
+  return WriteFileAtomic(path, CrfModelToString(model));
+}
+
+CrfModel DefaultUntrainedModel() {
+  CrfModel model;
+  model.prior = {0.5, 0.5};
+  model.transition << 0.9, 0.1, 0.1, 0.9;
+  model.lambda_transition = 1.0;
+  model.lambda_obs = {1.0, 1.0};
+  const double half_range[2] = {0.5, 5.0};
+  constexpr int kBins = 20;
+  for (int k = 0; k < kCrfFeatures; ++k) {
+    CrfModel::Histogram& h = model.likelihood[k];
+    h.edges.resize(kBins + 1);
+    for (int i = 0; i <= kBins; ++i) {
+      h.edges[i] = half_range[k] * (2 * i - kBins) / kBins;  // exactly symmetric
+    }
+    for (int s = 0; s < kCrfStates; ++s) {
+      h.log_prob[s].assign(kBins, -std::log(2.0 * half_range[k]));
+    }
+  }
+  model.header_comment =
+      "UNTRAINED default CRF model (DefaultUntrainedModel): uniform likelihoods, for tests and\n"
+      "bootstrapping only. Train a real one with `monofrontier train`.";
+  return model;
+}
+
+}  // namespace monofrontier::detector

@@ -1,0 +1,196 @@
+#include "detector/detector.h"
+
+#include <chrono>
+
+#include <opencv2/imgproc.hpp>
+
+#include "detector/crf.h"
+
+namespace monofrontier::detector {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <typename T>
+std::unique_ptr<T> Own(Result<T>&& r) {
+  return std::make_unique<T>(std::move(r).value());
+}
+
+}  // namespace
+
+// Per-track state the facade keeps while the track lives.
+struct Detector::Live {
+  int id = 0;
+  CrfFilter filter;
+  TrackHistory history;
+  explicit Live(const CrfModel& model) : filter(model) {}
+};
+
+Status DetectorOptions::Check() const {
+  MF_RETURN_IF_ERROR(lines.Check());
+  MF_RETURN_IF_ERROR(flow.Check());
+  MF_RETURN_IF_ERROR(tracker.Check());
+  MF_RETURN_IF_ERROR(floor.Check());
+  MF_RETURN_IF_ERROR(observations.Check());
+  if (!(frontier_threshold > 0.0 && frontier_threshold < 1.0)) {
+    return Error{"detector frontier_threshold: must be within (0, 1), got " +
+                 std::to_string(frontier_threshold)};
+  }
+  if (min_track_frames < 1) return Error{"detector min_track_frames: must be >= 1"};
+  return Status::Ok();
+}
+
+Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& options,
+                                                   const CrfModel& model,
+                                                   const CameraIntrinsics& intrinsics,
+                                                   const CameraMount& mount) {
+  MF_RETURN_IF_ERROR(options.Check());
+  MF_RETURN_IF_ERROR(model.Check());
+  MF_RETURN_IF_ERROR(intrinsics.Check());
+  MF_RETURN_IF_ERROR(mount.Check());
+  std::unique_ptr<Detector> d(new Detector());
+  d->options_ = options;
+  d->model_ = model;
+  d->intrinsics_ = intrinsics;
+  d->mount_ = mount;
+  auto lines = VerticalLineDetector::Create(options.lines);
+  if (!lines.ok()) return lines.error();
+  d->lines_ = Own(std::move(lines));
+  auto flow = FlowEstimator::Create(options.flow);
+  if (!flow.ok()) return flow.error();
+  d->flow_ = Own(std::move(flow));
+  d->tracker_ = std::make_unique<LineTracker>(options.tracker);
+  auto floor = FloorSegmenter::Create(options.floor, intrinsics, mount);
+  if (!floor.ok()) return floor.error();
+  d->floor_ = Own(std::move(floor));
+  auto extractor = ObservationExtractor::Create(options.observations);
+  if (!extractor.ok()) return extractor.error();
+  d->observations_ = std::make_unique<ObservationSequence>(*extractor);
+  return d;
+}
+
+Detector::~Detector() = default;
+
+Status Detector::SetOracleFloorMask(const cv::Mat& mask) { return floor_->SetOracleMask(mask); }
+
+const cv::Mat& Detector::FloorProbability() const { return floor_->FloorProbability(); }
+
+Result<FrameResult> Detector::Process(const cv::Mat& image, const Eigen::Isometry3d& world_from_camera,
+                                      double timestamp) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (image.empty() || image.cols != intrinsics_.width || image.rows != intrinsics_.height) {
+    return Error{"detector: image is " + std::to_string(image.cols) + "x" +
+                 std::to_string(image.rows) + ", the calibration says " +
+                 std::to_string(intrinsics_.width) + "x" + std::to_string(intrinsics_.height)};
+  }
+  if (image.type() != CV_8UC3 && image.type() != CV_8UC1) {
+    return Error{"detector: images must be 8-bit BGR or grey"};
+  }
+  if (frame_ > 0 && !(timestamp > last_timestamp_)) {
+    return Error{"detector: timestamp " + std::to_string(timestamp) +
+                 " is not after the previous frame's " + std::to_string(last_timestamp_)};
+  }
+  if (!world_from_camera.matrix().allFinite()) return Error{"detector: odometry pose is not finite"};
+  cv::Mat bgr = image;
+  if (image.type() == CV_8UC1) {
+    cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+    image.copyTo(gray_);
+  } else {
+    cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
+  }
+
+  FrameResult result;
+  result.frame = frame_;
+  result.timestamp = timestamp;
+
+  auto t0 = std::chrono::steady_clock::now();
+  MF_RETURN_IF_ERROR(floor_->Update(bgr, gray_, world_from_camera));
+  result.times.floor = MsSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  // World up in the camera frame: the vertical vanishing direction.
+  const Eigen::Vector3d vertical = world_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const std::vector<LineSegment> detections =
+      lines_->Detect(gray_, vertical, intrinsics_, floor_->FloorProbability());
+  result.times.lines = MsSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  MF_RETURN_IF_ERROR(tracker_->Update(frame_, prev_gray_, gray_, detections, flow_.get()));
+  result.times.tracking = MsSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  const std::vector<Track>& tracks = tracker_->tracks();
+  const std::vector<Observation> zs =
+      observations_->Update(tracks, floor_->PreviousFloorProbability(), floor_->FloorProbability(),
+                            floor_->LastHomography());
+  result.times.observations = MsSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  // Tracks that died this frame end (smoothed); alive ones step their filter.
+  for (const Track& dead : tracker_->TakeDead()) {
+    for (auto it = live_.begin(); it != live_.end(); ++it) {
+      if ((*it)->id != dead.id) continue;
+      TrackHistory h = End(it->get());
+      if (static_cast<int>(h.frames.size()) >= options_.min_track_frames) {
+        result.ended.push_back(std::move(h));
+      }
+      live_.erase(it);
+      break;
+    }
+  }
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const Track& t = tracks[i];
+    Live* live = nullptr;
+    for (auto& l : live_) {
+      if (l->id == t.id) live = l.get();
+    }
+    if (live == nullptr) {
+      live_.push_back(std::make_unique<Live>(model_));
+      live = live_.back().get();
+      live->id = t.id;
+      live->history.id = t.id;
+    }
+    const double p = live->filter.Step(zs[i]);
+    live->history.frames.push_back(frame_);
+    live->history.lines.push_back(t.line);
+    live->history.observations.push_back(zs[i]);
+    live->history.p_filtered.push_back(p);
+    TrackState state;
+    state.id = t.id;
+    state.line = t.line;
+    state.observation = zs[i];
+    state.p_frontier = p;
+    state.frontier = p >= options_.frontier_threshold;
+    state.age = t.age;
+    state.detected = t.missed == 0;
+    result.tracks.push_back(state);
+  }
+  result.times.crf = MsSince(t0);
+
+  std::swap(prev_gray_, gray_);
+  prev_pose_ = world_from_camera;
+  last_timestamp_ = timestamp;
+  ++frame_;
+  result.times.total = MsSince(t_start);
+  return result;
+}
+
+TrackHistory Detector::End(Live* live) {
+  TrackHistory h = std::move(live->history);
+  h.p_smoothed = SmoothMarginals(model_, h.observations);
+  return h;
+}
+
+std::vector<TrackHistory> Detector::Finish() {
+  std::vector<TrackHistory> out;
+  for (auto& l : live_) {
+    TrackHistory h = End(l.get());
+    if (static_cast<int>(h.frames.size()) >= options_.min_track_frames) out.push_back(std::move(h));
+  }
+  live_.clear();
+  return out;
+}
+
+}  // namespace monofrontier::detector

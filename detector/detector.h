@@ -1,0 +1,117 @@
+#pragma once
+
+// The frontier detector facade (DESIGN §2): feed frames one by one with the
+// odometry pose of the camera; get the tracked vertical lines with their
+// observations, filtered P(frontier) and label. Tracks that end are
+// returned with their smoothed probabilities, so memory stays flat over an
+// endless stream; Finish() ends the remaining tracks.
+//
+// Inputs only: images, odometry (world_from_camera, world z up), the camera
+// intrinsics and mount. No OpenGL, no ground truth.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "core/camera.h"
+#include "core/status.h"
+#include "detector/crf_model.h"
+#include "detector/floor_segmentation.h"
+#include "detector/flow.h"
+#include "detector/observations.h"
+#include "detector/tracker.h"
+#include "detector/types.h"
+#include "detector/vertical_lines.h"
+
+namespace monofrontier::detector {
+
+struct DetectorOptions {
+  VerticalLineOptions lines;            // stage 1
+  FlowOptions flow;                     // stage 2 flow (DIS by default)
+  TrackerOptions tracker;               // stage 2 association
+  FloorSegmentationOptions floor;       // stage 3
+  ObservationOptions observations;      // stage 4
+  double frontier_threshold = 0.5;      // label = P(frontier) >= this; (0, 1)
+  int min_track_frames = 3;             // tracks shorter than this are not reported as ended
+
+  Status Check() const;  // checks every nested options struct too
+};
+
+// One track at one frame.
+struct TrackState {
+  int id = 0;
+  LineSegment line;
+  Observation observation;
+  double p_frontier = 0.5;    // filtered P(s_t = frontier | z_1..t)
+  bool frontier = false;      // p_frontier >= threshold
+  int age = 0;                // frames since birth
+  bool detected = false;      // a line detection was associated this frame
+};
+
+// A whole track, reported when it ends (or at Finish()).
+struct TrackHistory {
+  int id = 0;
+  std::vector<int> frames;
+  std::vector<LineSegment> lines;
+  std::vector<Observation> observations;
+  std::vector<double> p_filtered;
+  std::vector<double> p_smoothed;  // P(s_t = frontier | z_1..T), forward-backward
+};
+
+struct StageTimes {  // milliseconds, this frame
+  double lines = 0, floor = 0, tracking = 0, observations = 0, crf = 0, total = 0;
+};
+
+struct FrameResult {
+  int frame = 0;
+  double timestamp = 0.0;
+  std::vector<TrackState> tracks;      // alive tracks
+  std::vector<TrackHistory> ended;     // tracks that ended at this frame
+  StageTimes times;
+};
+
+class Detector {
+ public:
+  static Result<std::unique_ptr<Detector>> Create(const DetectorOptions& options,
+                                                  const CrfModel& model,
+                                                  const CameraIntrinsics& intrinsics,
+                                                  const CameraMount& mount);
+  // `image`: CV_8UC3 BGR (or CV_8UC1) of the calibrated size. Timestamps
+  // must increase.
+  Result<FrameResult> Process(const cv::Mat& image, const Eigen::Isometry3d& world_from_camera,
+                              double timestamp);
+  ~Detector();
+  // Ends every remaining track and returns their smoothed histories.
+  std::vector<TrackHistory> Finish();
+
+  // Ablation only (FloorSegmentationOptions::oracle_mode): the floor mask of
+  // the next Process() call.
+  Status SetOracleFloorMask(const cv::Mat& mask);
+  const cv::Mat& FloorProbability() const;
+  const DetectorOptions& options() const { return options_; }
+
+ private:
+  Detector() = default;
+  struct Live;
+  TrackHistory End(Live* live);
+
+  DetectorOptions options_;
+  CrfModel model_;
+  CameraIntrinsics intrinsics_;
+  CameraMount mount_;
+  std::unique_ptr<VerticalLineDetector> lines_;
+  std::unique_ptr<FlowEstimator> flow_;
+  std::unique_ptr<LineTracker> tracker_;
+  std::unique_ptr<FloorSegmenter> floor_;
+  std::unique_ptr<ObservationSequence> observations_;
+  std::vector<std::unique_ptr<Live>> live_;
+  cv::Mat prev_gray_, gray_;
+  Eigen::Isometry3d prev_pose_ = Eigen::Isometry3d::Identity();
+  int frame_ = 0;
+  double last_timestamp_ = 0.0;
+};
+
+}  // namespace monofrontier::detector

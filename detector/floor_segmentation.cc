@@ -1,0 +1,622 @@
+#include "detector/floor_segmentation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "detector/ground_homography.h"
+
+namespace monofrontier::detector {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+float Logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+cv::Matx33d ToCv(const Eigen::Matrix3d& m) {
+  cv::Matx33d out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out(r, c) = m(r, c);
+  return out;
+}
+
+template <typename T>
+std::string Field(const char* name, const char* what, T got) {
+  std::ostringstream s;
+  s << "floor_segmentation." << name << ": must be " << what << ", got " << got;
+  return s.str();
+}
+
+int Find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+}  // namespace
+
+Status FloorSegmentationOptions::Check() const {
+  auto in_open01 = [](double v) { return v > 0.0 && v < 1.0; };
+  if (!(working_scale > 0.0 && working_scale <= 1.0))
+    return Error{Field("working_scale", "within (0, 1]", working_scale)};
+  if (max_seeds < 1) return Error{Field("max_seeds", ">= 1", max_seeds)};
+  if (!in_open01(seed_quality)) return Error{Field("seed_quality", "within (0, 1)", seed_quality)};
+  if (!(seed_min_distance >= 1.0))
+    return Error{Field("seed_min_distance", ">= 1 pixel", seed_min_distance)};
+  if (lk_window < 3 || lk_window % 2 == 0)
+    return Error{Field("lk_window", "an odd number >= 3", lk_window)};
+  if (lk_levels < 0 || lk_levels > 5) return Error{Field("lk_levels", "within 0..5", lk_levels)};
+  if (!(forward_backward_px > 0.0))
+    return Error{Field("forward_backward_px", "> 0 pixels", forward_backward_px)};
+  if (!(seed_residual_px > 0.0))
+    return Error{Field("seed_residual_px", "> 0 pixels", seed_residual_px)};
+  if (!(nonfloor_residual_px >= seed_residual_px))
+    return Error{Field("nonfloor_residual_px", ">= seed_residual_px", nonfloor_residual_px)};
+  if (!(min_parallax_px >= 0.0))
+    return Error{Field("min_parallax_px", ">= 0 pixels", min_parallax_px)};
+  if (!(horizon_margin_px >= 0.0))
+    return Error{Field("horizon_margin_px", ">= 0 pixels", horizon_margin_px)};
+  if (!(felzenszwalb_sigma >= 0.0 && felzenszwalb_sigma <= 10.0))
+    return Error{Field("felzenszwalb_sigma", "within [0, 10] pixels", felzenszwalb_sigma)};
+  if (!(felzenszwalb_k > 0.0)) return Error{Field("felzenszwalb_k", "> 0", felzenszwalb_k)};
+  if (felzenszwalb_min_size < 1)
+    return Error{Field("felzenszwalb_min_size", ">= 1 pixel", felzenszwalb_min_size)};
+  if (!(seed_hit_log_odds >= 0.0))
+    return Error{Field("seed_hit_log_odds", ">= 0", seed_hit_log_odds)};
+  if (!(seed_miss_log_odds >= 0.0))
+    return Error{Field("seed_miss_log_odds", ">= 0", seed_miss_log_odds)};
+  if (seed_radius < 0 || seed_radius > 10)
+    return Error{Field("seed_radius", "within 0..10 pixels", seed_radius)};
+  if (!(segment_support_log_odds >= 0.0))
+    return Error{Field("segment_support_log_odds", ">= 0", segment_support_log_odds)};
+  if (appearance_bins < 2 || appearance_bins > 32)
+    return Error{Field("appearance_bins", "within 2..32", appearance_bins)};
+  if (!(appearance_forgetting > 0.0 && appearance_forgetting <= 1.0))
+    return Error{Field("appearance_forgetting", "within (0, 1]", appearance_forgetting)};
+  if (!(appearance_log_odds >= 0.0))
+    return Error{Field("appearance_log_odds", ">= 0", appearance_log_odds)};
+  if (!(appearance_llr_scale > 0.0))
+    return Error{Field("appearance_llr_scale", "> 0", appearance_llr_scale)};
+  if (!(appearance_prior_samples > 0.0))
+    return Error{Field("appearance_prior_samples", "> 0", appearance_prior_samples)};
+  if (!(min_update_translation >= 0.0))
+    return Error{Field("min_update_translation", ">= 0 metres", min_update_translation)};
+  if (!(min_update_rotation >= 0.0))
+    return Error{Field("min_update_rotation", ">= 0 radians", min_update_rotation)};
+  if (!(retention > 0.0 && retention <= 1.0))
+    return Error{Field("retention", "within (0, 1]", retention)};
+  if (!(max_log_odds > 0.0 && std::isfinite(max_log_odds)))
+    return Error{Field("max_log_odds", "> 0 and finite", max_log_odds)};
+  if (!in_open01(prior_below_horizon))
+    return Error{Field("prior_below_horizon", "within (0, 1)", prior_below_horizon)};
+  if (!in_open01(prior_above_horizon))
+    return Error{Field("prior_above_horizon", "within (0, 1)", prior_above_horizon)};
+  return Status::Ok();
+}
+
+FloorSegmenter::FloorSegmenter(const FloorSegmentationOptions& options,
+                               const CameraIntrinsics& intrinsics, const CameraMount& mount)
+    : options_(options), intrinsics_(intrinsics), mount_(mount) {
+  small_size_.width = std::max(1, static_cast<int>(std::lround(intrinsics.width * options.working_scale)));
+  small_size_.height =
+      std::max(1, static_cast<int>(std::lround(intrinsics.height * options.working_scale)));
+  scale_x_ = static_cast<double>(small_size_.width) / intrinsics.width;
+  scale_y_ = static_cast<double>(small_size_.height) / intrinsics.height;
+  scale_ = 0.5 * (scale_x_ + scale_y_);
+  ComputePrior(WorldFromCamera(Pose2{}, mount), &prior_, &below_, &horizon_);
+  log_odds_ = prior_.clone();
+  PublishProbability();
+  prob_prev_ = prob_cur_.clone();
+}
+
+Result<FloorSegmenter> FloorSegmenter::Create(const FloorSegmentationOptions& options,
+                                              const CameraIntrinsics& intrinsics,
+                                              const CameraMount& mount) {
+  MF_RETURN_IF_ERROR(options.Check());
+  MF_RETURN_IF_ERROR(intrinsics.Check());
+  MF_RETURN_IF_ERROR(mount.Check());
+  if (!intrinsics.distortion.IsZero()) {
+    std::fprintf(stderr,
+                 "warning: FloorSegmenter: the camera has lens distortion; the ground "
+                 "homography assumes undistorted images (undistort the frames first)\n");
+  }
+  return FloorSegmenter(options, intrinsics, mount);
+}
+
+void FloorSegmenter::ComputePrior(const Eigen::Isometry3d& world_from_camera, cv::Mat* prior,
+                                  cv::Mat* below, Eigen::Vector3d* horizon) const {
+  // nᵀ K⁻¹ (u, v, 1) > 0 <=> the pixel's ray meets the floor; normalised so
+  // that a u + b v + c is the signed distance to the horizon in full pixels.
+  const PlaneInCamera plane = FloorPlaneInCamera(world_from_camera);
+  const Eigen::Vector3d n = plane.normal;
+  const CameraIntrinsics& k = intrinsics_;
+  Eigen::Vector3d h(n.x() / k.fx, n.y() / k.fy,
+                    n.z() - n.x() * k.cx / k.fx - n.y() * k.cy / k.fy);
+  const double norm = h.head<2>().norm();
+  if (norm > 1e-12) {
+    h /= norm;
+  } else {
+    h = Eigen::Vector3d(0.0, 0.0, h.z() > 0.0 ? 1e6 : -1e6);
+  }
+  *horizon = h;
+  prior->create(small_size_, CV_32FC1);
+  below->create(small_size_, CV_8UC1);
+  const float l_below = Logit(options_.prior_below_horizon);
+  const float l_above = Logit(options_.prior_above_horizon);
+  for (int y = 0; y < small_size_.height; ++y) {
+    float* p = prior->ptr<float>(y);
+    uchar* b = below->ptr<uchar>(y);
+    const double v = (y + 0.5) / scale_y_ - 0.5;
+    for (int x = 0; x < small_size_.width; ++x) {
+      const double u = (x + 0.5) / scale_x_ - 0.5;
+      const bool is_below = h.x() * u + h.y() * v + h.z() > 0.0;
+      p[x] = is_below ? l_below : l_above;
+      b[x] = is_below ? 255 : 0;
+    }
+  }
+}
+
+Status FloorSegmenter::SetOracleMask(const cv::Mat& mask) {
+  if (!options_.oracle_mode) {
+    return Error{
+        "FloorSegmenter::SetOracleMask: only allowed with "
+        "FloorSegmentationOptions::oracle_mode = true (an ablation mode); the detector must "
+        "segment the floor from images and odometry"};
+  }
+  if (mask.type() != CV_8UC1 || mask.cols != intrinsics_.width ||
+      mask.rows != intrinsics_.height) {
+    std::ostringstream s;
+    s << "FloorSegmenter::SetOracleMask: the mask must be CV_8UC1 of " << intrinsics_.width
+      << "x" << intrinsics_.height << " pixels, got type " << mask.type() << " of " << mask.cols
+      << "x" << mask.rows;
+    return Error{s.str()};
+  }
+  oracle_mask_ = mask.clone();
+  return Status::Ok();
+}
+
+Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
+                              const Eigen::Isometry3d& world_from_camera) {
+  const auto start = std::chrono::steady_clock::now();
+  const int w = intrinsics_.width, h = intrinsics_.height;
+  if ((bgr.type() != CV_8UC3 && bgr.type() != CV_8UC1) || bgr.cols != w || bgr.rows != h) {
+    std::ostringstream s;
+    s << "FloorSegmenter::Update: the image must be CV_8UC3 or CV_8UC1 of " << w << "x" << h
+      << " pixels (the calibration's size), got type " << bgr.type() << " of " << bgr.cols << "x"
+      << bgr.rows;
+    return Error{s.str()};
+  }
+  if (!gray.empty() && (gray.type() != CV_8UC1 || gray.cols != w || gray.rows != h)) {
+    std::ostringstream s;
+    s << "FloorSegmenter::Update: the gray image must be empty or CV_8UC1 of " << w << "x" << h
+      << " pixels, got type " << gray.type() << " of " << gray.cols << "x" << gray.rows;
+    return Error{s.str()};
+  }
+  const PlaneInCamera plane = FloorPlaneInCamera(world_from_camera);
+  if (!(plane.distance > 0.0) || !world_from_camera.matrix().allFinite()) {
+    std::ostringstream s;
+    s << "FloorSegmenter::Update: the odometry puts the camera at z = " << plane.distance
+      << " m, on or below the floor; world_from_camera must have world z up and the floor at "
+         "z = 0";
+    return Error{s.str()};
+  }
+  if (!warned_height_ && std::abs(plane.distance - mount_.height) > 0.05) {
+    warned_height_ = true;
+    std::fprintf(stderr,
+                 "warning: FloorSegmenter::Update: the camera is %.3f m above the floor but "
+                 "the mount says %.3f m; pass world_from_camera (not the base pose)\n",
+                 plane.distance, mount_.height);
+  }
+
+  const Eigen::Matrix3d H =
+      has_previous_ ? GroundHomographyFromPoses(intrinsics_, previous_pose_, world_from_camera)
+                    : Eigen::Matrix3d::Identity();
+
+  if (options_.oracle_mode) {
+    if (oracle_mask_.empty()) {
+      return Error{
+          "FloorSegmenter::Update: oracle mode needs a mask: call SetOracleMask() first"};
+    }
+    homography_ = H;
+    std::swap(prob_prev_, prob_cur_);
+    prob_cur_.create(h, w, CV_32FC1);
+    prob_cur_.setTo(0.02f);
+    prob_cur_.setTo(0.98f, oracle_mask_ >= 128);
+    previous_pose_ = world_from_camera;
+    has_previous_ = true;
+    stats_ = Stats{};
+    return Status::Ok();
+  }
+
+  std::chrono::steady_clock::time_point PC, PD, PE, PF;
+  auto PA = std::chrono::steady_clock::now();
+  cv::Mat small_color, small_gray;
+  cv::resize(bgr, small_color, small_size_, 0, 0, cv::INTER_AREA);
+  if (!gray.empty()) {
+    cv::resize(gray, small_gray, small_size_, 0, 0, cv::INTER_AREA);
+  } else if (small_color.channels() == 3) {
+    cv::cvtColor(small_color, small_gray, cv::COLOR_BGR2GRAY);
+  } else {
+    small_gray = small_color;
+  }
+
+  auto PB = std::chrono::steady_clock::now();
+  cv::Mat prior_cur, below_cur;
+  Eigen::Vector3d horizon_cur;
+  ComputePrior(world_from_camera, &prior_cur, &below_cur, &horizon_cur);
+  stats_ = Stats{};
+
+  // Update against the reference frame (the last frame that was updated) only
+  // once the camera has moved: a stationary camera brings no new evidence,
+  // and repeating a frame must not count its appearance twice.
+  const Eigen::Isometry3d cur_from_ref = world_from_camera.inverse() * reference_pose_;
+  const bool moved =
+      cur_from_ref.translation().norm() >= options_.min_update_translation ||
+      Eigen::AngleAxisd(cur_from_ref.linear()).angle() >= options_.min_update_rotation;
+  if (!has_reference_) {
+    log_odds_ = prior_cur.clone();
+  } else if (moved) {
+    stats_.updated = true;
+    const Eigen::Matrix3d H_ref =
+        GroundHomographyFromPoses(intrinsics_, reference_pose_, world_from_camera);
+    const Eigen::Matrix3d Hs = ScaleHomography(H_ref, scale_x_, scale_y_);
+    const Eigen::Matrix3d Hinf =
+        ScaleHomography(InfiniteHomography(intrinsics_, cur_from_ref), scale_x_, scale_y_);
+
+  PC = std::chrono::steady_clock::now();
+    // Prediction: warp the deviation from the prior (entering pixels: prior).
+    cv::Mat deviation = log_odds_ - prior_;
+    cv::Mat warped;
+    cv::warpPerspective(deviation, warped, ToCv(Hs), small_size_, cv::INTER_LINEAR,
+                        cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::scaleAdd(warped, options_.retention, prior_cur, log_odds_);
+
+  PD = std::chrono::steady_clock::now();
+    // Seeds: corners below the previous horizon, tracked into this frame.
+    const auto seeds_start = std::chrono::steady_clock::now();
+    cv::Mat seed_mask(small_size_, CV_8UC1);
+    const double margin = options_.horizon_margin_px;
+    for (int y = 0; y < small_size_.height; ++y) {
+      uchar* m = seed_mask.ptr<uchar>(y);
+      const double v = (y + 0.5) / scale_y_ - 0.5;
+      for (int x = 0; x < small_size_.width; ++x) {
+        const double u = (x + 0.5) / scale_x_ - 0.5;
+        m[x] = horizon_.x() * u + horizon_.y() * v + horizon_.z() > margin ? 255 : 0;
+      }
+    }
+    std::vector<cv::Point2f> corners, tracked, back;
+    cv::goodFeaturesToTrack(reference_gray_small_, corners, options_.max_seeds,
+                            options_.seed_quality, options_.seed_min_distance, seed_mask, 3);
+    std::vector<cv::Point2f> floor_seeds, nonfloor_points;
+    if (!corners.empty()) {
+      std::vector<uchar> status, status_back;
+      std::vector<float> error;
+      const cv::Size window(options_.lk_window, options_.lk_window);
+      const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.03);
+      // Initialise the tracks at the ground prediction (most seeds are floor).
+      tracked.resize(corners.size());
+      for (size_t i = 0; i < corners.size(); ++i) {
+        Eigen::Vector2d q;
+        const Eigen::Vector2d p(corners[i].x, corners[i].y);
+        tracked[i] = ApplyHomography(Hs, p, &q) ? cv::Point2f(q.x(), q.y()) : corners[i];
+      }
+      cv::calcOpticalFlowPyrLK(reference_gray_small_, small_gray, corners, tracked, status, error,
+                               window, options_.lk_levels, criteria,
+                               cv::OPTFLOW_USE_INITIAL_FLOW);
+      back = corners;
+      cv::calcOpticalFlowPyrLK(small_gray, reference_gray_small_, tracked, back, status_back,
+                               error, window, options_.lk_levels, criteria,
+                               cv::OPTFLOW_USE_INITIAL_FLOW);
+      const double fb_limit = options_.forward_backward_px * scale_;
+      const double min_parallax = options_.min_parallax_px * scale_;
+      const double seed_limit = options_.seed_residual_px * scale_;
+      const double nonfloor_limit = options_.nonfloor_residual_px * scale_;
+      for (size_t i = 0; i < corners.size(); ++i) {
+        if (!status[i] || !status_back[i]) continue;
+        const cv::Point2f t = tracked[i];
+        if (!(t.x >= 0 && t.y >= 0 && t.x <= small_size_.width - 1 &&
+              t.y <= small_size_.height - 1))
+          continue;
+        if (cv::norm(back[i] - corners[i]) > fb_limit) continue;
+        ++stats_.tracked_points;
+        const Eigen::Vector2d p(corners[i].x, corners[i].y);
+        Eigen::Vector2d on_floor, at_infinity;
+        if (!ApplyHomography(Hs, p, &on_floor) || !ApplyHomography(Hinf, p, &at_infinity)) continue;
+        if ((on_floor - at_infinity).norm() < min_parallax) continue;
+        const double residual = (Eigen::Vector2d(t.x, t.y) - on_floor).norm();
+        if (residual <= seed_limit) {
+          if (below_cur.at<uchar>(cvRound(t.y), cvRound(t.x))) floor_seeds.push_back(t);
+        } else if (residual > nonfloor_limit) {
+          nonfloor_points.push_back(t);
+        }
+      }
+    }
+    stats_.floor_seeds = static_cast<int>(floor_seeds.size());
+    stats_.nonfloor_points = static_cast<int>(nonfloor_points.size());
+    stats_.seeds_ms = MsSince(seeds_start);
+
+    // Appearance: segments carry the seeds' evidence.
+  PE = std::chrono::steady_clock::now();
+    const auto segmentation_start = std::chrono::steady_clock::now();
+    const int segments = Segment(small_color);
+    stats_.segmentation_ms = MsSince(segmentation_start);
+    stats_.segments = segments;
+    std::vector<int> n_floor(segments, 0), n_non(segments, 0);
+    // Only points inside a segment (their 3×3 neighbourhood in one segment)
+    // vote for it: a corner on a floor/wall boundary belongs to neither.
+    interior_floor_seeds_.clear();
+    interior_nonfloor_points_.clear();
+    for (const auto& s : floor_seeds) {
+      const int label = InteriorLabel(s);
+      if (label >= 0) ++n_floor[label], interior_floor_seeds_.push_back(s);
+    }
+    for (const auto& s : nonfloor_points) {
+      const int label = InteriorLabel(s);
+      if (label >= 0) ++n_non[label], interior_nonfloor_points_.push_back(s);
+    }
+    std::vector<float> delta(segments, 0.0f);
+    for (int i = 0; i < segments; ++i) {
+      delta[i] = static_cast<float>(options_.segment_support_log_odds * (n_floor[i] - n_non[i]) /
+                                    (n_floor[i] + n_non[i] + 1.0));
+    }
+    if (options_.appearance_log_odds > 0.0) {
+      AppearanceEvidence(small_color, below_cur, interior_floor_seeds_, interior_nonfloor_points_,
+                         segments, &delta);
+    }
+    for (int y = 0; y < small_size_.height; ++y) {
+      const int* l = labels_.ptr<int>(y);
+      float* L = log_odds_.ptr<float>(y);
+      for (int x = 0; x < small_size_.width; ++x) L[x] += delta[l[x]];
+    }
+  PF = std::chrono::steady_clock::now();
+    const int r = options_.seed_radius;
+    auto splat = [&](const std::vector<cv::Point2f>& points, float gain) {
+      for (const auto& s : points) {
+        const int cx = cvRound(s.x), cy = cvRound(s.y);
+        for (int y = std::max(0, cy - r); y <= std::min(small_size_.height - 1, cy + r); ++y) {
+          float* L = log_odds_.ptr<float>(y);
+          for (int x = std::max(0, cx - r); x <= std::min(small_size_.width - 1, cx + r); ++x) {
+            if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) L[x] += gain;
+          }
+        }
+      }
+    };
+    splat(floor_seeds, static_cast<float>(options_.seed_hit_log_odds));
+    splat(nonfloor_points, static_cast<float>(-options_.seed_miss_log_odds));
+
+    // Above the horizon the floor cannot be seen; clamp elsewhere.
+    const float limit = static_cast<float>(options_.max_log_odds);
+    for (int y = 0; y < small_size_.height; ++y) {
+      float* L = log_odds_.ptr<float>(y);
+      const float* P = prior_cur.ptr<float>(y);
+      const uchar* b = below_cur.ptr<uchar>(y);
+      for (int x = 0; x < small_size_.width; ++x) {
+        L[x] = b[x] ? std::clamp(L[x], -limit, limit) : P[x];
+      }
+    }
+  }
+
+  auto PG = std::chrono::steady_clock::now();
+  homography_ = H;
+  previous_pose_ = world_from_camera;
+  has_previous_ = true;
+  if (!has_reference_ || moved) {
+    prior_ = prior_cur;
+    below_ = below_cur;
+    horizon_ = horizon_cur;
+    reference_gray_small_ = small_gray.clone();
+    reference_pose_ = world_from_camera;
+    has_reference_ = true;
+  }
+  std::swap(prob_prev_, prob_cur_);
+  PublishProbability();
+  auto PH = std::chrono::steady_clock::now();
+  if (stats_.updated) std::fprintf(stderr, "PROF resize %.3f prior %.3f hs %.3f predict %.3f seeds %.3f seg+evid %.3f splat/clamp %.3f publish %.3f\n", std::chrono::duration<double,std::milli>(PB-PA).count(), std::chrono::duration<double,std::milli>(PC-PB).count(), 0.0, std::chrono::duration<double,std::milli>(PD-PC).count(), std::chrono::duration<double,std::milli>(PE-PD).count(), std::chrono::duration<double,std::milli>(PF-PE).count(), std::chrono::duration<double,std::milli>(PG-PF).count(), std::chrono::duration<double,std::milli>(PH-PG).count());
+  stats_.total_ms = MsSince(start);
+  return Status::Ok();
+}
+
+void FloorSegmenter::AppearanceEvidence(const cv::Mat& small_color, const cv::Mat& below,
+                                        const std::vector<cv::Point2f>& floor_seeds,
+                                        const std::vector<cv::Point2f>& nonfloor_points,
+                                        int segments, std::vector<float>* delta) {
+  const int bins = options_.appearance_bins;
+  const int ch = small_color.channels();
+  const int total_bins = ch == 3 ? bins * bins * bins : bins;
+  if (static_cast<int>(hist_floor_.size()) != total_bins) {
+    hist_floor_.assign(total_bins, 0.0f);
+    hist_non_floor_.assign(total_bins, 0.0f);
+    samples_floor_ = samples_non_floor_ = 0.0;
+  }
+  cv::Mat bin_image(small_size_, CV_16UC1);
+  for (int y = 0; y < small_size_.height; ++y) {
+    const uchar* c = small_color.ptr<uchar>(y);
+    uint16_t* b = bin_image.ptr<uint16_t>(y);
+    for (int x = 0; x < small_size_.width; ++x) {
+      if (ch == 3) {
+        b[x] = static_cast<uint16_t>(((c[3 * x] * bins) >> 8) * bins * bins +
+                                     ((c[3 * x + 1] * bins) >> 8) * bins + ((c[3 * x + 2] * bins) >> 8));
+      } else {
+        b[x] = static_cast<uint16_t>((c[x] * bins) >> 8);
+      }
+    }
+  }
+  const float decay = static_cast<float>(options_.appearance_forgetting);
+  for (int i = 0; i < total_bins; ++i) {
+    hist_floor_[i] *= decay;
+    hist_non_floor_[i] *= decay;
+  }
+  samples_floor_ *= decay;
+  samples_non_floor_ *= decay;
+  // Training samples: certain non-floor above the horizon, and the pixels
+  // around the motion evidence.
+  for (int y = 0; y < small_size_.height; ++y) {
+    const uchar* m = below.ptr<uchar>(y);
+    const uint16_t* b = bin_image.ptr<uint16_t>(y);
+    for (int x = 0; x < small_size_.width; ++x) {
+      if (!m[x]) {
+        hist_non_floor_[b[x]] += 1.0f;
+        samples_non_floor_ += 1.0;
+      }
+    }
+  }
+  // Around each (interior) point, the pixels of its own segment.
+  const int r = options_.seed_radius + 1;
+  auto add = [&](const std::vector<cv::Point2f>& points, std::vector<float>* hist, double* count) {
+    for (const auto& s : points) {
+      const int cx = cvRound(s.x), cy = cvRound(s.y);
+      const int label = labels_.at<int>(cy, cx);
+      for (int y = std::max(0, cy - r); y <= std::min(small_size_.height - 1, cy + r); ++y) {
+        const uint16_t* b = bin_image.ptr<uint16_t>(y);
+        const int* l = labels_.ptr<int>(y);
+        for (int x = std::max(0, cx - r); x <= std::min(small_size_.width - 1, cx + r); ++x) {
+          if (l[x] != label) continue;
+          (*hist)[b[x]] += 1.0f;
+          *count += 1.0;
+        }
+      }
+    }
+  };
+  add(floor_seeds, &hist_floor_, &samples_floor_);
+  add(nonfloor_points, &hist_non_floor_, &samples_non_floor_);
+  // Log-likelihood ratio per bin under uniform Dirichlet priors: a model
+  // without samples is uniform (a floor never seen yet is "anything not
+  // looking like what stands above the horizon").
+  std::vector<float>& llr = llr_;
+  llr.resize(total_bins);
+  const double prior = options_.appearance_prior_samples, per_bin = prior / total_bins;
+  for (int i = 0; i < total_bins; ++i) {
+    llr[i] = static_cast<float>(std::log((hist_floor_[i] + per_bin) / (samples_floor_ + prior)) -
+                                std::log((hist_non_floor_[i] + per_bin) / (samples_non_floor_ + prior)));
+  }
+  std::vector<double> sum(segments, 0.0);
+  std::vector<int> count(segments, 0);
+  for (int y = 0; y < small_size_.height; ++y) {
+    const uchar* m = below.ptr<uchar>(y);
+    const uint16_t* b = bin_image.ptr<uint16_t>(y);
+    const int* l = labels_.ptr<int>(y);
+    for (int x = 0; x < small_size_.width; ++x) {
+      if (!m[x]) continue;
+      sum[l[x]] += llr[b[x]];
+      ++count[l[x]];
+    }
+  }
+  for (int i = 0; i < segments; ++i) {
+    if (count[i] == 0) continue;
+    const double mean = sum[i] / count[i] / options_.appearance_llr_scale;
+    (*delta)[i] += static_cast<float>(options_.appearance_log_odds * std::clamp(mean, -1.0, 1.0));
+  }
+}
+
+int FloorSegmenter::InteriorLabel(const cv::Point2f& p) const {
+  const int cx = cvRound(p.x), cy = cvRound(p.y);
+  const int label = labels_.at<int>(cy, cx);
+  for (int y = std::max(0, cy - 1); y <= std::min(labels_.rows - 1, cy + 1); ++y) {
+    const int* l = labels_.ptr<int>(y);
+    for (int x = std::max(0, cx - 1); x <= std::min(labels_.cols - 1, cx + 1); ++x) {
+      if (l[x] != label) return -1;
+    }
+  }
+  return label;
+}
+
+void FloorSegmenter::PublishProbability() {
+  cv::Mat small_prob;
+  cv::exp(-log_odds_, small_prob);
+  small_prob = 1.0 / (1.0 + small_prob);
+  cv::resize(small_prob, prob_cur_, cv::Size(intrinsics_.width, intrinsics_.height), 0, 0,
+             cv::INTER_LINEAR);
+}
+
+// Felzenszwalb & Huttenlocher (IJCV 2004) on the 4-connected pixel grid with
+// Euclidean colour (or grey) edge weights. Weights are quantised to half grey
+// levels and ordered by a counting sort instead of a comparison sort; with
+// the 4-neighbourhood (half the edges of the 8-neighbourhood, same segments
+// in practice at this scale) it runs ~7x faster than OpenCV's.
+int FloorSegmenter::Segment(const cv::Mat& small) {
+  cv::Mat img = small;
+  if (options_.felzenszwalb_sigma > 0.0) {
+    cv::GaussianBlur(small, img, cv::Size(0, 0), options_.felzenszwalb_sigma);
+  }
+  const int w = img.cols, h = img.rows, n = w * h, ch = img.channels();
+  constexpr float kQuantum = 2.0f;  // buckets per grey level
+  constexpr int kBuckets = 1024;    // > sqrt(3)·255·kQuantum
+  edge_a_.resize(2 * n);
+  edge_b_.resize(2 * n);
+  edge_w_.resize(2 * n);  // holds the bucket index
+  int m = 0;
+  auto weight = [ch](const uchar* a, const uchar* b) {
+    int s = 0;
+    for (int c = 0; c < ch; ++c) s += (a[c] - b[c]) * (a[c] - b[c]);
+    return static_cast<float>(static_cast<int>(std::sqrt(static_cast<float>(s)) * kQuantum));
+  };
+  for (int y = 0; y < h; ++y) {
+    const uchar* row = img.ptr<uchar>(y);
+    const uchar* down = y + 1 < h ? img.ptr<uchar>(y + 1) : nullptr;
+      for (int x = 0; x < w; ++x) {
+      const int i = y * w + x;
+      const uchar* p = row + x * ch;
+      if (x + 1 < w) edge_a_[m] = i, edge_b_[m] = i + 1, edge_w_[m++] = weight(p, p + ch);
+      if (down) edge_a_[m] = i, edge_b_[m] = i + w, edge_w_[m++] = weight(p, down + x * ch);
+    }
+  }
+  bucket_.assign(kBuckets + 1, 0);
+  for (int e = 0; e < m; ++e) ++bucket_[static_cast<int>(edge_w_[e]) + 1];
+  for (int b = 0; b < kBuckets; ++b) bucket_[b + 1] += bucket_[b];
+  // Edges physically in weight order (sequential reads in the merge loops).
+  sorted_edges_.resize(m);
+  for (int e = 0; e < m; ++e) {
+    sorted_edges_[bucket_[static_cast<int>(edge_w_[e])]++] =
+        SortedEdge{edge_a_[e], edge_b_[e], edge_w_[e] / kQuantum};
+  }
+
+  const float k = static_cast<float>(options_.felzenszwalb_k);
+  parent_.resize(n);
+  size_.assign(n, 1);
+  threshold_.assign(n, k);
+  for (int i = 0; i < n; ++i) parent_[i] = i;
+  auto join = [&](int a, int b) {
+    if (size_[a] < size_[b]) std::swap(a, b);
+    parent_[b] = a;
+    size_[a] += size_[b];
+    return a;
+  };
+  for (const SortedEdge& e : sorted_edges_) {
+    const int a = Find(parent_, e.a), b = Find(parent_, e.b);
+    if (a == b) continue;
+    if (e.w <= threshold_[a] && e.w <= threshold_[b]) {
+      const int root = join(a, b);
+      threshold_[root] = e.w + k / static_cast<float>(size_[root]);
+    }
+  }
+  const int min_size = options_.felzenszwalb_min_size;
+  for (int i = 0; i < n; ++i) parent_[i] = Find(parent_, i);  // flatten
+  for (const SortedEdge& e : sorted_edges_) {
+    const int a = Find(parent_, e.a), b = Find(parent_, e.b);
+    if (a != b && (size_[a] < min_size || size_[b] < min_size)) join(a, b);
+  }
+  labels_.create(h, w, CV_32SC1);
+  std::vector<int>& compact = compact_label_;
+  compact.assign(n, -1);
+  int next = 0;
+  for (int y = 0; y < h; ++y) {
+    int* l = labels_.ptr<int>(y);
+    for (int x = 0; x < w; ++x) {
+      const int root = Find(parent_, y * w + x);
+      if (compact[root] < 0) compact[root] = next++;
+      l[x] = compact[root];
+    }
+  }
+  return next;
+}
+
+}  // namespace monofrontier::detector

@@ -1,0 +1,276 @@
+#pragma once
+
+// Adaptive floor segmentation from images and odometry (DESIGN §2.3), after
+// the paper's reference [5]: Kumar, Dewan, Krishna, "A Bayes Filter based
+// Adaptive Floor Segmentation with Homography and Appearance Cues",
+// ICVGIP 2012.
+//
+// Algorithm, per Update() (all image work at `working_scale`, e.g. 160×120
+// for 640×480; probabilities are upsampled to full size at the end):
+//  0. Motion gate. Steps 1-6 run only once the camera has moved by
+//     min_update_translation / min_update_rotation since the last updated
+//     frame, which is the "previous" frame of steps 1-3 (a slow robot thus
+//     accumulates parallax); otherwise P(floor) is held.
+//  1. Geometry. From the odometry poses of the previous and current frame
+//     the ground-plane homography H (previous -> current image) is computed
+//     (detector/ground_homography.h; floor = world z = 0), and so is the
+//     homography of the plane at infinity H∞ = K R K⁻¹. The horizon of each
+//     frame (image of the floor's vanishing line) splits the image: pixels
+//     whose ray never meets the floor are non-floor with certainty.
+//  2. Prediction. The per-pixel floor log-odds L of the previous frame is
+//     warped into the current frame by H (floor pixels move exactly so).
+//     Precisely, the deviation from the prior, L − L0, is warped and scaled
+//     by `retention` (forgetting, so the belief adapts); pixels entering the
+//     view get the prior L0 (P = prior_below_horizon / prior_above_horizon).
+//  3. Seeds. Shi–Tomasi corners below the previous frame's horizon are
+//     tracked into the current frame with pyramidal Lucas–Kanade (with a
+//     forward-backward check). A point is informative when its floor
+//     prediction H·p and its at-infinity prediction H∞·p differ by at least
+//     `min_parallax_px`. An informative point whose track agrees with H
+//     within `seed_residual_px` is a floor seed; one that disagrees by more
+//     than `nonfloor_residual_px` is non-floor evidence.
+//  4. Appearance. The current frame is segmented with Felzenszwalb &
+//     Huttenlocher's graph segmentation (own implementation of the algorithm
+//     of cv::ximgproc::segmentation::createGraphSegmentation, 4-connected,
+//     with a counting sort: ~0.8 ms at 160×120 against ~6 ms for OpenCV's).
+//  5. Appearance (the "appearance cue" of [5]). Two colour histograms are
+//     learned online with exponential forgetting and uniform Dirichlet
+//     priors: floor from the pixels around floor seeds, non-floor from the
+//     pixels above the horizon (certain non-floor) and around non-floor
+//     points (only pixels of the point's own segment). Each segment gets the
+//     mean colour log-likelihood ratio of its pixels below the horizon as
+//     evidence: appearance_log_odds ·
+//     clamp(mean LLR / appearance_llr_scale, −1, 1). This is what rejects a
+//     wall below the horizon where motion parallax is too small to tell
+//     (e.g. a wall straight ahead near its floor contact).
+//  6. Update (recursive Bayes in log-odds). Every pixel of a segment with
+//     n_f floor and n_n non-floor seeds inside it (a point on a segment
+//     boundary votes for no segment) gets
+//        segment_support_log_odds · (n_f − n_n) / (n_f + n_n + 1);
+//     pixels within `seed_radius` of a floor (non-floor) seed additionally
+//     get +seed_hit_log_odds (−seed_miss_log_odds). A segment without seeds
+//     keeps its predicted belief. L is clamped to ±max_log_odds so that it
+//     never saturates and can change its mind; above the horizon L = L0.
+//  Low-texture floors give few seeds: the prior below the horizon and the
+//  support of the (large) floor segment carry them.
+//  A stationary camera holds P(floor) (step 0); a pure rotation gives no
+//  parallax, hence no seeds: only the appearance cue updates it.
+//
+// The ground homography assumes undistorted pixels (undistort first when the
+// lens distorts; Create() warns).
+//
+// Oracle mode (options.oracle_mode, ablations only, never the default): the
+// segmenter ignores the images and reports the mask given by SetOracleMask()
+// as P(floor) = 0.98 (mask >= 128) or 0.02. The homography is still computed.
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "core/camera.h"
+#include "core/status.h"
+
+namespace monofrontier::detector {
+
+struct FloorSegmentationOptions {
+  // Fraction of the full image size at which the segmenter works, (0, 1].
+  // Default 0.25: 640×480 -> 160×120.
+  double working_scale = 0.25;
+
+  // --- Seeds (sparse points tracked previous -> current) ---
+  // Maximum number of Shi–Tomasi corners below the horizon, >= 1. Default 150.
+  int max_seeds = 150;
+  // goodFeaturesToTrack quality level, (0, 1). Default 0.005.
+  double seed_quality = 0.005;
+  // Minimum distance between corners, working-scale pixels, >= 1. Default 3.
+  double seed_min_distance = 3.0;
+  // Lucas–Kanade window side, working-scale pixels, odd, >= 3. Default 9.
+  int lk_window = 9;
+  // Lucas–Kanade pyramid levels above the base, 0..5. Default 1 (tracks start at the
+  // ground-homography prediction, so little search range is needed).
+  int lk_levels = 1;
+  // Forward-backward consistency limit, full-resolution pixels, > 0. Default 2.
+  double forward_backward_px = 2.0;
+  // A track within this distance of the ground-homography prediction is a
+  // floor seed; full-resolution pixels, > 0. Default 2.
+  double seed_residual_px = 2.0;
+  // A track farther than this from the prediction is non-floor evidence;
+  // full-resolution pixels, >= seed_residual_px. Default 4.
+  double nonfloor_residual_px = 4.0;
+  // Points whose floor and at-infinity predictions differ by less than this
+  // give no evidence (motion too small to tell); full-resolution pixels,
+  // >= 0. Default 4.
+  double min_parallax_px = 4.0;
+  // Seeds must lie at least this far below the horizon, full-resolution
+  // pixels, >= 0. Default 4.
+  double horizon_margin_px = 4.0;
+
+  // --- Felzenszwalb graph segmentation (working scale) ---
+  // Gaussian pre-smoothing, working-scale pixels, >= 0 (0 = none). Default 0.5.
+  double felzenszwalb_sigma = 0.5;
+  // Scale parameter k (larger = larger segments), > 0. Default 200.
+  double felzenszwalb_k = 200.0;
+  // Minimum segment size, working-scale pixels, >= 1. Default 20.
+  int felzenszwalb_min_size = 20;
+
+  // --- Recursive Bayes update (log-odds, natural log) ---
+  // Added to pixels within seed_radius of a floor seed, >= 0. Default 0.8.
+  double seed_hit_log_odds = 0.8;
+  // Subtracted from pixels within seed_radius of a non-floor point, >= 0.
+  // Default 0.8.
+  double seed_miss_log_odds = 0.8;
+  // Radius of a seed's own evidence, working-scale pixels, 0..10. Default 1.
+  int seed_radius = 1;
+  // Magnitude of the segment evidence (see header comment), >= 0. Default 1.0.
+  double segment_support_log_odds = 1.0;
+
+  // --- Appearance cue (colour models learned online) ---
+  // Histogram bins per colour channel, 2..32 (8 -> 512 BGR bins). Default 8.
+  int appearance_bins = 8;
+  // Per-frame decay of both colour histograms, (0, 1]. Default 0.9.
+  double appearance_forgetting = 0.9;
+  // Magnitude of the appearance evidence per frame, log-odds, >= 0
+  // (0 disables the cue). Default 1.0.
+  double appearance_log_odds = 1.0;
+  // Colour log-likelihood ratio giving the full magnitude, > 0. Default 3.
+  double appearance_llr_scale = 3.0;
+  // Strength of the uniform Dirichlet prior of each colour model, samples,
+  // > 0. Default 50.
+  double appearance_prior_samples = 50.0;
+  // The belief is updated only once the camera has moved this far since the
+  // last updated frame (the reference for tracking and prediction); until
+  // then P(floor) is held. Metres, >= 0. Default 0.005.
+  double min_update_translation = 0.005;
+  // ... or turned this far, radians, >= 0. Default 0.005 (0.3°).
+  double min_update_rotation = 0.005;
+  // Fraction of the log-odds deviation from the prior kept per update, (0, 1].
+  // Default 0.95 (1 = never forget).
+  double retention = 0.95;
+  // |log-odds| clamp, > 0. Default 4 (P within [0.018, 0.982]).
+  double max_log_odds = 4.0;
+  // Prior P(floor) of pixels below the horizon, (0, 1). Default 0.6.
+  double prior_below_horizon = 0.6;
+  // Prior P(floor) of pixels above the horizon, (0, 1). Default 0.02.
+  double prior_above_horizon = 0.02;
+
+  // ABLATION ONLY: report the mask given by SetOracleMask() instead of
+  // segmenting. Default false; never enable it in the detector proper.
+  bool oracle_mode = false;
+
+  // Returns an error naming the first bad field, e.g.
+  // "floor_segmentation.working_scale: must be within (0, 1], got 0".
+  Status Check() const;
+};
+
+class FloorSegmenter {
+ public:
+  // Checks the options, intrinsics and mount. Warns when the intrinsics carry
+  // lens distortion.
+  static Result<FloorSegmenter> Create(const FloorSegmentationOptions& options,
+                                       const CameraIntrinsics& intrinsics,
+                                       const CameraMount& mount);
+
+  // Processes the next frame. `bgr`: CV_8UC3 (or CV_8UC1) of the intrinsics'
+  // size; `gray`: CV_8UC1 of the same size, or empty to derive it from `bgr`.
+  // `world_from_camera_odometry`: the camera pose from odometry (world z up,
+  // floor at z = 0), e.g. WorldFromCamera(odometry_base_pose, mount).
+  // Errors on bad image types/sizes, a camera on or below the floor, and in
+  // oracle mode when no mask was set.
+  Status Update(const cv::Mat& bgr, const cv::Mat& gray,
+                const Eigen::Isometry3d& world_from_camera_odometry);
+
+  // Oracle mode only (an error otherwise): the floor mask (CV_8UC1, full
+  // image size, 255 = floor) that the next Update()s report. Kept until
+  // replaced.
+  Status SetOracleMask(const cv::Mat& mask);
+
+  // P(floor), CV_32FC1, full image size, of the last / the previous Update().
+  // Before any Update(): the prior of the camera at the mount on a robot at
+  // the origin. The buffers are reused by later Update()s: clone() to keep.
+  const cv::Mat& FloorProbability() const { return prob_cur_; }
+  const cv::Mat& PreviousFloorProbability() const { return prob_prev_; }
+  // Ground-plane homography previous image -> current image (the previous
+  // Update()'s frame, whether or not it was a belief update; full-resolution
+  // pixels) from odometry; identity after the first Update().
+  Eigen::Matrix3d LastHomography() const { return homography_; }
+
+  // Diagnostics of the last Update().
+  struct Stats {
+    bool updated = false;     // the belief was updated (the camera had moved)
+    int tracked_points = 0;   // corners tracked successfully
+    int floor_seeds = 0;      // agreeing with H
+    int nonfloor_points = 0;  // disagreeing with H
+    int segments = 0;         // Felzenszwalb segments
+    double seeds_ms = 0.0;         // corner detection + tracking + classification
+    double segmentation_ms = 0.0;  // Felzenszwalb
+    double total_ms = 0.0;         // the whole Update()
+  };
+  const Stats& LastStats() const { return stats_; }
+  // Felzenszwalb labels of the last Update() (CV_32SC1, working scale;
+  // empty before the second frame and in oracle mode).
+  const cv::Mat& SegmentLabels() const { return labels_; }
+
+ private:
+  FloorSegmenter(const FloorSegmentationOptions& options, const CameraIntrinsics& intrinsics,
+                 const CameraMount& mount);
+  // Log-odds prior at working scale for the camera pose, and the horizon's
+  // signed distance coefficients (a u + b v + c, full-res pixels, > 0 below).
+  void ComputePrior(const Eigen::Isometry3d& world_from_camera, cv::Mat* prior,
+                    cv::Mat* below, Eigen::Vector3d* horizon) const;
+  // Felzenszwalb segmentation into labels_; returns the number of segments.
+  int Segment(const cv::Mat& small_color);
+  void PublishProbability();
+  // The segment holding p's whole 3×3 neighbourhood, or -1 (a boundary).
+  int InteriorLabel(const cv::Point2f& p) const;
+  // Learns the colour models from this frame and adds each segment's
+  // appearance evidence to `delta` (log-odds per segment).
+  void AppearanceEvidence(const cv::Mat& small_color, const cv::Mat& below,
+                          const std::vector<cv::Point2f>& floor_seeds,
+                          const std::vector<cv::Point2f>& nonfloor_points, int segments,
+                          std::vector<float>* delta);
+
+  FloorSegmentationOptions options_;
+  CameraIntrinsics intrinsics_;
+  CameraMount mount_;
+  cv::Size small_size_;
+  double scale_x_ = 0.25, scale_y_ = 0.25;  // actual working/full size ratios
+  double scale_ = 0.25;                     // their mean, for pixel thresholds
+
+  bool has_previous_ = false;
+  bool has_reference_ = false;
+  bool warned_height_ = false;
+  Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();   // last frame
+  Eigen::Isometry3d reference_pose_ = Eigen::Isometry3d::Identity();  // last updated frame
+  Eigen::Matrix3d homography_ = Eigen::Matrix3d::Identity();
+  cv::Mat reference_gray_small_;  // CV_8UC1 working scale, last updated frame
+  cv::Mat log_odds_;             // CV_32FC1 working scale
+  cv::Mat prior_;                // CV_32FC1 working scale, current frame
+  cv::Mat below_;                // CV_8UC1 working scale, 255 below the horizon
+  Eigen::Vector3d horizon_{0, 0, 0};
+  cv::Mat prob_cur_, prob_prev_;  // CV_32FC1 full size
+  cv::Mat oracle_mask_;
+  Stats stats_;
+
+  // Segmentation scratch (kept to avoid per-frame allocation).
+  cv::Mat labels_;  // CV_32SC1 working scale
+  struct SortedEdge {
+    int a, b;
+    float w;
+  };
+  std::vector<int> edge_a_, edge_b_, bucket_;
+  std::vector<SortedEdge> sorted_edges_;
+  std::vector<float> edge_w_;
+  std::vector<int> parent_, size_;
+  std::vector<float> threshold_;
+  std::vector<int> compact_label_;  // root -> label
+
+  // Appearance models (histograms over quantised BGR, decayed counts).
+  std::vector<float> hist_floor_, hist_non_floor_;
+  double samples_floor_ = 0.0, samples_non_floor_ = 0.0;
+  std::vector<float> llr_;
+  std::vector<cv::Point2f> interior_floor_seeds_, interior_nonfloor_points_;
+};
+
+}  // namespace monofrontier::detector

@@ -1,0 +1,288 @@
+#include "detector/observations.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "detector/ground_homography.h"
+
+namespace monofrontier::detector {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+template <typename T>
+std::string Field(const char* name, const char* what, T got) {
+  std::ostringstream s;
+  s << "observations." << name << ": must be " << what << ", got " << got;
+  return s.str();
+}
+
+// Bilinear sample of a CV_32FC1 map; the point must be within the map's
+// pixel centres (callers clamp).
+float Bilinear(const cv::Mat& map, double x, double y) {
+  x = std::clamp(x, 0.0, map.cols - 1.0);
+  y = std::clamp(y, 0.0, map.rows - 1.0);
+  const int x0 = std::min(static_cast<int>(x), map.cols - 2 < 0 ? 0 : map.cols - 2);
+  const int y0 = std::min(static_cast<int>(y), map.rows - 2 < 0 ? 0 : map.rows - 2);
+  const int x1 = std::min(x0 + 1, map.cols - 1), y1 = std::min(y0 + 1, map.rows - 1);
+  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
+  const float* r0 = map.ptr<float>(y0);
+  const float* r1 = map.ptr<float>(y1);
+  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
+}
+
+// Component-wise median of flow vectors (modifies the inputs' order).
+Eigen::Vector2d Median(std::vector<float>* xs, std::vector<float>* ys) {
+  auto median = [](std::vector<float>* v) {
+    const size_t mid = v->size() / 2;
+    std::nth_element(v->begin(), v->begin() + mid, v->end());
+    double m = (*v)[mid];
+    if (v->size() % 2 == 0) {
+      m = 0.5 * (m + *std::max_element(v->begin(), v->begin() + mid));
+    }
+    return m;
+  };
+  return {median(xs), median(ys)};
+}
+
+}  // namespace
+
+Status ObservationOptions::Check() const {
+  if (patches_per_side < 1 || patches_per_side > 16)
+    return Error{Field("patches_per_side", "within 1..16", patches_per_side)};
+  if (patch_size < 4 || patch_size > 256)
+    return Error{Field("patch_size", "within 4..256 pixels", patch_size)};
+  if (!(patch_gap >= 0.0 && std::isfinite(patch_gap)))
+    return Error{Field("patch_gap", ">= 0 pixels", patch_gap)};
+  if (!std::isfinite(patch_bottom_offset))
+    return Error{Field("patch_bottom_offset", "finite", patch_bottom_offset)};
+  if (!(min_usable_patch_fraction > 0.0 && min_usable_patch_fraction <= 1.0))
+    return Error{Field("min_usable_patch_fraction", "within (0, 1]", min_usable_patch_fraction)};
+  if (!(strip_gap >= 0.0 && std::isfinite(strip_gap)))
+    return Error{Field("strip_gap", ">= 0 pixels", strip_gap)};
+  if (!(strip_width >= 1.0 && std::isfinite(strip_width)))
+    return Error{Field("strip_width", ">= 1 pixel", strip_width)};
+  if (sample_step < 1 || sample_step > 8)
+    return Error{Field("sample_step", "within 1..8 pixels", sample_step)};
+  if (min_strip_pixels < 1) return Error{Field("min_strip_pixels", ">= 1", min_strip_pixels)};
+  if (!(min_ground_flow > 0.0 && std::isfinite(min_ground_flow)))
+    return Error{Field("min_ground_flow", "> 0 pixels/frame", min_ground_flow)};
+  return Status::Ok();
+}
+
+Result<ObservationExtractor> ObservationExtractor::Create(const ObservationOptions& options) {
+  MF_RETURN_IF_ERROR(options.Check());
+  return ObservationExtractor(options);
+}
+
+ObservationExtractor::ObservationExtractor(const ObservationOptions& options) : options_(options) {
+  MF_CHECK(options.Check().ok());
+}
+
+std::vector<cv::Rect> ObservationExtractor::Patches(const LineSegment& line, bool left) const {
+  std::vector<cv::Rect> rects;
+  const double length = line.Length();
+  const Eigen::Vector2d along =
+      length > 1e-9 ? Eigen::Vector2d((line.top - line.bottom) / length) : Eigen::Vector2d(0, -1);
+  const Eigen::Vector2d right(-along.y(), along.x());  // (1, 0) for an upright line
+  const double s = options_.patch_size;
+  const double side = left ? -1.0 : 1.0;
+  for (int k = 0; k < options_.patches_per_side; ++k) {
+    const Eigen::Vector2d centre = line.bottom +
+                                   along * (options_.patch_bottom_offset + s * (k + 0.5)) +
+                                   side * right * (options_.patch_gap + 0.5 * s);
+    rects.emplace_back(static_cast<int>(std::lround(centre.x() - 0.5 * s)),
+                       static_cast<int>(std::lround(centre.y() - 0.5 * s)),
+                       options_.patch_size, options_.patch_size);
+  }
+  return rects;
+}
+
+double ObservationExtractor::FloorSpread(const LineSegment& previous_line,
+                                         const cv::Mat& floor_prev, const cv::Mat& floor_cur,
+                                         const Eigen::Matrix3d& H) const {
+  MF_CHECK(floor_prev.type() == CV_32FC1 && floor_cur.type() == CV_32FC1);
+  MF_CHECK(floor_prev.size() == floor_cur.size());
+  const cv::Rect prev_image(0, 0, floor_prev.cols, floor_prev.rows);
+  const Eigen::Matrix3d H_inv = H.inverse();
+  double sums[2] = {0.0, 0.0};
+  int usable[2] = {0, 0};
+  for (int left = 0; left < 2; ++left) {
+    if (options_.sides == PatchSides::kLeft && !left) continue;
+    if (options_.sides == PatchSides::kRight && left) continue;
+    for (const cv::Rect& r : Patches(previous_line, left == 1)) {
+      if ((r & prev_image) != r) continue;
+      // Quadrilateral of the patch's pixel area in the current image.
+      const Eigen::Vector2d corners[4] = {{r.x - 0.5, r.y - 0.5},
+                                          {r.x + r.width - 0.5, r.y - 0.5},
+                                          {r.x + r.width - 0.5, r.y + r.height - 0.5},
+                                          {r.x - 0.5, r.y + r.height - 0.5}};
+      Eigen::Vector2d q[4];
+      bool ok = true;
+      for (int i = 0; i < 4 && ok; ++i) {
+        ok = ApplyHomography(H, corners[i], &q[i]) && q[i].x() >= -0.5 && q[i].y() >= -0.5 &&
+             q[i].x() <= floor_cur.cols - 0.5 && q[i].y() <= floor_cur.rows - 0.5;
+      }
+      if (!ok) continue;
+      // Scan the convex quad row by row: the span of each sampled row, then
+      // H⁻¹ evaluated incrementally along it.
+      double min_y = q[0].y(), max_y = q[0].y();
+      for (const auto& c : q) {
+        min_y = std::min(min_y, c.y());
+        max_y = std::max(max_y, c.y());
+      }
+      const int step = options_.sample_step;
+      const int y0 = std::max(0, static_cast<int>(std::ceil(min_y)));
+      const int y1 = std::min(floor_cur.rows - 1, static_cast<int>(std::floor(max_y)));
+      double observed = 0.0, predicted = 0.0;
+      int count = 0;
+      for (int y = y0; y <= y1; y += step) {
+        double lo = 1e30, hi = -1e30;
+        for (int i = 0; i < 4; ++i) {
+          const Eigen::Vector2d& a = q[i];
+          const Eigen::Vector2d& b = q[(i + 1) % 4];
+          if ((a.y() - y) * (b.y() - y) > 0.0) continue;  // edge does not cross row y
+          double x;
+          if (std::abs(b.y() - a.y()) < 1e-12) {
+            lo = std::min(lo, std::min(a.x(), b.x()));
+            hi = std::max(hi, std::max(a.x(), b.x()));
+            continue;
+          }
+          x = a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+        }
+        const int x0 = std::max(0, static_cast<int>(std::ceil(lo)));
+        const int x1 = std::min(floor_cur.cols - 1, static_cast<int>(std::floor(hi)));
+        if (x1 < x0) continue;
+        const float* cur = floor_cur.ptr<float>(y);
+        // back = H⁻¹ (x, y, 1): each coordinate affine in x.
+        const Eigen::Vector3d start = H_inv * Eigen::Vector3d(x0, y, 1.0);
+        const Eigen::Vector3d delta = H_inv.col(0) * step;
+        Eigen::Vector3d back = start;
+        for (int x = x0; x <= x1; x += step, back += delta) {
+          if (!(back.z() > 1e-12)) continue;
+          observed += cur[x];
+          predicted += Bilinear(floor_prev, back.x() / back.z(), back.y() / back.z());
+          ++count;
+        }
+      }
+      // A patch shrunk to a few pixels (far away) says nothing.
+      if (count < std::max(4, r.area() / (16 * step * step))) continue;
+      sums[left] += (observed - predicted) / count;
+      ++usable[left];
+    }
+  }
+  const int wanted =
+      options_.patches_per_side * (options_.sides == PatchSides::kBoth ||
+                                           options_.sides == PatchSides::kLarger
+                                       ? 2
+                                       : 1);
+  const int total = usable[0] + usable[1];
+  if (total == 0 || total < options_.min_usable_patch_fraction * wanted) return kNaN;
+  if (options_.sides == PatchSides::kLarger) {
+    const double right = usable[0] ? sums[0] / usable[0] : 0.0;
+    const double left = usable[1] ? sums[1] / usable[1] : 0.0;
+    return std::abs(left) >= std::abs(right) ? left : right;
+  }
+  return (sums[0] + sums[1]) / total;
+}
+
+double ObservationExtractor::FlowDiscontinuity(const Track& track, const LineSegment& previous_line,
+                                               const Eigen::Matrix3d& H) const {
+  const cv::Mat& flow = track.patch_flow;
+  if (flow.empty() || flow.type() != CV_32FC2 || flow.cols != track.patch.width ||
+      flow.rows != track.patch.height) {
+    return kNaN;
+  }
+  const LineSegment& line = track.line;
+  const double dv = line.bottom.y() - line.top.y();
+  if (!(dv >= 1.0)) return kNaN;
+  const int v0 = std::max(track.patch.y, static_cast<int>(std::ceil(line.top.y())));
+  const int v1 = std::min(track.patch.y + track.patch.height - 1,
+                          static_cast<int>(std::floor(line.bottom.y())));
+  thread_local std::vector<float> lx, ly, rx, ry;
+  lx.clear();
+  ly.clear();
+  rx.clear();
+  ry.clear();
+  const double gap = options_.strip_gap, width = options_.strip_width;
+  for (int v = v0; v <= v1; ++v) {
+    const double t = (line.bottom.y() - v) / dv;
+    const double u_line = line.bottom.x() + t * (line.top.x() - line.bottom.x());
+    if ((v - v0) % options_.sample_step != 0) continue;
+    const float* row = flow.ptr<float>(v - track.patch.y);
+    auto collect = [&](double from, double to, std::vector<float>* xs, std::vector<float>* ys) {
+      const int c0 = std::max(track.patch.x, static_cast<int>(std::ceil(from)));
+      const int c1 = std::min(track.patch.x + track.patch.width - 1, static_cast<int>(std::floor(to)));
+      for (int c = c0; c <= c1; ++c) {
+        const float fx = row[2 * (c - track.patch.x)], fy = row[2 * (c - track.patch.x) + 1];
+        if (!std::isfinite(fx) || !std::isfinite(fy) || std::abs(fx) > 1e4f ||
+            std::abs(fy) > 1e4f)
+          continue;
+        xs->push_back(fx);
+        ys->push_back(fy);
+      }
+    };
+    collect(u_line - gap - width, u_line - gap, &lx, &ly);
+    collect(u_line + gap, u_line + gap + width, &rx, &ry);
+  }
+  const size_t min_pixels = static_cast<size_t>(options_.min_strip_pixels);
+  if (lx.size() < min_pixels || rx.size() < min_pixels) return kNaN;
+  double d = (Median(&lx, &ly) - Median(&rx, &ry)).norm();
+  if (options_.normalise_by_ground_flow) {
+    Eigen::Vector2d moved;
+    double ground = options_.min_ground_flow;
+    if (ApplyHomography(H, previous_line.bottom, &moved)) {
+      ground = std::max(ground, (moved - previous_line.bottom).norm());
+    }
+    d /= ground;
+  }
+  return d;
+}
+
+Observation ObservationExtractor::Compute(const Track& track, const LineSegment& previous_line,
+                                          const cv::Mat& floor_prob_prev,
+                                          const cv::Mat& floor_prob_cur,
+                                          const Eigen::Matrix3d& H,
+                                          double previous_flow_discontinuity,
+                                          double* flow_discontinuity_out) const {
+  Observation obs;
+  const double z1 = FloorSpread(previous_line, floor_prob_prev, floor_prob_cur, H);
+  const double d = FlowDiscontinuity(track, previous_line, H);
+  if (flow_discontinuity_out) *flow_discontinuity_out = d;
+  obs.floor_spread = std::isfinite(z1) ? z1 : 0.0;
+  const bool z2_ok = std::isfinite(d) && std::isfinite(previous_flow_discontinuity);
+  obs.flow_spread = z2_ok ? d - previous_flow_discontinuity : 0.0;
+  obs.valid = std::isfinite(z1) && z2_ok;
+  return obs;
+}
+
+std::vector<Observation> ObservationSequence::Update(const std::vector<Track>& tracks,
+                                                     const cv::Mat& floor_prob_prev,
+                                                     const cv::Mat& floor_prob_cur,
+                                                     const Eigen::Matrix3d& H) {
+  std::unordered_map<int, State> next;
+  next.reserve(tracks.size());
+  std::vector<Observation> out;
+  out.reserve(tracks.size());
+  for (const Track& track : tracks) {
+    const auto it = state_.find(track.id);
+    if (it == state_.end()) {
+      // No previous line: z1 needs one; the discontinuity can already be taken.
+      next[track.id] = State{track.line, extractor_.FlowDiscontinuity(track, track.line, H)};
+      out.push_back(Observation{});
+      continue;
+    }
+    double d = kNaN;
+    out.push_back(extractor_.Compute(track, it->second.line, floor_prob_prev, floor_prob_cur, H,
+                                     it->second.discontinuity, &d));
+    next[track.id] = State{track.line, d};
+  }
+  state_.swap(next);
+  return out;
+}
+
+}  // namespace monofrontier::detector

@@ -1,0 +1,159 @@
+#pragma once
+
+// Per-track observations z1 (floor spread) and z2 (flow spread) of the
+// paper's §2.7 (DESIGN §2.4, §2.5).
+//
+// z1, floor spread. Square patches are laid beside the previous frame's line:
+// `patches_per_side` of `patch_size`² pixels stacked upwards along the line
+// from near its bottom end (the floor contact), `patch_gap` pixels to its
+// left and/or right. Each patch R is mapped into the current image by the
+// ground homography H (previous -> current, from odometry) giving the
+// quadrilateral Q = H(R). Over the pixels p of Q
+//   predicted = Σ P_prev(H⁻¹ p)  (the previous floor area carried by the
+//               ground motion, = Σ_R P_prev |det ∂H|),
+//   observed  = Σ P_cur(p),
+// and the patch's value is (observed − predicted) / |Q| (|Q| = number of
+// pixels of Q; sums over every `sample_step`-th row and column), a fraction
+// in [−1, 1]. z1 = their mean over the usable
+// patches of the chosen side(s). Floor disoccluded behind an open edge gives
+// z1 > 0; a closed door (only floor already seen moves in) gives z1 ≈ 0.
+// A patch is usable when R lies inside the previous image and Q inside the
+// current one.
+//
+// z2, flow spread. From Track::patch_flow (previous -> current, inside
+// Track::patch of the current image), two strips follow the current line,
+// `strip_width` pixels wide at `strip_gap` pixels left and right of it, over
+// the line's rows inside the patch. The flow discontinuity is
+//   D = ‖median(flow in left strip) − median(flow in right strip)‖
+// (component-wise medians; pixels/frame). With `normalise_by_ground_flow`,
+// D is divided by the odometry-predicted ground flow at the previous line's
+// bottom end, ‖H·b − b‖ (floored at `min_ground_flow`), making it a
+// dimensionless parallax ratio. z2 = D_t − D_{t−1}: the change of the spread
+// of the flow vectors across the line. An occluding edge with far space
+// behind shows a growing discontinuity; a line painted on a plane none.
+//
+// Observation::valid is true only when both cues were measured: enough
+// usable patches, both strips with `min_strip_pixels` finite flow vectors,
+// and a finite previous discontinuity (so the first two frames of a track
+// are invalid: no flow at birth, no change of it at the second frame).
+
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/status.h"
+#include "detector/types.h"
+
+namespace monofrontier::detector {
+
+// Which patches beside the line enter z1.
+enum class PatchSides {
+  kBoth,    // mean over the patches of both sides (the paper's "averaged over patches")
+  kLeft,    // left side only (smaller u)
+  kRight,   // right side only
+  kLarger,  // the side whose mean has the larger magnitude (its signed mean)
+};
+
+struct ObservationOptions {
+  // --- z1 patches (full-resolution pixels) ---
+  // Patches per side, 1..16. Default 3.
+  int patches_per_side = 3;
+  // Side of each square patch, pixels, 4..256. Default 24.
+  int patch_size = 24;
+  // Distance from the line to the inner patch edge, pixels, >= 0. Default 2.
+  double patch_gap = 2.0;
+  // Offset along the line from its bottom end to the lower edge of the lowest
+  // patch, pixels (positive = up the line, negative = below the end).
+  // Default -6 (a little floor below the contact point is included).
+  double patch_bottom_offset = -6.0;
+  // Side(s) entering z1. Default kBoth.
+  PatchSides sides = PatchSides::kBoth;
+  // Minimum fraction of the chosen patches that must be usable, (0, 1].
+  // Default 0.5.
+  double min_usable_patch_fraction = 0.5;
+
+  // --- z2 flow strips (full-resolution pixels) ---
+  // Distance from the line to the inner strip edge, pixels, >= 0. Default 3
+  // (dense flow is smoothed across the edge itself).
+  double strip_gap = 3.0;
+  // Width of each strip, pixels, >= 1. Default 8.
+  double strip_width = 8.0;
+  // Sampling step over patch pixels (both axes) and strip rows, pixels,
+  // 1..8. Default 2 (a quarter of the patch pixels: z1 and the medians are
+  // means/medians of smooth maps, so this costs no accuracy worth having).
+  int sample_step = 2;
+  // Minimum finite flow vectors per strip (after sampling), >= 1. Default 30.
+  int min_strip_pixels = 30;
+  // Divide the discontinuity by the predicted ground flow (see header).
+  // Default false (pixels/frame).
+  bool normalise_by_ground_flow = false;
+  // Floor of that normaliser, pixels/frame, > 0. Default 0.5.
+  double min_ground_flow = 0.5;
+
+  // Returns an error naming the first bad field, e.g.
+  // "observations.patch_size: must be within 4..256 pixels, got 2".
+  Status Check() const;
+};
+
+// Stateless: the caller keeps each track's previous line and discontinuity
+// (or uses ObservationSequence below).
+class ObservationExtractor {
+ public:
+  // Checks the options.
+  static Result<ObservationExtractor> Create(const ObservationOptions& options);
+  // Requires options.Check() to pass (aborts otherwise: use Create() for
+  // user-supplied options).
+  explicit ObservationExtractor(const ObservationOptions& options);
+
+  // `track`: the current line and its patch flow; `previous_line`: the
+  // track's line in the previous frame; floor maps: CV_32FC1 P(floor) of the
+  // previous and current frame (same size, the full image);
+  // `ground_homography_prev_to_cur`: full-resolution pixels;
+  // `previous_flow_discontinuity`: D of the previous frame, NaN if unknown.
+  // Writes this frame's D (NaN when not measurable) to
+  // `flow_discontinuity_out` when non-null.
+  Observation Compute(const Track& track, const LineSegment& previous_line,
+                      const cv::Mat& floor_prob_prev, const cv::Mat& floor_prob_cur,
+                      const Eigen::Matrix3d& ground_homography_prev_to_cur,
+                      double previous_flow_discontinuity, double* flow_discontinuity_out) const;
+
+  // The two cues separately (NaN when not measurable), for tests and tools.
+  double FloorSpread(const LineSegment& previous_line, const cv::Mat& floor_prob_prev,
+                     const cv::Mat& floor_prob_cur, const Eigen::Matrix3d& H) const;
+  double FlowDiscontinuity(const Track& track, const LineSegment& previous_line,
+                           const Eigen::Matrix3d& H) const;
+
+  // The z1 patches beside `line` (previous frame), left ones first.
+  std::vector<cv::Rect> Patches(const LineSegment& line, bool left) const;
+
+  const ObservationOptions& options() const { return options_; }
+
+ private:
+  ObservationOptions options_;
+};
+
+// Stateful convenience keyed by Track::id: remembers each track's previous
+// line and discontinuity between calls and forgets ids that are absent from
+// a call (memory stays flat over long streams).
+class ObservationSequence {
+ public:
+  explicit ObservationSequence(const ObservationExtractor& extractor) : extractor_(extractor) {}
+  // One observation per track, in order. Tracks seen for the first time get
+  // valid = false.
+  std::vector<Observation> Update(const std::vector<Track>& tracks, const cv::Mat& floor_prob_prev,
+                                  const cv::Mat& floor_prob_cur,
+                                  const Eigen::Matrix3d& ground_homography_prev_to_cur);
+  void Reset() { state_.clear(); }
+
+ private:
+  struct State {
+    LineSegment line;
+    double discontinuity;
+  };
+  ObservationExtractor extractor_;
+  std::unordered_map<int, State> state_;
+};
+
+}  // namespace monofrontier::detector

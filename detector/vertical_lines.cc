@@ -1,0 +1,335 @@
+#include "detector/vertical_lines.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+#include <utility>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/edge_drawing.hpp>
+#include <opencv2/ximgproc/fast_line_detector.hpp>
+
+namespace monofrontier::detector {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string Num(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+Error FieldError(const std::string& field, const std::string& expected, double got) {
+  return Error{"vertical_lines." + field + ": must be " + expected + ", got " + Num(got)};
+}
+
+// Union-find over segment indices.
+int Find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+}  // namespace
+
+Status VerticalLineOptions::Check() const {
+  if (method != Method::kLsd && method != Method::kFld && method != Method::kEdLines) {
+    return Error{"vertical_lines.method: unknown value " + std::to_string(static_cast<int>(method))};
+  }
+  if (!(max_angle_deg > 0.0 && max_angle_deg <= 45.0)) {
+    return FieldError("max_angle_deg", "in (0, 45]", max_angle_deg);
+  }
+  if (!(min_length_px > 0.0)) return FieldError("min_length_px", "> 0", min_length_px);
+  if (!(min_fragment_px > 0.0)) return FieldError("min_fragment_px", "> 0", min_fragment_px);
+  if (!(merge_gap_px >= 0.0)) return FieldError("merge_gap_px", ">= 0", merge_gap_px);
+  if (!(merge_offset_px >= 0.0)) return FieldError("merge_offset_px", ">= 0", merge_offset_px);
+  if (!(floor_touch_px > 0.0)) return FieldError("floor_touch_px", "> 0", floor_touch_px);
+  if (!(floor_window_half_width_px >= 0.0)) {
+    return FieldError("floor_window_half_width_px", ">= 0", floor_window_half_width_px);
+  }
+  if (!(floor_min_prob >= 0.0 && floor_min_prob <= 1.0)) {
+    return FieldError("floor_min_prob", "in [0, 1]", floor_min_prob);
+  }
+  if (!(scale > 0.0 && scale <= 1.0)) return FieldError("scale", "in (0, 1]", scale);
+  if (!(vertical_scale > 0.0 && vertical_scale <= 1.0)) {
+    return FieldError("vertical_scale", "in (0, 1]", vertical_scale);
+  }
+  return Status::Ok();
+}
+
+Result<VerticalLineOptions::Method> ParseVerticalLineMethod(const std::string& name) {
+  if (name == "lsd") return VerticalLineOptions::Method::kLsd;
+  if (name == "fld") return VerticalLineOptions::Method::kFld;
+  if (name == "edlines") return VerticalLineOptions::Method::kEdLines;
+  return Error{"unknown line detector '" + name + "'; expected one of: lsd, fld, edlines"};
+}
+
+const char* VerticalLineMethodName(VerticalLineOptions::Method method) {
+  switch (method) {
+    case VerticalLineOptions::Method::kLsd:
+      return "lsd";
+    case VerticalLineOptions::Method::kFld:
+      return "fld";
+    case VerticalLineOptions::Method::kEdLines:
+      return "edlines";
+  }
+  return "unknown";
+}
+
+Eigen::Vector3d VerticalVanishingPoint(const Eigen::Vector3d& vertical_in_camera,
+                                       const CameraIntrinsics& intrinsics) {
+  return intrinsics.K() * vertical_in_camera;
+}
+
+double AngleToVanishingPointDeg(const LineSegment& segment, const Eigen::Vector3d& vp) {
+  const Eigen::Vector2d d = segment.bottom - segment.top;
+  const Eigen::Vector2d m = 0.5 * (segment.bottom + segment.top);
+  // Direction from m towards vp, valid for finite and infinite vp alike.
+  const Eigen::Vector2d to_vp = vp.head<2>() - vp.z() * m;
+  const double nd = d.norm();
+  const double nv = to_vp.norm();
+  if (nd < 1e-9 || nv < 1e-9 * std::max(1.0, std::abs(vp.z()))) return 90.0;
+  const double cos_angle = std::min(1.0, std::abs(d.dot(to_vp)) / (nd * nv));
+  return std::acos(cos_angle) * 180.0 / kPi;
+}
+
+std::vector<LineSegment> MergeCollinearSegments(const std::vector<LineSegment>& segments,
+                                                double gap_px, double offset_px) {
+  const int n = static_cast<int>(segments.size());
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const LineSegment& a = segments[i].Length() >= segments[j].Length() ? segments[i] : segments[j];
+      const LineSegment& b = &a == &segments[i] ? segments[j] : segments[i];
+      const double len = a.Length();
+      if (len < 1e-9) continue;
+      const Eigen::Vector2d dir = (a.bottom - a.top) / len;
+      const Eigen::Vector2d normal(-dir.y(), dir.x());
+      if (std::abs(normal.dot(b.top - a.top)) > offset_px) continue;
+      if (std::abs(normal.dot(b.bottom - a.top)) > offset_px) continue;
+      const double t0 = dir.dot(b.top - a.top);
+      const double t1 = dir.dot(b.bottom - a.top);
+      const double gap = std::max(std::min(t0, t1) - len, -std::max(t0, t1));
+      if (gap > gap_px) continue;
+      parent[Find(parent, i)] = Find(parent, j);
+    }
+  }
+  std::vector<std::vector<int>> clusters(n);
+  for (int i = 0; i < n; ++i) clusters[Find(parent, i)].push_back(i);
+
+  std::vector<LineSegment> merged;
+  for (const auto& cluster : clusters) {
+    if (cluster.empty()) continue;
+    if (cluster.size() == 1) {
+      merged.push_back(segments[cluster[0]]);
+      continue;
+    }
+    // Fit u = a + b·v through the end points weighted by fragment length (the
+    // lines are images of vertical lines, so never horizontal), then span the
+    // extreme v of all fragments.
+    double sw = 0, sv = 0, su = 0, svv = 0, suv = 0;
+    double v_min = 1e300, v_max = -1e300;
+    for (int i : cluster) {
+      const LineSegment& s = segments[i];
+      const double w = s.Length();
+      for (const Eigen::Vector2d& p : {s.top, s.bottom}) {
+        sw += w;
+        sv += w * p.y();
+        su += w * p.x();
+        svv += w * p.y() * p.y();
+        suv += w * p.x() * p.y();
+        v_min = std::min(v_min, p.y());
+        v_max = std::max(v_max, p.y());
+      }
+    }
+    const double mv = sv / sw, mu = su / sw;
+    const double var = svv / sw - mv * mv;
+    if (var < 1e-9) {
+      merged.push_back(segments[cluster[0]]);
+      continue;
+    }
+    const double slope = (suv / sw - mu * mv) / var;
+    LineSegment s;
+    s.top = Eigen::Vector2d(mu + slope * (v_min - mv), v_min);
+    s.bottom = Eigen::Vector2d(mu + slope * (v_max - mv), v_max);
+    merged.push_back(s);
+  }
+  return merged;
+}
+
+struct VerticalLineDetector::Impl {
+  VerticalLineOptions options;
+  cv::Ptr<cv::LineSegmentDetector> lsd;
+  cv::Ptr<cv::ximgproc::FastLineDetector> fld;
+  cv::Ptr<cv::ximgproc::EdgeDrawing> ed;
+  cv::Mat gray_buffer;
+  cv::Mat small;
+  std::vector<cv::Vec4f> raw;
+  std::vector<LineSegment> raw_segments;
+};
+
+Result<VerticalLineDetector> VerticalLineDetector::Create(const VerticalLineOptions& options) {
+  MF_RETURN_IF_ERROR(options.Check());
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  // Raw fragment length threshold at the detection scale (the smaller axis).
+  const double min_scale = options.scale * options.vertical_scale;
+  const int min_len_scaled = std::max(4, static_cast<int>(options.min_fragment_px * min_scale));
+  switch (options.method) {
+    case VerticalLineOptions::Method::kLsd:
+      // scale 1: the image is already resampled (with area averaging) here.
+      impl->lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_STD, 1.0);
+      break;
+    case VerticalLineOptions::Method::kFld:
+      impl->fld = cv::ximgproc::createFastLineDetector(min_len_scaled);
+      break;
+    case VerticalLineOptions::Method::kEdLines: {
+      impl->ed = cv::ximgproc::createEdgeDrawing();
+      cv::ximgproc::EdgeDrawing::Params params;
+      params.MinLineLength = min_len_scaled;
+      impl->ed->setParams(params);
+      break;
+    }
+  }
+  return VerticalLineDetector(std::move(impl));
+}
+
+VerticalLineDetector::VerticalLineDetector(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+VerticalLineDetector::VerticalLineDetector(VerticalLineDetector&&) noexcept = default;
+VerticalLineDetector& VerticalLineDetector::operator=(VerticalLineDetector&&) noexcept = default;
+VerticalLineDetector::~VerticalLineDetector() = default;
+
+const VerticalLineOptions& VerticalLineDetector::options() const { return impl_->options; }
+
+const std::vector<LineSegment>& VerticalLineDetector::last_raw_segments() const {
+  return impl_->raw_segments;
+}
+
+Status VerticalLineDetector::CheckInput(const cv::Mat& gray, const Eigen::Vector3d& vertical_in_camera,
+                                        const CameraIntrinsics& intrinsics,
+                                        const cv::Mat& floor_prob) const {
+  if (gray.empty()) return Error{"image is empty"};
+  if (gray.type() != CV_8UC1 && gray.type() != CV_8UC3 && gray.type() != CV_8UC4) {
+    return Error{"image must be 8-bit with 1, 3 or 4 channels, got OpenCV type " +
+                 cv::typeToString(gray.type())};
+  }
+  if (gray.cols != intrinsics.width || gray.rows != intrinsics.height) {
+    return Error{"image is " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+                 " but the intrinsics say " + std::to_string(intrinsics.width) + "x" +
+                 std::to_string(intrinsics.height)};
+  }
+  if (!floor_prob.empty()) {
+    if (floor_prob.type() != CV_32FC1) {
+      return Error{"floor_prob must be CV_32FC1, got " + cv::typeToString(floor_prob.type())};
+    }
+    if (floor_prob.size() != gray.size()) {
+      return Error{"floor_prob is " + std::to_string(floor_prob.cols) + "x" +
+                   std::to_string(floor_prob.rows) + " but the image is " +
+                   std::to_string(gray.cols) + "x" + std::to_string(gray.rows)};
+    }
+  }
+  if (!vertical_in_camera.allFinite() || vertical_in_camera.norm() < 1e-12) {
+    return Error{"vertical_in_camera must be a finite non-zero vector"};
+  }
+  return Status::Ok();
+}
+
+std::vector<LineSegment> VerticalLineDetector::Detect(const cv::Mat& gray_in,
+                                                      const Eigen::Vector3d& vertical_in_camera,
+                                                      const CameraIntrinsics& intrinsics,
+                                                      const cv::Mat& floor_prob) {
+  Impl& d = *impl_;
+  const VerticalLineOptions& o = d.options;
+  d.raw_segments.clear();
+  const Status input = CheckInput(gray_in, vertical_in_camera, intrinsics, floor_prob);
+  if (!input.ok()) {
+    std::fprintf(stderr, "warning: vertical lines: %s; no lines\n", input.error().message.c_str());
+    return {};
+  }
+  const cv::Mat* gray = &gray_in;
+  if (gray_in.channels() != 1) {
+    cv::cvtColor(gray_in, d.gray_buffer,
+                 gray_in.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+    gray = &d.gray_buffer;
+  }
+
+  // Detect at the (possibly anisotropic) reduced scale.
+  const int ws = std::max(1, static_cast<int>(std::lround(gray->cols * o.scale)));
+  const int hs = std::max(1, static_cast<int>(std::lround(gray->rows * o.scale * o.vertical_scale)));
+  const cv::Mat* input_image = gray;
+  if (ws != gray->cols || hs != gray->rows) {
+    cv::resize(*gray, d.small, cv::Size(ws, hs), 0, 0, cv::INTER_AREA);
+    input_image = &d.small;
+  }
+  const double sx = static_cast<double>(ws) / gray->cols;
+  const double sy = static_cast<double>(hs) / gray->rows;
+  d.raw.clear();
+  switch (o.method) {
+    case VerticalLineOptions::Method::kLsd:
+      d.lsd->detect(*input_image, d.raw);
+      break;
+    case VerticalLineOptions::Method::kFld:
+      d.fld->detect(*input_image, d.raw);
+      break;
+    case VerticalLineOptions::Method::kEdLines:
+      d.ed->detectEdges(*input_image);
+      d.ed->detectLines(d.raw);
+      break;
+  }
+
+  // Back to full resolution (pixel centres: u = (u_s + 0.5) / s - 0.5) and
+  // the vanishing-point test.
+  const Eigen::Vector3d vp = VerticalVanishingPoint(vertical_in_camera, intrinsics);
+  std::vector<LineSegment> candidates;
+  d.raw_segments.reserve(d.raw.size());
+  for (const cv::Vec4f& r : d.raw) {
+    Eigen::Vector2d a((r[0] + 0.5) / sx - 0.5, (r[1] + 0.5) / sy - 0.5);
+    Eigen::Vector2d b((r[2] + 0.5) / sx - 0.5, (r[3] + 0.5) / sy - 0.5);
+    LineSegment s;
+    s.bottom = a.y() >= b.y() ? a : b;
+    s.top = a.y() >= b.y() ? b : a;
+    d.raw_segments.push_back(s);
+    const double len = s.Length();
+    if (len < o.min_fragment_px) continue;
+    // A short fragment's direction is known to about 1 px over its length:
+    // widen its tolerance by that; the merged line is tested strictly below.
+    const double tolerance = o.max_angle_deg + std::atan(1.0 / len) * 180.0 / kPi;
+    if (AngleToVanishingPointDeg(s, vp) > tolerance) continue;
+    candidates.push_back(s);
+  }
+
+  std::vector<LineSegment> merged = MergeCollinearSegments(candidates, o.merge_gap_px, o.merge_offset_px);
+
+  std::vector<LineSegment> out;
+  const int w = gray->cols, h = gray->rows;
+  for (const LineSegment& s : merged) {
+    if (s.Length() < o.min_length_px) continue;
+    if (AngleToVanishingPointDeg(s, vp) > o.max_angle_deg) continue;
+    if (!floor_prob.empty()) {
+      const int u = static_cast<int>(std::lround(s.bottom.x()));
+      const int v = static_cast<int>(std::lround(s.bottom.y()));
+      const int hw = static_cast<int>(std::lround(o.floor_window_half_width_px));
+      int u0 = std::max(0, u - hw), u1 = std::min(w - 1, u + hw);
+      int v0 = std::max(0, v + 1), v1 = std::min(h - 1, v + static_cast<int>(std::lround(o.floor_touch_px)));
+      // A bottom end on the last rows: test the last row (the line is cut by
+      // the image border and its foot is not visible below it).
+      if (v0 > v1) v0 = v1 = h - 1;
+      if (u0 > u1) continue;  // bottom end left the image sideways
+      const double mean = cv::mean(floor_prob(cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1)))[0];
+      if (mean < o.floor_min_prob) continue;
+    }
+    out.push_back(s);
+  }
+  std::sort(out.begin(), out.end(), [](const LineSegment& a, const LineSegment& b) {
+    return a.bottom.x() < b.bottom.x();
+  });
+  return out;
+}
+
+}  // namespace monofrontier::detector

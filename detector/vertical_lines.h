@@ -1,0 +1,138 @@
+#pragma once
+
+// Stage 1 of the detector (DESIGN §2.1): images of world-vertical lines whose
+// lower end touches the floor.
+//
+// A world-vertical line images to a segment through the vertical vanishing
+// point p = K·v, v = world up expressed in the camera optical frame. For a
+// level camera v = (0, -1, 0) and p is at infinity (vertical image lines);
+// for a pitched camera p is finite (below the image for a camera looking
+// down). Both cases use one test: the angle between the segment and the
+// direction from its midpoint m towards p, which is p.xy - p.z·m in
+// homogeneous terms (for p.z = 0 it is the image direction (fx·v.x, fy·v.y)).
+//
+// Lens distortion is not modelled: detection runs on the given image and
+// uses only K. Callers with noticeable distortion undistort first (straight
+// world lines are curved otherwise); for the Kinect (|k1| < 0.3 at 640×480)
+// the effect on a 3° angle test is small.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/camera.h"
+#include "core/status.h"
+#include "detector/types.h"
+
+namespace monofrontier::detector {
+
+struct VerticalLineOptions {
+  enum class Method {
+    kLsd,      // cv::createLineSegmentDetector (the paper's LSD) — default
+    kFld,      // cv::ximgproc::createFastLineDetector
+    kEdLines,  // cv::ximgproc::EdgeDrawing::detectLines (EDLines)
+  };
+  // FLD and EDLines: use scale = vertical_scale = 1 (~2 ms at 640×480); their
+  // ends stop up to ~15 px short of corners, and at reduced scales they lose
+  // up to ~20 px along and 3 px across the line (measured on box images).
+  Method method = Method::kLsd;
+  // Largest angle between a segment and the direction from its midpoint to
+  // the vertical vanishing point, degrees; default 3. In (0, 45].
+  double max_angle_deg = 3.0;
+  // Shortest kept line after merging, pixels (full resolution); default 40. > 0.
+  double min_length_px = 40.0;
+  // Shortest raw fragment considered for merging, pixels; default 8. > 0.
+  // Shorter raw segments have too uncertain a direction to test. Fragments
+  // pass the angle test with max_angle_deg + atan(1 px / length); merged
+  // lines with max_angle_deg.
+  double min_fragment_px = 8.0;
+  // Collinear fragments of one vertical line are merged when the gap along
+  // the line is at most this, pixels; default 12. >= 0.
+  double merge_gap_px = 12.0;
+  // ... and the lateral offset of each fragment's ends from the other's line
+  // is at most this, pixels; default 2.5. >= 0.
+  double merge_offset_px = 2.5;
+  // Floor test window: rows from 1 to floor_touch_px below the bottom end,
+  // pixels; default 12. > 0. Used only when a floor_prob image is given.
+  double floor_touch_px = 12.0;
+  // Half width of the floor test window around the bottom end's column,
+  // pixels; default 3. >= 0.
+  double floor_window_half_width_px = 3.0;
+  // A line touches the floor when the mean P(floor) in the window is at least
+  // this; default 0.5. In [0, 1].
+  double floor_min_prob = 0.5;
+  // Image scale at which the segment detector runs (both axes), (0, 1];
+  // default 0.5: LSD takes ~3 ms at 320×240 against ~14 ms at 640×480 with
+  // the same vertical lines to ~0.5 px in u. Coordinates are returned at
+  // full resolution.
+  double scale = 0.5;
+  // Extra factor on the vertical axis only, (0, 1]; default 0.5 (so 320×120
+  // for a 640×480 frame, ~1.9 ms for LSD). Any axis scaling maps lines to
+  // lines, so vertical lines survive; only the v of the end points gets
+  // coarser (~2 px). 1 = isotropic.
+  double vertical_scale = 0.5;
+
+  // Checks every field; the message names the field, e.g.
+  // "vertical_lines.max_angle_deg: must be in (0, 45], got 0".
+  Status Check() const;
+};
+
+// Parses "lsd", "fld", "edlines".
+Result<VerticalLineOptions::Method> ParseVerticalLineMethod(const std::string& name);
+const char* VerticalLineMethodName(VerticalLineOptions::Method method);
+
+// Not thread-safe (LSD keeps state): one detector per thread. Cheap to move,
+// not copyable.
+class VerticalLineDetector {
+ public:
+  // Checks `options` and makes the underlying OpenCV detector.
+  static Result<VerticalLineDetector> Create(const VerticalLineOptions& options);
+
+  VerticalLineDetector(VerticalLineDetector&&) noexcept;
+  VerticalLineDetector& operator=(VerticalLineDetector&&) noexcept;
+  ~VerticalLineDetector();
+
+  // Checks the inputs of Detect(): `gray` non-empty CV_8UC1, CV_8UC3 (BGR) or
+  // CV_8UC4 (BGRA) of the intrinsics' size; `floor_prob` empty or CV_32FC1 of
+  // the same size; `vertical_in_camera` non-zero and finite.
+  Status CheckInput(const cv::Mat& gray, const Eigen::Vector3d& vertical_in_camera,
+                    const CameraIntrinsics& intrinsics, const cv::Mat& floor_prob) const;
+
+  // Vertical lines of `gray`, full-resolution pixels, sorted by bottom.x.
+  // `vertical_in_camera`: world up in the camera optical frame (any norm).
+  // `floor_prob`: P(floor) per pixel (CV_32FC1) or empty for no floor test.
+  // 3- and 4-channel 8-bit images are converted to grey. Inputs that fail
+  // CheckInput() print "warning: vertical lines: <message>" to stderr and
+  // give no lines (never a crash).
+  std::vector<LineSegment> Detect(const cv::Mat& gray, const Eigen::Vector3d& vertical_in_camera,
+                                  const CameraIntrinsics& intrinsics, const cv::Mat& floor_prob);
+
+  // The raw segments of the last Detect() call (full resolution, before the
+  // vertical, merge, length and floor filters), for overlays and debugging.
+  const std::vector<LineSegment>& last_raw_segments() const;
+
+  const VerticalLineOptions& options() const;
+
+ private:
+  struct Impl;
+  explicit VerticalLineDetector(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Building blocks of Detect(), exposed for tests and for callers that have
+// their own segments. Homogeneous vertical vanishing point K·v.
+Eigen::Vector3d VerticalVanishingPoint(const Eigen::Vector3d& vertical_in_camera,
+                                       const CameraIntrinsics& intrinsics);
+// Angle in degrees, [0, 90], between `segment` and the direction from its
+// midpoint towards the homogeneous point `vp`; 90 when undefined (midpoint
+// at the vanishing point or a degenerate segment).
+double AngleToVanishingPointDeg(const LineSegment& segment, const Eigen::Vector3d& vp);
+// Merges collinear fragments (gap <= gap_px, lateral offset <= offset_px);
+// bottom/top ordering kept.
+std::vector<LineSegment> MergeCollinearSegments(const std::vector<LineSegment>& segments,
+                                                double gap_px, double offset_px);
+
+}  // namespace monofrontier::detector

@@ -1,0 +1,360 @@
+#include "detector/floor_segmentation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "detector/ground_homography.h"
+
+namespace monofrontier::detector {
+namespace {
+
+// A ray-cast synthetic room (OpenCV only, no renderer): a textured floor
+// z = 0, a textured left wall y = kLeftWall and a front wall x = kFrontWall,
+// seen by the default Kinect camera 0.30 m above the floor.
+constexpr double kLeftWall = 0.7;   // metres
+constexpr double kFrontWall = 3.0;  // metres
+
+struct Scene {
+  cv::Mat floor_texture, wall_texture;  // CV_32FC1 in [0, 1], 1 texel = 1 cm, tiled
+  bool textured_floor = true;
+
+  // Gaussian blur of a tiling texture that stays seamless (OpenCV filters
+  // have no BORDER_WRAP).
+  static cv::Mat WrapBlur(const cv::Mat& tex, double sigma) {
+    cv::Mat tiled, blurred;
+    cv::repeat(tex, 3, 3, tiled);
+    cv::GaussianBlur(tiled, blurred, cv::Size(0, 0), sigma);
+    return blurred(cv::Rect(tex.cols, tex.rows, tex.cols, tex.rows)).clone();
+  }
+
+  explicit Scene(uint64_t seed) {
+    cv::RNG rng(seed);
+    floor_texture.create(512, 512, CV_32FC1);
+    rng.fill(floor_texture, cv::RNG::UNIFORM, 0.0, 1.0);
+    floor_texture = WrapBlur(floor_texture, 2.0);
+    cv::normalize(floor_texture, floor_texture, 0.0, 1.0, cv::NORM_MINMAX);
+    wall_texture.create(512, 512, CV_32FC1);
+    rng.fill(wall_texture, cv::RNG::UNIFORM, 0.0, 1.0);
+    wall_texture = WrapBlur(wall_texture, 3.0);
+    cv::normalize(wall_texture, wall_texture, 0.0, 1.0, cv::NORM_MINMAX);
+  }
+
+  static float Sample(const cv::Mat& tex, double s, double t) {
+    const double x = s * 100.0, y = t * 100.0;
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    const double fx = x - x0, fy = y - y0;
+    auto at = [&](int xx, int yy) {
+      return tex.at<float>(((yy % tex.rows) + tex.rows) % tex.rows,
+                           ((xx % tex.cols) + tex.cols) % tex.cols);
+    };
+    return static_cast<float>((1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+                              fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1)));
+  }
+
+  // Renders BGR and the true floor mask (255 = floor).
+  void Render(const CameraIntrinsics& K, const Eigen::Isometry3d& world_from_camera,
+              cv::Mat* bgr, cv::Mat* floor_mask) const {
+    bgr->create(K.height, K.width, CV_8UC3);
+    floor_mask->create(K.height, K.width, CV_8UC1);
+    const Eigen::Matrix3d R = world_from_camera.linear();
+    const Eigen::Vector3d c = world_from_camera.translation();
+    for (int v = 0; v < K.height; ++v) {
+      cv::Vec3b* row = bgr->ptr<cv::Vec3b>(v);
+      uchar* m = floor_mask->ptr<uchar>(v);
+      for (int u = 0; u < K.width; ++u) {
+        const Eigen::Vector3d d = R * Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+        double best = 1e9;
+        int what = -1;  // 0 floor, 1 left wall, 2 front wall
+        if (d.z() < 0) {
+          const double t = -c.z() / d.z();
+          if (t < best) best = t, what = 0;
+        }
+        if (d.y() > 0) {
+          const double t = (kLeftWall - c.y()) / d.y();
+          if (t < best) best = t, what = 1;
+        }
+        if (d.x() > 0) {
+          const double t = (kFrontWall - c.x()) / d.x();
+          if (t < best) best = t, what = 2;
+        }
+        const Eigen::Vector3d p = c + best * d;
+        cv::Vec3f colour(0, 0, 0);
+        if (what == 0) {
+          const float n = textured_floor ? Sample(floor_texture, p.x(), p.y()) : 0.5f;
+          colour = cv::Vec3f(70, 110, 150) * (0.5f + n);
+        } else if (what == 1) {
+          colour = cv::Vec3f(190, 185, 170) * (0.75f + 0.5f * Sample(wall_texture, p.x(), p.z()));
+        } else if (what == 2) {
+          colour = cv::Vec3f(160, 190, 200) * (0.75f + 0.5f * Sample(wall_texture, p.y(), p.z()));
+        }
+        row[u] = cv::Vec3b(cv::saturate_cast<uchar>(colour[0]), cv::saturate_cast<uchar>(colour[1]),
+                           cv::saturate_cast<uchar>(colour[2]));
+        m[u] = what == 0 ? 255 : 0;
+      }
+    }
+  }
+};
+
+double Iou(const cv::Mat& a, const cv::Mat& b) {
+  const double inter = cv::countNonZero(a & b), uni = cv::countNonZero(a | b);
+  return uni > 0 ? inter / uni : 1.0;
+}
+
+struct RunResult {
+  double iou = 0.0;
+  double wall_mean = 1.0;              // mean P(floor) over all wall pixels
+  double wall_below_horizon_mean = 1.0;  // ... over wall pixels below the horizon
+  double ms_per_update = 0.0;
+};
+
+RunResult RunForward(Scene& scene, int frames, const FloorSegmentationOptions& options) {
+  const CameraIntrinsics K;
+  const CameraMount mount;
+  auto seg = FloorSegmenter::Create(options, K, mount);
+  EXPECT_TRUE(seg.ok()) << seg.error().message;
+  cv::Mat bgr, mask, gray;
+  double total_ms = 0.0;
+  double min_seeds = 1e9, min_segmentation = 1e9, min_total = 1e9;
+  for (int i = 0; i < frames; ++i) {
+    const Eigen::Isometry3d pose = WorldFromCamera(Pose2{0.05 * i, 0.0, 0.0}, mount);
+    scene.Render(K, pose, &bgr, &mask);
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status s = seg->Update(bgr, gray, pose);
+    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_TRUE(s.ok()) << s.error().message;
+    if (seg->LastStats().updated) {
+      min_seeds = std::min(min_seeds, seg->LastStats().seeds_ms);
+      min_segmentation = std::min(min_segmentation, seg->LastStats().segmentation_ms);
+      min_total = std::min(min_total, seg->LastStats().total_ms);
+    }
+  }
+  RunResult r;
+  r.ms_per_update = total_ms / frames;
+  const cv::Mat& prob = seg->FloorProbability();
+  EXPECT_EQ(prob.type(), CV_32FC1);
+  EXPECT_EQ(prob.size(), cv::Size(K.width, K.height));
+  const cv::Mat floor_est = prob > 0.5f;
+  r.iou = Iou(floor_est, mask);
+  const cv::Mat wall = mask == 0;
+  r.wall_mean = cv::mean(prob, wall)[0];
+  cv::Mat below = cv::Mat::zeros(K.height, K.width, CV_8UC1);
+  below.rowRange(static_cast<int>(K.cy) + 1, K.height).setTo(255);
+  r.wall_below_horizon_mean = cv::mean(prob, wall & below)[0];
+  const auto& st = seg->LastStats();
+  if (const char* dir = std::getenv("MF_FLOOR_DUMP")) {
+    cv::imwrite(std::string(dir) + "/image.png", bgr);
+    cv::Mat p8;
+    prob.convertTo(p8, CV_8U, 255.0);
+    cv::imwrite(std::string(dir) + "/prob.png", p8);
+    const cv::Mat& labels = seg->SegmentLabels();
+    cv::Mat colours(labels.size(), CV_8UC3);
+    for (int y = 0; y < labels.rows; ++y)
+      for (int x = 0; x < labels.cols; ++x) {
+        const int l = labels.at<int>(y, x);
+        colours.at<cv::Vec3b>(y, x) = cv::Vec3b((l * 67) % 256, (l * 131) % 256, (l * 199) % 256);
+      }
+    cv::resize(colours, colours, cv::Size(), 4, 4, cv::INTER_NEAREST);
+    cv::imwrite(std::string(dir) + "/segments.png", colours);
+  }
+  // Timings are printed, never asserted (DESIGN §7); the minimum over the
+  // updates is the least disturbed by other load on the machine.
+  std::printf("[ floor ] fastest update: seeds %.2f ms, segmentation %.2f ms, total %.2f ms\n",
+              min_seeds, min_segmentation, min_total);
+  std::printf("[ floor ] IoU %.3f, wall P %.3f (below horizon %.3f), seeds %d floor / %d non-floor "
+              "of %d tracked, %d segments, %.2f ms/update (640x480, working 160x120)\n",
+              r.iou, r.wall_mean, r.wall_below_horizon_mean, st.floor_seeds, st.nonfloor_points,
+              st.tracked_points, st.segments, r.ms_per_update);
+  return r;
+}
+
+TEST(FloorSegmenter, SegmentsTexturedFloorFromMotion) {
+  Scene scene(1);
+  const RunResult r = RunForward(scene, 12, FloorSegmentationOptions{});
+  EXPECT_GT(r.iou, 0.8);
+  EXPECT_LT(r.wall_mean, 0.2);
+  EXPECT_LT(r.wall_below_horizon_mean, 0.5);
+}
+
+TEST(FloorSegmenter, LowTextureFloorCarriedByPriorAndSegments) {
+  Scene scene(2);
+  scene.textured_floor = false;
+  const RunResult r = RunForward(scene, 12, FloorSegmentationOptions{});
+  EXPECT_GT(r.iou, 0.8);
+  EXPECT_LT(r.wall_mean, 0.2);
+}
+
+TEST(FloorSegmenter, StationaryCameraKeepsThePrior) {
+  const CameraIntrinsics K;
+  const CameraMount mount;
+  FloorSegmentationOptions options;
+  auto seg = FloorSegmenter::Create(options, K, mount);
+  ASSERT_TRUE(seg.ok());
+  Scene scene(3);
+  cv::Mat bgr, mask;
+  const Eigen::Isometry3d pose = WorldFromCamera(Pose2{0.2, 0.0, 0.0}, mount);
+  scene.Render(K, pose, &bgr, &mask);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(seg->Update(bgr, cv::Mat(), pose).ok());
+  EXPECT_TRUE(seg->LastHomography().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_EQ(seg->LastStats().floor_seeds, 0);
+  const cv::Mat& prob = seg->FloorProbability();
+  // Rows well below / above the horizon (v = 239.5) hold the priors exactly.
+  EXPECT_NEAR(prob.at<float>(400, 320), options.prior_below_horizon, 1e-5);
+  EXPECT_NEAR(prob.at<float>(100, 320), options.prior_above_horizon, 1e-5);
+  double min_v, max_v;
+  cv::minMaxLoc(prob.rowRange(250, 480), &min_v, &max_v);
+  EXPECT_NEAR(min_v, options.prior_below_horizon, 1e-5);
+  EXPECT_NEAR(max_v, options.prior_below_horizon, 1e-5);
+}
+
+TEST(FloorSegmenter, LastHomographyIsTheOdometryGroundHomography) {
+  const CameraIntrinsics K;
+  const CameraMount mount;
+  auto seg = FloorSegmenter::Create(FloorSegmentationOptions{}, K, mount);
+  ASSERT_TRUE(seg.ok());
+  Scene scene(4);
+  cv::Mat bgr, mask;
+  const Eigen::Isometry3d a = WorldFromCamera(Pose2{0.0, 0.0, 0.0}, mount);
+  const Eigen::Isometry3d b = WorldFromCamera(Pose2{0.05, 0.01, 0.02}, mount);
+  scene.Render(K, a, &bgr, &mask);
+  ASSERT_TRUE(seg->Update(bgr, cv::Mat(), a).ok());
+  EXPECT_TRUE(seg->LastHomography().isApprox(Eigen::Matrix3d::Identity()));
+  const cv::Mat first = seg->FloorProbability().clone();
+  scene.Render(K, b, &bgr, &mask);
+  ASSERT_TRUE(seg->Update(bgr, cv::Mat(), b).ok());
+  EXPECT_TRUE(seg->LastHomography().isApprox(GroundHomographyFromPoses(K, a, b), 1e-12));
+  EXPECT_EQ(cv::norm(seg->PreviousFloorProbability(), first, cv::NORM_INF), 0.0);
+}
+
+TEST(FloorSegmenter, OracleModeReportsTheMask) {
+  const CameraIntrinsics K;
+  FloorSegmentationOptions options;
+  options.oracle_mode = true;
+  auto seg = FloorSegmenter::Create(options, K, CameraMount{});
+  ASSERT_TRUE(seg.ok());
+  cv::Mat bgr(K.height, K.width, CV_8UC3, cv::Scalar(50, 60, 70));
+  const Eigen::Isometry3d pose = WorldFromCamera(Pose2{}, CameraMount{});
+  const Status no_mask = seg->Update(bgr, cv::Mat(), pose);
+  ASSERT_FALSE(no_mask.ok());
+  EXPECT_EQ(no_mask.error().message,
+            "FloorSegmenter::Update: oracle mode needs a mask: call SetOracleMask() first");
+  cv::Mat mask = cv::Mat::zeros(K.height, K.width, CV_8UC1);
+  mask.rowRange(300, 480).setTo(255);
+  ASSERT_TRUE(seg->SetOracleMask(mask).ok());
+  ASSERT_TRUE(seg->Update(bgr, cv::Mat(), pose).ok());
+  const cv::Mat& prob = seg->FloorProbability();
+  EXPECT_EQ(cv::countNonZero(prob == 0.98f), 180 * K.width);
+  EXPECT_EQ(cv::countNonZero(prob == 0.02f), 300 * K.width);
+  EXPECT_EQ(cv::countNonZero((prob > 0.5f) != mask), 0);
+}
+
+TEST(FloorSegmenter, OracleMaskOutsideOracleModeIsAnError) {
+  const CameraIntrinsics K;
+  auto seg = FloorSegmenter::Create(FloorSegmentationOptions{}, K, CameraMount{});
+  ASSERT_TRUE(seg.ok());
+  const Status s = seg->SetOracleMask(cv::Mat::zeros(K.height, K.width, CV_8UC1));
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().message,
+            "FloorSegmenter::SetOracleMask: only allowed with "
+            "FloorSegmentationOptions::oracle_mode = true (an ablation mode); the detector must "
+            "segment the floor from images and odometry");
+}
+
+TEST(FloorSegmenter, RejectsBadInput) {
+  const CameraIntrinsics K;
+  auto seg = FloorSegmenter::Create(FloorSegmentationOptions{}, K, CameraMount{});
+  ASSERT_TRUE(seg.ok());
+  const Eigen::Isometry3d pose = WorldFromCamera(Pose2{}, CameraMount{});
+  const Status size = seg->Update(cv::Mat(240, 320, CV_8UC3, cv::Scalar(0)), cv::Mat(), pose);
+  ASSERT_FALSE(size.ok());
+  EXPECT_EQ(size.error().message,
+            "FloorSegmenter::Update: the image must be CV_8UC3 or CV_8UC1 of 640x480 pixels (the "
+            "calibration's size), got type 16 of 320x240");
+  Eigen::Isometry3d under = pose;
+  under.translation().z() = -0.1;
+  const Status below =
+      seg->Update(cv::Mat(K.height, K.width, CV_8UC3, cv::Scalar(0)), cv::Mat(), under);
+  ASSERT_FALSE(below.ok());
+  EXPECT_EQ(below.error().message,
+            "FloorSegmenter::Update: the odometry puts the camera at z = -0.1 m, on or below the "
+            "floor; world_from_camera must have world z up and the floor at z = 0");
+}
+
+TEST(FloorSegmentationOptions, CheckMessagesNameTheField) {
+  EXPECT_TRUE(FloorSegmentationOptions{}.Check().ok());
+  auto message = [](auto mutate) {
+    FloorSegmentationOptions o;
+    mutate(o);
+    const Status s = o.Check();
+    return s.ok() ? std::string("ok") : s.error().message;
+  };
+  EXPECT_EQ(message([](auto& o) { o.working_scale = 0.0; }),
+            "floor_segmentation.working_scale: must be within (0, 1], got 0");
+  EXPECT_EQ(message([](auto& o) { o.lk_window = 8; }),
+            "floor_segmentation.lk_window: must be an odd number >= 3, got 8");
+  EXPECT_EQ(message([](auto& o) { o.nonfloor_residual_px = 1.0; }),
+            "floor_segmentation.nonfloor_residual_px: must be >= seed_residual_px, got 1");
+  EXPECT_EQ(message([](auto& o) { o.felzenszwalb_k = -5; }),
+            "floor_segmentation.felzenszwalb_k: must be > 0, got -5");
+  EXPECT_EQ(message([](auto& o) { o.retention = 1.5; }),
+            "floor_segmentation.retention: must be within (0, 1], got 1.5");
+  EXPECT_EQ(message([](auto& o) { o.prior_below_horizon = 1.0; }),
+            "floor_segmentation.prior_below_horizon: must be within (0, 1), got 1");
+  FloorSegmentationOptions bad;
+  bad.max_log_odds = 0.0;
+  auto seg = FloorSegmenter::Create(bad, CameraIntrinsics{}, CameraMount{});
+  ASSERT_FALSE(seg.ok());
+  EXPECT_EQ(seg.error().message, "floor_segmentation.max_log_odds: must be > 0 and finite, got 0");
+}
+
+}  // namespace
+}  // namespace monofrontier::detector
+
+namespace monofrontier::detector {
+namespace {
+
+// Prints per-stage timings (median over 5 passes of a 12-frame forward
+// sequence, frames rendered beforehand); asserts nothing about time.
+TEST(FloorSegmenter, PrintsTimings) {
+  const CameraIntrinsics K;
+  const CameraMount mount;
+  Scene scene(5);
+  std::vector<cv::Mat> images, grays;
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < 12; ++i) {
+    cv::Mat bgr, mask, gray;
+    poses.push_back(WorldFromCamera(Pose2{0.05 * i, 0.0, 0.0}, mount));
+    scene.Render(K, poses.back(), &bgr, &mask);
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    images.push_back(bgr);
+    grays.push_back(gray);
+  }
+  std::vector<double> seeds, segmentation, total;
+  for (int pass = 0; pass < 5; ++pass) {
+    auto seg = FloorSegmenter::Create(FloorSegmentationOptions{}, K, mount);
+    ASSERT_TRUE(seg.ok());
+    for (size_t i = 0; i < images.size(); ++i) {
+      ASSERT_TRUE(seg->Update(images[i], grays[i], poses[i]).ok());
+      if (!seg->LastStats().updated) continue;
+      seeds.push_back(seg->LastStats().seeds_ms);
+      segmentation.push_back(seg->LastStats().segmentation_ms);
+      total.push_back(seg->LastStats().total_ms);
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  std::printf("[ floor ] median ms per update at 640x480 (working 160x120): seeds %.2f, "
+              "segmentation %.2f, total %.2f\n",
+              median(seeds), median(segmentation), median(total));
+}
+
+}  // namespace
+}  // namespace monofrontier::detector

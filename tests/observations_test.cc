@@ -1,0 +1,302 @@
+#include "detector/observations.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/camera.h"
+#include "detector/ground_homography.h"
+
+namespace monofrontier::detector {
+namespace {
+
+constexpr int kWidth = 640, kHeight = 480;
+
+LineSegment Line(double u_bottom, double v_bottom, double u_top, double v_top) {
+  LineSegment l;
+  l.bottom = Eigen::Vector2d(u_bottom, v_bottom);
+  l.top = Eigen::Vector2d(u_top, v_top);
+  return l;
+}
+
+// Ground homography of the default camera driving 5 cm straight ahead.
+Eigen::Matrix3d ForwardHomography() {
+  const CameraMount mount;
+  return GroundHomographyFromPoses(CameraIntrinsics{}, WorldFromCamera(Pose2{0, 0, 0}, mount),
+                                   WorldFromCamera(Pose2{0.05, 0, 0}, mount));
+}
+
+cv::Mat WarpByH(const cv::Mat& map, const Eigen::Matrix3d& H) {
+  cv::Matx33d h;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) h(r, c) = H(r, c);
+  cv::Mat out;
+  cv::warpPerspective(map, out, h, map.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return out;
+}
+
+// A smooth P(floor) pattern in [0.1, 0.9].
+cv::Mat SmoothFloorMap() {
+  cv::Mat m(kHeight, kWidth, CV_32FC1);
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u)
+      m.at<float>(v, u) = static_cast<float>(0.5 + 0.4 * std::sin(u / 15.0) * std::cos(v / 20.0));
+  return m;
+}
+
+// A track at `line` whose patch flow is `left` left of u_split and `right`
+// from it on.
+Track FlowTrack(const LineSegment& line, cv::Vec2f left, cv::Vec2f right, double u_split) {
+  Track t;
+  t.id = 1;
+  t.line = line;
+  t.patch = cv::Rect(static_cast<int>(line.bottom.x()) - 40, static_cast<int>(line.top.y()) - 10,
+                     80, static_cast<int>(line.bottom.y() - line.top.y()) + 20);
+  t.patch_flow.create(t.patch.size(), CV_32FC2);
+  for (int y = 0; y < t.patch.height; ++y)
+    for (int x = 0; x < t.patch.width; ++x)
+      t.patch_flow.at<cv::Vec2f>(y, x) = t.patch.x + x < u_split ? left : right;
+  return t;
+}
+
+TEST(ObservationExtractor, PatchesSitBesideTheBottomOfTheLine) {
+  const ObservationExtractor extractor{ObservationOptions{}};
+  const auto left = extractor.Patches(Line(320, 400, 320, 200), true);
+  const auto right = extractor.Patches(Line(320, 400, 320, 200), false);
+  ASSERT_EQ(left.size(), 3u);
+  ASSERT_EQ(right.size(), 3u);
+  // 24×24, 2 px from the line, the lowest reaching 6 px below the bottom end.
+  EXPECT_EQ(left[0], cv::Rect(294, 382, 24, 24));  // columns 294..317
+  EXPECT_EQ(right[0], cv::Rect(322, 382, 24, 24));
+  EXPECT_EQ(right[1], cv::Rect(322, 358, 24, 24));
+  EXPECT_EQ(right[2], cv::Rect(322, 334, 24, 24));
+}
+
+// Stationary robot (H = I): the region right of the edge gains 0.5 of floor
+// probability, the left keeps its floor: right patches +0.5, left 0.
+TEST(ObservationExtractor, FloorGainedRightOfTheEdgeIsExact) {
+  const LineSegment line = Line(320, 400, 320, 200);
+  const cv::Mat prev(kHeight, kWidth, CV_32FC1, cv::Scalar(0.3));
+  cv::Mat cur = prev.clone();
+  cur.colRange(321, kWidth).setTo(0.8);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  ObservationOptions options;
+  EXPECT_NEAR(ObservationExtractor(options).FloorSpread(line, prev, cur, I), 0.25, 1e-6);
+  options.sides = PatchSides::kRight;
+  EXPECT_NEAR(ObservationExtractor(options).FloorSpread(line, prev, cur, I), 0.5, 1e-6);
+  options.sides = PatchSides::kLeft;
+  EXPECT_NEAR(ObservationExtractor(options).FloorSpread(line, prev, cur, I), 0.0, 1e-6);
+  options.sides = PatchSides::kLarger;
+  EXPECT_NEAR(ObservationExtractor(options).FloorSpread(line, prev, cur, I), 0.5, 1e-6);
+}
+
+// Driving forward: the previous floor moves exactly by H, and the floor
+// right of the edge (u >= 402 in the current view, which holds the warped
+// right patches and none of the left ones) gains 0.5: z1 = (3·0.5 + 3·0)/6.
+TEST(ObservationExtractor, FloorGainedWhileDrivingMatchesExpectedAmount) {
+  const Eigen::Matrix3d H = ForwardHomography();
+  const LineSegment line = Line(400, 380, 400, 250);
+  const cv::Mat prev = SmoothFloorMap() * 0.5;
+  cv::Mat cur = WarpByH(prev, H);
+  cur.colRange(402, kWidth) += 0.5;
+  const ObservationExtractor extractor{ObservationOptions{}};
+  // The warped patches really are where the test assumes.
+  for (bool left : {true, false}) {
+    for (const cv::Rect& r : extractor.Patches(line, left)) {
+      Eigen::Vector2d a, b;
+      ASSERT_TRUE(ApplyHomography(H, Eigen::Vector2d(r.x - 0.5, r.y - 0.5), &a));
+      ASSERT_TRUE(ApplyHomography(H, Eigen::Vector2d(r.x + r.width - 0.5, r.y + r.height - 0.5), &b));
+      if (left) {
+        EXPECT_LT(std::max(a.x(), b.x()), 401.5);
+      } else {
+        EXPECT_GT(std::min(a.x(), b.x()), 402.5);
+      }
+    }
+  }
+  EXPECT_NEAR(extractor.FloorSpread(line, prev, cur, H), 0.25, 0.02);
+}
+
+TEST(ObservationExtractor, FloorCarriedExactlyByHGivesZero) {
+  const Eigen::Matrix3d H = ForwardHomography();
+  const cv::Mat prev = SmoothFloorMap();
+  const cv::Mat cur = WarpByH(prev, H);
+  const ObservationExtractor extractor{ObservationOptions{}};
+  for (double u : {150.0, 320.0, 480.0}) {
+    const double z1 = extractor.FloorSpread(Line(u, 400, u + 5, 250), prev, cur, H);
+    EXPECT_LT(std::abs(z1), 0.02) << "line at u = " << u;
+  }
+  // Degenerate: nothing moves, nothing changes.
+  EXPECT_NEAR(extractor.FloorSpread(Line(320, 400, 320, 250), prev, prev,
+                                    Eigen::Matrix3d::Identity()),
+              0.0, 1e-9);
+}
+
+TEST(ObservationExtractor, GrowingFlowStepGivesPositiveFlowSpread) {
+  const ObservationExtractor extractor{ObservationOptions{}};
+  const LineSegment line = Line(320, 350, 320, 150);
+  const cv::Mat floor(kHeight, kWidth, CV_32FC1, cv::Scalar(0.5));
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  // Frame t-1: step of 0.5 px/frame across the line; frame t: 1.25 px/frame.
+  const Track before = FlowTrack(line, {1.0f, 0.2f}, {1.5f, 0.2f}, 320.0);
+  const Track after = FlowTrack(line, {1.0f, 0.2f}, {2.0f, -0.55f}, 320.0);
+  double d_before = 0.0, d_after = 0.0;
+  (void)extractor.Compute(before, line, floor, floor, I, std::nan(""), &d_before);
+  EXPECT_NEAR(d_before, 0.5, 1e-6);
+  const Observation obs = extractor.Compute(after, line, floor, floor, I, d_before, &d_after);
+  EXPECT_NEAR(d_after, 1.25, 1e-6);  // |(1, 0.75)|
+  EXPECT_TRUE(obs.valid);
+  EXPECT_NEAR(obs.flow_spread, 0.75, 1e-6);
+  EXPECT_NEAR(obs.floor_spread, 0.0, 1e-9);
+}
+
+TEST(ObservationExtractor, UniformFlowGivesZeroFlowSpread) {
+  const ObservationExtractor extractor{ObservationOptions{}};
+  const LineSegment line = Line(320, 350, 322, 150);  // slightly tilted
+  const cv::Mat floor(kHeight, kWidth, CV_32FC1, cv::Scalar(0.5));
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  double d1 = 0.0, d2 = 0.0;
+  (void)extractor.Compute(FlowTrack(line, {3, 1}, {3, 1}, 0.0), line, floor, floor, I,
+                          std::nan(""), &d1);
+  const Observation obs =
+      extractor.Compute(FlowTrack(line, {4, 1}, {4, 1}, 0.0), line, floor, floor, I, d1, &d2);
+  EXPECT_NEAR(d1, 0.0, 1e-9);
+  EXPECT_TRUE(obs.valid);
+  EXPECT_NEAR(obs.flow_spread, 0.0, 1e-9);
+}
+
+TEST(ObservationExtractor, NormalisedFlowDiscontinuityDividesByGroundFlow) {
+  ObservationOptions options;
+  options.normalise_by_ground_flow = true;
+  const ObservationExtractor extractor(options);
+  const Eigen::Matrix3d H = ForwardHomography();
+  const LineSegment line = Line(400, 380, 400, 250);
+  Eigen::Vector2d moved;
+  ASSERT_TRUE(ApplyHomography(H, line.bottom, &moved));
+  const double ground = (moved - line.bottom).norm();
+  ASSERT_GT(ground, options.min_ground_flow);
+  const Track t = FlowTrack(line, {1, 0}, {3, 0}, 400.0);
+  EXPECT_NEAR(extractor.FlowDiscontinuity(t, line, H), 2.0 / ground, 1e-6);
+}
+
+TEST(ObservationExtractor, PatchesOutsideTheImageAreInvalid) {
+  const ObservationExtractor extractor{ObservationOptions{}};
+  const cv::Mat floor(kHeight, kWidth, CV_32FC1, cv::Scalar(0.5));
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  // A coasting track predicted beyond the right border.
+  const LineSegment gone = Line(700, 400, 700, 200);
+  Track t = FlowTrack(Line(320, 350, 320, 150), {1, 0}, {1, 0}, 0.0);
+  t.line = gone;
+  double d = 0.0;
+  const Observation obs = extractor.Compute(t, gone, floor, floor, I, 0.0, &d);
+  EXPECT_FALSE(obs.valid);
+  EXPECT_TRUE(std::isnan(extractor.FloorSpread(gone, floor, floor, I)));
+  // Right side only, at the border: its patches stick out.
+  ObservationOptions right;
+  right.sides = PatchSides::kRight;
+  EXPECT_TRUE(std::isnan(
+      ObservationExtractor(right).FloorSpread(Line(630, 400, 630, 200), floor, floor, I)));
+  // Warped out of the image: a line at the bottom edge while driving forward.
+  EXPECT_TRUE(std::isnan(extractor.FloorSpread(Line(600, 470, 600, 300), floor, floor,
+                                               ForwardHomography())));
+  // No flow (a track's first frame): D is unknown, the observation invalid.
+  Track no_flow = t;
+  no_flow.line = Line(320, 350, 320, 150);
+  no_flow.patch_flow = cv::Mat();
+  const Observation first = extractor.Compute(no_flow, no_flow.line, floor, floor, I, 0.0, &d);
+  EXPECT_FALSE(first.valid);
+  EXPECT_TRUE(std::isnan(d));
+  // Too few flow pixels beside a short line.
+  const Track short_line = FlowTrack(Line(320, 200, 320, 198), {1, 0}, {1, 0}, 0.0);
+  EXPECT_TRUE(std::isnan(extractor.FlowDiscontinuity(short_line, short_line.line, I)));
+}
+
+TEST(ObservationSequence, RemembersTracksByIdAndForgetsDeadOnes) {
+  ObservationSequence sequence{ObservationExtractor(ObservationOptions{})};
+  const cv::Mat floor(kHeight, kWidth, CV_32FC1, cv::Scalar(0.5));
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const LineSegment line = Line(320, 350, 320, 150);
+  auto step = [&](double s) {
+    Track t = FlowTrack(line, {1, 0}, {static_cast<float>(1 + s), 0}, 320.0);
+    t.id = 7;
+    return t;
+  };
+  auto o1 = sequence.Update({step(0.2)}, floor, floor, I);
+  ASSERT_EQ(o1.size(), 1u);
+  EXPECT_FALSE(o1[0].valid);  // first sight: no previous line
+  auto o2 = sequence.Update({step(0.5)}, floor, floor, I);
+  EXPECT_TRUE(o2[0].valid);
+  EXPECT_NEAR(o2[0].flow_spread, 0.3, 1e-6);
+  auto o3 = sequence.Update({}, floor, floor, I);  // track 7 died
+  EXPECT_TRUE(o3.empty());
+  auto o4 = sequence.Update({step(0.9)}, floor, floor, I);
+  EXPECT_FALSE(o4[0].valid);  // a new life for id 7 starts afresh
+}
+
+TEST(ObservationOptions, CheckMessagesNameTheField) {
+  EXPECT_TRUE(ObservationOptions{}.Check().ok());
+  auto message = [](auto mutate) {
+    ObservationOptions o;
+    mutate(o);
+    const Status s = o.Check();
+    return s.ok() ? std::string("ok") : s.error().message;
+  };
+  EXPECT_EQ(message([](auto& o) { o.patch_size = 2; }),
+            "observations.patch_size: must be within 4..256 pixels, got 2");
+  EXPECT_EQ(message([](auto& o) { o.patches_per_side = 0; }),
+            "observations.patches_per_side: must be within 1..16, got 0");
+  EXPECT_EQ(message([](auto& o) { o.strip_width = 0.5; }),
+            "observations.strip_width: must be >= 1 pixel, got 0.5");
+  EXPECT_EQ(message([](auto& o) { o.min_strip_pixels = 0; }),
+            "observations.min_strip_pixels: must be >= 1, got 0");
+  EXPECT_EQ(message([](auto& o) { o.min_usable_patch_fraction = 0.0; }),
+            "observations.min_usable_patch_fraction: must be within (0, 1], got 0");
+  EXPECT_EQ(message([](auto& o) { o.min_ground_flow = -1; }),
+            "observations.min_ground_flow: must be > 0 pixels/frame, got -1");
+  ObservationOptions bad;
+  bad.patch_gap = -1.0;
+  const auto created = ObservationExtractor::Create(bad);
+  ASSERT_FALSE(created.ok());
+  EXPECT_EQ(created.error().message, "observations.patch_gap: must be >= 0 pixels, got -1");
+}
+
+// Prints the cost of 20 tracks per frame (typical); asserts nothing on time.
+TEST(ObservationExtractor, PrintsTimings) {
+  const ObservationExtractor extractor{ObservationOptions{}};
+  const Eigen::Matrix3d H = ForwardHomography();
+  const cv::Mat prev = SmoothFloorMap();
+  const cv::Mat cur = WarpByH(prev, H);
+  std::vector<Track> tracks;
+  for (int i = 0; i < 20; ++i) {
+    const double u = 40 + 28 * i;
+    Track t = FlowTrack(Line(u, 400, u, 200), {1, 0}, {2, 0}, u);
+    t.id = i + 1;
+    tracks.push_back(t);
+  }
+  double best = 1e9, best_floor = 1e9, best_flow = 1e9;
+  auto ms_since = [](std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  for (int rep = 0; rep < 20; ++rep) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (const Track& t : tracks) {
+      double d;
+      (void)extractor.Compute(t, t.line, prev, cur, H, 0.5, &d);
+    }
+    best = std::min(best, ms_since(t0));
+    t0 = std::chrono::steady_clock::now();
+    for (const Track& t : tracks) (void)extractor.FloorSpread(t.line, prev, cur, H);
+    best_floor = std::min(best_floor, ms_since(t0));
+    t0 = std::chrono::steady_clock::now();
+    for (const Track& t : tracks) (void)extractor.FlowDiscontinuity(t, t.line, H);
+    best_flow = std::min(best_flow, ms_since(t0));
+  }
+  std::printf("[ observations ] 20 tracks (6 patches of 24x24, 200-px lines): %.3f ms/frame "
+              "(z1 %.3f, z2 %.3f)\n",
+              best, best_floor, best_flow);
+}
+
+}  // namespace
+}  // namespace monofrontier::detector

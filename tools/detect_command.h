@@ -1,0 +1,66 @@
+#pragma once
+
+// `monofrontier detect`, `train` and `bench detect`: the CRF frontier
+// detector on datasets, videos or image folders; fitting its model on a
+// training suite; its per-stage timing.
+
+#include <ostream>
+#include <string>
+
+#include "core/status.h"
+#include "detector/detector.h"
+
+namespace monofrontier::tools {
+
+struct DetectCommandOptions {
+  // Exactly one input: a dataset folder (rgb.txt + odometry + calibration.yaml),
+  // a video file, or an image glob (with --odometry and --calibration).
+  std::string dataset;
+  std::string video;
+  std::string images;            // e.g. "frames/*.png", sorted by name
+  std::string odometry;          // TUM pose file (video/images; dataset: overrides odometry.txt)
+  std::string calibration;       // calibration.yaml (video/images)
+  double fps = 0.0;              // video/images timestamps when names carry none; 0 = calibration's
+  double max_odometry_gap_s = 0.1;
+  std::string model;             // CRF model; default detector/models/default.yaml
+  std::string out = "out/detect";
+  std::string flow = "dis";      // dis | deepflow | dualtvl1 | farneback
+  bool overlays = true;          // overlay PNGs and overlay.avi
+  int max_frames = 0;            // > 0: stop after N frames
+
+  Status Check() const;
+};
+struct DetectSummary {
+  int frames = 0, tracks = 0, frontier_tracks = 0;
+  double ms_per_frame_median = 0.0;
+};
+Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostream& log);
+
+struct TrainCommandOptions {
+  std::string input;             // a suite/scenario YAML (rendered into `data`) or dataset folder(s)
+  std::string out;               // model YAML to write
+  std::string data = "out/train_data";  // where a suite is rendered (reused with --resume)
+  int jobs = 1;
+  int max_frames = 0;
+  std::string flow = "dis";
+  std::string command_line;      // recorded in the model header
+
+  Status Check() const;
+};
+Status RunTrain(const TrainCommandOptions& options, std::ostream& log);
+
+struct BenchDetectOptions {
+  std::string dataset;
+  std::string flow = "dis";
+  int frames = 0;                // 0 = all frames of the dataset
+  std::string model;
+
+  Status Check() const;
+};
+// Prints per-stage medians and, last, "ms_per_frame=<median total>".
+Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& log);
+
+// The shipped model's path (source tree, injected by CMake).
+std::string DefaultModelPath();
+
+}  // namespace monofrontier::tools
