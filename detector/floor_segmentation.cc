@@ -27,6 +27,26 @@ cv::Matx33d ToCv(const Eigen::Matrix3d& m) {
   return out;
 }
 
+// Box-filtered downsampling. Halving with INTER_LINEAR to exactly half the
+// size averages 2×2 blocks, so repeated halvings equal INTER_AREA (to 1 grey
+// level) at a third of its cost; any remaining factor goes through
+// INTER_AREA.
+void Downsample(const cv::Mat& src, cv::Size size, cv::Mat* dst) {
+  cv::Mat current = src;
+  while (current.cols >= 2 * size.width && current.rows >= 2 * size.height &&
+         current.cols % 2 == 0 && current.rows % 2 == 0) {
+    cv::Mat half;
+    cv::resize(current, half, cv::Size(current.cols / 2, current.rows / 2), 0, 0,
+               cv::INTER_LINEAR);
+    current = half;
+  }
+  if (current.size() == size) {
+    *dst = current.data == src.data ? current.clone() : current;
+  } else {
+    cv::resize(current, *dst, size, 0, 0, cv::INTER_AREA);
+  }
+}
+
 template <typename T>
 std::string Field(const char* name, const char* what, T got) {
   std::ostringstream s;
@@ -237,19 +257,15 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     return Status::Ok();
   }
 
-  std::chrono::steady_clock::time_point PC, PD, PE, PF;
-  auto PA = std::chrono::steady_clock::now();
   cv::Mat small_color, small_gray;
-  cv::resize(bgr, small_color, small_size_, 0, 0, cv::INTER_AREA);
-  if (!gray.empty()) {
-    cv::resize(gray, small_gray, small_size_, 0, 0, cv::INTER_AREA);
-  } else if (small_color.channels() == 3) {
+  Downsample(bgr, small_size_, &small_color);
+  if (small_color.channels() == 3) {
+    // Converting the reduced image is ~20x cheaper than reducing `gray`.
     cv::cvtColor(small_color, small_gray, cv::COLOR_BGR2GRAY);
   } else {
     small_gray = small_color;
   }
 
-  auto PB = std::chrono::steady_clock::now();
   cv::Mat prior_cur, below_cur;
   Eigen::Vector3d horizon_cur;
   ComputePrior(world_from_camera, &prior_cur, &below_cur, &horizon_cur);
@@ -272,7 +288,6 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     const Eigen::Matrix3d Hinf =
         ScaleHomography(InfiniteHomography(intrinsics_, cur_from_ref), scale_x_, scale_y_);
 
-  PC = std::chrono::steady_clock::now();
     // Prediction: warp the deviation from the prior (entering pixels: prior).
     cv::Mat deviation = log_odds_ - prior_;
     cv::Mat warped;
@@ -280,7 +295,6 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
                         cv::BORDER_CONSTANT, cv::Scalar(0));
     cv::scaleAdd(warped, options_.retention, prior_cur, log_odds_);
 
-  PD = std::chrono::steady_clock::now();
     // Seeds: corners below the previous horizon, tracked into this frame.
     const auto seeds_start = std::chrono::steady_clock::now();
     cv::Mat seed_mask(small_size_, CV_8UC1);
@@ -345,7 +359,6 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     stats_.seeds_ms = MsSince(seeds_start);
 
     // Appearance: segments carry the seeds' evidence.
-  PE = std::chrono::steady_clock::now();
     const auto segmentation_start = std::chrono::steady_clock::now();
     const int segments = Segment(small_color);
     stats_.segmentation_ms = MsSince(segmentation_start);
@@ -377,7 +390,6 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
       float* L = log_odds_.ptr<float>(y);
       for (int x = 0; x < small_size_.width; ++x) L[x] += delta[l[x]];
     }
-  PF = std::chrono::steady_clock::now();
     const int r = options_.seed_radius;
     auto splat = [&](const std::vector<cv::Point2f>& points, float gain) {
       for (const auto& s : points) {
@@ -405,7 +417,6 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     }
   }
 
-  auto PG = std::chrono::steady_clock::now();
   homography_ = H;
   previous_pose_ = world_from_camera;
   has_previous_ = true;
@@ -419,8 +430,6 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
   }
   std::swap(prob_prev_, prob_cur_);
   PublishProbability();
-  auto PH = std::chrono::steady_clock::now();
-  if (stats_.updated) std::fprintf(stderr, "PROF resize %.3f prior %.3f hs %.3f predict %.3f seeds %.3f seg+evid %.3f splat/clamp %.3f publish %.3f\n", std::chrono::duration<double,std::milli>(PB-PA).count(), std::chrono::duration<double,std::milli>(PC-PB).count(), 0.0, std::chrono::duration<double,std::milli>(PD-PC).count(), std::chrono::duration<double,std::milli>(PE-PD).count(), std::chrono::duration<double,std::milli>(PF-PE).count(), std::chrono::duration<double,std::milli>(PG-PF).count(), std::chrono::duration<double,std::milli>(PH-PG).count());
   stats_.total_ms = MsSince(start);
   return Status::Ok();
 }

@@ -29,7 +29,7 @@
 //     `min_parallax_px`. An informative point whose track agrees with H
 //     within `seed_residual_px` is a floor seed; one that disagrees by more
 //     than `nonfloor_residual_px` is non-floor evidence.
-//  4. Appearance. The current frame is segmented with Felzenszwalb &
+//  4. Segments. The current frame is segmented with Felzenszwalb &
 //     Huttenlocher's graph segmentation (own implementation of the algorithm
 //     of cv::ximgproc::segmentation::createGraphSegmentation, 4-connected,
 //     with a counting sort: ~0.8 ms at 160×120 against ~6 ms for OpenCV's).
@@ -48,11 +48,13 @@
 //     boundary votes for no segment) gets
 //        segment_support_log_odds · (n_f − n_n) / (n_f + n_n + 1);
 //     pixels within `seed_radius` of a floor (non-floor) seed additionally
-//     get +seed_hit_log_odds (−seed_miss_log_odds). A segment without seeds
-//     keeps its predicted belief. L is clamped to ±max_log_odds so that it
-//     never saturates and can change its mind; above the horizon L = L0.
-//  Low-texture floors give few seeds: the prior below the horizon and the
-//  support of the (large) floor segment carry them.
+//     get +seed_hit_log_odds (−seed_miss_log_odds); the appearance evidence
+//     of step 5 is added per segment. A segment without seeds and without a
+//     colour preference keeps its predicted belief. L is clamped to
+//     ±max_log_odds so that it never saturates and can change its mind;
+//     above the horizon L = L0.
+//  Low-texture floors give few seeds: the prior below the horizon, the
+//  support of the (large) floor segment and the colour cue carry them.
 //  A stationary camera holds P(floor) (step 0); a pure rotation gives no
 //  parallax, hence no seeds: only the appearance cue updates it.
 //
@@ -173,7 +175,9 @@ class FloorSegmenter {
                                        const CameraMount& mount);
 
   // Processes the next frame. `bgr`: CV_8UC3 (or CV_8UC1) of the intrinsics'
-  // size; `gray`: CV_8UC1 of the same size, or empty to derive it from `bgr`.
+  // size; `gray`: CV_8UC1 of the same size or empty. The gray working image
+  // is always derived from the reduced `bgr` (cheaper than reducing `gray`),
+  // so `gray` is only checked; it is accepted for symmetry with the tracker.
   // `world_from_camera_odometry`: the camera pose from odometry (world z up,
   // floor at z = 0), e.g. WorldFromCamera(odometry_base_pose, mount).
   // Errors on bad image types/sizes, a camera on or below the floor, and in

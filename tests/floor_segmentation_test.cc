@@ -113,16 +113,16 @@ struct RunResult {
   double ms_per_update = 0.0;
 };
 
-RunResult RunForward(Scene& scene, int frames, const FloorSegmentationOptions& options) {
+RunResult RunForward(Scene& scene, int frames, const FloorSegmentationOptions& options,
+                     const CameraMount& mount = CameraMount{}, double yaw_rate = 0.0) {
   const CameraIntrinsics K;
-  const CameraMount mount;
   auto seg = FloorSegmenter::Create(options, K, mount);
   EXPECT_TRUE(seg.ok()) << seg.error().message;
   cv::Mat bgr, mask, gray;
   double total_ms = 0.0;
   double min_seeds = 1e9, min_segmentation = 1e9, min_total = 1e9;
   for (int i = 0; i < frames; ++i) {
-    const Eigen::Isometry3d pose = WorldFromCamera(Pose2{0.05 * i, 0.0, 0.0}, mount);
+    const Eigen::Isometry3d pose = WorldFromCamera(Pose2{0.05 * i, 0.0, yaw_rate * i}, mount);
     scene.Render(K, pose, &bgr, &mask);
     cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
     const auto t0 = std::chrono::steady_clock::now();
@@ -144,8 +144,15 @@ RunResult RunForward(Scene& scene, int frames, const FloorSegmentationOptions& o
   r.iou = Iou(floor_est, mask);
   const cv::Mat wall = mask == 0;
   r.wall_mean = cv::mean(prob, wall)[0];
+  // Below the horizon of the last pose.
   cv::Mat below = cv::Mat::zeros(K.height, K.width, CV_8UC1);
-  below.rowRange(static_cast<int>(K.cy) + 1, K.height).setTo(255);
+  const Eigen::Isometry3d last =
+      WorldFromCamera(Pose2{0.05 * (frames - 1), 0.0, yaw_rate * (frames - 1)}, mount);
+  const PlaneInCamera plane = FloorPlaneInCamera(last);
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u)
+      if (plane.normal.dot(Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0)) > 0)
+        below.at<uchar>(v, u) = 255;
   r.wall_below_horizon_mean = cv::mean(prob, wall & below)[0];
   const auto& st = seg->LastStats();
   if (const char* dir = std::getenv("MF_FLOOR_DUMP")) {
@@ -180,6 +187,16 @@ TEST(FloorSegmenter, SegmentsTexturedFloorFromMotion) {
   EXPECT_GT(r.iou, 0.8);
   EXPECT_LT(r.wall_mean, 0.2);
   EXPECT_LT(r.wall_below_horizon_mean, 0.5);
+}
+
+// Camera pitched 10° down (the horizon moves up) while turning slowly.
+TEST(FloorSegmenter, PitchedTurningCamera) {
+  Scene scene(6);
+  CameraMount mount;
+  mount.pitch = 10.0 * M_PI / 180.0;
+  const RunResult r = RunForward(scene, 12, FloorSegmentationOptions{}, mount, 0.01);
+  EXPECT_GT(r.iou, 0.8);
+  EXPECT_LT(r.wall_mean, 0.2);
 }
 
 TEST(FloorSegmenter, LowTextureFloorCarriedByPriorAndSegments) {
