@@ -1,0 +1,178 @@
+// `monofrontier detect` and `bench detect` on a freshly rendered dataset
+// (real renderer, real detector). Driver: Mesa 22.3 llvmpipe, Debian 12.
+
+#include "tools/detect_command.h"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "detector/crf_model.h"
+#include "tests/test_util.h"
+#include "tools/dataset_command.h"
+
+namespace monofrontier::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One shared 20-frame dataset and an untrained model file for all tests.
+class DetectGlTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = (fs::temp_directory_path() / "monofrontier_detect_gl_test").string();
+    fs::remove_all(root_);
+    DatasetCommandOptions d;
+    d.input = testing::SourcePath("scenarios/corridor_30deg_2m.yaml");
+    d.out = root_ + "/data";
+    d.max_frames = 20;
+    std::ostringstream log;
+    ASSERT_TRUE(RunDataset(d, log).ok());
+    ASSERT_TRUE(detector::SaveCrfModel(detector::DefaultUntrainedModel(), root_ + "/model.yaml").ok());
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static std::string Run() { return root_ + "/data/corridor_30deg_2m"; }
+  // A private copy of the run to break.
+  std::string CopyRun(const std::string& name) {
+    const std::string dst = root_ + "/" + name;
+    fs::remove_all(dst);
+    fs::copy(Run(), dst, fs::copy_options::recursive);
+    return dst;
+  }
+  DetectCommandOptions Options(const std::string& dataset, const std::string& out) {
+    DetectCommandOptions o;
+    o.dataset = dataset;
+    o.model = root_ + "/model.yaml";
+    o.out = out;
+    return o;
+  }
+  static std::string root_;
+};
+std::string DetectGlTest::root_;
+
+TEST_F(DetectGlTest, WritesTracksOverlaysAndVideo) {
+  const std::string out = root_ + "/out";
+  std::ostringstream log;
+  auto summary = RunDetect(Options(Run(), out), log);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  EXPECT_EQ(summary->frames, 20);
+  EXPECT_GT(summary->ms_per_frame_median, 0.0);
+  std::ifstream in(out + "/tracks.jsonl");
+  std::string line;
+  int per_frame = 0, ended = 0;
+  while (std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (j.contains("track")) {
+      ++ended;
+      EXPECT_EQ(j["p_smoothed"].size(), j["frames"].size());
+    } else {
+      ++per_frame;
+      EXPECT_GE(j["p"].get<double>(), 0.0);
+      EXPECT_LE(j["p"].get<double>(), 1.0);
+      EXPECT_EQ(j["line"].size(), 2u);
+      EXPECT_TRUE(j["label"] == "frontier" || j["label"] == "non_frontier");
+    }
+  }
+  EXPECT_GT(per_frame, 0);
+  EXPECT_EQ(ended, summary->tracks);
+  int overlays = 0;
+  for (const auto& e : fs::directory_iterator(out + "/overlay")) overlays += e.is_regular_file();
+  EXPECT_EQ(overlays, 20);
+  EXPECT_GT(fs::file_size(out + "/overlay.avi"), 1000u);
+  EXPECT_FALSE(fs::exists(out + "/overlay.tmp.avi"));
+}
+
+TEST_F(DetectGlTest, ImagesGlobWithOdometryAndCalibration) {
+  std::ostringstream log;
+  DetectCommandOptions o;
+  o.images = Run() + "/rgb/*.png";  // TUM-style numeric names are the timestamps
+  o.odometry = Run() + "/odometry.txt";
+  o.calibration = Run() + "/calibration.yaml";
+  o.model = root_ + "/model.yaml";
+  o.out = root_ + "/out_images";
+  o.overlays = false;
+  auto summary = RunDetect(o, log);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  EXPECT_EQ(summary->frames, 20);
+}
+
+TEST_F(DetectGlTest, MissingFrameNamesTheFile) {
+  const std::string run = CopyRun("missing");
+  fs::remove(run + "/rgb/0.166667.png");
+  std::ostringstream log;
+  EXPECT_EQ(RunDetect(Options(run, root_ + "/o1"), log).error().message,
+            "cannot read image " + run + "/rgb/0.166667.png (missing or not an image)");
+}
+
+TEST_F(DetectGlTest, TimestampsOutOfOrderAreRejected) {
+  const std::string run = CopyRun("order");
+  std::ofstream(run + "/rgb.txt") << "0.000000 rgb/0.000000.png\n0.066667 rgb/0.066667.png\n"
+                                     "0.033333 rgb/0.033333.png\n";
+  std::ostringstream log;
+  EXPECT_EQ(RunDetect(Options(run, root_ + "/o2"), log).error().message,
+            run + "/rgb.txt:3: timestamp 0.033333 is not after the previous one (0.066667); "
+                  "frames must be in time order");
+}
+
+TEST_F(DetectGlTest, OdometryNotCoveringAFrameNamesIt) {
+  const std::string run = CopyRun("odom");
+  std::ifstream in(run + "/odometry.txt");
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  in.close();
+  std::ofstream(run + "/odometry.txt") << header << "\n" << first << "\n";
+  std::ostringstream log;
+  EXPECT_EQ(RunDetect(Options(run, root_ + "/o3"), log).error().message,
+            run + "/rgb/0.033333.png: odometry does not cover time 0.033333 s (it spans 0.000000 "
+                  "to 0.000000 s)");
+}
+
+TEST_F(DetectGlTest, WrongImageSizeAgainstCalibration) {
+  const std::string run = CopyRun("size");
+  cv::imwrite(run + "/rgb/0.000000.png", cv::Mat(240, 320, CV_8UC3, cv::Scalar(1, 2, 3)));
+  std::ostringstream log;
+  EXPECT_EQ(RunDetect(Options(run, root_ + "/o4"), log).error().message,
+            "image " + run + "/rgb/0.000000.png is 320x240 but calibration.yaml says 640x480");
+}
+
+TEST_F(DetectGlTest, CorruptModelIsAClearError) {
+  std::ofstream(root_ + "/bad_model.yaml") << "format: monofrontier-crf-model\nversion: 1\nprior: [0.5\n";
+  DetectCommandOptions o = Options(Run(), root_ + "/o5");
+  o.model = root_ + "/bad_model.yaml";
+  std::ostringstream log;
+  const auto r = RunDetect(o, log);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message.rfind(root_ + "/bad_model.yaml:", 0), 0u) << r.error().message;
+}
+
+TEST_F(DetectGlTest, BenchPrintsMsPerFrameLast) {
+  BenchDetectOptions b;
+  b.dataset = Run();
+  b.model = root_ + "/model.yaml";
+  std::ostringstream log;
+  auto ms = RunBenchDetect(b, log);
+  ASSERT_TRUE(ms.ok()) << ms.error().message;
+  EXPECT_GT(*ms, 0.0);
+  const std::string text = log.str();
+  const size_t last = text.rfind("ms_per_frame=");
+  ASSERT_NE(last, std::string::npos);
+  EXPECT_EQ(text.find('\n', last), text.size() - 1);
+}
+
+TEST(DetectCommandOptions, InputsMustBeExactlyOne) {
+  DetectCommandOptions o;
+  EXPECT_EQ(o.Check().error().message,
+            "detect: give exactly one of --dataset DIR, --video FILE, --images GLOB");
+  o.video = "a.avi";
+  EXPECT_EQ(o.Check().error().message,
+            "detect: --video and --images need --odometry FILE and --calibration FILE");
+}
+
+}  // namespace
+}  // namespace monofrontier::tools
