@@ -40,7 +40,8 @@ test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	$(BUILD_DIR)/bin/monofrontier demo --worlds worlds --out out/demo
+	$(BUILD_DIR)/bin/monofrontier demo --worlds worlds --out out/demo \
+	  --scenario scenarios/corridor_30deg_2m.yaml
 
 bench: build
 	@for w in corridor_t corridor_l door_open door_closed desk window office; do \

@@ -16,6 +16,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/files.h"
+#include "tools/dataset_command.h"
+#include "tools/detect_command.h"
 #include "dataset/dataset.h"
 #include "renderer/scene_renderer.h"
 #include "worlds/mesh_export.h"
@@ -419,6 +421,24 @@ Status RunDemo(const DemoOptions& options, std::ostream& log) {
   const std::string overview_path = (fs::path(options.out) / "overview.png").string();
   MF_RETURN_IF_ERROR(WriteImageAtomic(overview_path, overview));
   log << "wrote " << overview_path << "  (every world: rgb, classes, depth, plan)\n";
+  if (options.scenario.empty()) return Status::Ok();
+
+  DatasetCommandOptions d;
+  d.input = options.scenario;
+  d.out = (fs::path(options.out) / "dataset").string();
+  d.gl = options.gl;
+  d.max_frames = options.scenario_frames;
+  auto rendered = RunDataset(d, log);
+  if (!rendered.ok()) return rendered.error();
+  auto runs = fs::directory_iterator(d.out);
+  for (const auto& run : runs) {
+    if (!run.is_directory() || !dataset::IsCompleteRun(run.path().string())) continue;
+    DetectCommandOptions detect;
+    detect.dataset = run.path().string();
+    detect.out = (fs::path(options.out) / "detect" / run.path().filename()).string();
+    auto summary = RunDetect(detect, log);
+    if (!summary.ok()) return summary.error();
+  }
   return Status::Ok();
 }
 

@@ -77,11 +77,15 @@ struct DemoOptions {
   std::string worlds_dir;                       // folder of the canonical worlds
   std::string out = "out/demo";
   renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
+  // When set: this scenario is rendered into `out`/dataset and the detector
+  // (shipped model) runs on it into `out`/detect.
+  std::string scenario;
+  int scenario_frames = 90;
 
   Status Check() const;
 };
 // Renders every canonical world from its start pose and its plan image into
-// `out`, printing each file written.
+// `out`, printing each file written; then the optional detection demo.
 Status RunDemo(const DemoOptions& options, std::ostream& log);
 
 // The canonical world names, in demo order.

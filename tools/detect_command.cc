@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -456,6 +457,7 @@ Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& l
   if (!model.ok()) return model.error();
   const size_t n = options.frames > 0 ? std::min<size_t>(reader->size(), options.frames)
                                       : reader->size();
+  cv::setNumThreads(1);  // one thread, as DESIGN §7 measures
   // Decode everything first: the benchmark times the detector, not PNG.
   std::vector<cv::Mat> images;
   std::vector<Eigen::Isometry3d> poses;

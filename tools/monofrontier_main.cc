@@ -130,6 +130,10 @@ int main(int argc, char** argv) {
       ->required();
   demo_cmd->add_option("--out", demo.out, "Output directory")->capture_default_str();
   AddGlFlag(demo_cmd, &demo_gl);
+  demo_cmd->add_option("--scenario", demo.scenario,
+                       "Also render this scenario and run the detector on it");
+  demo_cmd->add_option("--scenario-frames", demo.scenario_frames, "Frames of that scenario")
+      ->capture_default_str();
 
   // dataset
   mf::tools::DatasetCommandOptions dataset_opts;
