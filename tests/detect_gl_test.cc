@@ -3,6 +3,8 @@
 
 #include "tools/detect_command.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -24,7 +26,11 @@ namespace fs = std::filesystem;
 class DetectGlTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = (fs::temp_directory_path() / "monofrontier_detect_gl_test").string();
+    // Per process: ctest runs each test of this suite in its own process,
+    // in parallel.
+    root_ = (fs::temp_directory_path() /
+             ("monofrontier_detect_gl_test_" + std::to_string(::getpid())))
+                .string();
     fs::remove_all(root_);
     DatasetCommandOptions d;
     d.input = testing::SourcePath("scenarios/corridor_30deg_2m.yaml");
