@@ -357,7 +357,9 @@ TEST(LineTracker, RealDetectorSequenceKeepsIds) {
     const cv::Mat gray = Frame(base, ShiftAt(k));
     const std::vector<LineSegment> d = detector->Detect(gray, {0, -1, 0}, CameraIntrinsics{}, {});
     ASSERT_TRUE(tracker.Update(k, prev, gray, d, &flow).ok());
-    if (k > 0) EXPECT_EQ(tracker.stats().born, 0) << "frame " << k;  // fragments join their track
+    if (k > 0) {
+      EXPECT_EQ(tracker.stats().born, 0) << "frame " << k;  // fragments join their track
+    }
     prev = gray;
     if (k == 0) {
       ASSERT_EQ(tracker.tracks().size(), 2 * kBars.size());  // both edges of every bar
