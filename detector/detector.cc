@@ -113,7 +113,7 @@ Result<FrameResult> Detector::Process(const cv::Mat& image, const Eigen::Isometr
   // World up in the camera frame: the vertical vanishing direction.
   const Eigen::Vector3d vertical = world_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
   const std::vector<LineSegment> detections =
-      lines_->Detect(gray_, vertical, intrinsics_, floor_->FloorProbability());
+      lines_->Detect(bgr, vertical, intrinsics_, floor_->FloorProbability());
   result.times.lines = MsSince(t0);
 
   t0 = std::chrono::steady_clock::now();

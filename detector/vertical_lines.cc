@@ -168,6 +168,7 @@ struct VerticalLineDetector::Impl {
   cv::Ptr<cv::LineSegmentDetector> lsd;
   cv::Ptr<cv::ximgproc::FastLineDetector> fld;
   cv::Ptr<cv::ximgproc::EdgeDrawing> ed;
+  cv::Mat chroma_buffer;
   cv::Mat gray_buffer;
   cv::Mat small;
   std::vector<cv::Vec4f> raw;
@@ -252,35 +253,57 @@ std::vector<LineSegment> VerticalLineDetector::Detect(const cv::Mat& gray_in,
     std::fprintf(stderr, "warning: vertical lines: %s; no lines\n", input.error().message.c_str());
     return {};
   }
+  // Grey input is used as is, BGRA converted; BGR is reduced first (below),
+  // so `gray` only gives the size then.
   const cv::Mat* gray = &gray_in;
-  if (gray_in.channels() != 1) {
-    cv::cvtColor(gray_in, d.gray_buffer,
-                 gray_in.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+  if (gray_in.channels() == 4) {
+    cv::cvtColor(gray_in, d.gray_buffer, cv::COLOR_BGRA2GRAY);
     gray = &d.gray_buffer;
   }
 
-  // Detect at the (possibly anisotropic) reduced scale.
+  // Detect at the (possibly anisotropic) reduced scale, on the grey image
+  // and, for colour input, on a chroma image (2R - 2B + 128): adjacent walls
+  // often differ in hue far more than in luminance.
   const int ws = std::max(1, static_cast<int>(std::lround(gray->cols * o.scale)));
   const int hs = std::max(1, static_cast<int>(std::lround(gray->rows * o.scale * o.vertical_scale)));
-  const cv::Mat* input_image = gray;
-  if (ws != gray->cols || hs != gray->rows) {
-    cv::resize(*gray, d.small, cv::Size(ws, hs), 0, 0, cv::INTER_AREA);
-    input_image = &d.small;
-  }
   const double sx = static_cast<double>(ws) / gray->cols;
   const double sy = static_cast<double>(hs) / gray->rows;
   d.raw.clear();
-  switch (o.method) {
-    case VerticalLineOptions::Method::kLsd:
-      d.lsd->detect(*input_image, d.raw);
-      break;
-    case VerticalLineOptions::Method::kFld:
-      d.fld->detect(*input_image, d.raw);
-      break;
-    case VerticalLineOptions::Method::kEdLines:
-      d.ed->detectEdges(*input_image);
-      d.ed->detectLines(d.raw);
-      break;
+  auto detect_on = [&](const cv::Mat& full) {
+    const cv::Mat* input_image = &full;
+    if (ws != full.cols || hs != full.rows) {
+      cv::resize(full, d.small, cv::Size(ws, hs), 0, 0, cv::INTER_AREA);
+      input_image = &d.small;
+    }
+    std::vector<cv::Vec4f> found;
+    switch (o.method) {
+      case VerticalLineOptions::Method::kLsd:
+        d.lsd->detect(*input_image, found);
+        break;
+      case VerticalLineOptions::Method::kFld:
+        d.fld->detect(*input_image, found);
+        break;
+      case VerticalLineOptions::Method::kEdLines:
+        d.ed->detectEdges(*input_image);
+        d.ed->detectLines(found);
+        break;
+    }
+    d.raw.insert(d.raw.end(), found.begin(), found.end());
+  };
+  if (gray_in.channels() == 3) {
+    // Colour: one resize to the detection scale, grey and chroma from it.
+    cv::Mat small_bgr, small_gray;
+    cv::resize(gray_in, small_bgr, cv::Size(ws, hs), 0, 0, cv::INTER_AREA);
+    cv::cvtColor(small_bgr, small_gray, cv::COLOR_BGR2GRAY);
+    detect_on(small_gray);
+    if (o.chroma) {
+      std::vector<cv::Mat> channels;
+      cv::split(small_bgr, channels);
+      cv::addWeighted(channels[2], 2.0, channels[0], -2.0, 128.0, d.chroma_buffer);
+      detect_on(d.chroma_buffer);
+    }
+  } else {
+    detect_on(*gray);
   }
 
   // Back to full resolution (pixel centres: u = (u_s + 0.5) / s - 0.5) and

@@ -74,6 +74,9 @@ struct VerticalLineOptions {
   // lines, so vertical lines survive; only the v of the end points gets
   // coarser (~2 px). 1 = isotropic.
   double vertical_scale = 0.5;
+  // With colour input, also detect on a chroma image (2R - 2B + 128) and
+  // merge: walls of one brightness but different paint. Default true.
+  bool chroma = true;
 
   // Checks every field; the message names the field, e.g.
   // "vertical_lines.max_angle_deg: must be in (0, 45], got 0".
