@@ -961,29 +961,12 @@ Result<Scenario> LoadScenarioFromNode(const YAML::Node& root, const std::string&
 }
 
 Result<Scenario> LoadScenarioFromString(const std::string& yaml, const std::string& path) {
-  Source source{path, {}};
-  if (yaml.size() > kMaxFileBytes) {
-    return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
-                 std::to_string(kMaxFileBytes) + ")"};
-  }
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(yaml);
-  } catch (const YAML::Exception& e) {
-    return MakeError(source, e.mark, "", "YAML syntax error: " + e.msg);
-  } catch (const std::exception& e) {
-    return Error{path + ": YAML syntax error: " + e.what()};
-  }
-  if (documents.empty() || documents[0].IsNull()) {
-    return MakeError(source, YAML::Mark(), "",
-                     "empty document (expected a map with at least 'name', 'world' and "
-                     "'trajectory')");
-  }
-  if (documents.size() > 1) {
-    return MakeError(source, documents[1].Mark(), "",
-                     "more than one YAML document (a scenario file holds exactly one)");
-  }
-  return LoadScenarioFromNode(documents[0], path);
+  Result<YAML::Node> root = worlds::yaml_fields::ParseSingleDocument(
+      yaml, path, kMaxFileBytes,
+      "empty document (expected a map with at least 'name', 'world' and 'trajectory')",
+      "more than one YAML document (a scenario file holds exactly one)");
+  if (!root.ok()) return root.error();
+  return LoadScenarioFromNode(*root, path);
 }
 
 Result<Scenario> LoadScenario(const std::string& path) {

@@ -447,27 +447,9 @@ class SuiteLoader {
 };
 
 Result<YAML::Node> ParseOne(const std::string& yaml, const std::string& path) {
-  Source source{path, {}};
-  if (yaml.size() > kMaxFileBytes) {
-    return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
-                 std::to_string(kMaxFileBytes) + ")"};
-  }
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(yaml);
-  } catch (const YAML::Exception& e) {
-    return MakeError(source, e.mark, "", "YAML syntax error: " + e.msg);
-  } catch (const std::exception& e) {
-    return Error{path + ": YAML syntax error: " + e.what()};
-  }
-  if (documents.empty() || documents[0].IsNull()) {
-    return MakeError(source, YAML::Mark(), "", "empty document");
-  }
-  if (documents.size() > 1) {
-    return MakeError(source, documents[1].Mark(), "",
-                     "more than one YAML document (a file holds exactly one)");
-  }
-  return documents[0];
+  return worlds::yaml_fields::ParseSingleDocument(
+      yaml, path, kMaxFileBytes, "empty document",
+      "more than one YAML document (a file holds exactly one)");
 }
 
 }  // namespace

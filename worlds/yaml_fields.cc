@@ -107,6 +107,29 @@ std::string Position(const Source& source, const YAML::Mark& mark) {
          std::to_string(mark.column + 1);
 }
 
+Result<YAML::Node> ParseSingleDocument(const std::string& yaml, const std::string& path,
+                                       size_t max_bytes, const std::string& empty_message,
+                                       const std::string& multiple_message) {
+  const Source source{path, {}};
+  if (yaml.size() > max_bytes) {
+    return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
+                 std::to_string(max_bytes) + ")"};
+  }
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(yaml);
+  } catch (const YAML::Exception& e) {
+    return MakeError(source, e.mark, "", "YAML syntax error: " + e.msg);
+  } catch (const std::exception& e) {
+    return Error{path + ": YAML syntax error: " + e.what()};
+  }
+  if (documents.empty() || documents[0].IsNull()) {
+    return MakeError(source, YAML::Mark(), "", empty_message);
+  }
+  if (documents.size() > 1) return MakeError(source, documents[1].Mark(), "", multiple_message);
+  return documents[0];
+}
+
 Error MakeError(const Source& source, const YAML::Mark& mark, const std::string& field,
                 const std::string& message) {
   std::string text = Position(source, mark) + ": ";

@@ -39,6 +39,14 @@ std::string Describe(const YAML::Node& node);
 // "<path>:<line>:<column>" (just "<path>" for a null mark).
 std::string Position(const Source& source, const YAML::Mark& mark);
 // "<position>: <field>: <message>"; an empty field is left out.
+// Parses `yaml` (at most `max_bytes`) that must hold exactly one non-empty
+// YAML document. Errors: "<path>: file too large (...)", syntax errors with
+// their mark, `empty_message` for an empty document and `multiple_message`
+// (at the second document) for more than one.
+Result<YAML::Node> ParseSingleDocument(const std::string& yaml, const std::string& path,
+                                       size_t max_bytes, const std::string& empty_message,
+                                       const std::string& multiple_message);
+
 Error MakeError(const Source& source, const YAML::Mark& mark, const std::string& field,
                 const std::string& message);
 
