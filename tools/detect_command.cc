@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -186,6 +187,16 @@ void DrawOverlay(cv::Mat* image, const std::vector<detector::TrackState>& tracks
 
 nlohmann::json LineJson(const detector::LineSegment& l) {
   return {{l.bottom.x(), l.bottom.y()}, {l.top.x(), l.top.y()}};
+}
+
+// Resident set size of this process from /proc/self/status, megabytes.
+double ResidentMegabytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  }
+  return 0.0;
 }
 
 double Median(std::vector<double> v) {
@@ -444,6 +455,7 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
 Status BenchDetectOptions::Check() const {
   if (dataset.empty()) return Error{"bench detect: a DATASET folder is required"};
   if (frames < 0) return Error{"bench detect: --frames must be >= 0"};
+  if (repeat < 1) return Error{"bench detect: --repeat must be >= 1"};
   return Status::Ok();
 }
 
@@ -474,10 +486,20 @@ Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& l
                                              reader->calibration().mount);
   if (!detector.ok()) return detector.error();
   std::vector<double> lines, floor, tracking, observations, crf, total;
-  for (size_t i = 0; i < n; ++i) {
-    auto result = (*detector)->Process(images[i], poses[i], reader->timestamp(i));
+  const double period = reader->timestamp(n - 1) - reader->timestamp(0) + 1.0;
+  double rss_at_1000 = 0.0;
+  for (size_t k = 0; k < n * static_cast<size_t>(options.repeat); ++k) {
+    const size_t i = k % n;
+    const double t = reader->timestamp(i) + period * static_cast<double>(k / n);
+    auto result = (*detector)->Process(images[i], poses[i], t);
     if (!result.ok()) return result.error();
-    if (i == 0) continue;  // warm-up: allocations, first-frame births
+    if ((k + 1) % 1000 == 0) {
+      const double rss = ResidentMegabytes();
+      if (k + 1 == 1000) rss_at_1000 = rss;
+      log << "bench detect: " << (k + 1) << " frames, resident " << std::fixed
+          << std::setprecision(1) << rss << " MB\n";
+    }
+    if (k == 0) continue;  // warm-up: allocations, first-frame births
     lines.push_back(result->times.lines);
     floor.push_back(result->times.floor);
     tracking.push_back(result->times.tracking);
@@ -486,6 +508,10 @@ Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& l
     total.push_back(result->times.total);
   }
   (*detector)->Finish();
+  if (rss_at_1000 > 0.0) {
+    log << std::fixed << std::setprecision(1) << "bench detect: resident memory " << rss_at_1000
+        << " MB after 1000 frames, " << ResidentMegabytes() << " MB at the end\n";
+  }
   log << std::fixed << std::setprecision(3) << "bench detect: " << total.size() << " frames, "
       << reader->calibration().camera.width << "x" << reader->calibration().camera.height
       << ", flow=" << options.flow << ", one thread; median ms: lines " << Median(lines)

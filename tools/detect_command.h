@@ -54,6 +54,8 @@ struct BenchDetectOptions {
   std::string flow = "dis";
   int frames = 0;                // 0 = all frames of the dataset
   std::string model;
+  int repeat = 1;                // play the frames this many times (a long stream;
+                                 // resident memory is printed every 1000 frames)
 
   Status Check() const;
 };

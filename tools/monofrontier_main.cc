@@ -216,6 +216,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench_detect_cmd->add_option("--frames", bench_detect.frames, "Frames (0 = all)");
   bench_detect_cmd->add_option("--model", bench_detect.model, "CRF model YAML");
+  bench_detect_cmd->add_option("--repeat", bench_detect.repeat,
+                               "Play the frames N times (long-stream memory check)")
+      ->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
 
