@@ -50,6 +50,11 @@ bench: build
 	    $(BUILD_DIR)/bin/monofrontier bench render worlds/$$w.yaml --gl $$gl --frames 500 | tail -n 1; \
 	  done; \
 	done
+	@$(BUILD_DIR)/bin/monofrontier dataset scenarios/corridor_30deg_2m.yaml --out out/bench --resume > /dev/null
+	@for flow in dis farneback deepflow; do \
+	  printf 'detect %-10s ' $$flow; \
+	  $(BUILD_DIR)/bin/monofrontier bench detect out/bench/corridor_30deg_2m --flow $$flow --frames 60 | tail -n 1; \
+	done
 
 clean:
 	rm -rf $(BUILD_DIR)
