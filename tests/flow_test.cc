@@ -9,8 +9,12 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tests/test_scenes.h"
+
 namespace monofrontier::detector {
 namespace {
+
+using testing::MedianFlow;
 
 // Smooth random texture (blurred noise), 8-bit, larger than a frame.
 cv::Mat Texture(int width = 800, int height = 600) {
@@ -29,19 +33,6 @@ cv::Mat Shifted(const cv::Mat& texture, const cv::Point2d& shift) {
   cv::Mat out;
   cv::warpAffine(texture, out, m, cv::Size(640, 480), cv::INTER_LINEAR, cv::BORDER_REFLECT);
   return out;
-}
-
-cv::Point2d MedianFlow(const cv::Mat& flow) {
-  std::vector<float> u, v;
-  for (int y = 0; y < flow.rows; ++y) {
-    for (int x = 0; x < flow.cols; ++x) {
-      u.push_back(flow.at<cv::Vec2f>(y, x)[0]);
-      v.push_back(flow.at<cv::Vec2f>(y, x)[1]);
-    }
-  }
-  std::nth_element(u.begin(), u.begin() + u.size() / 2, u.end());
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return {u[u.size() / 2], v[v.size() / 2]};
 }
 
 FlowEstimator MakeEstimator(FlowOptions::Method method) {

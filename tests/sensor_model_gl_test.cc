@@ -16,6 +16,7 @@
 
 #include "renderer/gl_context.h"
 #include "renderer/scene_renderer.h"
+#include "tests/test_scenes.h"
 #include "tests/test_util.h"
 #include "worlds/scene_mesh.h"
 #include "worlds/world_loader.h"
@@ -23,28 +24,13 @@
 namespace monofrontier::renderer {
 namespace {
 
+using testing::AddQuad;
+
 using worlds::ClassId;
 using worlds::MeshBatch;
 using worlds::SceneMesh;
 
 constexpr double kFx = 525.0;  // default camera
-
-void AddQuad(MeshBatch* batch, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-             const Eigen::Vector3f& c, const Eigen::Vector3f& d) {
-  const Eigen::Vector3f n = (b - a).cross(c - a).normalized();
-  const uint32_t base = static_cast<uint32_t>(batch->vertices.size());
-  for (const Eigen::Vector3f* p : {&a, &b, &c, &d}) {
-    worlds::MeshVertex v{};
-    for (int k = 0; k < 3; ++k) {
-      v.position[k] = (*p)[k];
-      v.normal[k] = n[k];
-    }
-    v.uv[0] = (*p).x();
-    v.uv[1] = (*p).y() + (*p).z();
-    batch->vertices.push_back(v);
-  }
-  for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) batch->indices.push_back(base + i);
-}
 
 MeshBatch FloorBatch() {
   MeshBatch floor;

@@ -14,8 +14,12 @@
 #include "core/camera.h"
 #include "detector/vertical_lines.h"
 
+#include "tests/test_scenes.h"
+
 namespace monofrontier::detector {
 namespace {
+
+using testing::MedianFlow;
 
 // A dark vertical bar of the base texture: columns [x, x + 10), rows
 // [top, bottom); its left edge is at x - 0.5.
@@ -63,19 +67,6 @@ FlowEstimator MakeFlow(FlowOptions::Method method = FlowOptions::Method::kDis) {
   FlowOptions options;
   options.method = method;
   return std::move(FlowEstimator::Create(options)).value();
-}
-
-cv::Point2d MedianFlow(const cv::Mat& flow) {
-  std::vector<float> u, v;
-  for (int y = 0; y < flow.rows; ++y) {
-    for (int x = 0; x < flow.cols; ++x) {
-      u.push_back(flow.at<cv::Vec2f>(y, x)[0]);
-      v.push_back(flow.at<cv::Vec2f>(y, x)[1]);
-    }
-  }
-  std::nth_element(u.begin(), u.begin() + u.size() / 2, u.end());
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return {u[u.size() / 2], v[v.size() / 2]};
 }
 
 const Track* FindTrack(const LineTracker& tracker, int id) {
