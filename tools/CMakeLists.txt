@@ -11,6 +11,11 @@ target_link_libraries(monofrontier_commands
          monofrontier::scenarios monofrontier::oracle monofrontier::detector
          monofrontier::scoring
   PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp nlohmann_json::nlohmann_json)
+foreach(lib baseline report harness)
+  if(TARGET monofrontier::${lib})
+    target_link_libraries(monofrontier_commands PUBLIC monofrontier::${lib})
+  endif()
+endforeach()
 target_compile_definitions(monofrontier_commands PRIVATE
   MONOFRONTIER_YAML_CPP_VERSION="${yaml-cpp_VERSION}"
   MONOFRONTIER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
