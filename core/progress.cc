@@ -9,7 +9,7 @@ namespace monofrontier {
 
 Progress::Progress(std::string label, long total_units, std::string rate_name, FILE* out)
     : label_(std::move(label)), rate_name_(std::move(rate_name)), total_(total_units), out_(out) {
-  tty_ = ::isatty(::fileno(out_)) != 0;
+  tty_ = out_ != nullptr && ::isatty(::fileno(out_)) != 0;
   start_ = last_print_ = std::chrono::steady_clock::now();
 }
 
@@ -30,6 +30,7 @@ void Progress::Advance(long units, long work) {
 
 void Progress::Note(const std::string& message) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (out_ == nullptr) return;
   if (tty_) std::fprintf(out_, "\r\033[K");
   std::fprintf(out_, "%s\n", message.c_str());
   Print(true);
@@ -39,12 +40,14 @@ void Progress::Finish() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (finished_) return;
   finished_ = true;
+  if (out_ == nullptr) return;
   if (!(total_ > 0 && done_ == total_ && printed_done_)) Print(true);
   if (tty_) std::fprintf(out_, "\n");
   std::fflush(out_);
 }
 
 void Progress::Print(bool force) {
+  if (out_ == nullptr) return;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_print_).count();
   if (!force && since < (tty_ ? 0.1 : plain_interval_s_)) return;

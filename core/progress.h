@@ -14,7 +14,7 @@ namespace monofrontier {
 class Progress {
  public:
   // `total_units`: e.g. runs; `rate_name`: what Advance(.., work) counts per
-  // second, e.g. "frames".
+  // second, e.g. "frames". `out` == nullptr: silent (counts are still kept).
   Progress(std::string label, long total_units, std::string rate_name, FILE* out = stderr);
   ~Progress();  // finishes the bar line
 

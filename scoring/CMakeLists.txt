@@ -6,5 +6,4 @@ add_library(monofrontier_scoring ${SCORING_SOURCES})
 add_library(monofrontier::scoring ALIAS monofrontier_scoring)
 target_link_libraries(monofrontier_scoring
   PUBLIC monofrontier::core monofrontier::dataset monofrontier::oracle monofrontier::detector
-         Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json)
+         Eigen3::Eigen nlohmann_json::nlohmann_json)

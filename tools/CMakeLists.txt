@@ -13,7 +13,9 @@ target_link_libraries(monofrontier_commands
   PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp nlohmann_json::nlohmann_json)
 foreach(lib baseline report harness)
   if(TARGET monofrontier::${lib})
+    string(TOUPPER ${lib} upper)
     target_link_libraries(monofrontier_commands PUBLIC monofrontier::${lib})
+    target_compile_definitions(monofrontier_commands PRIVATE MONOFRONTIER_HAVE_${upper}=1)
   endif()
 endforeach()
 target_compile_definitions(monofrontier_commands PRIVATE

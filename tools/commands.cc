@@ -24,6 +24,9 @@
 #include "worlds/plan_image.h"
 #include "worlds/scene_mesh.h"
 #include "worlds/world_loader.h"
+#ifdef MONOFRONTIER_HAVE_REPORT
+#include "report/report.h"
+#endif
 
 namespace monofrontier::tools {
 namespace fs = std::filesystem;
@@ -440,6 +443,27 @@ Status RunDemo(const DemoOptions& options, std::ostream& log) {
     if (!summary.ok()) return summary.error();
   }
   return Status::Ok();
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ',')) {
+    const size_t b = item.find_first_not_of(" \t");
+    const size_t e = item.find_last_not_of(" \t");
+    if (b != std::string::npos) out.push_back(item.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+void PrintResultTables(const nlohmann::json& results, std::ostream& out) {
+#ifdef MONOFRONTIER_HAVE_REPORT
+  report::PrintTables(results, out);
+#else
+  (void)results;
+  out << "(built without report/: the tables are in results.json)\n";
+#endif
 }
 
 }  // namespace monofrontier::tools

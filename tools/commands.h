@@ -9,6 +9,9 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "core/camera.h"
 #include "core/status.h"
@@ -90,5 +93,11 @@ Status RunDemo(const DemoOptions& options, std::ostream& log);
 
 // The canonical world names, in demo order.
 const std::vector<std::string>& CanonicalWorlds();
+
+// "a,b, c" -> {"a", "b", "c"} (empty items dropped).
+std::vector<std::string> SplitList(const std::string& text);
+
+// The paper's tables of a results.json on the terminal (report::PrintTables).
+void PrintResultTables(const nlohmann::json& results, std::ostream& out);
 
 }  // namespace monofrontier::tools

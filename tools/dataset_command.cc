@@ -11,6 +11,7 @@
 #include "core/files.h"
 #include "core/progress.h"
 #include "dataset/dataset.h"
+#include "harness/simulation.h"
 #include "oracle/oracle.h"
 #include "oracle/oracle_image.h"
 #include "renderer/scene_renderer.h"
@@ -25,30 +26,6 @@ namespace monofrontier::tools {
 namespace fs = std::filesystem;
 namespace {
 
-std::vector<dataset::EdgeRecord> ToRecords(const oracle::FrameTruth& truth) {
-  std::vector<dataset::EdgeRecord> out;
-  out.reserve(truth.visible_edges.size());
-  for (const oracle::EdgeTruth& e : truth.visible_edges) {
-    dataset::EdgeRecord r;
-    r.id = e.id;
-    r.kind = e.kind;
-    r.owner = e.owner;
-    r.image_bottom = e.image_bottom;
-    r.image_top = e.image_top;
-    r.frontier = e.frontier;
-    r.distance_m = e.distance_m;
-    out.push_back(r);
-  }
-  return out;
-}
-
-oracle::OracleOptions OracleOptionsFor(const scenarios::Scenario& s) {
-  oracle::OracleOptions o;
-  o.robot_radius_m = s.mount.robot_radius;
-  o.robot_height_m = s.robot_height;
-  return o;
-}
-
 // One worker: a GL context reused for every run it takes.
 class Worker {
  public:
@@ -62,25 +39,12 @@ class Worker {
   // Renders and writes one run; returns its frame count.
   Result<int> Run(const scenarios::SuiteRun& run, const DatasetCommandOptions& options,
                   Progress* progress) {
-    MF_RETURN_IF_ERROR(context_->MakeCurrent());
-    auto resolved = scenarios::ResolveScenario(run.scenario);
-    if (!resolved.ok()) return resolved.error();
-    const scenarios::Scenario& s = resolved->scenario;
-    const worlds::World& world = resolved->world;
-    auto mesh = worlds::BuildSceneMesh(world);
-    if (!mesh.ok()) return mesh.error();
-    renderer::RendererOptions ropts;
-    ropts.camera = s.camera;
-    ropts.seed = scenarios::DeriveSeed(s.seed, "textures");
-    auto renderer = renderer::SceneRenderer::Create(context_.get(), world, *mesh, ropts);
-    if (!renderer.ok()) return renderer.error();
-    auto profile = renderer::SensorProfileByName(options.sensor_effects ? s.sensor : "ideal");
-    if (!profile.ok()) return profile.error();
-    renderer::SensorSimulator sensor(*profile, scenarios::DeriveSeed(s.seed, "sensor"));
-    scenarios::OdometryModel odometry(s.odometry, scenarios::DeriveSeed(s.seed, "odometry"));
-    auto oracle = oracle::Oracle::Create(world, s.camera, s.mount, OracleOptionsFor(s));
-    if (!oracle.ok()) return oracle.error();
-
+    harness::SimulationOptions sim_options;
+    sim_options.sensor_effects = options.sensor_effects;
+    sim_options.max_frames = options.max_frames;
+    auto sim = harness::SimulatedRun::Create(context_.get(), run.scenario, sim_options);
+    if (!sim.ok()) return sim.error();
+    const scenarios::Scenario& s = (*sim)->resolved().scenario;
     dataset::Calibration calibration;
     calibration.camera = s.camera;
     calibration.mount = s.mount;
@@ -88,39 +52,24 @@ class Worker {
     const std::string run_dir = (fs::path(options.out) / run.name).string();
     auto writer = dataset::DatasetWriter::Begin(run_dir, calibration);
     if (!writer.ok()) return writer.error();
-
-    const scenarios::Trajectory& trajectory = resolved->trajectory;
-    const CameraMount mount = s.mount;
-    auto pose_at = [&trajectory, &mount](double t) {
-      return WorldFromCamera(trajectory.PoseAt(t), mount);
-    };
-    renderer::RenderBuffers buffers;
-    std::vector<Pose2> driven;
-    oracle::FrameTruth last_truth;
-    const size_t frames = options.max_frames > 0
-                              ? std::min<size_t>(resolved->poses.size(), options.max_frames)
-                              : resolved->poses.size();
-    double previous_t = 0.0;
-    for (size_t i = 0; i < frames; ++i) {
-      const scenarios::TimedPose& truth = resolved->poses[i];
-      MF_RETURN_IF_ERROR(sensor.Capture(renderer->get(), pose_at, truth.t, &buffers));
-      const Pose2 odom = odometry.Step(truth.pose, i == 0 ? 0.0 : truth.t - previous_t);
-      previous_t = truth.t;
-      last_truth = oracle->Observe(truth.pose);
-      driven.push_back(truth.pose);
-      dataset::FrameImages images{buffers.rgb, buffers.depth, buffers.class_mask,
-                                  buffers.instance};
-      MF_RETURN_IF_ERROR((*writer)->AddFrame(truth.t, images, WorldFromCamera(truth.pose, mount),
-                                             WorldFromCamera(odom, mount),
-                                             ToRecords(last_truth)));
+    harness::SimulatedFrame frame;
+    while (true) {
+      auto more = (*sim)->Next(&frame);
+      if (!more.ok()) return more.error();
+      if (!*more) break;
+      const renderer::RenderBuffers& b = *frame.buffers;
+      dataset::FrameImages images{b.rgb, b.depth, b.class_mask, b.instance};
+      MF_RETURN_IF_ERROR((*writer)->AddFrame(frame.t, images, frame.world_from_camera_truth,
+                                             frame.world_from_camera_odometry,
+                                             harness::EdgeRecords(*frame.truth)));
       progress->Advance(0, 1);
     }
-    auto topdown =
-        oracle::RenderOracleImage(world, *oracle, driven, last_truth, worlds::PlanImageOptions{});
+    auto topdown = oracle::RenderOracleImage((*sim)->world(), (*sim)->oracle(), (*sim)->driven(),
+                                             (*sim)->last_truth(), worlds::PlanImageOptions{});
     if (!topdown.ok()) return topdown.error();
-    MF_RETURN_IF_ERROR(
-        (*writer)->Finish(scenarios::ResolvedScenarioYaml(*resolved, MONOFRONTIER_VERSION), *topdown));
-    return static_cast<int>(frames);
+    MF_RETURN_IF_ERROR((*writer)->Finish(
+        scenarios::ResolvedScenarioYaml((*sim)->resolved(), MONOFRONTIER_VERSION), *topdown));
+    return (*sim)->frames();
   }
 
  private:
@@ -226,7 +175,7 @@ Status RunOracle(const OracleCommandOptions& options, std::ostream& log) {
                  std::to_string(last) + ") of " + options.scenario};
   }
   auto oracle = oracle::Oracle::Create(resolved->world, scenario->camera, scenario->mount,
-                                       OracleOptionsFor(*scenario));
+                                       harness::OracleOptionsFor(*scenario));
   if (!oracle.ok()) return oracle.error();
   std::vector<Pose2> driven;
   oracle::FrameTruth truth;

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "harness/harness.h"
 #include "tools/commands.h"
 #include "tools/dataset_command.h"
 #include "tools/detect_command.h"
@@ -209,6 +210,54 @@ int main(int argc, char** argv) {
 
   // bench detect
   mf::tools::BenchDetectOptions bench_detect;
+  // run / suite / merge (the harness)
+  mf::harness::HarnessOptions harness_opts;
+  std::string harness_gl = "osmesa", harness_methods = "crf", harness_shard = "1/1";
+  bool harness_no_reports = false, harness_quiet = false;
+  auto add_harness_flags = [&](CLI::App* cmd, bool suite) {
+    cmd->add_option("input", harness_opts.input,
+                    suite ? "Suite YAML (e.g. scenarios/paper.yaml) or a scenario"
+                          : "Scenario YAML (e.g. scenarios/corridor_30deg_2m.yaml)")
+        ->required();
+    cmd->add_option("--out", harness_opts.out, "Output folder (results.json, table.md, report.html, runs/)")
+        ->capture_default_str();
+    cmd->add_option("--methods", harness_methods,
+                    "Comma-separated methods: crf, crf_deepflow, crf_farneback, crf_dualtvl1, "
+                    "crf_floor_only, crf_flow_only, crf_oracle_floor, sparse_map")
+        ->capture_default_str();
+    cmd->add_option("--model", harness_opts.model,
+                    "CRF model YAML (default: the shipped detector/models/default.yaml)");
+    cmd->add_option("--max-frames", harness_opts.max_frames, "Stop each run after N frames (0 = all)")
+        ->capture_default_str();
+    cmd->add_option("--overlays", harness_opts.overlays, "Overlay frames saved per run (0..10)")
+        ->capture_default_str();
+    cmd->add_flag("--no-reports", harness_no_reports, "Write results.json and runs/ only");
+    cmd->add_flag("--quiet", harness_quiet, "No progress bar");
+    AddGlFlag(cmd, &harness_gl);
+    if (suite) {
+      cmd->add_option("--jobs", harness_opts.jobs, "Parallel workers, one GL context each (1..64)")
+          ->capture_default_str();
+      cmd->add_option("--shard", harness_shard,
+                      "Run the K-th of N deterministic slices (K/N, e.g. 3/8 for a job array); "
+                      "combine with `monofrontier merge`")
+          ->capture_default_str();
+    }
+  };
+  harness_opts.out = "out/run";
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "Render, label, detect and score one scenario (results.json + report)");
+  add_harness_flags(run_cmd, false);
+  CLI::App* suite_cmd = app.add_subcommand(
+      "suite", "Every run of a suite, scored into the paper's tables (results.json, table.md, report.html)");
+  add_harness_flags(suite_cmd, true);
+  mf::harness::MergeOptions merge_opts;
+  bool merge_no_reports = false;
+  CLI::App* merge_cmd =
+      app.add_subcommand("merge", "Combine the output folders of `suite --shard` runs");
+  merge_cmd->add_option("inputs", merge_opts.inputs, "Output folders of the shards")->required();
+  merge_cmd->add_option("--out", merge_opts.out, "Merged output folder")->required();
+  merge_cmd->add_flag("--no-reports", merge_no_reports, "Write results.json only");
+
   CLI::App* bench_detect_cmd = bench->add_subcommand(
       "detect", "Detector per-stage timing on a dataset, one thread; last line ms_per_frame=<n>");
   bench_detect_cmd->add_option("dataset", bench_detect.dataset, "Dataset folder")->required();
@@ -236,6 +285,27 @@ int main(int argc, char** argv) {
     return r.ok() ? 0 : Fail(r.error());
   }
 
+  if (run_cmd->parsed() || suite_cmd->parsed()) {
+    if (suite_cmd->parsed() && harness_opts.out == "out/run") harness_opts.out = "out/suite";
+    harness_opts.gl = *mf::renderer::ParseGlBackend(harness_gl);
+    harness_opts.methods = mf::tools::SplitList(harness_methods);
+    harness_opts.reports = !harness_no_reports;
+    harness_opts.progress = !harness_quiet;
+    const mf::Status shard = mf::harness::ParseShard(harness_shard, &harness_opts.shard_index,
+                                                     &harness_opts.shard_count);
+    if (!shard.ok()) return Fail(shard.error());
+    auto r = mf::harness::RunHarness(harness_opts, std::cout);
+    if (!r.ok()) return Fail(r.error());
+    mf::tools::PrintResultTables(r->results, std::cout);
+    return 0;
+  }
+  if (merge_cmd->parsed()) {
+    merge_opts.reports = !merge_no_reports;
+    auto r = mf::harness::MergeResults(merge_opts, std::cout);
+    if (!r.ok()) return Fail(r.error());
+    mf::tools::PrintResultTables(*r, std::cout);
+    return 0;
+  }
   if (dataset_cmd->parsed()) {
     dataset_opts.gl = *mf::renderer::ParseGlBackend(dataset_gl);
     auto r = mf::tools::RunDataset(dataset_opts, std::cout);

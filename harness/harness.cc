@@ -1,0 +1,426 @@
+#include "harness/harness.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/files.h"
+#include "core/progress.h"
+#include "detector/detector.h"
+#include "harness/method_runner.h"
+#include "harness/parallel.h"
+#include "harness/simulation.h"
+#include "oracle/oracle_image.h"
+#include "scenarios/suite.h"
+#include "scoring/run_score.h"
+#include "worlds/plan_image.h"
+#ifdef MONOFRONTIER_HAVE_REPORT
+#include "report/report.h"
+#endif
+
+namespace monofrontier::harness {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The matrix cell of a run: frontier type (the cell's label), scripted
+// approach angle and distance.
+void CellOf(const scenarios::SuiteRun& run, scoring::RunRecord* record) {
+  const scenarios::Scenario& s = run.scenario;
+  auto cell = [&run](const char* key) -> const std::string* {
+    const auto it = run.cell.find(key);
+    return it == run.cell.end() ? nullptr : &it->second;
+  };
+  if (const std::string* t = cell("frontier_type")) {
+    record->frontier_type = *t;
+  } else if (const std::string* t = cell("scenario")) {
+    record->frontier_type = *t;
+  } else {
+    record->frontier_type = scenarios::FrontierTypeName(s.frontier_type);
+  }
+  const bool approach = s.trajectory.kind == scenarios::TrajectorySpec::Kind::kApproach;
+  record->angle_deg = approach ? std::round(s.trajectory.approach.angle * 180.0 / M_PI * 1e6) / 1e6
+                               : 0.0;
+  record->distance_m = approach ? s.trajectory.approach.distance : 0.0;
+  record->seed = static_cast<long long>(s.seed);
+  record->fps = s.fps;
+}
+
+// Frames at which overlays are drawn: evenly spread, the last one included.
+std::vector<int> OverlayFrames(int frames, int count) {
+  std::vector<int> out;
+  if (frames <= 0 || count <= 0) return out;
+  for (int k = 1; k <= count; ++k) {
+    const int f = static_cast<int>(std::lround(static_cast<double>(k) * (frames - 1) / count));
+    if (out.empty() || out.back() != f) out.push_back(f);
+  }
+  return out;
+}
+
+cv::Point Pixel(const Eigen::Vector2d& p) {
+  return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))};
+}
+
+// Half-size overlay: true edges thin (green frontier, brown not), detector
+// tracks thick with their label colour and P(frontier).
+cv::Mat DrawOverlay(const cv::Mat& rgb, const std::vector<dataset::EdgeRecord>& edges,
+                    const std::vector<detector::TrackState>& tracks, int frame) {
+  cv::Mat image = rgb.clone();
+  for (const dataset::EdgeRecord& e : edges) {
+    const cv::Scalar c = e.frontier ? cv::Scalar(0, 255, 0) : cv::Scalar(40, 90, 160);
+    cv::line(image, Pixel(e.image_bottom), Pixel(e.image_top), c, 1, cv::LINE_AA);
+  }
+  for (const detector::TrackState& t : tracks) {
+    const cv::Scalar c = t.frontier ? cv::Scalar(40, 200, 40) : cv::Scalar(30, 80, 140);
+    cv::line(image, Pixel(t.line.bottom), Pixel(t.line.top), c, 4, cv::LINE_AA);
+    char text[32];
+    std::snprintf(text, sizeof(text), "%d %.2f", t.id, t.p_frontier);
+    cv::putText(image, text, Pixel(t.line.top) + cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX,
+                0.6, c, 2, cv::LINE_AA);
+  }
+  char label[32];
+  std::snprintf(label, sizeof(label), "frame %d", frame);
+  cv::putText(image, label, {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {255, 255, 255}, 2,
+              cv::LINE_AA);
+  cv::Mat half;
+  cv::resize(image, half, cv::Size(image.cols / 2, image.rows / 2), 0, 0, cv::INTER_AREA);
+  return half;
+}
+
+std::string OverlayName(int frame) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "overlay_%04d.jpg", frame);
+  return name;
+}
+
+// One worker: a GL context reused for every run it takes.
+class Worker {
+ public:
+  Status Init(renderer::GlBackend gl) {
+    auto ctx = renderer::TryCreateGlContext(gl);
+    if (!ctx.ok()) return ctx.error();
+    context_ = std::move(ctx).value();
+    return Status::Ok();
+  }
+
+  Result<scoring::RunRecord> Run(const scenarios::SuiteRun& run, const HarnessOptions& options,
+                                 const detector::CrfModel& model, Progress* progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    SimulationOptions sim_options;
+    sim_options.max_frames = options.max_frames;
+    auto sim = SimulatedRun::Create(context_.get(), run.scenario, sim_options);
+    if (!sim.ok()) return sim.error();
+    const scenarios::Scenario& s = (*sim)->resolved().scenario;
+
+    scoring::RunRecord record;
+    record.name = run.name;
+    CellOf(run, &record);
+    record.world = (*sim)->world().name;
+    std::vector<std::unique_ptr<MethodRunner>> runners;
+    for (const std::string& name : options.methods) {
+      auto runner = CreateMethodRunner(name, model, s, (*sim)->oracle());
+      if (!runner.ok()) return runner.error();
+      runners.push_back(std::move(runner).value());
+    }
+    // Overlays show the first detector method's tracks.
+    MethodRunner* overlay_source = nullptr;
+    for (auto& r : runners) {
+      if (r->LastTracks()) {
+        overlay_source = r.get();
+        break;
+      }
+    }
+    const std::vector<int> overlay_frames = OverlayFrames((*sim)->frames(), options.overlays);
+    const std::string dir = (fs::path(options.out) / scoring::RunDirName(run.name)).string();
+
+    double render_ms = 0, oracle_ms = 0;
+    SimulatedFrame frame;
+    while (true) {
+      auto more = (*sim)->Next(&frame);
+      if (!more.ok()) return more.error();
+      if (!*more) break;
+      render_ms += frame.render_ms;
+      oracle_ms += frame.oracle_ms;
+      const std::vector<dataset::EdgeRecord> edges = EdgeRecords(*frame.truth);
+      for (auto& r : runners) MF_RETURN_IF_ERROR(r->Frame(frame, edges));
+      if (overlay_source && std::binary_search(overlay_frames.begin(), overlay_frames.end(),
+                                               frame.index)) {
+        const std::string file = OverlayName(frame.index);
+        MF_RETURN_IF_ERROR(WriteImageAtomic(
+            (fs::path(dir) / file).string(),
+            DrawOverlay(frame.buffers->rgb, edges, *overlay_source->LastTracks(), frame.index)));
+        record.overlays.emplace_back(frame.index, file);
+      }
+      progress->Advance(0, 1);
+    }
+    record.frames = (*sim)->frames();
+    double detect_ms = 0, baseline_ms = 0;
+    for (auto& r : runners) {
+      auto m = r->Finish((*sim)->oracle());
+      if (!m.ok()) return m.error();
+      (m->edge_method() ? baseline_ms : detect_ms) += r->total_ms();
+      if (auto picture = r->Picture((*sim)->world(), (*sim)->oracle(), (*sim)->driven())) {
+        if (!picture->ok()) return picture->error();
+        record.sparse_map_image = r->name() + ".png";
+        MF_RETURN_IF_ERROR(
+            WriteImageAtomic((fs::path(dir) / record.sparse_map_image).string(), **picture));
+      }
+      record.methods.push_back(std::move(m).value());
+    }
+    auto topdown = oracle::RenderOracleImage((*sim)->world(), (*sim)->oracle(), (*sim)->driven(),
+                                             (*sim)->last_truth(), worlds::PlanImageOptions{});
+    if (!topdown.ok()) return topdown.error();
+    record.topdown = "topdown.png";
+    MF_RETURN_IF_ERROR(WriteImageAtomic((fs::path(dir) / record.topdown).string(), *topdown));
+
+    const double n = std::max(1, record.frames);
+    record.timing.render_ms_per_frame = render_ms / n;
+    record.timing.oracle_ms_per_frame = oracle_ms / n;
+    record.timing.detect_ms_per_frame = detect_ms / n;
+    record.timing.baseline_ms_per_frame = baseline_ms / n;
+    record.timing.wall_s = SecondsSince(t0);
+    MF_RETURN_IF_ERROR(WriteFileAtomic((fs::path(dir) / "run.json").string(),
+                                       scoring::RunRecordToJson(record).dump(1) + "\n"));
+    return record;
+  }
+
+ private:
+  std::unique_ptr<renderer::GlContext> context_;
+};
+
+Status WriteResults(const std::string& out, const json& results, bool reports,
+                    std::ostream& log) {
+  MF_RETURN_IF_ERROR(
+      WriteFileAtomic((fs::path(out) / "results.json").string(), results.dump(1) + "\n"));
+  log << "wrote " << (fs::path(out) / "results.json").string() << "\n";
+#ifdef MONOFRONTIER_HAVE_REPORT
+  if (reports) {
+    MF_RETURN_IF_ERROR(report::WriteReports(out, report::ReportOptions{}, log));
+  }
+#else
+  (void)reports;
+#endif
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::string DefaultModelPath() {
+  return std::string(MONOFRONTIER_SOURCE_DIR) + "/detector/models/default.yaml";
+}
+
+const std::vector<std::string>& KnownMethods() {
+  static const std::vector<std::string> kMethods = {
+      "crf",           "crf_deepflow", "crf_farneback",    "crf_dualtvl1",
+      "crf_floor_only", "crf_flow_only", "crf_oracle_floor", "sparse_map"};
+  return kMethods;
+}
+
+Status HarnessOptions::Check() const {
+  if (input.empty()) return Error{"a SCENARIO or SUITE file is required"};
+  if (out.empty()) return Error{"--out DIR is required"};
+  if (methods.empty()) return Error{"--methods: at least one method is required"};
+  std::set<std::string> seen;
+  for (const std::string& m : methods) {
+    const auto& known = KnownMethods();
+    if (std::find(known.begin(), known.end(), m) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      return Error{"--methods: unknown method \"" + m + "\" (known: " + list + ")"};
+    }
+    if (!seen.insert(m).second) return Error{"--methods: \"" + m + "\" is listed twice"};
+  }
+  if (jobs < 1 || jobs > 64) {
+    return Error{"--jobs: must be within 1..64, got " + std::to_string(jobs)};
+  }
+  if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
+    return Error{"--shard: expected K/N with 1 <= K <= N, got " + std::to_string(shard_index) +
+                 "/" + std::to_string(shard_count)};
+  }
+  if (max_frames < 0) return Error{"--max-frames: must be >= 0, got " + std::to_string(max_frames)};
+  if (overlays < 0 || overlays > 10) {
+    return Error{"--overlays: must be within 0..10, got " + std::to_string(overlays)};
+  }
+  return Status::Ok();
+}
+
+Status ParseShard(const std::string& text, int* index, int* count) {
+  const Error error{"--shard: expected K/N with 1 <= K <= N, got \"" + text + "\""};
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos) return error;
+  auto parse = [](const std::string& s, int* v) {
+    if (s.empty() || s.size() > 6 ||
+        !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      return false;
+    }
+    *v = std::stoi(s);
+    return true;
+  };
+  int k = 0, n = 0;
+  if (!parse(text.substr(0, slash), &k) || !parse(text.substr(slash + 1), &n)) return error;
+  if (k < 1 || n < 1 || k > n) return error;
+  *index = k;
+  *count = n;
+  return Status::Ok();
+}
+
+Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& log) {
+  MF_RETURN_IF_ERROR(options.Check());
+  const auto t0 = std::chrono::steady_clock::now();
+  auto all_runs = scenarios::LoadScenarioOrSuite(options.input);
+  if (!all_runs.ok()) return all_runs.error();
+  const std::string model_path = options.model.empty() ? DefaultModelPath() : options.model;
+  auto model = detector::LoadCrfModel(model_path);
+  if (!model.ok()) return model.error();
+
+  std::vector<const scenarios::SuiteRun*> runs;
+  for (size_t i = 0; i < all_runs->size(); ++i) {
+    if (static_cast<int>(i % options.shard_count) == options.shard_index - 1) {
+      runs.push_back(&(*all_runs)[i]);
+    }
+  }
+  // The suite's name: the part of the run names before the slash.
+  std::string suite;
+  if (!all_runs->empty()) {
+    const std::string& first = all_runs->front().name;
+    const size_t slash = first.find('/');
+    suite = slash == std::string::npos ? first : first.substr(0, slash);
+  }
+  MF_RETURN_IF_ERROR(MakeDirs(options.out));
+  log << suite << ": " << runs.size() << " runs";
+  if (options.shard_count > 1) {
+    log << " (shard " << options.shard_index << "/" << options.shard_count << " of "
+        << all_runs->size() << ")";
+  }
+  log << ", methods";
+  for (const std::string& m : options.methods) log << " " << m;
+  log << ", " << options.jobs << " job" << (options.jobs > 1 ? "s" : "") << " -> "
+      << options.out << "\n";
+
+  std::unique_ptr<Progress> progress = std::make_unique<Progress>(
+      suite, static_cast<long>(runs.size()), "frames", options.progress ? stderr : nullptr);
+  std::vector<Worker> workers(static_cast<size_t>(std::max(1, options.jobs)));
+  std::vector<scoring::RunRecord> records(runs.size());
+  const Status status = ForEachParallel(
+      runs.size(), options.jobs,
+      [&](int w) { return workers[w].Init(options.gl); },
+      [&](int w, size_t i) -> Status {
+        auto record = workers[w].Run(*runs[i], options, *model, progress.get());
+        if (!record.ok()) return Error{runs[i]->name + ": " + record.error().message};
+        scoring::StripSeries(&*record);
+        records[i] = std::move(record).value();
+        progress->Advance(1, 0);
+        return Status::Ok();
+      });
+  progress->Finish();
+  if (!status.ok()) return status.error();
+
+  HarnessSummary summary;
+  summary.runs = static_cast<int>(records.size());
+  for (const auto& r : records) summary.frames += r.frames;
+  summary.wall_s = SecondsSince(t0);
+  scoring::ResultsMeta meta;
+  meta.suite = suite;
+  meta.version = MONOFRONTIER_VERSION;
+  meta.model = options.model.empty() ? "detector/models/default.yaml" : options.model;
+  meta.shard_index = options.shard_index;
+  meta.shard_count = options.shard_count;
+  meta.wall_s = summary.wall_s;
+  summary.results = scoring::AggregateResults(std::move(records), meta);
+  MF_RETURN_IF_ERROR(WriteResults(options.out, summary.results, options.reports, log));
+  log << suite << ": " << summary.runs << " runs, " << summary.frames << " frames in "
+      << std::fixed << std::setprecision(1) << summary.wall_s << " s\n";
+  return summary;
+}
+
+Status MergeOptions::Check() const {
+  if (inputs.empty()) return Error{"merge: at least one input folder is required"};
+  if (out.empty()) return Error{"merge: --out DIR is required"};
+  return Status::Ok();
+}
+
+Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& log) {
+  MF_RETURN_IF_ERROR(options.Check());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<scoring::RunRecord> records;
+  std::map<std::string, std::string> owner;  // run name -> input folder
+  scoring::ResultsMeta meta;
+  bool first = true;
+  int shards = 0;
+  for (const std::string& input : options.inputs) {
+    const std::string path = (fs::path(input) / "results.json").string();
+    auto text = ReadFile(path);
+    if (!text.ok()) return Error{text.error().message + " (run `monofrontier suite` first)"};
+    json results = json::parse(*text, nullptr, false);
+    if (results.is_discarded() || !results.is_object()) {
+      return Error{path + ": not valid JSON"};
+    }
+    const std::string suite = results.value("suite", "");
+    if (first) {
+      meta.suite = suite;
+      meta.version = results.value("version", "");
+      meta.model = results.value("model", "");
+      first = false;
+    } else if (suite != meta.suite) {
+      return Error{path + ": suite \"" + suite + "\" differs from \"" + meta.suite +
+                   "\" of the other inputs"};
+    }
+    ++shards;
+    if (!results.contains("runs") || !results["runs"].is_array()) {
+      return Error{path + ": runs: expected an array"};
+    }
+    for (const json& run : results["runs"]) {
+      const std::string name = run.value("name", "");
+      const std::string dir = run.value("dir", "");
+      if (name.empty() || dir.empty()) return Error{path + ": runs: entry without name or dir"};
+      if (const auto it = owner.find(name); it != owner.end()) {
+        return Error{"merge: run " + name + " is in both " + it->second + " and " + input};
+      }
+      owner[name] = input;
+      const std::string run_json = (fs::path(input) / dir / "run.json").string();
+      auto run_text = ReadFile(run_json);
+      if (!run_text.ok()) return run_text.error();
+      json j = json::parse(*run_text, nullptr, false);
+      if (j.is_discarded()) return Error{run_json + ": not valid JSON"};
+      auto record = scoring::RunRecordFromJson(j, run_json);
+      if (!record.ok()) return record.error();
+      const fs::path from = fs::path(input) / dir;
+      const fs::path to = fs::path(options.out) / dir;
+      std::error_code ec;
+      if (fs::weakly_canonical(from, ec) != fs::weakly_canonical(to, ec)) {
+        fs::create_directories(to, ec);
+        for (const auto& entry : fs::directory_iterator(from)) {
+          auto bytes = ReadFile(entry.path().string());
+          if (!bytes.ok()) return bytes.error();
+          MF_RETURN_IF_ERROR(WriteFileAtomic((to / entry.path().filename()).string(), *bytes));
+        }
+      }
+      scoring::StripSeries(&*record);
+      records.push_back(std::move(record).value());
+    }
+  }
+  meta.wall_s = SecondsSince(t0);
+  const size_t n = records.size();
+  json results = scoring::AggregateResults(std::move(records), meta);
+  MF_RETURN_IF_ERROR(MakeDirs(options.out));
+  MF_RETURN_IF_ERROR(WriteResults(options.out, results, options.reports, log));
+  log << "merge: " << n << " runs from " << shards << " input" << (shards > 1 ? "s" : "")
+      << " into " << options.out << "\n";
+  return results;
+}
+
+}  // namespace monofrontier::harness

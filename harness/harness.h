@@ -1,0 +1,86 @@
+#pragma once
+
+// The harness (issue 5, DESIGN §5): scenario runs driven through the real
+// renderer, the oracle and the detectors; every run scored; the suite
+// aggregated into results.json and reported as table.md and report.html.
+//
+// Output folder (format: harness/README.md):
+//   OUT/results.json                 scoring::AggregateResults of the runs
+//   OUT/table.md, OUT/report.html    report::WriteReports
+//   OUT/runs/<run name>/run.json     scoring::RunRecordToJson
+//   OUT/runs/<run name>/topdown.png  the oracle's plan at the last frame
+//   OUT/runs/<run name>/overlay_NNNN.jpg  detector lines and true edges
+// Every file is written atomically. Same input, options and seeds give
+// byte-identical run.json and results.json whatever `jobs`, apart from the
+// "timing" objects (wall-clock measurements).
+//
+// Methods (`methods`):
+//   crf               the detector as shipped: DIS flow, the shipped model
+//   crf_deepflow, crf_farneback, crf_dualtvl1   the same with another flow
+//   crf_floor_only    the shipped model with lambda_z2 = 0 (floor cue only)
+//   crf_flow_only     the shipped model with lambda_z1 = 0 (flow cue only)
+//   crf_oracle_floor  floor segmentation replaced by the true floor mask
+//                     (ablation only: the class image of the renderer)
+//   sparse_map        the PTAM-like sparse-map baseline (baseline/), scored
+//                     on the oracle's edges directly (no line detector)
+// The detector is fed the rendered images and the noisy odometry only.
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/status.h"
+#include "renderer/gl_context.h"
+
+namespace monofrontier::harness {
+
+const std::vector<std::string>& KnownMethods();
+
+struct HarnessOptions {
+  std::string input;                      // scenario or suite YAML
+  std::string out;                        // output folder
+  std::vector<std::string> methods{"crf"};  // KnownMethods() names, no repeats; default crf
+  int jobs = 1;                           // parallel workers (one GL context each), 1..64
+  int shard_index = 1, shard_count = 1;   // run the K-th (1-based) of N slices
+  renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
+  int max_frames = 0;                     // > 0: stop each run after N frames
+  std::string model;                      // CRF model YAML; "" = the shipped model
+  int overlays = 3;                       // overlay frames per run, 0..10; default 3
+  bool reports = true;                    // write table.md and report.html
+  bool progress = true;                   // progress bar on stderr
+
+  Status Check() const;
+};
+
+struct HarnessSummary {
+  int runs = 0, frames = 0;
+  double wall_s = 0.0;
+  nlohmann::json results;  // what results.json holds
+};
+
+// Runs the (shard's) runs of `input`, writes the output folder.
+Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& log);
+
+// "K/N" with 1 <= K <= N: the K-th slice holds runs i (0-based, suite
+// order) with i % N == K - 1. Error: "--shard: expected K/N with
+// 1 <= K <= N, got \"...\"".
+Status ParseShard(const std::string& text, int* index, int* count);
+
+struct MergeOptions {
+  std::vector<std::string> inputs;  // output folders of `suite` (shards)
+  std::string out;                  // merged folder (may be one of the inputs)
+  bool reports = true;
+  Status Check() const;
+};
+// Reads every input's results.json and run.json files, copies the run
+// folders into `out` and writes results.json (and reports) for all runs, as
+// if one unsharded `suite` had run. Errors: a run present in two inputs,
+// inputs from different suites, unreadable files (naming them).
+Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& log);
+
+// The shipped model (source tree, injected by CMake).
+std::string DefaultModelPath();
+
+}  // namespace monofrontier::harness

@@ -1,0 +1,64 @@
+#pragma once
+
+// One method (harness.h "Methods") over one run: fed frame by frame with
+// what a robot would have (the image and the noisy odometry) plus, for
+// scoring only, the oracle's edges of the frame; scored at the end.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/status.h"
+#include "dataset/dataset.h"
+#include "detector/crf_model.h"
+#include "detector/detector.h"
+#include "harness/simulation.h"
+#include "oracle/oracle.h"
+#include "scenarios/scenario.h"
+#include "scoring/run_score.h"
+#include "worlds/world.h"
+
+namespace monofrontier::harness {
+
+// Visible ground-truth edges shorter than this in the image are left out of
+// line recall (DESIGN §5).
+constexpr double kRecallMinEdgeHeightPx = 40.0;
+
+class MethodRunner {
+ public:
+  virtual ~MethodRunner() = default;
+  const std::string& name() const { return name_; }
+  // Milliseconds spent inside the method (not the scoring) so far.
+  double total_ms() const { return total_ms_; }
+
+  virtual Status Frame(const SimulatedFrame& frame,
+                       const std::vector<dataset::EdgeRecord>& edges) = 0;
+  // Ends the run and returns its scores.
+  virtual Result<scoring::MethodRecord> Finish(const oracle::Oracle& oracle) = 0;
+  // The tracks alive after the last Frame() (track methods only).
+  virtual const std::vector<detector::TrackState>* LastTracks() const { return nullptr; }
+  // A picture of the method's own map for the report (map methods only).
+  virtual std::optional<Result<cv::Mat>> Picture(const worlds::World& world,
+                                                 const oracle::Oracle& oracle,
+                                                 const std::vector<Pose2>& driven) const {
+    (void)world, (void)oracle, (void)driven;
+    return std::nullopt;
+  }
+
+ protected:
+  explicit MethodRunner(std::string name) : name_(std::move(name)) {}
+  std::string name_;
+  double total_ms_ = 0.0;
+};
+
+// `model` is the CRF model of the crf methods; `oracle` gives the grid the
+// map methods use.
+Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name,
+                                                         const detector::CrfModel& model,
+                                                         const scenarios::Scenario& scenario,
+                                                         const oracle::Oracle& oracle);
+
+}  // namespace monofrontier::harness

@@ -1,0 +1,111 @@
+#include "harness/simulation.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace monofrontier::harness {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+Status SimulationOptions::Check() const {
+  if (max_frames < 0) return Error{"max_frames: must be >= 0, got " + std::to_string(max_frames)};
+  return Status::Ok();
+}
+
+std::vector<dataset::EdgeRecord> EdgeRecords(const oracle::FrameTruth& truth) {
+  std::vector<dataset::EdgeRecord> out;
+  out.reserve(truth.visible_edges.size());
+  for (const oracle::EdgeTruth& e : truth.visible_edges) {
+    dataset::EdgeRecord r;
+    r.id = e.id;
+    r.kind = e.kind;
+    r.owner = e.owner;
+    r.image_bottom = e.image_bottom;
+    r.image_top = e.image_top;
+    r.frontier = e.frontier;
+    r.distance_m = e.distance_m;
+    out.push_back(r);
+  }
+  return out;
+}
+
+oracle::OracleOptions OracleOptionsFor(const scenarios::Scenario& scenario) {
+  oracle::OracleOptions o;
+  o.robot_radius_m = scenario.mount.robot_radius;
+  o.robot_height_m = scenario.robot_height;
+  return o;
+}
+
+Result<std::unique_ptr<SimulatedRun>> SimulatedRun::Create(renderer::GlContext* context,
+                                                           const scenarios::Scenario& scenario,
+                                                           const SimulationOptions& options) {
+  MF_RETURN_IF_ERROR(options.Check());
+  MF_RETURN_IF_ERROR(context->MakeCurrent());
+  auto resolved = scenarios::ResolveScenario(scenario);
+  if (!resolved.ok()) return resolved.error();
+  const scenarios::Scenario& s = resolved->scenario;
+  auto profile = renderer::SensorProfileByName(options.sensor_effects ? s.sensor : "ideal");
+  if (!profile.ok()) return profile.error();
+  auto oracle = oracle::Oracle::Create(resolved->world, s.camera, s.mount, OracleOptionsFor(s));
+  if (!oracle.ok()) return oracle.error();
+  renderer::SensorSimulator sensor(*profile, scenarios::DeriveSeed(s.seed, "sensor"));
+  scenarios::OdometryModel odometry(s.odometry, scenarios::DeriveSeed(s.seed, "odometry"));
+  std::unique_ptr<SimulatedRun> run(new SimulatedRun(std::move(resolved).value(),
+                                                     std::move(oracle).value(), std::move(sensor),
+                                                     std::move(odometry)));
+  auto mesh = worlds::BuildSceneMesh(run->resolved_.world);
+  if (!mesh.ok()) return mesh.error();
+  renderer::RendererOptions ropts;
+  ropts.camera = s.camera;
+  ropts.seed = scenarios::DeriveSeed(s.seed, "textures");
+  auto renderer = renderer::SceneRenderer::Create(context, run->resolved_.world, *mesh, ropts);
+  if (!renderer.ok()) return renderer.error();
+  run->renderer_ = std::move(renderer).value();
+  const size_t all = run->resolved_.poses.size();
+  run->frames_ = static_cast<int>(options.max_frames > 0
+                                      ? std::min<size_t>(all, options.max_frames)
+                                      : all);
+  run->driven_.reserve(run->frames_);
+  return run;
+}
+
+Result<bool> SimulatedRun::Next(SimulatedFrame* frame) {
+  if (next_ >= frames_) return false;
+  const int i = next_++;
+  const scenarios::TimedPose& truth = resolved_.poses[i];
+  const scenarios::Trajectory& trajectory = resolved_.trajectory;
+  const CameraMount mount = resolved_.scenario.mount;
+  auto pose_at = [&trajectory, &mount](double t) {
+    return WorldFromCamera(trajectory.PoseAt(t), mount);
+  };
+  auto t0 = std::chrono::steady_clock::now();
+  MF_RETURN_IF_ERROR(sensor_.Capture(renderer_.get(), pose_at, truth.t, &buffers_));
+  frame->render_ms = MsSince(t0);
+  const Pose2 odom = odometry_.Step(truth.pose, i == 0 ? 0.0 : truth.t - previous_t_);
+  previous_t_ = truth.t;
+  t0 = std::chrono::steady_clock::now();
+  truth_ = oracle_.Observe(truth.pose);
+  frame->oracle_ms = MsSince(t0);
+  if (!driven_.empty()) {
+    path_m_ += std::hypot(truth.pose.x - driven_.back().x, truth.pose.y - driven_.back().y);
+  }
+  driven_.push_back(truth.pose);
+
+  frame->index = i;
+  frame->t = truth.t;
+  frame->truth_pose = truth.pose;
+  frame->odometry_pose = odom;
+  frame->world_from_camera_truth = WorldFromCamera(truth.pose, mount);
+  frame->world_from_camera_odometry = WorldFromCamera(odom, mount);
+  frame->buffers = &buffers_;
+  frame->truth = &truth_;
+  frame->path_m = path_m_;
+  return true;
+}
+
+}  // namespace monofrontier::harness
