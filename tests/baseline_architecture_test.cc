@@ -1,0 +1,54 @@
+// baseline/ must run on real footage like detector/: it may not include
+// OpenGL, the renderer, the oracle, scenarios, worlds, the dataset layer or
+// the tools (issue 6).
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace monofrontier {
+namespace {
+
+TEST(Architecture, BaselineIncludesNoSimulationCode) {
+  const char* forbidden[] = {"\"renderer/", "\"oracle/", "\"scenarios/", "\"worlds/",
+                             "\"tools/",    "\"dataset/", "\"scoring/",  "\"harness/",
+                             "\"report/",   "<GL/",      "<EGL/"};
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::SourcePath("baseline"))) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".h" && ext != ".cc") continue;
+    ++files;
+    std::ifstream in(entry.path());
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      if (line.rfind("#include", 0) != 0) continue;
+      for (const char* f : forbidden) {
+        EXPECT_EQ(line.find(f), std::string::npos)
+            << entry.path().string() << ":" << number << ": " << line;
+      }
+    }
+  }
+  EXPECT_GE(files, 4);
+}
+
+TEST(Architecture, BaselineLinksNoSimulationLibrary) {
+  std::ifstream in(testing::SourcePath("baseline/CMakeLists.txt"));
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t link = file.find("target_link_libraries");
+  ASSERT_NE(link, std::string::npos);
+  const std::string text = file.substr(link, file.find(')', link) - link);
+  for (const char* lib : {"monofrontier::renderer", "monofrontier::oracle", "monofrontier::scenarios",
+                          "monofrontier::worlds", "monofrontier::dataset", "monofrontier::commands",
+                          "OSMESA", "EGL", "OpenGL"}) {
+    EXPECT_EQ(text.find(lib), std::string::npos) << lib;
+  }
+}
+
+}  // namespace
+}  // namespace monofrontier
