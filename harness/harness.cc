@@ -226,7 +226,8 @@ std::string DefaultModelPath() {
 const std::vector<std::string>& KnownMethods() {
   static const std::vector<std::string> kMethods = {
       "crf",           "crf_deepflow", "crf_farneback",    "crf_dualtvl1",
-      "crf_floor_only", "crf_flow_only", "crf_oracle_floor", "sparse_map"};
+      "crf_floor_only", "crf_flow_only", "crf_oracle_floor", "sparse_map",
+      "always_frontier", "random_labels"};
   return kMethods;
 }
 
@@ -287,11 +288,19 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   auto model = detector::LoadCrfModel(model_path);
   if (!model.ok()) return model.error();
 
+  std::set<std::string> wanted(options.runs.begin(), options.runs.end());
+  for (const std::string& name : wanted) {
+    const bool found = std::any_of(all_runs->begin(), all_runs->end(),
+                                   [&name](const scenarios::SuiteRun& r) { return r.name == name; });
+    if (!found) {
+      return Error{"--runs: " + options.input + " has no run named \"" + name + "\""};
+    }
+  }
   std::vector<const scenarios::SuiteRun*> runs;
   for (size_t i = 0; i < all_runs->size(); ++i) {
-    if (static_cast<int>(i % options.shard_count) == options.shard_index - 1) {
-      runs.push_back(&(*all_runs)[i]);
-    }
+    if (static_cast<int>(i % options.shard_count) != options.shard_index - 1) continue;
+    if (!wanted.empty() && !wanted.count((*all_runs)[i].name)) continue;
+    runs.push_back(&(*all_runs)[i]);
   }
   // The suite's name: the part of the run names before the slash.
   std::string suite;

@@ -23,6 +23,10 @@
 //                     (ablation only: the class image of the renderer)
 //   sparse_map        the PTAM-like sparse-map baseline (baseline/), scored
 //                     on the oracle's edges directly (no line detector)
+//   always_frontier   sanity check of the scoring: the crf tracks, every
+//                     label "frontier"
+//   random_labels     sanity check: the crf tracks with P(frontier) drawn
+//                     uniformly at random per frame (seeded by the run's seed)
 // The detector is fed the rendered images and the noisy odometry only.
 
 #include <ostream>
@@ -45,6 +49,7 @@ struct HarnessOptions {
   int jobs = 1;                           // parallel workers (one GL context each), 1..64
   int shard_index = 1, shard_count = 1;   // run the K-th (1-based) of N slices
   renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
+  std::vector<std::string> runs;          // only these run names (empty = all); each must exist
   int max_frames = 0;                     // > 0: stop each run after N frames
   std::string model;                      // CRF model YAML; "" = the shipped model
   int overlays = 3;                       // overlay frames per run, 0..10; default 3

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <random>
 
 #include <opencv2/imgproc.hpp>
 
@@ -20,11 +21,17 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 // The CRF detector and its ablations.
 class CrfRunner : public MethodRunner {
  public:
+  // How the labels are made from the detector's tracks: the CRF's own, or
+  // the scoring's sanity checks (every label frontier, random labels).
+  enum class Labels { kCrf, kAlwaysFrontier, kRandom };
+
   CrfRunner(std::string name, std::unique_ptr<detector::Detector> detector, bool oracle_floor,
-            const oracle::Oracle& oracle)
+            Labels labels, uint64_t seed, const oracle::Oracle& oracle)
       : MethodRunner(std::move(name)),
         detector_(std::move(detector)),
         oracle_floor_(oracle_floor),
+        labels_(labels),
+        rng_(seed),
         truth_(scoring::MatchOptions{}) {
     for (const worlds::VerticalEdge& e : oracle.candidate_edges()) kinds_[e.id] = e.kind;
   }
@@ -90,7 +97,14 @@ class CrfRunner : public MethodRunner {
 
  private:
   void Collect(const std::vector<detector::TrackHistory>& ended) {
-    for (const detector::TrackHistory& h : ended) {
+    for (detector::TrackHistory h : ended) {
+      if (labels_ != Labels::kCrf) {
+        for (size_t k = 0; k < h.p_filtered.size(); ++k) {
+          const double p = labels_ == Labels::kAlwaysFrontier ? 1.0 : uniform_(rng_);
+          h.p_filtered[k] = p;
+          h.p_smoothed[k] = p;
+        }
+      }
       scoring::TrackRecord r = scoring::ScoreTrack(h, truth_, path_m_,
                                                    detector_->options().frontier_threshold);
       if (r.edge_id >= 0) {
@@ -104,6 +118,9 @@ class CrfRunner : public MethodRunner {
 
   std::unique_ptr<detector::Detector> detector_;
   bool oracle_floor_;
+  Labels labels_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   scoring::TrackTruth truth_;
   std::map<int, std::string> kinds_;
   std::vector<double> path_m_;
@@ -117,7 +134,8 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
                                                          const detector::CrfModel& model,
                                                          const scenarios::Scenario& scenario,
                                                          const oracle::Oracle& oracle) {
-  if (name.rfind("crf", 0) == 0) {
+  const bool sanity = name == "always_frontier" || name == "random_labels";
+  if (name.rfind("crf", 0) == 0 || sanity) {
     detector::DetectorOptions options;
     detector::CrfModel m = model;
     bool oracle_floor = false;
@@ -132,13 +150,17 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
     } else if (name == "crf_oracle_floor") {
       options.floor.oracle_mode = true;
       oracle_floor = true;
-    } else if (name != "crf") {
+    } else if (name != "crf" && !sanity) {
       return Error{"unknown method \"" + name + "\""};
     }
+    const CrfRunner::Labels labels = name == "always_frontier" ? CrfRunner::Labels::kAlwaysFrontier
+                                     : name == "random_labels" ? CrfRunner::Labels::kRandom
+                                                               : CrfRunner::Labels::kCrf;
     auto detector = detector::Detector::Create(options, m, scenario.camera, scenario.mount);
     if (!detector.ok()) return detector.error();
     return std::unique_ptr<MethodRunner>(
-        new CrfRunner(name, std::move(detector).value(), oracle_floor, oracle));
+        new CrfRunner(name, std::move(detector).value(), oracle_floor, labels,
+                      scenarios::DeriveSeed(scenario.seed, "random_labels"), oracle));
   }
   return Error{"unknown method \"" + name + "\""};
 }

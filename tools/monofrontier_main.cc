@@ -212,7 +212,8 @@ int main(int argc, char** argv) {
   mf::tools::BenchDetectOptions bench_detect;
   // run / suite / merge (the harness)
   mf::harness::HarnessOptions harness_opts;
-  std::string harness_gl = "osmesa", harness_methods = "crf", harness_shard = "1/1";
+  std::string harness_gl = "osmesa", harness_methods = "crf", harness_shard = "1/1",
+              harness_runs;
   bool harness_no_reports = false, harness_quiet = false;
   auto add_harness_flags = [&](CLI::App* cmd, bool suite) {
     cmd->add_option("input", harness_opts.input,
@@ -237,6 +238,9 @@ int main(int argc, char** argv) {
     if (suite) {
       cmd->add_option("--jobs", harness_opts.jobs, "Parallel workers, one GL context each (1..64)")
           ->capture_default_str();
+      cmd->add_option("--runs", harness_runs,
+                      "Only these runs of the suite, comma-separated names "
+                      "(e.g. ci/door_a0_d2_s2000)");
       cmd->add_option("--shard", harness_shard,
                       "Run the K-th of N deterministic slices (K/N, e.g. 3/8 for a job array); "
                       "combine with `monofrontier merge`")
@@ -289,6 +293,7 @@ int main(int argc, char** argv) {
     if (suite_cmd->parsed() && harness_opts.out == "out/run") harness_opts.out = "out/suite";
     harness_opts.gl = *mf::renderer::ParseGlBackend(harness_gl);
     harness_opts.methods = mf::tools::SplitList(harness_methods);
+    harness_opts.runs = mf::tools::SplitList(harness_runs);
     harness_opts.reports = !harness_no_reports;
     harness_opts.progress = !harness_quiet;
     const mf::Status shard = mf::harness::ParseShard(harness_shard, &harness_opts.shard_index,

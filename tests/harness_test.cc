@@ -1,0 +1,88 @@
+// Harness options and shard parsing (harness/harness.h): every user error
+// word for word. No GL: these fail before any run starts.
+#include "harness/harness.h"
+
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace monofrontier::harness {
+namespace {
+
+HarnessOptions Valid() {
+  HarnessOptions o;
+  o.input = testing::SourcePath("scenarios/ci.yaml");
+  o.out = "/tmp/unused";
+  return o;
+}
+
+TEST(HarnessOptions, DefaultsAreValid) { EXPECT_TRUE(Valid().Check().ok()); }
+
+TEST(HarnessOptions, ErrorsSayWhatIsExpected) {
+  HarnessOptions o = Valid();
+  o.methods = {"crf", "ptam"};
+  EXPECT_EQ(o.Check().error().message,
+            "--methods: unknown method \"ptam\" (known: crf, crf_deepflow, crf_farneback, "
+            "crf_dualtvl1, crf_floor_only, crf_flow_only, crf_oracle_floor, sparse_map, "
+            "always_frontier, random_labels)");
+  o.methods = {"crf", "crf"};
+  EXPECT_EQ(o.Check().error().message, "--methods: \"crf\" is listed twice");
+  o.methods = {};
+  EXPECT_EQ(o.Check().error().message, "--methods: at least one method is required");
+  o = Valid();
+  o.jobs = 0;
+  EXPECT_EQ(o.Check().error().message, "--jobs: must be within 1..64, got 0");
+  o = Valid();
+  o.overlays = 11;
+  EXPECT_EQ(o.Check().error().message, "--overlays: must be within 0..10, got 11");
+  o = Valid();
+  o.out.clear();
+  EXPECT_EQ(o.Check().error().message, "--out DIR is required");
+}
+
+TEST(ParseShard, AcceptsKOfN) {
+  int k = 0, n = 0;
+  ASSERT_TRUE(ParseShard("3/8", &k, &n).ok());
+  EXPECT_EQ(k, 3);
+  EXPECT_EQ(n, 8);
+  ASSERT_TRUE(ParseShard("1/1", &k, &n).ok());
+  EXPECT_EQ(k, 1);
+}
+
+TEST(ParseShard, RejectsMalformedAndOutOfRange) {
+  int k = 0, n = 0;
+  for (const char* bad : {"0/4", "5/4", "3", "a/b", "-1/4", "2/", "/2", "1/0", ""}) {
+    const Status s = ParseShard(bad, &k, &n);
+    ASSERT_FALSE(s.ok()) << bad;
+    EXPECT_EQ(s.error().message,
+              std::string("--shard: expected K/N with 1 <= K <= N, got \"") + bad + "\"");
+  }
+}
+
+TEST(RunHarness, UnknownRunNameIsAnErrorBeforeRendering) {
+  HarnessOptions o = Valid();
+  o.runs = {"ci/door_a0_d2_s2000", "ci/nope"};
+  std::ostringstream log;
+  auto r = RunHarness(o, log);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message,
+            "--runs: " + o.input + " has no run named \"ci/nope\"");
+}
+
+TEST(MergeResults, MissingInputSaysWhatToRun) {
+  testing::TempDir dir;
+  MergeOptions o;
+  o.inputs = {dir.File("nothing")};
+  o.out = dir.File("merged");
+  std::ostringstream log;
+  auto r = MergeResults(o, log);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("nothing/results.json"), std::string::npos)
+      << r.error().message;
+  EXPECT_NE(r.error().message.find("(run `monofrontier suite` first)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace monofrontier::harness

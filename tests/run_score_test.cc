@@ -1,0 +1,245 @@
+// Scoring of runs (scoring/run_score.h): Wilson intervals, per-track
+// decisions and latency, per-frame counts, the run.json round trip with its
+// error texts, and the aggregation into the paper's cells.
+#include "scoring/run_score.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace monofrontier::scoring {
+namespace {
+
+using nlohmann::json;
+
+TEST(WilsonInterval, MatchesTheClosedForm) {
+  // k = 1, n = 10: centre (0.1 + 1.92/10)/(1 + 3.8415/10), textbook values.
+  const auto [lo, hi] = WilsonInterval(1, 10);
+  EXPECT_NEAR(lo, 0.017875, 1e-5);
+  EXPECT_NEAR(hi, 0.404155, 1e-5);
+  const auto [lo0, hi0] = WilsonInterval(0, 20);
+  EXPECT_DOUBLE_EQ(lo0, 0.0);
+  EXPECT_NEAR(hi0, 0.161125, 1e-5);
+  const auto [lon, hin] = WilsonInterval(20, 20);
+  EXPECT_NEAR(lon, 1.0 - 0.161125, 1e-5);
+  EXPECT_DOUBLE_EQ(hin, 1.0);
+}
+
+TEST(WilsonInterval, EmptyDenominatorIsZeroZero) {
+  const auto [lo, hi] = WilsonInterval(0, 0);
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 0.0);
+}
+
+dataset::EdgeRecord Edge(int id, double u, bool frontier) {
+  dataset::EdgeRecord e;
+  e.id = id;
+  e.kind = "wall_end";
+  e.image_bottom = {u, 400};
+  e.image_top = {u, 100};
+  e.frontier = frontier;
+  return e;
+}
+
+detector::LineSegment Line(double u) {
+  detector::LineSegment l;
+  l.bottom = {u, 390};
+  l.top = {u, 110};
+  return l;
+}
+
+// A track on edge 7 over frames 0..5; the edge becomes frontier at frame 2.
+struct Fixture {
+  TrackTruth truth{MatchOptions{}};
+  detector::TrackHistory history;
+  std::vector<double> path_m{0.0, 0.1, 0.2, 0.3, 0.4, 0.5};
+  Fixture() {
+    history.id = 3;
+    for (int f = 0; f < 6; ++f) {
+      truth.AddFrame(f, {3}, {Line(200.5)}, {Edge(7, 200, f >= 2)});
+      history.frames.push_back(f);
+    }
+  }
+};
+
+TEST(ScoreTrack, DecisionsTruthAndLatency) {
+  Fixture fx;
+  fx.history.p_filtered = {0.2, 0.6, 0.4, 0.7, 0.8, 0.9};
+  fx.history.p_smoothed = {0.3, 0.4, 0.6, 0.7, 0.8, 0.9};
+  const TrackRecord r = ScoreTrack(fx.history, fx.truth, fx.path_m, 0.5);
+  EXPECT_EQ(r.edge_id, 7);
+  EXPECT_TRUE(r.truth);
+  EXPECT_TRUE(r.filtering);
+  EXPECT_TRUE(r.smoothing);  // 4 of 6 smoothed labels frontier
+  // Filtered labels are frontier for good from frame 3 on: 3 frames, 0.3 m.
+  ASSERT_TRUE(r.latency_frames.has_value());
+  EXPECT_EQ(*r.latency_frames, 3);
+  EXPECT_NEAR(*r.latency_m, 0.3, 1e-9);
+  EXPECT_THAT(r.truth_at, ::testing::ElementsAre(0, 0, 1, 1, 1, 1));
+  EXPECT_THAT(r.labels, ::testing::ElementsAre(0, 0, 1, 1, 1, 1));
+  // Per frame, filtering: frame 1 is a false positive, frame 2 a false negative.
+  EXPECT_EQ(r.frames_filtering.pos, 4);
+  EXPECT_EQ(r.frames_filtering.neg, 2);
+  EXPECT_EQ(r.frames_filtering.fp, 1);
+  EXPECT_EQ(r.frames_filtering.fn, 1);
+  EXPECT_EQ(r.frames_smoothing.fp, 0);
+  EXPECT_EQ(r.frames_smoothing.fn, 0);
+}
+
+TEST(ScoreTrack, WrongDecisionHasNoLatencyAndSmoothingMajority) {
+  Fixture fx;
+  fx.history.p_filtered = {0.9, 0.9, 0.9, 0.9, 0.9, 0.4};
+  fx.history.p_smoothed = {0.9, 0.9, 0.9, 0.4, 0.4, 0.4};  // 3 of 6: a tie counts frontier
+  const TrackRecord r = ScoreTrack(fx.history, fx.truth, fx.path_m, 0.5);
+  EXPECT_TRUE(r.truth);
+  EXPECT_FALSE(r.filtering);
+  EXPECT_TRUE(r.smoothing);
+  EXPECT_FALSE(r.latency_frames.has_value());
+  EXPECT_FALSE(r.latency_m.has_value());
+}
+
+TEST(ScoreTrack, UnmatchedTrackIsNegative) {
+  TrackTruth truth{MatchOptions{}};
+  detector::TrackHistory h;
+  h.id = 9;
+  h.frames = {4, 5};
+  h.p_filtered = {0.7, 0.8};
+  h.p_smoothed = {0.7, 0.8};
+  truth.AddFrame(4, {9}, {Line(50)}, {Edge(1, 300, true)});  // 250 px away: no match
+  const TrackRecord r = ScoreTrack(h, truth, {}, 0.5);
+  EXPECT_EQ(r.edge_id, -1);
+  EXPECT_FALSE(r.truth);
+  EXPECT_TRUE(r.filtering);  // a spurious line called frontier: a false positive
+  EXPECT_THAT(r.truth_at, ::testing::ElementsAre(-1, -1));
+  EXPECT_EQ(r.frames_filtering.fp, 2);
+}
+
+RunRecord MakeRun(const std::string& name, const std::string& type, double angle,
+                  std::vector<std::pair<bool, bool>> truth_decision) {
+  RunRecord run;
+  run.name = name;
+  run.frontier_type = type;
+  run.angle_deg = angle;
+  run.distance_m = 2.0;
+  run.seed = 5;
+  run.frames = 10;
+  run.fps = 30;
+  run.world = "w";
+  run.topdown = "topdown.png";
+  MethodRecord m;
+  m.name = "crf";
+  int id = 1;
+  for (const auto& [truth, decision] : truth_decision) {
+    TrackRecord t;
+    t.id = id++;
+    t.truth = truth;
+    t.filtering = decision;
+    t.smoothing = decision;
+    t.frames = {0, 1};
+    t.p_filtered = {0.5, decision ? 0.9 : 0.1};
+    t.p_smoothed = t.p_filtered;
+    t.labels = {truth, truth};
+    t.truth_at = {truth, truth};
+    t.frames_filtering = {truth ? 2 : 0, truth ? 0 : 2, truth ? 0 : 1 + decision,
+                          truth ? 1 - decision : 0};
+    t.frames_smoothing = t.frames_filtering;
+    if (truth && decision) {
+      t.latency_frames = 1;
+      t.latency_m = 0.25;
+    }
+    m.tracks.push_back(t);
+  }
+  m.lines_visible = 10;
+  m.lines_matched = 4;
+  m.floor_intersection = 30;
+  m.floor_union = 40;
+  run.methods.push_back(m);
+  return run;
+}
+
+TEST(RunRecordJson, RoundTripIsExact) {
+  RunRecord run = MakeRun("paper/door_a10_d2_s1", "door", 10, {{true, true}, {false, true}});
+  run.overlays = {{3, "overlay_0003.jpg"}};
+  const json j = RunRecordToJson(run);
+  auto back = RunRecordFromJson(j, "run.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(RunRecordToJson(*back).dump(), j.dump());
+}
+
+TEST(RunRecordJson, ErrorsNameTheFileAndTheField) {
+  json j = RunRecordToJson(MakeRun("a/b", "door", 0, {{true, true}}));
+  j["methods"][0]["tracks"][0]["id"] = "three";
+  auto r = RunRecordFromJson(j, "out/runs/a/b/run.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message,
+            "out/runs/a/b/run.json: methods[0].tracks[0].id: expected an integer");
+  j = RunRecordToJson(MakeRun("a/b", "door", 0, {{true, true}}));
+  j.erase("frames");
+  r = RunRecordFromJson(j, "run.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message, "run.json: frames: missing");
+  j = RunRecordToJson(MakeRun("a/b", "door", 0, {{true, true}}));
+  j["methods"][0]["tracks"][0]["frame_counts"]["smoothing"] = {1, 2};
+  r = RunRecordFromJson(j, "run.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message,
+            "run.json: methods[0].tracks[0].frame_counts.smoothing: expected 4 counts");
+}
+
+TEST(AggregateResults, CellsInPaperOrderWithRatesAndIntervals) {
+  std::vector<RunRecord> runs = {
+      MakeRun("s/desk_a0", "desk", 0, {{true, true}}),
+      MakeRun("s/door_a10", "door", 10, {{true, false}, {false, false}, {false, true}}),
+      MakeRun("s/door_a0", "door", 0, {{false, false}}),
+      MakeRun("s/corridor_a0", "corridor", 0, {{true, true}, {false, false}}),
+  };
+  ResultsMeta meta;
+  meta.suite = "s";
+  const json r = AggregateResults(runs, meta);
+  ASSERT_EQ(r["methods"].size(), 2u);
+  EXPECT_EQ(r["methods"][0]["mode"], "filtering");
+  EXPECT_EQ(r["methods"][1]["mode"], "smoothing");
+  const json& cells = r["methods"][0]["cells"];
+  ASSERT_EQ(cells.size(), 4u);
+  EXPECT_EQ(cells[0]["frontier_type"], "corridor");
+  EXPECT_EQ(cells[1]["frontier_type"], "door");
+  EXPECT_EQ(cells[1]["angle_deg"], 0.0);
+  EXPECT_EQ(cells[2]["angle_deg"], 10.0);
+  EXPECT_EQ(cells[3]["frontier_type"], "desk");
+  const json& door10 = cells[2];
+  EXPECT_EQ(door10["tracks_pos"], 1);
+  EXPECT_EQ(door10["tracks_neg"], 2);
+  EXPECT_EQ(door10["fp"], 1);
+  EXPECT_EQ(door10["fn"], 1);
+  EXPECT_DOUBLE_EQ(door10["fp_rate"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(door10["fn_rate"].get<double>(), 1.0);
+  EXPECT_NEAR(door10["fp_ci95"][0].get<double>(), WilsonInterval(1, 2).first, 1e-9);
+  EXPECT_TRUE(door10["latency_m_median"].is_null());
+  EXPECT_DOUBLE_EQ(door10["line_recall"].get<double>(), 0.4);
+  EXPECT_DOUBLE_EQ(door10["floor_iou"].get<double>(), 0.75);
+  const json& totals = r["methods"][0]["totals"];
+  EXPECT_EQ(totals["runs"], 4);
+  EXPECT_EQ(totals["tracks_pos"], 3);
+  EXPECT_EQ(totals["tracks_neg"], 4);
+  EXPECT_DOUBLE_EQ(totals["latency_m_median"].get<double>(), 0.25);
+  // Runs are listed by name whatever the input order.
+  EXPECT_EQ(r["runs"][0]["name"], "s/corridor_a0");
+  EXPECT_EQ(r["runs"][0]["dir"], "runs/s/corridor_a0");
+}
+
+TEST(AggregateResults, NoRunsGivesEmptyMethods) {
+  const json r = AggregateResults({}, ResultsMeta{});
+  EXPECT_TRUE(r["runs"].empty());
+  EXPECT_TRUE(r["methods"].empty());
+  EXPECT_EQ(r["timing"]["frames"], 0);
+}
+
+TEST(StripSeries, KeepsTheAggregate) {
+  RunRecord run = MakeRun("s/x", "door", 0, {{true, true}, {false, true}});
+  const json before = AggregateResults({run}, ResultsMeta{});
+  StripSeries(&run);
+  EXPECT_TRUE(run.methods[0].tracks[0].p_filtered.empty());
+  EXPECT_EQ(AggregateResults({run}, ResultsMeta{}).dump(), before.dump());
+}
+
+}  // namespace
+}  // namespace monofrontier::scoring
