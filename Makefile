@@ -4,6 +4,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+DEMO_METHODS ?= crf,sparse_map
 
 PACKAGES := build-essential cmake ninja-build pkg-config \
   libopencv-dev libopencv-contrib-dev libeigen3-dev \
@@ -13,7 +14,7 @@ PACKAGES := build-essential cmake ninja-build pkg-config \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build test demo bench clean
+.PHONY: all deps build test demo overview bench clean
 
 all: build
 
@@ -39,7 +40,17 @@ build: deps $(BUILD_DIR)/build.ninja
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+# The main job: the paper's experiment (DESIGN §6) — 240 runs rendered,
+# labelled, detected, scored — printed as the paper's Tables 1 and 2 beside
+# the sparse-map baseline; report in out/paper/report.html.
 demo: build
+	$(BUILD_DIR)/bin/monofrontier suite scenarios/paper.yaml --out out/paper --jobs $(JOBS) \
+	  --methods $(DEMO_METHODS)
+	@echo "tables: out/paper/table.md   report: out/paper/report.html"
+
+# Every canonical world rendered into one contact sheet, and one scenario
+# through the detector (the demo of the earlier issues).
+overview: build
 	$(BUILD_DIR)/bin/monofrontier demo --worlds worlds --out out/demo \
 	  --scenario scenarios/corridor_30deg_2m.yaml
 

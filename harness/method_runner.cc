@@ -2,12 +2,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
 
 #include "detector/flow.h"
+#ifdef MONOFRONTIER_HAVE_BASELINE
+#include "baseline/sparse_map.h"
+#include "scoring/sparse_map_metrics.h"
+#endif
+#include "worlds/plan_image.h"
 #include "scoring/matching.h"
 #include "worlds/world.h"
 
@@ -128,6 +134,160 @@ class CrfRunner : public MethodRunner {
   scoring::MethodRecord record_;
 };
 
+#ifdef MONOFRONTIER_HAVE_BASELINE
+// The sparse-map baseline (issue 6), scored detector-free on the oracle's
+// edges: each edge's decision is the baseline's label (a kept frontier
+// cell within r_f of its base) at the edge's last visible frame, against
+// the oracle's label then.
+class SparseMapRunner : public MethodRunner {
+ public:
+  SparseMapRunner(std::unique_ptr<baseline::SparseMap> map, const oracle::Oracle& oracle)
+      : MethodRunner("sparse_map"), map_(std::move(map)) {
+    for (const worlds::VerticalEdge& e : oracle.candidate_edges()) kinds_[e.id] = e.kind;
+    radius_ = oracle.options().frontier_radius_m;
+  }
+
+  Status Frame(const SimulatedFrame& frame, const std::vector<dataset::EdgeRecord>&) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    MF_RETURN_IF_ERROR(map_->Process(frame.buffers->rgb, frame.world_from_camera_odometry,
+                                     frame.t));
+    total_ms_ += MsSince(t0);
+    for (const oracle::EdgeTruth& e : frame.truth->visible_edges) {
+      scoring::EdgeDecision& d = decisions_[e.id];
+      d.edge_id = e.id;
+      d.edge_kind = kinds_.count(e.id) ? kinds_[e.id] : e.kind;
+      d.truth = e.frontier;
+      d.decision = map_->HasFrontierNear(e.base, radius_);
+      d.last_frame = frame.index;
+      unseen_[e.id] = !FreeCellNear(e.base);
+    }
+    robot_xy_ = {frame.truth_pose.x, frame.truth_pose.y};
+    return Status::Ok();
+  }
+
+  Result<scoring::MethodRecord> Finish(const oracle::Oracle& oracle) override {
+    scoring::MethodRecord record;
+    record.name = name_;
+    for (const auto& [id, d] : decisions_) {
+      record.edges.push_back(d);
+      if (d.truth) {
+        ++record.true_frontier_edges;
+        if (!d.decision && unseen_[id]) ++record.missed_unseen_floor;
+      }
+    }
+    scoring::SparseMapGrids grids;
+    grids.grid = map_->Grid();
+    grids.frontier_mask = map_->FrontierMask();
+    grids.origin = map_->grid_spec().origin;
+    grids.cell_m = map_->grid_spec().cell_m;
+    auto metrics = scoring::ComputeSparseMapMetrics(grids, oracle, robot_xy_, {});
+    if (!metrics.ok()) return metrics.error();
+    record.frontier_cells = metrics->frontier_cells;
+    record.frontier_cells_into_walls = metrics->into_walls;
+    record.map_points = map_->stats().map_points;
+    return record;
+  }
+
+  // The plan with the baseline's grid drawn in it: free cells light, occupied
+  // black, kept frontier cells magenta, the oracle's frontier cells as a
+  // green outline, map points as dots, the trajectory in blue.
+  std::optional<Result<cv::Mat>> Picture(const worlds::World& world, const oracle::Oracle& oracle,
+                                         const std::vector<Pose2>& driven) const override {
+    worlds::PlanImageOptions options;
+    auto plan = worlds::RenderPlanImage(world, options);
+    if (!plan.ok()) return Result<cv::Mat>(plan.error());
+    auto layout = worlds::ComputePlanLayout(world, options);
+    if (!layout.ok()) return Result<cv::Mat>(layout.error());
+    cv::Mat image = *plan;
+    const worlds::PlanTransform& tf = layout->transform;
+    const cv::Mat& grid = map_->Grid();
+    const cv::Mat frontier = map_->FrontierMask();
+    const cv::Mat truth = oracle.FrontierMask();
+    const baseline::GridSpec& spec = map_->grid_spec();
+    cv::Mat paint = image.clone();
+    for (int row = 0; row < grid.rows; ++row) {
+      for (int col = 0; col < grid.cols; ++col) {
+        const uint8_t g = grid.at<uint8_t>(row, col);
+        const bool f = frontier.at<uint8_t>(row, col) != 0;
+        if (g == 0 && !f) continue;
+        const Eigen::Vector2d lo = spec.origin + Eigen::Vector2d(col, row) * spec.cell_m;
+        const Eigen::Vector2d a = tf.PixelFromWorld(lo);
+        const Eigen::Vector2d b = tf.PixelFromWorld(lo + Eigen::Vector2d::Constant(spec.cell_m));
+        const cv::Scalar colour = f          ? cv::Scalar(255, 0, 255)
+                                  : g == 255 ? cv::Scalar(20, 20, 20)
+                                             : cv::Scalar(190, 235, 190);
+        cv::rectangle(paint, cv::Point(static_cast<int>(a.x()), static_cast<int>(b.y())),
+                      cv::Point(static_cast<int>(b.x()), static_cast<int>(a.y())), colour,
+                      cv::FILLED);
+      }
+    }
+    cv::addWeighted(paint, 0.75, image, 0.25, 0.0, image);
+    if (truth.size() == grid.size()) {
+      for (int row = 0; row < truth.rows; ++row) {
+        for (int col = 0; col < truth.cols; ++col) {
+          if (!truth.at<uint8_t>(row, col)) continue;
+          const Eigen::Vector2d c = tf.PixelFromWorld(oracle.CellCenter(col, row));
+          cv::circle(image, cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y())), 1,
+                     cv::Scalar(0, 160, 0), cv::FILLED);
+        }
+      }
+    }
+    for (const Eigen::Vector3d& p : map_->MapPoints()) {
+      const Eigen::Vector2d c = tf.PixelFromWorld(p.head<2>());
+      cv::circle(image, cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y())), 1,
+                 cv::Scalar(200, 80, 0), cv::FILLED);
+    }
+    for (size_t i = 1; i < driven.size(); ++i) {
+      const Eigen::Vector2d a = tf.PixelFromWorld({driven[i - 1].x, driven[i - 1].y});
+      const Eigen::Vector2d b = tf.PixelFromWorld({driven[i].x, driven[i].y});
+      cv::line(image, cv::Point(static_cast<int>(a.x()), static_cast<int>(a.y())),
+               cv::Point(static_cast<int>(b.x()), static_cast<int>(b.y())),
+               cv::Scalar(160, 60, 0), 2, cv::LINE_AA);
+    }
+    int y = 24;
+    for (const auto& [text, colour] :
+         std::vector<std::pair<std::string, cv::Scalar>>{
+             {"sparse map: free", cv::Scalar(120, 200, 120)},
+             {"sparse map: occupied", cv::Scalar(20, 20, 20)},
+             {"sparse map: frontier cells", cv::Scalar(255, 0, 255)},
+             {"oracle frontier cells", cv::Scalar(0, 160, 0)},
+             {"map points", cv::Scalar(200, 80, 0)}}) {
+      cv::putText(image, text, cv::Point(image.cols - 260, image.rows - 140 + y),
+                  cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
+      y += 18;
+    }
+    return Result<cv::Mat>(image);
+  }
+
+ private:
+  // A baseline free cell centre within r_f of `xy`.
+  bool FreeCellNear(const Eigen::Vector2d& xy) const {
+    const cv::Mat& grid = map_->Grid();
+    const baseline::GridSpec& spec = map_->grid_spec();
+    const int c0 = static_cast<int>(std::floor((xy.x() - radius_ - spec.origin.x()) / spec.cell_m));
+    const int c1 = static_cast<int>(std::floor((xy.x() + radius_ - spec.origin.x()) / spec.cell_m));
+    const int r0 = static_cast<int>(std::floor((xy.y() - radius_ - spec.origin.y()) / spec.cell_m));
+    const int r1 = static_cast<int>(std::floor((xy.y() + radius_ - spec.origin.y()) / spec.cell_m));
+    for (int r = std::max(0, r0); r <= std::min(grid.rows - 1, r1); ++r) {
+      for (int c = std::max(0, c0); c <= std::min(grid.cols - 1, c1); ++c) {
+        if (grid.at<uint8_t>(r, c) != 128) continue;
+        const Eigen::Vector2d centre =
+            spec.origin + (Eigen::Vector2d(c, r) + Eigen::Vector2d::Constant(0.5)) * spec.cell_m;
+        if ((centre - xy).norm() <= radius_) return true;
+      }
+    }
+    return false;
+  }
+
+  std::unique_ptr<baseline::SparseMap> map_;
+  std::map<int, std::string> kinds_;
+  std::map<int, scoring::EdgeDecision> decisions_;
+  std::map<int, bool> unseen_;
+  Eigen::Vector2d robot_xy_{0, 0};
+  double radius_ = 0.5;
+};
+#endif
+
 }  // namespace
 
 Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name,
@@ -162,6 +322,20 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
         new CrfRunner(name, std::move(detector).value(), oracle_floor, labels,
                       scenarios::DeriveSeed(scenario.seed, "random_labels"), oracle));
   }
+#ifdef MONOFRONTIER_HAVE_BASELINE
+  if (name == "sparse_map") {
+    baseline::SparseMapOptions options;
+    // The oracle's grid layout, so that scoring compares cell by cell (the
+    // grid's extent is the world's bounding box; no labels are read).
+    options.grid.grid.origin = oracle.grid_origin();
+    options.grid.grid.cols = oracle.cols();
+    options.grid.grid.rows = oracle.rows();
+    options.grid.grid.cell_m = oracle.cell_m();
+    auto map = baseline::SparseMap::Create(options, scenario.camera, scenario.mount);
+    if (!map.ok()) return map.error();
+    return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map).value(), oracle));
+  }
+#endif
   return Error{"unknown method \"" + name + "\""};
 }
 
