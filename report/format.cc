@@ -83,6 +83,13 @@ std::string CellDetailsText(const CellStats& s) {
   }
   text += "; floor IoU " + FormatOptional(s.floor_iou, 2);
   text += "; per frame FP " + FrameRateText(s.frame_fp) + ", FN " + FrameRateText(s.frame_fn);
+  if (s.frontier_cells && s.frontier_cells_into_walls) {
+    text += "; frontier cells into walls " + std::to_string(*s.frontier_cells_into_walls) + "/" +
+            std::to_string(*s.frontier_cells);
+    if (*s.frontier_cells > 0) {
+      text += " (" + FormatFixed(100.0 * *s.frontier_cells_into_walls / *s.frontier_cells, 1) + " %)";
+    }
+  }
   return text;
 }
 

@@ -36,7 +36,8 @@ std::string FrameRateText(const std::optional<Proportion>& p);
 // Everything of a cell after its name: "FP 1/140 [0.1, 3.9] %, FN 2/12
 // [4.7, 44.8] %; 10 runs; latency median 14.0 frames, 0.42 m; line recall
 // 75.0 % (600/800); floor IoU 0.81; per frame FP 30/5000 (0.6 %), FN
-// 200/900 (22.2 %)".
+// 200/900 (22.2 %)", and for sparse-map cells "; frontier cells into walls
+// 40/100 (40.0 %)".
 std::string CellDetailsText(const CellStats& s);
 
 // One of the paper-layout tables: a method's cells at one distance.

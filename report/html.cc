@@ -55,7 +55,7 @@ void DrawPanel(const PlotPanel& p, double x0, int width, int height, std::ostrea
   Frame f;
   f.left = x0 + 52;
   f.top = 28;
-  f.width = width - 52 - (legend ? 118 : 14);
+  f.width = width - 52 - (legend ? 140 : 14);
   f.height = height - 28 - 42;
   f.x_min = p.x_min;
   f.x_max = p.x_max > p.x_min ? p.x_max : p.x_min + 1.0;
@@ -107,7 +107,9 @@ void DrawPanel(const PlotPanel& p, double x0, int width, int height, std::ostrea
     if (s.markers) {
       for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
         if (!std::isfinite(s.y[i])) continue;
-        svg << "<circle r=\"4\" fill=\"" << color << "\" cx=\"" << Px(f.X(s.x[i])) << "\" cy=\""
+        svg << "<circle r=\"4\" "
+            << (s.hollow ? "fill=\"#fff\" stroke-width=\"1.5\" stroke=\"" : "fill=\"") << color
+            << "\" cx=\"" << Px(f.X(s.x[i])) << "\" cy=\""
             << Px(f.Y(s.y[i])) << "\"/>";
       }
     }
@@ -120,6 +122,11 @@ void DrawPanel(const PlotPanel& p, double x0, int width, int height, std::ostrea
       svg << "<path class=\"ln\" stroke=\"" << HtmlEscape(s.color) << "\""
           << (s.dash.empty() ? "" : " stroke-dasharray=\"" + HtmlEscape(s.dash) + "\"") << " d=\"M"
           << Px(lx) << "," << Px(y) << "L" << Px(lx + 22) << "," << Px(y) << "\"/>";
+      if (s.markers) {
+        svg << "<circle r=\"3.5\" "
+            << (s.hollow ? "fill=\"#fff\" stroke-width=\"1.5\" stroke=\"" : "fill=\"")
+            << HtmlEscape(s.color) << "\" cx=\"" << Px(lx + 11) << "\" cy=\"" << Px(y) << "\"/>";
+      }
       svg << "<text class=\"lg\" x=\"" << Px(lx + 27) << "\" y=\"" << Px(y + 4) << "\">"
           << HtmlEscape(s.label) << "</text>";
       y += 16;

@@ -27,7 +27,8 @@ struct PlotSeries {
   std::string label;   // legend text; "" keeps it out of the legend
   std::string color;   // CSS colour, e.g. "#1f77b4"
   std::string dash;    // SVG stroke-dasharray, "" for solid
-  bool markers = false;  // a filled circle at every point
+  bool markers = false;  // a circle at every point, filled
+  bool hollow = false;   // with markers: white circles with a coloured outline
   bool step = false;     // a step line: each y holds until the next x
   std::vector<double> x;
   std::vector<double> y;

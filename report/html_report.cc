@@ -37,11 +37,14 @@ td.num{text-align:right;font-variant-numeric:tabular-nums}
 td.good,span.good{color:#176b2c;background:#e3f4e8}td.bad,span.bad{color:#a8231b;background:#fbe7e5}
 table.paper{color:#4a5363}table.paper th{background:#eef0f4}
 p.cap{margin:8px 0 2px;font-weight:600;color:#4a5363}
+div.pair{display:flex;flex-wrap:wrap;gap:0 36px;align-items:flex-start}
+nav a{margin-right:14px}
 ul.cells{margin:4px 0 8px;padding-left:20px;font-size:13px}
 p.note,p.missing{color:#5b6475;font-size:13px}p.missing{color:#a8231b}
 table.kv td:first-child{font-weight:600;background:#eef1f6}
 figure{display:inline-block;margin:6px 12px 6px 0;vertical-align:top}
 figcaption{font-size:12px;color:#4a5363;max-width:640px}
+div.trackplots figure{width:470px}
 details{border:1px solid #d8dee8;border-radius:4px;margin:6px 0;padding:4px 10px}
 summary{cursor:pointer;font-weight:600}summary .cell{font-weight:400;color:#5b6475}
 img{border:1px solid #d8dee8}
@@ -97,11 +100,16 @@ void HtmlMethodTables(const MethodResults& method, const ReportOptions& options,
   if (tables.empty()) html << "<p class=\"note\">No cells.</p>";
   for (const DistanceTable& table : tables) {
     html << "<h4>" << HtmlEscape(method.Label() + ", " + FormatDistance(table.distance_m)) << "</h4>";
+    // Ours and the paper's side by side: same rows and columns.
+    html << "<div class=\"pair\"><div><p class=\"cap\">" << HtmlEscape(method.Label()) << "</p>";
     HtmlRateTable(table, OurRates(table), false, options, html);
+    html << "</div>";
     if (const auto paper = PaperRates(table)) {
-      html << "<p class=\"cap\">" << HtmlEscape(PaperCaption(table)) << "</p>";
+      html << "<div><p class=\"cap\">" << HtmlEscape(PaperCaption(table)) << "</p>";
       HtmlRateTable(table, *paper, true, options, html);
+      html << "</div>";
     }
+    html << "</div>";
     html << "<p class=\"note\">Denominators (tracks) and Wilson 95 % intervals:</p><ul class=\"cells\">";
     for (size_t row = 0; row < table.types.size(); ++row) {
       for (size_t col = 0; col < table.angles.size(); ++col) {
@@ -122,9 +130,9 @@ void HtmlMethodTables(const MethodResults& method, const ReportOptions& options,
 // Wilson intervals as error bars, the paper's figures dashed.
 std::string RatePlot(const MethodResults& method, const DistanceTable& table) {
   std::vector<PlotPanel> panels(2);
-  double y_top = 1.0;
   for (int which = 0; which < 2; ++which) {
     PlotPanel& p = panels[which];
+    double y_top = 1.0;  // percent; FP and FN have their own scales (FP is often 10× smaller)
     p.title = which == 0 ? "FP % (non-frontier tracks called frontier)"
                          : "FN % (frontier tracks missed)";
     p.x_label = "approach angle";
@@ -144,6 +152,8 @@ std::string RatePlot(const MethodResults& method, const DistanceTable& table) {
       paper.label = table.types[row] + " (paper)";
       paper.color = color;
       paper.dash = "5,4";
+      paper.markers = true;
+      paper.hollow = true;
       for (size_t col = 0; col < table.angles.size(); ++col) {
         const double angle = table.angles[col];
         if (const ResultCell* cell = table.cells[row][col]) {
@@ -164,14 +174,11 @@ std::string RatePlot(const MethodResults& method, const DistanceTable& table) {
       p.series.push_back(std::move(ours));
       if (!paper.x.empty()) p.series.push_back(std::move(paper));
     }
-  }
-  const std::vector<double> ticks = NiceTicks(0.0, y_top * 1.05, 5);
-  for (PlotPanel& p : panels) {
+    p.y_ticks = NiceTicks(0.0, y_top * 1.05, 5);
     p.y_min = 0.0;
-    p.y_max = ticks.back() >= y_top ? ticks.back() : y_top * 1.05;
-    p.y_ticks = ticks;
+    p.y_max = std::max(p.y_ticks.back(), y_top * 1.05);
   }
-  return SvgPlot(panels, 470, 270,
+  return SvgPlot(panels, 500, 270,
                  method.Label() + ", " + FormatDistance(table.distance_m) +
                      ": FP % and FN % against the approach angle");
 }
@@ -216,8 +223,9 @@ std::string TrackPlot(const TrackRecord& t) {
   p.title = "track " + std::to_string(t.id);
   p.x_label = "frame";
   p.y_label = "P(frontier)";
-  p.y_min = -0.05;
-  p.y_max = 1.05;
+  // Margins keep a truth step at 0 or 1 off the frame's border.
+  p.y_min = -0.08;
+  p.y_max = 1.08;
   p.y_ticks = {0.0, 0.5, 1.0};
   std::vector<double> x = t.frames;
   if (x.empty()) {
@@ -226,11 +234,22 @@ std::string TrackPlot(const TrackRecord& t) {
   }
   p.x_min = x.empty() ? 0.0 : x.front();
   p.x_max = x.empty() ? 1.0 : std::max(x.back() + 1.0, p.x_min + 1.0);
-  PlotSeries truth{"truth", "#3a3a3a", "", false, true, x, {}, {}, {}};
-  for (const int v : t.truth_at) truth.y.push_back(v < 0 ? kNaN : static_cast<double>(v));
-  p.series.push_back(std::move(truth));
-  p.series.push_back({"P filtered", "#1f77b4", "", false, false, x, t.p_filtered, {}, {}});
-  p.series.push_back({"P smoothed", "#ff7f0e", "5,3", false, false, x, t.p_smoothed, {}, {}});
+  const auto line = [&x](const char* label, const char* color, const char* dash,
+                         std::vector<double> y) {
+    PlotSeries s;
+    s.label = label;
+    s.color = color;
+    s.dash = dash;
+    s.x = x;
+    s.y = std::move(y);
+    return s;
+  };
+  std::vector<double> truth;
+  for (const int v : t.truth_at) truth.push_back(v < 0 ? kNaN : static_cast<double>(v));
+  p.series.push_back(line("truth", "#3a3a3a", "", std::move(truth)));
+  p.series.back().step = true;
+  p.series.push_back(line("P filtered", "#1f77b4", "", t.p_filtered));
+  p.series.push_back(line("P smoothed", "#ff7f0e", "5,3", t.p_smoothed));
   return SvgPlot({p}, 470, 170, "track " + std::to_string(t.id) + ": P(frontier) over frames");
 }
 
@@ -285,7 +304,8 @@ void RunSection(size_t index, const RunEntry& entry, const RunFile& run, const f
   }
   for (const RunMethod& m : run.methods) {
     if (!m.tracks.empty()) {
-      html << "<h4>" << HtmlEscape(m.name) << ": " << m.tracks.size() << " tracks"
+      html << "<h4>" << HtmlEscape(m.name) << ": " << m.tracks.size()
+           << (m.tracks.size() == 1 ? " track" : " tracks")
            << "; lines matched " << FormatOptional(m.lines_matched) << "/"
            << FormatOptional(m.lines_visible) << "; floor IoU " << FormatOptional(m.floor_iou, 2)
            << "</h4><table class=\"tracks\"><thead><tr><th>track</th><th>frames</th><th>edge</th>"
@@ -424,7 +444,8 @@ Result<std::string> RenderReportHtml(const nlohmann::json& results, const std::s
           "or below the target (FP "
        << HtmlEscape(FormatCompact(options.target_fp_percent)) << " %, FN "
        << HtmlEscape(FormatCompact(options.target_fn_percent))
-       << " %), red: above.</p></header>\n";
+       << " %), red: above.</p><nav><a href=\"#tables\">Tables</a><a href=\"#plots\">Plots</a>"
+          "<a href=\"#runs\">Runs</a></nav></header>\n";
 
   const bool any_cells = std::any_of(r.methods.begin(), r.methods.end(),
                                      [](const MethodResults& m) { return !m.cells.empty(); });
@@ -454,7 +475,7 @@ Result<std::string> RenderReportHtml(const nlohmann::json& results, const std::s
     for (const DistanceTable& table : TablesOf(m)) {
       html << "<figure>" << RatePlot(m, table) << "<figcaption>"
            << HtmlEscape(m.Label() + ", " + FormatDistance(table.distance_m) +
-                         ": per-track FP % and FN % with Wilson 95 % intervals; dashed: the paper")
+                         ": per-track FP % and FN % with Wilson 95 % intervals; dashed, open circles: the paper")
            << "</figcaption></figure>";
     }
   }

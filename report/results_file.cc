@@ -174,6 +174,8 @@ CellStats ReadStats(const Fields& f) {
     s.line_recall = static_cast<double>(*s.lines_matched) / *s.lines_visible;
   }
   s.floor_iou = f.OptionalNumber("floor_iou");
+  s.frontier_cells = f.OptionalInteger("frontier_cells");
+  s.frontier_cells_into_walls = f.OptionalInteger("frontier_cells_into_walls");
   return s;
 }
 

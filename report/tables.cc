@@ -164,7 +164,8 @@ void PrintTables(const nlohmann::json& results, std::ostream& out) {
   }
   const ResultsFile& r = *parsed;
   out << ResultsTitle(r) << " (version " << (r.version.empty() ? kDash : r.version) << ", model "
-      << (r.model.empty() ? kDash : r.model) << ", " << r.runs.size() << " runs";
+      << (r.model.empty() ? kDash : r.model) << ", " << r.runs.size()
+      << (r.runs.size() == 1 ? " run" : " runs");
   if (r.shard_index && r.shard_count) out << ", shard " << *r.shard_index << " of " << *r.shard_count;
   out << ")\n"
       << "timing: " << TimingText(r.timing) << "\n";

@@ -190,6 +190,11 @@ TEST(ReportMarkdown, DenominatorsAndWilsonIntervals) {
                       "%; 16 runs; latency median 12.0 frames, 0.40 m; line recall –; floor IoU "
                       "–; per frame FP –, FN –"))
       << md;
+  EXPECT_TRUE(HasLine(md,
+                      "- door 30°: FP 3/6 [18.8, 81.2] %, FN 2/4 [15.0, 85.0] %; 1 run; latency "
+                      "median – frames, – m; line recall –; floor IoU –; per frame FP –, FN –; "
+                      "frontier cells into walls 40/100 (40.0 %)"))
+      << md;
   // A method without totals.
   EXPECT_TRUE(HasLine(md, "**Totals, sparse_map (map):** –")) << md;
 }
