@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <sstream>
-
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 namespace monofrontier::baseline {
 namespace {
@@ -48,12 +47,17 @@ Status OccupancyGridOptions::Check() const {
     if (!std::isfinite(v)) return Error{std::string(name) + ": must be finite, got " + Number(v)};
     return Status::Ok();
   };
-  for (const auto& [name, v] :
-       {std::pair<const char*, double>{"band_min_m", band_min_m}, {"band_max_m", band_max_m},
-        {"max_range_m", max_range_m}, {"log_odds_hit", log_odds_hit},
-        {"log_odds_miss", log_odds_miss}, {"log_odds_min", log_odds_min},
-        {"log_odds_max", log_odds_max}, {"occupied_threshold", occupied_threshold},
-        {"free_threshold", free_threshold}, {"min_frontier_size_m", min_frontier_size_m}}) {
+  for (const auto& [name, v] : {std::pair<const char*, double>{"band_min_m", band_min_m},
+                                {"band_max_m", band_max_m},
+                                {"max_range_m", max_range_m},
+                                {"log_odds_hit", log_odds_hit},
+                                {"log_odds_miss", log_odds_miss},
+                                {"log_odds_min", log_odds_min},
+                                {"log_odds_max", log_odds_max},
+                                {"occupied_threshold", occupied_threshold},
+                                {"free_threshold", free_threshold},
+                                {"inflation_radius_m", inflation_radius_m},
+                                {"min_frontier_size_m", min_frontier_size_m}}) {
     MF_RETURN_IF_ERROR(finite(name, v));
   }
   if (band_min_m < 0.0) return Error{"band_min_m: must be >= 0 metres, got " + Number(band_min_m)};
@@ -61,7 +65,8 @@ Status OccupancyGridOptions::Check() const {
     return Error{"band_max_m: must be > band_min_m (" + Number(band_min_m) + "), got " +
                  Number(band_max_m)};
   }
-  if (!(max_range_m > 0.0)) return Error{"max_range_m: must be > 0 metres, got " + Number(max_range_m)};
+  if (!(max_range_m > 0.0))
+    return Error{"max_range_m: must be > 0 metres, got " + Number(max_range_m)};
   if (!(log_odds_hit > 0.0)) return Error{"log_odds_hit: must be > 0, got " + Number(log_odds_hit)};
   if (!(log_odds_miss < 0.0)) {
     return Error{"log_odds_miss: must be < 0, got " + Number(log_odds_miss)};
@@ -75,6 +80,9 @@ Status OccupancyGridOptions::Check() const {
   if (!(free_threshold < 0.0 && free_threshold >= log_odds_min)) {
     return Error{"free_threshold: must be in [log_odds_min = " + Number(log_odds_min) +
                  ", 0), got " + Number(free_threshold)};
+  }
+  if (inflation_radius_m < 0.0) {
+    return Error{"inflation_radius_m: must be >= 0 metres, got " + Number(inflation_radius_m)};
   }
   if (min_frontier_size_m < 0.0) {
     return Error{"min_frontier_size_m: must be >= 0 metres, got " + Number(min_frontier_size_m)};
@@ -210,8 +218,9 @@ void OccupancyGrid::UpdateFrontiers() {
   frontier_mask_.setTo(0);
   if (max_col_ < min_col_) return;
   // Only the touched bounding box (plus one cell) can hold free cells.
-  const cv::Rect roi(cv::Point(std::max(min_col_ - 1, 0), std::max(min_row_ - 1, 0)),
-                     cv::Point(std::min(max_col_ + 2, spec_.cols), std::min(max_row_ + 2, spec_.rows)));
+  const cv::Rect roi(
+      cv::Point(std::max(min_col_ - 1, 0), std::max(min_row_ - 1, 0)),
+      cv::Point(std::min(max_col_ + 2, spec_.cols), std::min(max_row_ + 2, spec_.rows)));
   const cv::Mat grid = grid_(roi);
   cv::Mat unknown, near_unknown, candidates;
   cv::compare(grid, kCellUnknown, unknown, cv::CMP_EQ);
@@ -220,6 +229,24 @@ void OccupancyGrid::UpdateFrontiers() {
   cv::dilate(unknown, near_unknown, cv::Mat::ones(3, 3, CV_8U));
   cv::compare(grid, kCellFree, candidates, cv::CMP_EQ);
   cv::bitwise_and(candidates, near_unknown, candidates);
+  if (occupied_cells_ > 0 && options_.inflation_radius_m > 0.0) {
+    // Cells whose centre is within the radius of an occupied cell centre.
+    const double r = options_.inflation_radius_m / spec_.cell_m + kEps;
+    const int k = static_cast<int>(std::floor(r));
+    cv::Mat kernel(2 * k + 1, 2 * k + 1, CV_8U, cv::Scalar(0));
+    for (int dy = -k; dy <= k; ++dy) {
+      for (int dx = -k; dx <= k; ++dx)
+        kernel.at<uint8_t>(dy + k, dx + k) = dx * dx + dy * dy <= r * r;
+    }
+    // Occupied cells up to k cells outside the roi inflate into it.
+    const cv::Rect wide =
+        (roi - cv::Point(k, k) + cv::Size(2 * k, 2 * k)) & cv::Rect(0, 0, spec_.cols, spec_.rows);
+    cv::Mat occupied, inflated;
+    cv::compare(grid_(wide), kCellOccupied, occupied, cv::CMP_EQ);
+    cv::dilate(occupied, inflated, kernel);
+    cv::Mat blocked = inflated(roi - wide.tl());
+    candidates.setTo(0, blocked);
+  }
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(candidates, labels, stats, centroids, 8, CV_32S);
   std::vector<int> keep(n, -1);

@@ -19,7 +19,12 @@
 //  - Cells are thresholded: log-odds >= occupied_threshold is occupied,
 //    <= free_threshold is free, anything else (also never touched) unknown.
 //  - Frontier cells (Yamauchi 1997): free cells 8-adjacent to an unknown
-//    cell. Regions: 8-connected components of frontier cells; a region is
+//    cell, except free cells whose centre lies within inflation_radius_m of
+//    an occupied cell centre: as in explore_lite, where frontiers grow only
+//    from the costmap's FREE_SPACE cells and the inflation layer makes the
+//    cells within the robot's inscribed radius of an obstacle non-free (it
+//    closes gaps narrower than the robot between mapped obstacle cells).
+//    Regions: 8-connected components of frontier cells; a region is
 //    kept when cells x cell_m >= min_frontier_size_m (explore_lite's rule and
 //    default, 0.5 m). explore_lite marks the unknown cells next to free ones
 //    instead; the issue asks for Yamauchi's free-side cells.
@@ -30,10 +35,9 @@
 // rows = y index (row 0 = smallest y: upside down compared with a plan
 // picture). Cells outside the grid are neither updated nor unknown.
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "core/status.h"
 
@@ -48,11 +52,11 @@ struct GridSpec {
   Eigen::Vector2d origin{0.0, 0.0};  // metres, world (x, y) of the corner of cell
                                      // (0, 0); used when cols and rows are > 0;
                                      // default (0, 0)
-  int cols = 0;         // cells along world x, >= 0; 0 together with rows = 0:
-                        // automatic, a 20 m x 20 m grid centred on the first
-                        // camera position; default 0
-  int rows = 0;         // cells along world y, >= 0; default 0 (see cols)
-  double cell_m = 0.05; // metres, cell side, > 0; default 0.05 (the oracle's)
+  int cols = 0;                      // cells along world x, >= 0; 0 together with rows = 0:
+                                     // automatic, a 20 m x 20 m grid centred on the first
+                                     // camera position; default 0
+  int rows = 0;                      // cells along world y, >= 0; default 0 (see cols)
+  double cell_m = 0.05;              // metres, cell side, > 0; default 0.05 (the oracle's)
 
   bool IsAutomatic() const { return cols == 0 && rows == 0; }
   // "grid.cols: ...", "grid.cell_m: must be > 0 metres, got 0", ...
@@ -63,29 +67,33 @@ struct GridSpec {
 constexpr double kAutomaticGridSideM = 20.0;
 
 struct OccupancyGridOptions {
-  GridSpec grid;                    // layout; default automatic, 0.05 m cells
-  double band_min_m = 0.05;         // metres, lowest point height that marks a
-                                    // cell occupied (above floor texture and
-                                    // triangulation noise), >= 0; default 0.05
-  double band_max_m = 0.45;         // metres, highest such height (the robot's
-                                    // height), > band_min_m; default 0.45
-  double max_range_m = 5.0;         // metres, points farther from the camera on
-                                    // the floor are ignored (the oracle's range
-                                    // R), > 0; default 5
-  double log_odds_hit = 0.85;       // log-odds added by a hit, > 0; default 0.85
-                                    // (p = 0.7, OctoMap)
-  double log_odds_miss = -0.4;      // log-odds added by a miss, < 0; default -0.4
-                                    // (p = 0.4, OctoMap)
-  double log_odds_min = -2.0;       // clamp, < 0; default -2 (p = 0.12)
-  double log_odds_max = 3.5;        // clamp, > 0; default 3.5 (p = 0.97)
-  double occupied_threshold = 0.5;  // log-odds at or above: occupied, in
-                                    // (0, log_odds_max]; default 0.5 (one hit)
-  double free_threshold = -0.3;     // log-odds at or below: free, in
-                                    // [log_odds_min, 0); default -0.3 (one miss)
-  double min_frontier_size_m = 0.5; // metres, frontier regions with
-                                    // cells x cell_m below this are dropped
-                                    // (explore_lite min_frontier_size), >= 0;
-                                    // default 0.5
+  GridSpec grid;                     // layout; default automatic, 0.05 m cells
+  double band_min_m = 0.05;          // metres, lowest point height that marks a
+                                     // cell occupied (above floor texture and
+                                     // triangulation noise), >= 0; default 0.05
+  double band_max_m = 0.45;          // metres, highest such height (the robot's
+                                     // height), > band_min_m; default 0.45
+  double max_range_m = 5.0;          // metres, points farther from the camera on
+                                     // the floor are ignored (the oracle's range
+                                     // R), > 0; default 5
+  double log_odds_hit = 0.85;        // log-odds added by a hit, > 0; default 0.85
+                                     // (p = 0.7, OctoMap)
+  double log_odds_miss = -0.4;       // log-odds added by a miss, < 0; default -0.4
+                                     // (p = 0.4, OctoMap)
+  double log_odds_min = -2.0;        // clamp, < 0; default -2 (p = 0.12)
+  double log_odds_max = 3.5;         // clamp, > 0; default 3.5 (p = 0.97)
+  double occupied_threshold = 0.5;   // log-odds at or above: occupied, in
+                                     // (0, log_odds_max]; default 0.5 (one hit)
+  double free_threshold = -0.3;      // log-odds at or below: free, in
+                                     // [log_odds_min, 0); default -0.3 (one miss)
+  double inflation_radius_m = 0.18;  // metres, free cells this close to an
+                                     // occupied cell are not frontier (the
+                                     // robot radius), >= 0; default 0.18
+                                     // (TurtleBot 1)
+  double min_frontier_size_m = 0.5;  // metres, frontier regions with
+                                     // cells x cell_m below this are dropped
+                                     // (explore_lite min_frontier_size), >= 0;
+                                     // default 0.5
 
   // "band_max_m: must be > band_min_m (0.05), got 0.01", ...
   Status Check() const;
@@ -119,8 +127,10 @@ class OccupancyGrid {
   void UpdateFrontiers();
 
   // --- Layout (valid once allocated) ---
-  const GridSpec& spec() const { return spec_; }  // the actual layout (cols, rows > 0
-                                                  // once allocated)
+  const GridSpec& spec() const {
+    return spec_;
+  }  // the actual layout (cols, rows > 0
+     // once allocated)
   Eigen::Vector2i CellOf(const Eigen::Vector2d& point_in_world) const;
   Eigen::Vector2d CellCenter(int col, int row) const;
   bool InGrid(int col, int row) const {

@@ -1,15 +1,14 @@
 #include "baseline/sparse_map.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <sstream>
-#include <utility>
-
-#include <Eigen/Cholesky>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
+#include <sstream>
+#include <utility>
 
 namespace monofrontier::baseline {
 namespace {
@@ -223,13 +222,12 @@ Status SparseMap::Process(const cv::Mat& image, const Eigen::Isometry3d& world_f
     for (const Feature& f : s.features) previous.push_back(f.pixel);
     std::vector<uint8_t> ok_forward, ok_backward;
     std::vector<float> error;
-    const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.03);
     cv::calcOpticalFlowPyrLK(s.previous_pyramid, pyramid, previous, forward, ok_forward, error,
                              window, options_.klt_levels, criteria);
     backward = previous;
     cv::calcOpticalFlowPyrLK(pyramid, s.previous_pyramid, forward, backward, ok_backward, error,
-                             window, options_.klt_levels, criteria,
-                             cv::OPTFLOW_USE_INITIAL_FLOW);
+                             window, options_.klt_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
     const double fb2 = options_.klt_max_fb_error_px * options_.klt_max_fb_error_px;
     std::vector<Vector3d> ended;
     for (size_t i = 0; i < s.features.size(); ++i) {
@@ -309,8 +307,8 @@ Status SparseMap::Process(const cv::Mat& image, const Eigen::Isometry3d& world_f
     const int grid_cols = k.width / spacing + 1, grid_rows = k.height / spacing + 1;
     std::vector<std::vector<cv::Point2f>> near(static_cast<size_t>(grid_cols) * grid_rows);
     const auto add_near = [&](const cv::Point2f& p) {
-      near[static_cast<int>(p.y) / spacing * grid_cols + static_cast<int>(p.x) / spacing]
-          .push_back(p);
+      near[static_cast<int>(p.y) / spacing * grid_cols + static_cast<int>(p.x) / spacing].push_back(
+          p);
     };
     for (const Feature& f : tracked) {
       ++count[bucket_of(f.pixel)];
@@ -328,8 +326,24 @@ Status SparseMap::Process(const cv::Mat& image, const Eigen::Isometry3d& world_f
       }
       return false;
     };
-    std::vector<cv::KeyPoint> corners;
-    cv::FAST(s.gray, corners, options_.fast_threshold, true);
+    // FAST only in the buckets that have room (plus the 3-pixel circle
+    // around them); corners are kept by the bucket that holds them.
+    std::vector<cv::KeyPoint> corners, found;
+    for (int b = 0; b < buckets; ++b) {
+      if (count[b] >= per_bucket) continue;
+      const int bx = b % options_.bucket_cols, by = b / options_.bucket_cols;
+      const cv::Rect cell(
+          bx * k.width / options_.bucket_cols, by * k.height / options_.bucket_rows,
+          (bx + 1) * k.width / options_.bucket_cols - bx * k.width / options_.bucket_cols,
+          (by + 1) * k.height / options_.bucket_rows - by * k.height / options_.bucket_rows);
+      const cv::Rect padded =
+          (cell - cv::Point(3, 3) + cv::Size(6, 6)) & cv::Rect(0, 0, k.width, k.height);
+      cv::FAST(s.gray(padded), found, options_.fast_threshold, true);
+      for (cv::KeyPoint& c : found) {
+        c.pt += cv::Point2f(padded.tl());
+        if (bucket_of(c.pt) == b) corners.push_back(c);
+      }
+    }
     std::stable_sort(corners.begin(), corners.end(),
                      [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
                        if (a.response != b.response) return a.response > b.response;

@@ -38,12 +38,11 @@
 // Deterministic: the same inputs give the same map, grid and frontiers,
 // byte for byte (single-threaded OpenCV calls are not required).
 
-#include <memory>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "baseline/occupancy_grid.h"
 #include "core/camera.h"
@@ -52,32 +51,32 @@
 namespace monofrontier::baseline {
 
 struct SparseMapOptions {
-  int max_features = 500;            // features tracked at most, >= 1; default 500
-  int bucket_cols = 8;               // detection buckets across the image, >= 1;
-                                     // default 8 (each holds max_features /
-                                     // (bucket_cols x bucket_rows), at least 1)
-  int bucket_rows = 6;               // detection buckets down the image, >= 1; default 6
-  int fast_threshold = 15;           // FAST intensity threshold, 1..255; default 15
-  int min_feature_distance_px = 8;   // pixels between features, >= 1; default 8
-  int border_px = 8;                 // no detection this close to the image border,
-                                     // >= 0; default 8
-  int klt_window_px = 21;            // Lucas–Kanade window side, odd, >= 5; default 21
-  int klt_levels = 3;                // pyramid levels above the image, 0..6; default 3
-  double klt_max_fb_error_px = 1.0;  // pixels, forward–backward check, > 0; default 1
-  double min_parallax_deg = 2.5;     // degrees, triangulation angle needed for a map
-                                     // point, > 0; default 2.5
-  double max_reprojection_px = 2.0;  // pixels, in every view used, > 0; default 2
-  double min_depth_m = 0.2;          // metres, along the optical axis, > 0; default 0.2
-  double max_depth_m = 10.0;         // metres, > min_depth_m; default 10
+  int max_features = 300;               // features tracked at most, >= 1; default 300
+  int bucket_cols = 8;                  // detection buckets across the image, >= 1;
+                                        // default 8 (each holds max_features /
+                                        // (bucket_cols x bucket_rows), at least 1)
+  int bucket_rows = 6;                  // detection buckets down the image, >= 1; default 6
+  int fast_threshold = 10;              // FAST intensity threshold, 1..255; default 10
+  int min_feature_distance_px = 8;      // pixels between features, >= 1; default 8
+  int border_px = 8;                    // no detection this close to the image border,
+                                        // >= 0; default 8
+  int klt_window_px = 21;               // Lucas–Kanade window side, odd, >= 5; default 21
+  int klt_levels = 3;                   // pyramid levels above the image, 0..6; default 3
+  double klt_max_fb_error_px = 1.0;     // pixels, forward–backward check, > 0; default 1
+  double min_parallax_deg = 2.5;        // degrees, triangulation angle needed for a map
+                                        // point, > 0; default 2.5
+  double max_reprojection_px = 2.0;     // pixels, in every view used, > 0; default 2
+  double min_depth_m = 0.2;             // metres, along the optical axis, > 0; default 0.2
+  double max_depth_m = 10.0;            // metres, > min_depth_m; default 10
   double observation_spacing_m = 0.05;  // metres of camera motion between kept
                                         // observations, > 0; default 0.05
-  int max_observations = 8;          // kept observations per feature, >= 2; default 8
-  double keyframe_distance_m = 0.10; // metres of camera motion between keyframes,
-                                     // > 0; default 0.1
-  double keyframe_angle_deg = 5.0;   // degrees of camera rotation between keyframes,
-                                     // > 0; default 5
-  OccupancyGridOptions grid;         // grid spec, height band, log-odds, frontier
-                                     // size; defaults in baseline/occupancy_grid.h
+  int max_observations = 8;             // kept observations per feature, >= 2; default 8
+  double keyframe_distance_m = 0.10;    // metres of camera motion between keyframes,
+                                        // > 0; default 0.1
+  double keyframe_angle_deg = 5.0;      // degrees of camera rotation between keyframes,
+                                        // > 0; default 5
+  OccupancyGridOptions grid;            // grid spec, height band, log-odds, frontier
+                                        // size; defaults in baseline/occupancy_grid.h
 
   // Checks grid too. "sparse_map max_features: must be >= 1, got 0", ...
   Status Check() const;

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
-
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 namespace monofrontier::scoring {
 namespace {
@@ -14,8 +13,8 @@ constexpr double kEps = 1e-9;
 
 std::string Layout(int cols, int rows, const Eigen::Vector2d& origin, double cell) {
   std::ostringstream s;
-  s << cols << " x " << rows << " cells, origin (" << origin.x() << ", " << origin.y()
-    << "), cell " << cell << " m";
+  s << cols << " x " << rows << " cells, origin (" << origin.x() << ", " << origin.y() << "), cell "
+    << cell << " m";
   return s.str();
 }
 
@@ -75,8 +74,7 @@ Result<SparseMapMetrics> ComputeSparseMapMetrics(const SparseMapGrids& baseline,
         std::abs(baseline.cell_m - cell) > kEps) {
       return Error{"sparse_map_metrics: the baseline grid (" +
                    Layout(m->cols, m->rows, baseline.origin, baseline.cell_m) +
-                   (m->type() != CV_8UC1 ? ", not CV_8UC1" : "") +
-                   ") differs from the oracle's (" +
+                   (m->type() != CV_8UC1 ? ", not CV_8UC1" : "") + ") differs from the oracle's (" +
                    Layout(cols, rows, oracle.grid_origin(), cell) +
                    "); create the baseline with the oracle's grid spec"};
     }
@@ -109,8 +107,8 @@ Result<SparseMapMetrics> ComputeSparseMapMetrics(const SparseMapGrids& baseline,
   }
 
   SparseMapMetrics m;
-  const double rf =
-      options.frontier_radius_m < 0 ? oracle.options().frontier_radius_m : options.frontier_radius_m;
+  const double rf = options.frontier_radius_m < 0 ? oracle.options().frontier_radius_m
+                                                  : options.frontier_radius_m;
   const cv::Mat& occupancy = oracle.occupancy();
   cv::Mat oracle_occupied;
   cv::compare(occupancy, 255, oracle_occupied, cv::CMP_EQ);

@@ -39,10 +39,9 @@
 //    cell centre within frontier_radius_m of the base ("the map never saw the
 //    floor there").
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "core/status.h"
 #include "oracle/oracle.h"
@@ -50,8 +49,8 @@
 namespace monofrontier::scoring {
 
 struct SparseMapMetricsOptions {
-  double frontier_radius_m = -1.0;   // metres, r_f; < 0: the oracle's
-                                     // frontier_radius_m; default -1
+  double frontier_radius_m = -1.0;     // metres, r_f; < 0: the oracle's
+                                       // frontier_radius_m; default -1
   double occupied_tolerance_m = 0.15;  // metres, an occupied baseline cell
                                        // counts as on an obstacle within this
                                        // distance, >= 0; default 0.15
@@ -61,9 +60,9 @@ struct SparseMapMetricsOptions {
 
 // The baseline's grid in the oracle's layout.
 struct SparseMapGrids {
-  cv::Mat grid;           // CV_8UC1: 0 unknown, 128 free, 255 occupied
-                          // (baseline::SparseMap::Grid())
-  cv::Mat frontier_mask;  // CV_8UC1: 255 kept frontier cell (SparseMap::FrontierMask())
+  cv::Mat grid;                      // CV_8UC1: 0 unknown, 128 free, 255 occupied
+                                     // (baseline::SparseMap::Grid())
+  cv::Mat frontier_mask;             // CV_8UC1: 255 kept frontier cell (SparseMap::FrontierMask())
   Eigen::Vector2d origin{0.0, 0.0};  // metres, corner of cell (0, 0)
   double cell_m = 0.0;               // metres
 };
@@ -71,7 +70,7 @@ struct SparseMapGrids {
 struct SparseMapMetrics {
   // Frontier cells.
   int frontier_cells = 0;
-  int into_walls = 0;             // in_occupied + outside_building + near_obstacle + beyond_wall
+  int into_walls = 0;  // in_occupied + outside_building + near_obstacle + beyond_wall
   int in_occupied = 0;
   int outside_building = 0;
   int near_obstacle = 0;
@@ -87,10 +86,10 @@ struct SparseMapMetrics {
   int edges = 0;
   int true_frontier_edges = 0;
   int baseline_frontier_edges = 0;
-  int edges_agree = 0;             // same label as the oracle
-  int false_frontier_edges = 0;    // baseline frontier, oracle non-frontier
-  int missed_frontier_edges = 0;   // oracle frontier, baseline non-frontier
-  int missed_unseen_floor = 0;     // of the missed, no baseline free cell within r_f
+  int edges_agree = 0;                // same label as the oracle
+  int false_frontier_edges = 0;       // baseline frontier, oracle non-frontier
+  int missed_frontier_edges = 0;      // oracle frontier, baseline non-frontier
+  int missed_unseen_floor = 0;        // of the missed, no baseline free cell within r_f
   std::vector<bool> baseline_labels;  // per edge of `edges`, the baseline's label
 };
 

@@ -1,12 +1,12 @@
 // baseline/ must run on real footage like detector/: it may not include
 // OpenGL, the renderer, the oracle, scenarios, worlds, the dataset layer or
 // the tools (issue 6).
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/test_util.h"
 
@@ -14,9 +14,9 @@ namespace monofrontier {
 namespace {
 
 TEST(Architecture, BaselineIncludesNoSimulationCode) {
-  const char* forbidden[] = {"\"renderer/", "\"oracle/", "\"scenarios/", "\"worlds/",
-                             "\"tools/",    "\"dataset/", "\"scoring/",  "\"harness/",
-                             "\"report/",   "<GL/",      "<EGL/"};
+  const char* forbidden[] = {"\"renderer/", "\"oracle/",  "\"scenarios/", "\"worlds/",
+                             "\"tools/",    "\"dataset/", "\"scoring/",   "\"harness/",
+                             "\"report/",   "<GL/",       "<EGL/"};
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(testing::SourcePath("baseline"))) {
     const std::string ext = entry.path().extension().string();
@@ -43,9 +43,10 @@ TEST(Architecture, BaselineLinksNoSimulationLibrary) {
   const size_t link = file.find("target_link_libraries");
   ASSERT_NE(link, std::string::npos);
   const std::string text = file.substr(link, file.find(')', link) - link);
-  for (const char* lib : {"monofrontier::renderer", "monofrontier::oracle", "monofrontier::scenarios",
-                          "monofrontier::worlds", "monofrontier::dataset", "monofrontier::commands",
-                          "OSMESA", "EGL", "OpenGL"}) {
+  for (const char* lib :
+       {"monofrontier::renderer", "monofrontier::oracle", "monofrontier::scenarios",
+        "monofrontier::worlds", "monofrontier::dataset", "monofrontier::commands", "OSMESA", "EGL",
+        "OpenGL"}) {
     EXPECT_EQ(text.find(lib), std::string::npos) << lib;
   }
 }

@@ -5,11 +5,11 @@
 
 #include "baseline/sparse_map.h"
 
-#include <cmath>
-#include <vector>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "baseline/occupancy_grid.h"
 #include "oracle/oracle.h"
@@ -32,7 +32,9 @@ OccupancyGridOptions SmallGrid() {
 }
 
 // World point at the centre of cell (col, row), at height z.
-Vector3d At(int col, int row, double z) { return Vector3d(0.05 * col + 0.025, 0.05 * row + 0.025, z); }
+Vector3d At(int col, int row, double z) {
+  return Vector3d(0.05 * col + 0.025, 0.05 * row + 0.025, z);
+}
 
 uint8_t Cell(const OccupancyGrid& g, int col, int row) { return g.Grid().at<uint8_t>(row, col); }
 
@@ -67,7 +69,7 @@ TEST(OccupancyGrid, HeightBandDecidesOccupiedButEveryPointFrees) {
   OccupancyGrid g = MakeGrid();
   // One scan per point so that rays never cross other points' cells.
   const double heights[] = {0.0, 0.049, 0.05, 0.3, 0.45, 0.451, 2.4};
-  const uint8_t expected[] = {kCellUnknown, kCellUnknown, kCellOccupied, kCellOccupied,
+  const uint8_t expected[] = {kCellUnknown,  kCellUnknown, kCellOccupied, kCellOccupied,
                               kCellOccupied, kCellUnknown, kCellUnknown};
   for (int i = 0; i < 7; ++i) {
     const int row = 2 + 5 * i;
@@ -122,7 +124,7 @@ TEST(OccupancyGrid, FrontierCellsAreFreeCellsNextToUnknown) {
   for (int i = 0; i < 3; ++i) g.Integrate(At(20, 20, 0.3), points);
   const cv::Mat& mask = g.FrontierMask();
   EXPECT_EQ(Cell(g, 25, 20), kCellFree);
-  EXPECT_EQ(mask.at<uint8_t>(20, 25), 0);  // interior
+  EXPECT_EQ(mask.at<uint8_t>(20, 25), 0);    // interior
   EXPECT_EQ(mask.at<uint8_t>(20, 29), 255);  // next to the unknown point cells
   EXPECT_EQ(mask.at<uint8_t>(20, 20), 255);  // the camera cell: unknown behind it
   for (int r = 0; r < 40; ++r) {
@@ -144,7 +146,7 @@ TEST(OccupancyGrid, FrontierCellsAreFreeCellsNextToUnknown) {
 
 TEST(OccupancyGrid, RegionSizeAndCentroid) {
   OccupancyGrid g = MakeGrid();
-  g.Integrate(At(0, 20, 0.3), {At(30, 20, 0.2)});
+  g.Integrate(At(0, 20, 0.3), {At(30, 20, 0.0)});
   ASSERT_EQ(g.Frontiers().size(), 1u);
   const FrontierRegion& region = g.Frontiers()[0];
   EXPECT_EQ(region.cells.size(), 30u);
@@ -152,6 +154,25 @@ TEST(OccupancyGrid, RegionSizeAndCentroid) {
   EXPECT_NEAR(region.centroid.x(), 0.05 * 14.5 + 0.025, 1e-12);
   EXPECT_NEAR(region.centroid.y(), 1.025, 1e-12);
   EXPECT_EQ(region.cells.front(), Eigen::Vector2i(0, 20));
+}
+
+TEST(OccupancyGrid, NoFrontierWithinTheInflationRadiusOfAnOccupiedCell) {
+  OccupancyGrid g = MakeGrid();
+  g.Integrate(At(0, 20, 0.3), {At(30, 20, 0.2)});
+  // 0.18 m: cells 27..29 (0.15, 0.10, 0.05 m from the occupied cell) are
+  // free but not frontier; cell 26 (0.20 m) is.
+  for (int c = 27; c < 30; ++c) {
+    EXPECT_EQ(Cell(g, c, 20), kCellFree);
+    EXPECT_EQ(g.FrontierMask().at<uint8_t>(20, c), 0) << c;
+  }
+  EXPECT_EQ(g.FrontierMask().at<uint8_t>(20, 26), 255);
+  EXPECT_EQ(g.frontier_cells(), 27);
+
+  OccupancyGridOptions o = SmallGrid();
+  o.inflation_radius_m = 0.0;
+  OccupancyGrid none = MakeGrid(o);
+  none.Integrate(At(0, 20, 0.3), {At(30, 20, 0.2)});
+  EXPECT_EQ(none.frontier_cells(), 30);
 }
 
 TEST(OccupancyGrid, MinFrontierSizeKeepsTenCellsAndDropsNine) {
@@ -173,7 +194,7 @@ TEST(OccupancyGrid, MinFrontierSizeKeepsTenCellsAndDropsNine) {
 
 TEST(OccupancyGrid, HasFrontierNearIsExactAndInclusive) {
   OccupancyGrid g = MakeGrid();
-  g.Integrate(At(0, 20, 0.3), {At(30, 20, 0.2)});
+  g.Integrate(At(0, 20, 0.3), {At(30, 20, 0.0)});
   // Frontier cell centres lie on y = 1.025, x = 0.025 .. 1.475.
   EXPECT_TRUE(g.HasFrontierNear(Vector2d(0.275, 1.525), 0.5));
   EXPECT_FALSE(g.HasFrontierNear(Vector2d(0.275, 1.525), 0.4999));
@@ -206,9 +227,9 @@ TEST(OccupancyGrid, ImageIsTopDownWithWorldYUp) {
   const cv::Mat image = g.Image(2);
   ASSERT_EQ(image.type(), CV_8UC3);
   ASSERT_EQ(image.size(), cv::Size(80, 80));
-  EXPECT_EQ(image.at<cv::Vec3b>(79, 40 + 1), cv::Vec3b(0, 0, 0));     // occupied, bottom row
-  EXPECT_EQ(image.at<cv::Vec3b>(79, 10), cv::Vec3b(255, 0, 255));    // frontier: magenta
-  EXPECT_EQ(image.at<cv::Vec3b>(0, 10), cv::Vec3b(128, 128, 128));   // unknown: grey
+  EXPECT_EQ(image.at<cv::Vec3b>(79, 40 + 1), cv::Vec3b(0, 0, 0));   // occupied, bottom row
+  EXPECT_EQ(image.at<cv::Vec3b>(79, 10), cv::Vec3b(255, 0, 255));   // frontier: magenta
+  EXPECT_EQ(image.at<cv::Vec3b>(0, 10), cv::Vec3b(128, 128, 128));  // unknown: grey
 }
 
 TEST(OccupancyGrid, OptionErrorsWordForWord) {
@@ -228,7 +249,8 @@ TEST(OccupancyGrid, OptionErrorsWordForWord) {
   EXPECT_EQ(o.Check().error().message, "band_max_m: must be > band_min_m (0.05), got 0.01");
   o = OccupancyGridOptions();
   o.free_threshold = 0.1;
-  EXPECT_EQ(o.Check().error().message, "free_threshold: must be in [log_odds_min = -2, 0), got 0.1");
+  EXPECT_EQ(o.Check().error().message,
+            "free_threshold: must be in [log_odds_min = -2, 0), got 0.1");
   o = OccupancyGridOptions();
   o.min_frontier_size_m = NAN;
   EXPECT_EQ(o.Check().error().message, "min_frontier_size_m: must be finite, got nan");
@@ -279,8 +301,8 @@ std::unique_ptr<SparseMap> RunWall(int frames, const SparseMapOptions& options =
   EXPECT_TRUE(map.ok()) << map.error().message;
   const cv::Mat texture = WallTexture();
   for (int i = 0; i < frames; ++i) {
-    const Status s = (*map)->Process(RenderWall(texture, PoseAt(i), CameraIntrinsics{}), PoseAt(i),
-                                     i / 30.0);
+    const Status s =
+        (*map)->Process(RenderWall(texture, PoseAt(i), CameraIntrinsics{}), PoseAt(i), i / 30.0);
     EXPECT_TRUE(s.ok()) << s.error().message;
   }
   return std::move(map).value();
@@ -386,7 +408,8 @@ TEST(SparseMap, OptionErrorsWordForWord) {
   EXPECT_EQ(o.Check().error().message, "sparse_map klt_window_px: must be odd and >= 5, got 20");
   o = SparseMapOptions();
   o.max_depth_m = 0.1;
-  EXPECT_EQ(o.Check().error().message, "sparse_map max_depth_m: must be > min_depth_m (0.2), got 0.1");
+  EXPECT_EQ(o.Check().error().message,
+            "sparse_map max_depth_m: must be > min_depth_m (0.2), got 0.1");
   o = SparseMapOptions();
   o.min_parallax_deg = 0;
   EXPECT_EQ(o.Check().error().message, "sparse_map min_parallax_deg: must be > 0, got 0");
@@ -502,8 +525,8 @@ TEST_F(SparseMapMetricsTest, OccupiedCellsNearObstacles) {
 
 TEST_F(SparseMapMetricsTest, EdgeLabelsAndMissesForUnseenFloor) {
   Set(&grids_.frontier_mask, {1.0, 1.0}, 255);
-  const Vector2d f = oracle_->CellCenter(oracle_->CellOf({1.0, 1.0}).x(),
-                                         oracle_->CellOf({1.0, 1.0}).y());
+  const Vector2d f =
+      oracle_->CellCenter(oracle_->CellOf({1.0, 1.0}).x(), oracle_->CellOf({1.0, 1.0}).y());
   Set(&grids_.grid, {1.5, 0.3}, 128);  // free floor near edge 2
   const std::vector<oracle::EdgeTruth> edges = {
       Edge(f + Vector2d(0.3, 0.4), true),    // 0.5 m: labelled frontier, agrees
