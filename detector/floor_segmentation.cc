@@ -83,6 +83,10 @@ Status FloorSegmentationOptions::Check() const {
     return Error{Field("nonfloor_residual_px", ">= seed_residual_px", nonfloor_residual_px)};
   if (!(min_parallax_px >= 0.0))
     return Error{Field("min_parallax_px", ">= 0 pixels", min_parallax_px)};
+  if (!(seed_baseline >= 0.0))
+    return Error{Field("seed_baseline", ">= 0 metres", seed_baseline)};
+  if (seed_history < 1 || seed_history > 64)
+    return Error{Field("seed_history", "within 1..64", seed_history)};
   if (!(horizon_margin_px >= 0.0))
     return Error{Field("horizon_margin_px", ">= 0 pixels", horizon_margin_px)};
   if (!(felzenszwalb_sigma >= 0.0 && felzenszwalb_sigma <= 10.0))
@@ -134,6 +138,7 @@ FloorSegmenter::FloorSegmenter(const FloorSegmentationOptions& options,
   scale_ = 0.5 * (scale_x_ + scale_y_);
   ComputePrior(WorldFromCamera(Pose2{}, mount), &prior_, &below_, &horizon_);
   log_odds_ = prior_.clone();
+  appearance_ = cv::Mat::zeros(small_size_, CV_32FC1);
   PublishProbability();
   prob_prev_ = prob_cur_.clone();
 }
@@ -280,13 +285,12 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
       Eigen::AngleAxisd(cur_from_ref.linear()).angle() >= options_.min_update_rotation;
   if (!has_reference_) {
     log_odds_ = prior_cur.clone();
+    appearance_.setTo(0.0f);
   } else if (moved) {
     stats_.updated = true;
     const Eigen::Matrix3d H_ref =
         GroundHomographyFromPoses(intrinsics_, reference_pose_, world_from_camera);
     const Eigen::Matrix3d Hs = ScaleHomography(H_ref, scale_x_, scale_y_);
-    const Eigen::Matrix3d Hinf =
-        ScaleHomography(InfiniteHomography(intrinsics_, cur_from_ref), scale_x_, scale_y_);
 
     // Prediction: warp the deviation from the prior (entering pixels: prior).
     cv::Mat deviation = log_odds_ - prior_;
@@ -295,8 +299,25 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
                         cv::BORDER_CONSTANT, cv::Scalar(0));
     cv::scaleAdd(warped, options_.retention, prior_cur, log_odds_);
 
-    // Seeds: corners below the previous horizon, tracked into this frame.
+    // Seeds: corners below the baseline frame's horizon, tracked into this
+    // frame (history_ holds the reference frame last).
     const auto seeds_start = std::chrono::steady_clock::now();
+    const Keyframe* base = &history_.front();
+    for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+      if ((world_from_camera.translation() - it->world_from_camera.translation()).norm() >=
+          options_.seed_baseline) {
+        base = &*it;
+        break;
+      }
+    }
+    const Eigen::Isometry3d cur_from_base = world_from_camera.inverse() * base->world_from_camera;
+    const Eigen::Matrix3d Hb = ScaleHomography(
+        GroundHomographyFromPoses(intrinsics_, base->world_from_camera, world_from_camera),
+        scale_x_, scale_y_);
+    const Eigen::Matrix3d Hb_inf =
+        ScaleHomography(InfiniteHomography(intrinsics_, cur_from_base), scale_x_, scale_y_);
+    const cv::Mat& base_gray = base->gray_small;
+    const Eigen::Vector3d& base_horizon = base->horizon;
     cv::Mat seed_mask(small_size_, CV_8UC1);
     const double margin = options_.horizon_margin_px;
     for (int y = 0; y < small_size_.height; ++y) {
@@ -304,11 +325,11 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
       const double v = (y + 0.5) / scale_y_ - 0.5;
       for (int x = 0; x < small_size_.width; ++x) {
         const double u = (x + 0.5) / scale_x_ - 0.5;
-        m[x] = horizon_.x() * u + horizon_.y() * v + horizon_.z() > margin ? 255 : 0;
+        m[x] = base_horizon.x() * u + base_horizon.y() * v + base_horizon.z() > margin ? 255 : 0;
       }
     }
     std::vector<cv::Point2f> corners, tracked, back;
-    cv::goodFeaturesToTrack(reference_gray_small_, corners, options_.max_seeds,
+    cv::goodFeaturesToTrack(base_gray, corners, options_.max_seeds,
                             options_.seed_quality, options_.seed_min_distance, seed_mask, 3);
     std::vector<cv::Point2f> floor_seeds, nonfloor_points;
     if (!corners.empty()) {
@@ -321,13 +342,13 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
       for (size_t i = 0; i < corners.size(); ++i) {
         Eigen::Vector2d q;
         const Eigen::Vector2d p(corners[i].x, corners[i].y);
-        tracked[i] = ApplyHomography(Hs, p, &q) ? cv::Point2f(q.x(), q.y()) : corners[i];
+        tracked[i] = ApplyHomography(Hb, p, &q) ? cv::Point2f(q.x(), q.y()) : corners[i];
       }
-      cv::calcOpticalFlowPyrLK(reference_gray_small_, small_gray, corners, tracked, status, error,
+      cv::calcOpticalFlowPyrLK(base_gray, small_gray, corners, tracked, status, error,
                                window, options_.lk_levels, criteria,
                                cv::OPTFLOW_USE_INITIAL_FLOW);
       back = corners;
-      cv::calcOpticalFlowPyrLK(small_gray, reference_gray_small_, tracked, back, status_back,
+      cv::calcOpticalFlowPyrLK(small_gray, base_gray, tracked, back, status_back,
                                error, window, options_.lk_levels, criteria,
                                cv::OPTFLOW_USE_INITIAL_FLOW);
       const double fb_limit = options_.forward_backward_px * scale_;
@@ -344,7 +365,7 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
         ++stats_.tracked_points;
         const Eigen::Vector2d p(corners[i].x, corners[i].y);
         Eigen::Vector2d on_floor, at_infinity;
-        if (!ApplyHomography(Hs, p, &on_floor) || !ApplyHomography(Hinf, p, &at_infinity)) continue;
+        if (!ApplyHomography(Hb, p, &on_floor) || !ApplyHomography(Hb_inf, p, &at_infinity)) continue;
         if ((on_floor - at_infinity).norm() < min_parallax) continue;
         const double residual = (Eigen::Vector2d(t.x, t.y) - on_floor).norm();
         if (residual <= seed_limit) {
@@ -381,14 +402,26 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
       delta[i] = static_cast<float>(options_.segment_support_log_odds * (n_floor[i] - n_non[i]) /
                                     (n_floor[i] + n_non[i] + 1.0));
     }
-    if (options_.appearance_log_odds > 0.0) {
-      AppearanceEvidence(small_color, below_cur, interior_floor_seeds_, interior_nonfloor_points_,
-                         segments, &delta);
-    }
     for (int y = 0; y < small_size_.height; ++y) {
       const int* l = labels_.ptr<int>(y);
       float* L = log_odds_.ptr<float>(y);
       for (int x = 0; x < small_size_.width; ++x) L[x] += delta[l[x]];
+    }
+    // The appearance evidence is not accumulated: the same colours are seen
+    // again in every frame, so they are no new evidence (accumulated, a weak
+    // colour preference would saturate the belief at the retention's
+    // 1 / (1 - retention) gain). It is added to the published belief only.
+    appearance_.setTo(0.0f);
+    if (options_.appearance_log_odds > 0.0) {
+      std::vector<float> appearance(segments, 0.0f);
+      AppearanceEvidence(small_color, below_cur, interior_floor_seeds_, interior_nonfloor_points_,
+                         segments, &appearance);
+      for (int y = 0; y < small_size_.height; ++y) {
+        const int* l = labels_.ptr<int>(y);
+        const uchar* b = below_cur.ptr<uchar>(y);
+        float* A = appearance_.ptr<float>(y);
+        for (int x = 0; x < small_size_.width; ++x) A[x] = b[x] ? appearance[l[x]] : 0.0f;
+      }
     }
     const int r = options_.seed_radius;
     auto splat = [&](const std::vector<cv::Point2f>& points, float gain) {
@@ -426,6 +459,10 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     horizon_ = horizon_cur;
     reference_gray_small_ = small_gray.clone();
     reference_pose_ = world_from_camera;
+    if (static_cast<int>(history_.size()) >= options_.seed_history) {
+      history_.erase(history_.begin());
+    }
+    history_.push_back(Keyframe{reference_gray_small_, world_from_camera, horizon_cur});
     has_reference_ = true;
   }
   std::swap(prob_prev_, prob_cur_);
@@ -539,8 +576,10 @@ int FloorSegmenter::InteriorLabel(const cv::Point2f& p) const {
 }
 
 void FloorSegmenter::PublishProbability() {
-  cv::Mat small_prob;
-  cv::exp(-log_odds_, small_prob);
+  cv::Mat small_prob = log_odds_ + appearance_;
+  const double limit = options_.max_log_odds;
+  cv::min(cv::max(small_prob, -limit), limit, small_prob);
+  cv::exp(-small_prob, small_prob);
   small_prob = 1.0 / (1.0 + small_prob);
   cv::resize(small_prob, prob_cur_, cv::Size(intrinsics_.width, intrinsics_.height), 0, 0,
              cv::INTER_LINEAR);

@@ -22,10 +22,14 @@
 //     Precisely, the deviation from the prior, L − L0, is warped and scaled
 //     by `retention` (forgetting, so the belief adapts); pixels entering the
 //     view get the prior L0 (P = prior_below_horizon / prior_above_horizon).
-//  3. Seeds. Shi–Tomasi corners below the previous frame's horizon are
+//  3. Seeds. Shi–Tomasi corners below the horizon of a baseline frame are
 //     tracked into the current frame with pyramidal Lucas–Kanade (with a
-//     forward-backward check). A point is informative when its floor
-//     prediction H·p and its at-infinity prediction H∞·p differ by at least
+//     forward-backward check). The baseline frame is the newest of the last
+//     `seed_history` updated frames that lies at least `seed_baseline` away
+//     (or the oldest of them): one frame of a robot's motion (~1.7 cm at
+//     0.5 m/s) moves floor points beyond ~1 m by less than min_parallax_px,
+//     so consecutive frames give seeds only at the image bottom. A point is
+//     informative when its floor prediction H·p and its at-infinity prediction H∞·p differ by at least
 //     `min_parallax_px`. An informative point whose track agrees with H
 //     within `seed_residual_px` is a floor seed; one that disagrees by more
 //     than `nonfloor_residual_px` is non-floor evidence.
@@ -49,8 +53,8 @@
 //        segment_support_log_odds · (n_f − n_n) / (n_f + n_n + 1);
 //     pixels within `seed_radius` of a floor (non-floor) seed additionally
 //     get +seed_hit_log_odds (−seed_miss_log_odds); the appearance evidence
-//     of step 5 is added per segment. A segment without seeds and without a
-//     colour preference keeps its predicted belief. L is clamped to
+//     of step 5 is added per segment to the published belief only. A
+//     segment without seeds and without a colour preference keeps its predicted belief. L is clamped to
 //     ±max_log_odds so that it never saturates and can change its mind;
 //     above the horizon L = L0.
 //  Low-texture floors give few seeds: the prior below the horizon, the
@@ -105,6 +109,12 @@ struct FloorSegmentationOptions {
   // give no evidence (motion too small to tell); full-resolution pixels,
   // >= 0. Default 4.
   double min_parallax_px = 4.0;
+  // Seeds are tracked from the newest earlier updated frame at least this far
+  // from the current camera (see header comment); metres, >= 0 (0 = the
+  // previous updated frame). Default 0.05.
+  double seed_baseline = 0.05;
+  // Updated frames kept as baseline candidates, 1..64. Default 8.
+  int seed_history = 8;
   // Seeds must lie at least this far below the horizon, full-resolution
   // pixels, >= 0. Default 4.
   double horizon_margin_px = 4.0;
@@ -134,10 +144,10 @@ struct FloorSegmentationOptions {
   // Per-frame decay of both colour histograms, (0, 1]. Default 0.9.
   double appearance_forgetting = 0.9;
   // Magnitude of the appearance evidence per frame, log-odds, >= 0
-  // (0 disables the cue). Default 1.0.
-  double appearance_log_odds = 1.0;
-  // Colour log-likelihood ratio giving the full magnitude, > 0. Default 3.
-  double appearance_llr_scale = 3.0;
+  // (0 disables the cue). Default 2.0.
+  double appearance_log_odds = 2.0;
+  // Colour log-likelihood ratio giving the full magnitude, > 0. Default 1.
+  double appearance_llr_scale = 1.0;
   // Strength of the uniform Dirichlet prior of each colour model, samples,
   // > 0. Default 50.
   double appearance_prior_samples = 50.0;
@@ -249,7 +259,16 @@ class FloorSegmenter {
   Eigen::Isometry3d reference_pose_ = Eigen::Isometry3d::Identity();  // last updated frame
   Eigen::Matrix3d homography_ = Eigen::Matrix3d::Identity();
   cv::Mat reference_gray_small_;  // CV_8UC1 working scale, last updated frame
+  // The last seed_history updated frames (oldest first), for the seed
+  // baseline: working-scale gray image, pose, horizon coefficients.
+  struct Keyframe {
+    cv::Mat gray_small;
+    Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d horizon{0, 0, 0};
+  };
+  std::vector<Keyframe> history_;
   cv::Mat log_odds_;             // CV_32FC1 working scale
+  cv::Mat appearance_;           // CV_32FC1 working scale, last appearance evidence
   cv::Mat prior_;                // CV_32FC1 working scale, current frame
   cv::Mat below_;                // CV_8UC1 working scale, 255 below the horizon
   Eigen::Vector3d horizon_{0, 0, 0};
