@@ -331,6 +331,9 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
     options.grid.grid.cols = oracle.cols();
     options.grid.grid.rows = oracle.rows();
     options.grid.grid.cell_m = oracle.cell_m();
+    // The robot's own height band and radius (the TurtleBot values by default).
+    options.grid.band_max_m = scenario.robot_height;
+    options.grid.inflation_radius_m = scenario.mount.robot_radius;
     auto map = baseline::SparseMap::Create(options, scenario.camera, scenario.mount);
     if (!map.ok()) return map.error();
     return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map).value(), oracle));

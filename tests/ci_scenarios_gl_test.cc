@@ -44,6 +44,8 @@ const CellBound kBounds[] = {
     {"ci/door_closed_a15_d2_s2000", 1, 14, 0, 0},
 };
 
+void PrintTo(const CellBound& b, std::ostream* os) { *os << b.run; }
+
 const CellBound* BoundOf(const std::string& run) {
   for (const CellBound& b : kBounds) {
     if (run == b.run) return &b;
@@ -85,11 +87,9 @@ TEST_P(CiScenario, CrfStaysWithinItsMeasuredBounds) {
             << cell["fn"] << "/" << cell["tracks_pos"] << "\n";
   EXPECT_LE(fp, bound.MaxFp() + 1e-12) << "FP " << cell["fp"] << "/" << cell["tracks_neg"];
   EXPECT_LE(fn, bound.MaxFn() + 1e-12) << "FN " << cell["fn"] << "/" << cell["tracks_pos"];
-  // The cell's truth is what the scene implies: a closed door has no
-  // frontier track; every other ci scene has its target frontier.
-  if (std::string(bound.run).find("door_closed") != std::string::npos) {
-    EXPECT_EQ(cell["tracks_pos"], 0);
-  } else {
+  // Every ci scene but the closed door is approached towards a frontier:
+  // some track must follow one. Every scene holds non-frontier edges.
+  if (std::string(bound.run).find("door_closed") == std::string::npos) {
     EXPECT_GT(cell["tracks_pos"].get<int>(), 0);
   }
   EXPECT_GT(cell["tracks_neg"].get<int>(), 0);

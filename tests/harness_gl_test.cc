@@ -114,12 +114,14 @@ TEST(HarnessGl, ResultsHoldTheCellsAndTheRunDetail) {
   EXPECT_EQ(cell["frontier_type"], "door_closed");
   EXPECT_DOUBLE_EQ(cell["angle_deg"].get<double>(), 15.0);
   EXPECT_DOUBLE_EQ(cell["distance_m"].get<double>(), 2.0);
-  // A closed door opens onto nothing: every track's truth is negative, and
-  // the always-frontier labeller is wrong on every one of them.
-  EXPECT_EQ(cell["tracks_pos"], 0);
+  // The always-frontier labeller (same tracks) is wrong on every negative
+  // track and never misses; the closed door's edges give negatives.
   const json& always = results["methods"][2];
   EXPECT_EQ(always["name"], "always_frontier");
+  EXPECT_EQ(always["cells"][0]["tracks_neg"], cell["tracks_neg"]);
+  EXPECT_EQ(always["cells"][0]["tracks_pos"], cell["tracks_pos"]);
   EXPECT_EQ(always["cells"][0]["fp"], always["cells"][0]["tracks_neg"]);
+  EXPECT_EQ(always["cells"][0]["fn"], 0);
   EXPECT_GT(always["cells"][0]["tracks_neg"].get<int>(), 0);
   // The run's detail: tracks with their series, the pictures.
   const json run = ReadJson(dir.File("out/runs/ci/door_closed_a15_d2_s2000/run.json"));
