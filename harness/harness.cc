@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/files.h"
@@ -107,6 +108,46 @@ std::string OverlayName(int frame) {
   return name;
 }
 
+// Fig. 5 of the paper puts the detector's frontiers in the sparse map's
+// plan: the first crf method's decision on each oracle edge its tracks
+// followed, drawn at the edge's base (filled green: called frontier, filled
+// brown: called non-frontier; a red ring when the decision is wrong).
+Status DrawTrackDecisions(const scoring::RunRecord& record, const worlds::World& world,
+                          const oracle::Oracle& oracle, cv::Mat* image) {
+  const scoring::MethodRecord* crf = nullptr;
+  for (const scoring::MethodRecord& m : record.methods) {
+    if (!m.edge_method() && m.name.rfind("crf", 0) == 0) {
+      crf = &m;
+      break;
+    }
+  }
+  if (crf == nullptr) return Status::Ok();
+  auto layout = worlds::ComputePlanLayout(world, worlds::PlanImageOptions{});
+  if (!layout.ok()) return layout.error();
+  std::map<int, Eigen::Vector2d> bases;
+  for (const worlds::VerticalEdge& e : oracle.candidate_edges()) bases[e.id] = e.base;
+  // The last track on each edge decides (tracks are sorted by id = birth).
+  std::map<int, const scoring::TrackRecord*> by_edge;
+  for (const scoring::TrackRecord& t : crf->tracks) {
+    if (t.edge_id >= 0) by_edge[t.edge_id] = &t;
+  }
+  for (const auto& [edge, track] : by_edge) {
+    const auto it = bases.find(edge);
+    if (it == bases.end()) continue;
+    const Eigen::Vector2d p = layout->transform.PixelFromWorld(it->second);
+    const cv::Point c(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+    const cv::Scalar fill = track->filtering ? cv::Scalar(40, 200, 40) : cv::Scalar(30, 80, 140);
+    cv::circle(*image, c, 7, fill, cv::FILLED, cv::LINE_AA);
+    if (track->filtering != track->truth) {
+      cv::circle(*image, c, 10, cv::Scalar(0, 0, 230), 2, cv::LINE_AA);
+    }
+  }
+  cv::putText(*image, crf->name + " decisions: green frontier, brown not, red ring wrong",
+              cv::Point(10, image->rows - 10), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  return Status::Ok();
+}
+
 // One worker: a GL context reused for every run it takes.
 class Worker {
  public:
@@ -156,7 +197,11 @@ class Worker {
       render_ms += frame.render_ms;
       oracle_ms += frame.oracle_ms;
       const std::vector<dataset::EdgeRecord> edges = EdgeRecords(*frame.truth);
-      for (auto& r : runners) MF_RETURN_IF_ERROR(r->Frame(frame, edges));
+      for (auto& r : runners) {
+        const Status st = r->Frame(frame, edges);
+        if (!st.ok()) return Error{r->name() + ": frame " + std::to_string(frame.index) + ": " +
+                                   st.error().message};
+      }
       if (overlay_source && std::binary_search(overlay_frames.begin(), overlay_frames.end(),
                                                frame.index)) {
         const std::string file = OverlayName(frame.index);
@@ -171,15 +216,25 @@ class Worker {
     double detect_ms = 0, baseline_ms = 0;
     for (auto& r : runners) {
       auto m = r->Finish((*sim)->oracle());
-      if (!m.ok()) return m.error();
-      (m->edge_method() ? baseline_ms : detect_ms) += r->total_ms();
-      if (auto picture = r->Picture((*sim)->world(), (*sim)->oracle(), (*sim)->driven())) {
-        if (!picture->ok()) return picture->error();
-        record.sparse_map_image = r->name() + ".png";
-        MF_RETURN_IF_ERROR(
-            WriteImageAtomic((fs::path(dir) / record.sparse_map_image).string(), **picture));
+      if (!m.ok()) return Error{r->name() + ": " + m.error().message};
+      m->ms_per_frame = r->total_ms() / std::max(1, (*sim)->frames());
+      // The timing block reports the shipped detector (crf) and the baseline;
+      // per-method times are in each method's record.
+      if (m->edge_method()) {
+        baseline_ms += r->total_ms();
+      } else if (detect_ms == 0.0 || r->name() == "crf") {
+        detect_ms = r->total_ms();
       }
       record.methods.push_back(std::move(m).value());
+    }
+    for (auto& r : runners) {
+      auto picture = r->Picture((*sim)->world(), (*sim)->oracle(), (*sim)->driven());
+      if (!picture) continue;
+      if (!picture->ok()) return picture->error();
+      cv::Mat image = **picture;
+      MF_RETURN_IF_ERROR(DrawTrackDecisions(record, (*sim)->world(), (*sim)->oracle(), &image));
+      record.sparse_map_image = r->name() + ".png";
+      MF_RETURN_IF_ERROR(WriteImageAtomic((fs::path(dir) / record.sparse_map_image).string(), image));
     }
     auto topdown = oracle::RenderOracleImage((*sim)->world(), (*sim)->oracle(), (*sim)->driven(),
                                              (*sim)->last_truth(), worlds::PlanImageOptions{});
@@ -310,6 +365,17 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
     suite = slash == std::string::npos ? first : first.substr(0, slash);
   }
   MF_RETURN_IF_ERROR(MakeDirs(options.out));
+  // A results.json of an earlier invocation must not outlive a failed one.
+  std::error_code stale_ec;
+  fs::remove(fs::path(options.out) / "results.json", stale_ec);
+  // OpenCV's own threads would make results depend on the host's core count
+  // (DIS splits the image into one stripe per thread): one thread per
+  // worker, --jobs gives the parallelism. Restored on return.
+  struct ThreadsGuard {
+    int saved = cv::getNumThreads();
+    ThreadsGuard() { cv::setNumThreads(1); }
+    ~ThreadsGuard() { cv::setNumThreads(saved); }
+  } threads_guard;
   log << suite << ": " << runs.size() << " runs";
   if (options.shard_count > 1) {
     log << " (shard " << options.shard_index << "/" << options.shard_count << " of "
@@ -348,6 +414,9 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   meta.model = options.model.empty() ? "detector/models/default.yaml" : options.model;
   meta.shard_index = options.shard_index;
   meta.shard_count = options.shard_count;
+  meta.methods = options.methods;
+  meta.max_frames = options.max_frames;
+  meta.opencv_threads = 1;
   meta.wall_s = summary.wall_s;
   summary.results = scoring::AggregateResults(std::move(records), meta);
   MF_RETURN_IF_ERROR(WriteResults(options.out, summary.results, options.reports, log));
@@ -370,6 +439,10 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
   scoring::ResultsMeta meta;
   bool first = true;
   int shards = 0;
+  int shard_count = 1;
+  std::map<int, std::string> shard_seen;  // shard index -> input
+  json methods_requested, max_frames;
+  std::string first_input;
   for (const std::string& input : options.inputs) {
     const std::string path = (fs::path(input) / "results.json").string();
     auto text = ReadFile(path);
@@ -379,14 +452,41 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
       return Error{path + ": not valid JSON"};
     }
     const std::string suite = results.value("suite", "");
+    const json shard = results.value("shard", json{{"index", 1}, {"count", 1}});
+    const int k = shard.value("index", 1), n = shard.value("count", 1);
     if (first) {
       meta.suite = suite;
       meta.version = results.value("version", "");
       meta.model = results.value("model", "");
+      methods_requested = results.value("methods_requested", json::array());
+      max_frames = results.value("max_frames", json(0));
+      shard_count = n;
+      first_input = input;
       first = false;
-    } else if (suite != meta.suite) {
-      return Error{path + ": suite \"" + suite + "\" differs from \"" + meta.suite +
-                   "\" of the other inputs"};
+    } else {
+      auto differs = [&](const std::string& what) {
+        return Error{path + ": " + what + " differs from " + first_input +
+                     " (shards of one suite run must share it)"};
+      };
+      if (suite != meta.suite) return differs("suite \"" + suite + "\"");
+      if (results.value("version", "") != meta.version) return differs("version");
+      if (results.value("model", "") != meta.model) return differs("model");
+      if (results.value("methods_requested", json::array()) != methods_requested) {
+        return differs("--methods");
+      }
+      if (results.value("max_frames", json(0)) != max_frames) return differs("--max-frames");
+      if (n != shard_count) {
+        return Error{path + ": shard " + std::to_string(k) + "/" + std::to_string(n) +
+                     " is not part of the " + std::to_string(shard_count) + "-way split of " +
+                     first_input};
+      }
+    }
+    if (n > 1 || k > 1) {
+      if (const auto it = shard_seen.find(k); it != shard_seen.end()) {
+        return Error{path + ": shard " + std::to_string(k) + "/" + std::to_string(n) +
+                     " is also " + it->second};
+      }
+      shard_seen[k] = input;
     }
     ++shards;
     if (!results.contains("runs") || !results["runs"].is_array()) {
@@ -411,17 +511,36 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
       const fs::path to = fs::path(options.out) / dir;
       std::error_code ec;
       if (fs::weakly_canonical(from, ec) != fs::weakly_canonical(to, ec)) {
-        fs::create_directories(to, ec);
-        for (const auto& entry : fs::directory_iterator(from)) {
+        MF_RETURN_IF_ERROR(MakeDirs(to.string()));
+        fs::directory_iterator it(from, ec);
+        if (ec) return Error{"merge: cannot list " + from.string() + ": " + ec.message()};
+        for (const auto& entry : it) {
+          const std::string file = entry.path().filename().string();
+          // Only finished files (WriteFileAtomic's temporaries hold ".tmp.").
+          if (!entry.is_regular_file(ec) || file.find(".tmp.") != std::string::npos) continue;
           auto bytes = ReadFile(entry.path().string());
           if (!bytes.ok()) return bytes.error();
-          MF_RETURN_IF_ERROR(WriteFileAtomic((to / entry.path().filename()).string(), *bytes));
+          MF_RETURN_IF_ERROR(WriteFileAtomic((to / file).string(), *bytes));
         }
       }
       scoring::StripSeries(&*record);
       records.push_back(std::move(record).value());
     }
   }
+  if (shard_count > 1) {
+    for (int k = 1; k <= shard_count; ++k) {
+      if (!shard_seen.count(k)) {
+        return Error{"merge: shard " + std::to_string(k) + "/" + std::to_string(shard_count) +
+                     " is missing (merge needs every shard of the split)"};
+      }
+    }
+  }
+  if (methods_requested.is_array()) {
+    for (const json& m : methods_requested) {
+      if (m.is_string()) meta.methods.push_back(m.get<std::string>());
+    }
+  }
+  if (max_frames.is_number_integer()) meta.max_frames = max_frames.get<int>();
   meta.wall_s = SecondsSince(t0);
   const size_t n = records.size();
   json results = scoring::AggregateResults(std::move(records), meta);

@@ -24,6 +24,13 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// DESIGN §5: 8 px at 640 wide, scaled with the image width.
+scoring::MatchOptions MatchOptionsFor(const detector::DetectorOptions&, const oracle::Oracle& oracle) {
+  scoring::MatchOptions m;
+  m.max_horizontal_px = 8.0 * oracle.intrinsics().width / 640.0;
+  return m;
+}
+
 // The CRF detector and its ablations.
 class CrfRunner : public MethodRunner {
  public:
@@ -38,7 +45,8 @@ class CrfRunner : public MethodRunner {
         oracle_floor_(oracle_floor),
         labels_(labels),
         rng_(seed),
-        truth_(scoring::MatchOptions{}) {
+        truth_(MatchOptionsFor(detector_->options(), oracle)) {
+    truth_options_ = MatchOptionsFor(detector_->options(), oracle);
     for (const worlds::VerticalEdge& e : oracle.candidate_edges()) kinds_[e.id] = e.kind;
   }
 
@@ -70,7 +78,7 @@ class CrfRunner : public MethodRunner {
       }
     }
     record_.lines_visible += static_cast<long>(tall.size());
-    const std::vector<int> match = scoring::MatchLines(detected, tall, scoring::MatchOptions{});
+    const std::vector<int> match = scoring::MatchLines(detected, tall, truth_options_);
     record_.lines_matched += std::count_if(match.begin(), match.end(), [](int m) { return m >= 0; });
     // Floor IoU at the segmenter's resolution.
     const cv::Mat& p = detector_->FloorProbability();
@@ -128,6 +136,7 @@ class CrfRunner : public MethodRunner {
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   scoring::TrackTruth truth_;
+  scoring::MatchOptions truth_options_;
   std::map<int, std::string> kinds_;
   std::vector<double> path_m_;
   std::vector<detector::TrackState> last_tracks_;

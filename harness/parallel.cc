@@ -22,15 +22,25 @@ Status ForEachParallel(size_t items, int jobs, const std::function<Status(int wo
     std::lock_guard<std::mutex> lock(mutex);
     return first_error.has_value();
   };
+  // An exception (OpenCV, the file system) becomes the batch's error
+  // instead of terminating the program from a worker thread.
+  auto guarded = [](const std::function<Status()>& f) -> Status {
+    try {
+      return f();
+    } catch (const std::exception& e) {
+      return Error{std::string("unexpected exception: ") + e.what()};
+    }
+  };
   auto run = [&](int worker) {
-    const Status s = init(worker);
+    const Status s = guarded([&] { return init(worker); });
     if (!s.ok()) return fail(s.error());
     for (size_t i = next++; i < items; i = next++) {
       if (failed()) return;
-      const Status w = work(worker, i);
+      const Status w = guarded([&] { return work(worker, i); });
       if (!w.ok()) return fail(w.error());
     }
   };
+  if (items == 0) return Status::Ok();
   const int workers = static_cast<int>(std::min<size_t>(std::max(jobs, 1), std::max<size_t>(items, 1)));
   if (workers == 1) {
     run(0);

@@ -14,7 +14,8 @@ namespace monofrontier::harness {
 
 // `init(worker)` runs once on each worker thread before its first item;
 // `work(worker, item)` for each item in [0, items). jobs >= 1; with one
-// worker everything runs on the calling thread.
+// worker everything runs on the calling thread; no items: nothing runs
+// (not even init). Exceptions thrown by init or work become the error.
 Status ForEachParallel(size_t items, int jobs, const std::function<Status(int worker)>& init,
                        const std::function<Status(int worker, size_t item)>& work);
 

@@ -253,7 +253,8 @@ TrackRecord ScoreTrack(const detector::TrackHistory& history, const TrackTruth& 
   r.filtering = !r.p_filtered.empty() && r.p_filtered.back() >= threshold;
   int votes = 0;
   for (double p : r.p_smoothed) votes += p >= threshold ? 1 : 0;
-  r.smoothing = !r.p_smoothed.empty() && 2 * votes >= static_cast<int>(r.p_smoothed.size());
+  const int n = static_cast<int>(r.p_smoothed.size());
+  r.smoothing = n > 0 && (2 * votes == n ? r.p_smoothed.back() >= threshold : 2 * votes > n);
   auto count = [&r, threshold](const std::vector<double>& p) {
     TrackRecord::FrameCounts c;
     for (size_t k = 0; k < r.labels.size() && k < p.size(); ++k) {
@@ -274,11 +275,13 @@ TrackRecord ScoreTrack(const detector::TrackHistory& history, const TrackTruth& 
     size_t k = r.p_filtered.size();
     while (k > 0 && r.p_filtered[k - 1] >= threshold) --k;
     const int settled = r.frames[k];
-    r.latency_frames = settled - r.first_frame;
+    const int sight =
+        t.label_at.empty() ? r.first_frame : std::min(r.first_frame, t.label_at.begin()->first);
+    r.latency_frames = settled - sight;
     auto at = [&path_m](int f) {
       return path_m.empty() ? 0.0 : path_m[std::min<size_t>(f, path_m.size() - 1)];
     };
-    r.latency_m = Round9(at(settled) - at(r.first_frame));
+    r.latency_m = Round9(at(settled) - at(sight));
   }
   return r;
 }
@@ -308,6 +311,7 @@ nlohmann::json RunRecordToJson(const RunRecord& run) {
   for (const MethodRecord& m : run.methods) {
     json jm;
     jm["name"] = m.name;
+    jm["ms_per_frame"] = Round9(m.ms_per_frame);
     if (m.edge_method()) {
       jm["edges"] = json::array();
       for (const EdgeDecision& e : m.edges) {
@@ -396,6 +400,7 @@ Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& 
     const std::string p = Index("", "methods", i);
     MethodRecord m;
     m.name = r.String(methods[i], p, "name");
+    m.ms_per_frame = r.Number(methods[i], p, "ms_per_frame");
     if (m.edge_method()) {
       const json& edges = r.List(methods[i], p, "edges");
       for (size_t k = 0; k < edges.size() && !r.error; ++k) {
@@ -478,6 +483,9 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
   j["version"] = meta.version;
   j["model"] = meta.model;
   j["shard"] = {{"index", meta.shard_index}, {"count", meta.shard_count}};
+  j["methods_requested"] = meta.methods;
+  j["max_frames"] = meta.max_frames;
+  j["opencv_threads"] = meta.opencv_threads;
   j["runs"] = json::array();
   for (const RunRecord& r : runs) {
     j["runs"].push_back({{"name", r.name},
@@ -530,6 +538,17 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
         jm["cells"].push_back(std::move(c));
       }
       jm["totals"] = CountsJson(totals, edge_method);
+      // Time inside the method, frame-weighted over the runs (wall clock).
+      double ms = 0;
+      long frames = 0;
+      for (const RunRecord& r : runs) {
+        for (const MethodRecord& m : r.methods) {
+          if (m.name != name) continue;
+          ms += m.ms_per_frame * r.frames;
+          frames += r.frames;
+        }
+      }
+      jm["ms_per_frame"] = frames > 0 ? Round9(ms / frames) : 0.0;
       j["methods"].push_back(std::move(jm));
     }
     if (edge_method) {

@@ -12,10 +12,11 @@
 //  - smoothing: the smoothed marginals' label at the majority of the track's
 //    frames (an offline decision over the whole track; at the last frame the
 //    smoothed marginal equals the filtered one, so the last frame alone would
-//    repeat the filtering decision). Ties count as frontier.
+//    repeat the filtering decision). A tie takes the last frame's label.
 //  - latency (tracks whose truth is frontier and whose filtering decision is
-//    right): frames and metres driven from the track's first frame to the
-//    first frame from which every filtered label is frontier.
+//    right): frames and metres driven from the first sight of the track's
+//    edge (the first frame the oracle saw it, which may precede the track's
+//    birth) to the first frame from which every filtered label is frontier.
 // Per-frame rates count every frame of every reported track against the
 // edge label carried to that frame (TrackTruth::Labels).
 // Line recall: per frame, the visible ground-truth edges at least
@@ -80,6 +81,7 @@ struct MethodRecord {
   long frontier_cells = 0, frontier_cells_into_walls = 0;
   long true_frontier_edges = 0, missed_unseen_floor = 0;
   long map_points = 0;
+  double ms_per_frame = 0.0;        // time inside the method (wall clock)
   bool edge_method() const { return name == "sparse_map"; }
 };
 
@@ -116,6 +118,9 @@ Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& 
 
 struct ResultsMeta {
   std::string suite, version, model;
+  std::vector<std::string> methods;  // as asked for (--methods)
+  int max_frames = 0;
+  int opencv_threads = 1;
   int shard_index = 1, shard_count = 1;
   double wall_s = 0;  // whole command
 };

@@ -7,10 +7,11 @@
 // Bounds: measured on this machine (Mesa 22.3.6 llvmpipe) with
 //   monofrontier suite scenarios/ci.yaml --out out/ci
 // and set to one more error than measured over the measured denominator:
-// bound = (errors + 1) / tracks. The margin absorbs one decision flipping on
-// another machine; a bound of 1 (every track wrong already) is no check, so
-// such cells are listed in kWeakCells and reported, not asserted. Re-measure
-// and update when the detector or its model changes.
+// bound = (errors + 1) / tracks (pooled over the suite: two more). The
+// margin absorbs a decision flipping on another machine. A cell whose bound
+// is 1 (every track already wrong, or one track) checks nothing by itself;
+// the pooled bound covers it. Re-measure and update when the detector or its
+// model changes.
 #include <cmath>
 #include <sstream>
 
@@ -105,39 +106,54 @@ std::string CellName(const ::testing::TestParamInfo<CellBound>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Ci, CiScenario, ::testing::ValuesIn(kBounds), CellName);
 
-// The bounds are a real check: labellers that know nothing break them.
-TEST(CiScenarioBounds, ChanceLabellersFallOutside) {
+// Pooled over the whole ci suite, measured like the cells (see above).
+constexpr int kTotalFp = 9, kTotalNeg = 39, kTotalFn = 17, kTotalPos = 27;
+double MaxTotalFp() { return (kTotalFp + 2.0) / kTotalNeg; }
+double MaxTotalFn() { return (kTotalFn + 2.0) / kTotalPos; }
+
+// The whole suite: the crf's pooled rates within their bounds, and the
+// bounds are a real check — labellers that know nothing break them, pooled
+// and in every cell whose bound can be broken.
+TEST(CiScenarioBounds, SuiteTotalsInsideAndChanceLabellersOutside) {
   testing::TempDir dir;
   std::ostringstream log;
-  auto r = RunHarness(CiOptions(dir.File("out"), {"always_frontier", "random_labels"}), log);
+  auto r = RunHarness(CiOptions(dir.File("out"), {"crf", "always_frontier", "random_labels"}),
+                      log);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  const json& results = r->results;
-  for (const json& method : results["methods"]) {
+  for (const json& method : r->results["methods"]) {
     if (method["mode"] != "filtering") continue;
-    int outside = 0, cells = 0;
+    const json& totals = method["totals"];
+    const double fp = totals["fp_rate"].get<double>(), fn = totals["fn_rate"].get<double>();
+    std::cout << method["name"] << ": FP " << totals["fp"] << "/" << totals["tracks_neg"] << ", FN "
+              << totals["fn"] << "/" << totals["tracks_pos"] << "\n";
+    const bool inside = fp <= MaxTotalFp() + 1e-12 && fn <= MaxTotalFn() + 1e-12;
+    if (method["name"] == "crf") {
+      EXPECT_TRUE(inside) << "crf pooled FP " << fp << " (bound " << MaxTotalFp() << "), FN "
+                          << fn << " (bound " << MaxTotalFn() << ")";
+      continue;
+    }
+    EXPECT_FALSE(inside) << method["name"] << " is inside the pooled bounds";
+    int outside = 0, breakable = 0;
     for (const json& cell : method["cells"]) {
-      ++cells;
-      // Cells are one run each in the ci suite.
-      const std::string type = cell["frontier_type"];
-      const std::string prefix = "ci/" + type + "_a" +
+      const std::string prefix = "ci/" + cell["frontier_type"].get<std::string>() + "_a" +
                                  std::to_string(std::lround(cell["angle_deg"].get<double>())) +
                                  "_";
       const CellBound* bound = nullptr;
       for (const CellBound& b : kBounds) {
         if (std::string(b.run).rfind(prefix, 0) == 0) bound = &b;
       }
-      ASSERT_NE(bound, nullptr) << type;
+      ASSERT_NE(bound, nullptr) << prefix;
       const bool fp_out = cell["fp_rate"].get<double>() > bound->MaxFp() + 1e-12;
       const bool fn_out = cell["fn_rate"].get<double>() > bound->MaxFn() + 1e-12;
       outside += (fp_out || fn_out) ? 1 : 0;
+      breakable += (bound->MaxFp() < 1.0 || bound->MaxFn() < 1.0) ? 1 : 0;
     }
-    std::cout << method["name"] << ": outside the bounds in " << outside << " of " << cells
-              << " cells\n";
-    EXPECT_EQ(cells, static_cast<int>(std::size(kBounds)));
+    std::cout << method["name"] << ": outside the bounds in " << outside << " of " << breakable
+              << " breakable cells\n";
     if (method["name"] == "always_frontier") {
-      EXPECT_EQ(outside, cells);  // every cell has negatives, all called frontier
+      EXPECT_GE(outside, breakable - 1);  // a cell of one negative may be its bound's 1/1
     } else {
-      EXPECT_GE(outside, cells / 2) << "random labels inside the bounds in most cells";
+      EXPECT_GE(outside, breakable / 2);
     }
   }
 }

@@ -23,6 +23,7 @@ HarnessOptions Small(const std::string& out) {
   o.input = testing::SourcePath("scenarios/ci.yaml");
   o.out = out;
   o.runs = {"ci/corridor_a30_d2_s2000", "ci/door_a0_d2_s2000", "ci/door_closed_a15_d2_s2000"};
+  o.methods = {"crf", "sparse_map", "random_labels"};
   o.max_frames = 40;
   o.overlays = 1;
   o.reports = false;
@@ -35,6 +36,9 @@ HarnessOptions Small(const std::string& out) {
 json WithoutTiming(json j) {
   j.erase("timing");
   j.erase("shard");
+  if (j.contains("methods")) {
+    for (json& m : j["methods"]) m.erase("ms_per_frame");
+  }
   return j;
 }
 
@@ -84,19 +88,25 @@ TEST(HarnessGl, SameResultsWhateverJobsAndShards) {
         << rel;
     EXPECT_EQ(WithoutTiming(ReadJson(dir.File("merged/" + rel))).dump(), WithoutTiming(ra).dump())
         << rel;
-    for (const char* file : {"topdown.png", "overlay_0039.jpg"}) {
+    for (const char* file : {"topdown.png", "overlay_0039.jpg", "sparse_map.png"}) {
       EXPECT_TRUE(fs::exists(dir.File("merged/" + run["dir"].get<std::string>() + "/" + file)))
           << file;
     }
   }
 
-  // Merging a shard twice is refused.
+  // Merging a shard twice, or an incomplete split, is refused.
   merge.inputs = {shard_dirs[0], shard_dirs[0]};
   merge.out = dir.File("twice");
   auto twice = MergeResults(merge, log);
   ASSERT_FALSE(twice.ok());
-  EXPECT_EQ(twice.error().message, "merge: run ci/door_a0_d2_s2000 is in both " +
-                                       shard_dirs[0] + " and " + shard_dirs[0]);
+  EXPECT_EQ(twice.error().message,
+            shard_dirs[0] + "/results.json: shard 1/2 is also " + shard_dirs[0]);
+  merge.inputs = {shard_dirs[1]};
+  merge.out = dir.File("half");
+  auto half = MergeResults(merge, log);
+  ASSERT_FALSE(half.ok());
+  EXPECT_EQ(half.error().message,
+            "merge: shard 1/2 is missing (merge needs every shard of the split)");
 }
 
 TEST(HarnessGl, ResultsHoldTheCellsAndTheRunDetail) {

@@ -88,13 +88,54 @@ TEST(ScoreTrack, DecisionsTruthAndLatency) {
 TEST(ScoreTrack, WrongDecisionHasNoLatencyAndSmoothingMajority) {
   Fixture fx;
   fx.history.p_filtered = {0.9, 0.9, 0.9, 0.9, 0.9, 0.4};
-  fx.history.p_smoothed = {0.9, 0.9, 0.9, 0.4, 0.4, 0.4};  // 3 of 6: a tie counts frontier
+  fx.history.p_smoothed = {0.9, 0.9, 0.9, 0.4, 0.4, 0.4};  // 3 of 6: the last frame decides
   const TrackRecord r = ScoreTrack(fx.history, fx.truth, fx.path_m, 0.5);
   EXPECT_TRUE(r.truth);
   EXPECT_FALSE(r.filtering);
-  EXPECT_TRUE(r.smoothing);
+  EXPECT_FALSE(r.smoothing);
   EXPECT_FALSE(r.latency_frames.has_value());
   EXPECT_FALSE(r.latency_m.has_value());
+}
+
+TEST(ScoreTrack, LatencyCountsFromFirstSightOfTheEdge) {
+  // Edge 7 visible (frontier) from frame 0; the track is born at frame 2.
+  TrackTruth truth{MatchOptions{}};
+  detector::TrackHistory h;
+  h.id = 4;
+  for (int f = 0; f < 6; ++f) {
+    if (f >= 2) {
+      truth.AddFrame(f, {4}, {Line(200)}, {Edge(7, 200, true)});
+      h.frames.push_back(f);
+    } else {
+      truth.AddFrame(f, {}, {}, {Edge(7, 200, true)});
+    }
+  }
+  h.p_filtered = {0.3, 0.6, 0.7, 0.8};
+  h.p_smoothed = h.p_filtered;
+  const TrackRecord r = ScoreTrack(h, truth, {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}, 0.5);
+  ASSERT_TRUE(r.latency_frames.has_value());
+  EXPECT_EQ(*r.latency_frames, 3);  // settled at frame 3, first seen at frame 0
+  EXPECT_NEAR(*r.latency_m, 0.3, 1e-9);
+}
+
+TEST(ScoreTrack, TruthIsTheLabelAtTheLastFrameNotEver) {
+  // The edge is frontier first, then the opening is seen to close (e.g. the
+  // space behind is seen): the track's truth is the last label.
+  TrackTruth truth{MatchOptions{}};
+  detector::TrackHistory h;
+  h.id = 5;
+  for (int f = 0; f < 4; ++f) {
+    truth.AddFrame(f, {5}, {Line(300)}, {Edge(2, 300, f < 2)});
+    h.frames.push_back(f);
+  }
+  h.p_filtered = {0.9, 0.9, 0.9, 0.9};
+  h.p_smoothed = h.p_filtered;
+  const TrackRecord r = ScoreTrack(h, truth, {}, 0.5);
+  EXPECT_FALSE(r.truth);
+  EXPECT_TRUE(r.filtering);  // a false positive
+  EXPECT_THAT(r.truth_at, ::testing::ElementsAre(1, 1, 0, 0));
+  EXPECT_EQ(r.frames_filtering.fp, 2);
+  EXPECT_EQ(r.frames_filtering.pos, 2);
 }
 
 TEST(ScoreTrack, UnmatchedTrackIsNegative) {
@@ -163,6 +204,34 @@ TEST(RunRecordJson, RoundTripIsExact) {
   auto back = RunRecordFromJson(j, "run.json");
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(RunRecordToJson(*back).dump(), j.dump());
+}
+
+TEST(RunRecordJson, SparseMapEdgesRoundTrip) {
+  RunRecord run = MakeRun("paper/desk_a0_d3_s2", "desk", 0, {});
+  MethodRecord m;
+  m.name = "sparse_map";
+  m.edges = {{3, "desk_edge", true, false, 40}, {8, "door_jamb", false, true, 12}};
+  m.frontier_cells = 120;
+  m.frontier_cells_into_walls = 30;
+  m.true_frontier_edges = 1;
+  m.missed_unseen_floor = 1;
+  m.map_points = 77;
+  m.ms_per_frame = 2.5;
+  run.methods.push_back(m);
+  run.sparse_map_image = "sparse_map.png";
+  const json j = RunRecordToJson(run);
+  auto back = RunRecordFromJson(j, "run.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(RunRecordToJson(*back).dump(), j.dump());
+  const json r = AggregateResults({*back}, ResultsMeta{});
+  ASSERT_EQ(r["methods"].size(), 3u);  // crf filtering, crf smoothing, sparse_map map
+  const json& map = r["methods"][2];
+  EXPECT_EQ(map["mode"], "map");
+  EXPECT_EQ(map["totals"]["fp"], 1);
+  EXPECT_EQ(map["totals"]["fn"], 1);
+  EXPECT_DOUBLE_EQ(map["totals"]["into_walls_rate"].get<double>(), 0.25);
+  EXPECT_EQ(r["sparse_map"]["missed_unseen_floor"], 1);
+  EXPECT_DOUBLE_EQ(map["ms_per_frame"].get<double>(), 2.5);
 }
 
 TEST(RunRecordJson, ErrorsNameTheFileAndTheField) {

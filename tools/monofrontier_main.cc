@@ -220,11 +220,13 @@ int main(int argc, char** argv) {
                     suite ? "Suite YAML (e.g. scenarios/paper.yaml) or a scenario"
                           : "Scenario YAML (e.g. scenarios/corridor_30deg_2m.yaml)")
         ->required();
-    cmd->add_option("--out", harness_opts.out, "Output folder (results.json, table.md, report.html, runs/)")
-        ->capture_default_str();
+    cmd->add_option("--out", harness_opts.out,
+                    std::string("Output folder (results.json, table.md, report.html, runs/); "
+                                "default ") + (suite ? "out/suite" : "out/run"));
     cmd->add_option("--methods", harness_methods,
                     "Comma-separated methods: crf, crf_deepflow, crf_farneback, crf_dualtvl1, "
-                    "crf_floor_only, crf_flow_only, crf_oracle_floor, sparse_map")
+                    "crf_floor_only, crf_flow_only, crf_oracle_floor, sparse_map, "
+                    "always_frontier, random_labels (harness/README.md)")
         ->capture_default_str();
     cmd->add_option("--model", harness_opts.model,
                     "CRF model YAML (default: the shipped detector/models/default.yaml)");
@@ -247,7 +249,6 @@ int main(int argc, char** argv) {
           ->capture_default_str();
     }
   };
-  harness_opts.out = "out/run";
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Render, label, detect and score one scenario (results.json + report)");
   add_harness_flags(run_cmd, false);
@@ -290,7 +291,7 @@ int main(int argc, char** argv) {
   }
 
   if (run_cmd->parsed() || suite_cmd->parsed()) {
-    if (suite_cmd->parsed() && harness_opts.out == "out/run") harness_opts.out = "out/suite";
+    if (harness_opts.out.empty()) harness_opts.out = suite_cmd->parsed() ? "out/suite" : "out/run";
     harness_opts.gl = *mf::renderer::ParseGlBackend(harness_gl);
     harness_opts.methods = mf::tools::SplitList(harness_methods);
     harness_opts.runs = mf::tools::SplitList(harness_runs);
