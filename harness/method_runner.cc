@@ -194,6 +194,24 @@ class SparseMapRunner : public MethodRunner {
     record.frontier_cells = metrics->frontier_cells;
     record.frontier_cells_into_walls = metrics->into_walls;
     record.map_points = map_->stats().map_points;
+    // Where the map points lie (the paper: plain walls are not mapped).
+    const cv::Mat& occupied = oracle.occupancy();
+    const int reach = static_cast<int>(std::ceil(0.15 / oracle.cell_m()));
+    for (const Eigen::Vector3d& p : map_->MapPoints()) {
+      if (std::abs(p.z()) < 0.05) {
+        ++record.map_points_floor;
+        continue;
+      }
+      const Eigen::Vector2i c = oracle.CellOf(p.head<2>());
+      bool near = false;
+      for (int r = c.y() - reach; r <= c.y() + reach && !near; ++r) {
+        for (int q = c.x() - reach; q <= c.x() + reach && !near; ++q) {
+          near = oracle.InGrid(q, r) && occupied.at<uint8_t>(r, q) == 255 &&
+                 (oracle.CellCenter(q, r) - p.head<2>()).norm() <= 0.15 + oracle.cell_m();
+        }
+      }
+      record.map_points_walls += near ? 1 : 0;
+    }
     return record;
   }
 
@@ -256,7 +274,7 @@ class SparseMapRunner : public MethodRunner {
     int y = 24;
     for (const auto& [text, colour] :
          std::vector<std::pair<std::string, cv::Scalar>>{
-             {"sparse map: free", cv::Scalar(120, 200, 120)},
+             {"sparse map: free", cv::Scalar(60, 150, 60)},
              {"sparse map: occupied", cv::Scalar(20, 20, 20)},
              {"sparse map: frontier cells", cv::Scalar(255, 0, 255)},
              {"oracle frontier cells", cv::Scalar(0, 160, 0)},

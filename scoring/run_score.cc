@@ -122,7 +122,7 @@ struct Counts {
   double floor_i = 0, floor_u = 0;
   std::vector<double> latency_frames, latency_m;
   long frontier_cells = 0, into_walls = 0, true_frontier_edges = 0, missed_unseen = 0,
-       map_points = 0;
+       map_points = 0, map_points_walls = 0, map_points_floor = 0;
 };
 
 void AddRun(const MethodRecord& m, bool smoothing, Counts* c) {
@@ -142,6 +142,8 @@ void AddRun(const MethodRecord& m, bool smoothing, Counts* c) {
     c->true_frontier_edges += m.true_frontier_edges;
     c->missed_unseen += m.missed_unseen_floor;
     c->map_points += m.map_points;
+    c->map_points_walls += m.map_points_walls;
+    c->map_points_floor += m.map_points_floor;
     return;
   }
   for (const TrackRecord& t : m.tracks) {
@@ -194,6 +196,8 @@ json CountsJson(const Counts& c, bool edge_method) {
     j["true_frontier_edges"] = c.true_frontier_edges;
     j["missed_unseen_floor"] = c.missed_unseen;
     j["map_points"] = c.map_points;
+    j["map_points_walls"] = c.map_points_walls;
+    j["map_points_floor"] = c.map_points_floor;
     return j;
   }
   j["frames_pos"] = c.frames_pos;
@@ -326,6 +330,8 @@ nlohmann::json RunRecordToJson(const RunRecord& run) {
       jm["true_frontier_edges"] = m.true_frontier_edges;
       jm["missed_unseen_floor"] = m.missed_unseen_floor;
       jm["map_points"] = m.map_points;
+      jm["map_points_walls"] = m.map_points_walls;
+      jm["map_points_floor"] = m.map_points_floor;
     } else {
       jm["tracks"] = json::array();
       for (const TrackRecord& t : m.tracks) {
@@ -418,6 +424,8 @@ Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& 
       m.true_frontier_edges = r.Integer(methods[i], p, "true_frontier_edges");
       m.missed_unseen_floor = r.Integer(methods[i], p, "missed_unseen_floor");
       m.map_points = r.Integer(methods[i], p, "map_points");
+      m.map_points_walls = r.Integer(methods[i], p, "map_points_walls");
+      m.map_points_floor = r.Integer(methods[i], p, "map_points_floor");
     } else {
       const json& tracks = r.List(methods[i], p, "tracks");
       for (size_t k = 0; k < tracks.size() && !r.error; ++k) {
@@ -558,7 +566,9 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
                          {"into_walls_rate", t["into_walls_rate"]},
                          {"true_frontier_edges", t["true_frontier_edges"]},
                          {"missed_unseen_floor", t["missed_unseen_floor"]},
-                         {"map_points", t["map_points"]}};
+                         {"map_points", t["map_points"]},
+                         {"map_points_walls", t["map_points_walls"]},
+                         {"map_points_floor", t["map_points_floor"]}};
     }
   }
   RunTiming sum;

@@ -81,6 +81,8 @@ struct MethodRecord {
   long frontier_cells = 0, frontier_cells_into_walls = 0;
   long true_frontier_edges = 0, missed_unseen_floor = 0;
   long map_points = 0;
+  long map_points_walls = 0;  // within 0.15 m of an obstacle, above 5 cm
+  long map_points_floor = 0;  // within 5 cm of the floor plane
   double ms_per_frame = 0.0;        // time inside the method (wall clock)
   bool edge_method() const { return name == "sparse_map"; }
 };

@@ -216,6 +216,8 @@ TEST(RunRecordJson, SparseMapEdgesRoundTrip) {
   m.true_frontier_edges = 1;
   m.missed_unseen_floor = 1;
   m.map_points = 77;
+  m.map_points_walls = 20;
+  m.map_points_floor = 50;
   m.ms_per_frame = 2.5;
   run.methods.push_back(m);
   run.sparse_map_image = "sparse_map.png";
@@ -231,6 +233,7 @@ TEST(RunRecordJson, SparseMapEdgesRoundTrip) {
   EXPECT_EQ(map["totals"]["fn"], 1);
   EXPECT_DOUBLE_EQ(map["totals"]["into_walls_rate"].get<double>(), 0.25);
   EXPECT_EQ(r["sparse_map"]["missed_unseen_floor"], 1);
+  EXPECT_EQ(r["sparse_map"]["map_points_walls"], 20);
   EXPECT_DOUBLE_EQ(map["ms_per_frame"].get<double>(), 2.5);
 }
 
