@@ -55,17 +55,39 @@ double LogSumExp(double a, double b) {
   return m + std::log(std::exp(a - m) + std::exp(b - m));
 }
 
-// Sum of SequenceLogLikelihood over all sequences, for given lambdas; the
-// same arithmetic as detector/crf.cc on precomputed evidence.
-double TotalLogLikelihood(const std::vector<Evidence>& data, const CrfModel& base,
-                          double lambda_p, double lambda_1, double lambda_2) {
+// The objective's ingredients for given lambdas: the same arithmetic as
+// detector/crf.cc (forward algorithm, normalised per step) on precomputed
+// evidence.
+struct Evaluation {
+  double log_likelihood = 0.0;           // sum of SequenceLogLikelihood
+  double weighted_log_likelihood = 0.0;  // sum of weight(last label) * SequenceLogLikelihood
+  // Filtering decision at each sequence's last step against its last label:
+  // [truth][decision].
+  std::array<std::array<int, 2>, 2> decisions{};
+  double BalancedAccuracy() const {
+    double sum = 0.0;
+    int classes = 0;
+    for (int c = 0; c < 2; ++c) {
+      const int n = decisions[c][0] + decisions[c][1];
+      if (n == 0) continue;
+      sum += static_cast<double>(decisions[c][c]) / n;
+      ++classes;
+    }
+    return classes ? sum / classes : 0.0;
+  }
+};
+
+Evaluation Evaluate(const std::vector<Evidence>& data, const CrfModel& base, double lambda_p,
+                    double lambda_1, double lambda_2, const std::array<double, 2>& class_weight,
+                    double threshold) {
   double log_t[2][2];
   for (int a = 0; a < 2; ++a) {
     for (int b = 0; b < 2; ++b) log_t[a][b] = lambda_p * std::log(base.transition(a, b));
   }
   const double log_prior[2] = {std::log(base.prior[0]), std::log(base.prior[1])};
-  double total = 0.0;
+  Evaluation result;
   for (const Evidence& e : data) {
+    if (e.labels.empty()) continue;
     double score = 0.0;
     double log_z = 0.0;
     double alpha[2] = {0.0, 0.0};
@@ -87,9 +109,13 @@ double TotalLogLikelihood(const std::vector<Evidence>& data, const CrfModel& bas
       alpha[1] = raw[1] - c;
       log_z += c;
     }
-    total += score - log_z;
+    const double ll = score - log_z;
+    const int truth = e.labels.back();
+    result.log_likelihood += ll;
+    result.weighted_log_likelihood += class_weight[truth] * ll;
+    ++result.decisions[truth][std::exp(alpha[1]) >= threshold ? 1 : 0];
   }
-  return total;
+  return result;
 }
 
 std::string BinName(const std::vector<double>& edges, size_t bin) {
@@ -139,6 +165,10 @@ Status CrfFitOptions::Check() const {
       return Error{field + ": must be greater than the previous value " +
                    Fmt(lambda_grid[i - 1]) + ", got " + Fmt(lambda_grid[i])};
     }
+  }
+  if (!(decision_threshold > 0.0 && decision_threshold < 1.0)) {
+    return Error{"CrfFitOptions.decision_threshold: must be within (0, 1), got " +
+                 Fmt(decision_threshold)};
   }
   if (max_sweeps <= 0) {
     return Error{"CrfFitOptions.max_sweeps: must be > 0, got " + std::to_string(max_sweeps)};
@@ -270,12 +300,34 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
   }
   const std::vector<double>& grid = options.lambda_grid;
   const int n = static_cast<int>(grid.size());
+  // Class weights by the sequences' last labels (the per-track truth).
+  std::array<int, 2> last_labels{0, 0};
+  for (const TrainingSequence& seq : sequences) {
+    if (!seq.labels.empty()) ++last_labels[seq.labels.back()];
+  }
+  std::array<double, 2> class_weight{1.0, 1.0};
+  if (options.objective != CrfFitObjective::kLogLikelihood) {
+    const double total = last_labels[0] + last_labels[1];
+    for (int c = 0; c < 2; ++c) {
+      class_weight[c] = last_labels[c] > 0 ? total / (2.0 * last_labels[c]) : 0.0;
+    }
+  }
+  const double per_step = 1.0 / std::max(1, report.steps);
   std::map<std::tuple<int, int, int>, double> cache;
   auto evaluate = [&](int ip, int i1, int i2) {
     const auto key = std::make_tuple(ip, i1, i2);
     const auto it = cache.find(key);
     if (it != cache.end()) return it->second;
-    const double value = TotalLogLikelihood(data, model, grid[ip], grid[i1], grid[i2]);
+    const Evaluation e = Evaluate(data, model, grid[ip], grid[i1], grid[i2], class_weight,
+                                  options.decision_threshold);
+    double value = e.log_likelihood;
+    if (options.objective == CrfFitObjective::kClassWeightedLogLikelihood) {
+      value = e.weighted_log_likelihood;
+    } else if (options.objective == CrfFitObjective::kBalancedTrackAccuracy) {
+      // Lexicographic: balanced accuracy (steps of >= 1/(2 n) >> 1e-6), then
+      // the class-weighted log-likelihood per step (within about [-1, 0]).
+      value = 1e6 * e.BalancedAccuracy() + e.weighted_log_likelihood * per_step;
+    }
     cache.emplace(key, value);
     return value;
   };
@@ -326,6 +378,11 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
   for (const TrainingSequence& seq : sequences) {
     report.train_log_likelihood += SequenceLogLikelihood(model, seq.observations, seq.labels);
   }
+  const Evaluation fitted =
+      Evaluate(data, model, model.lambda_transition, model.lambda_obs[0], model.lambda_obs[1],
+               class_weight, options.decision_threshold);
+  report.train_decisions = fitted.decisions;
+  report.train_balanced_accuracy = fitted.BalancedAccuracy();
   return report;
 }
 
@@ -363,6 +420,11 @@ std::string CrfFitReport::Full() const {
   row("lambda_obs z1 floor_spread", Fmt(model.lambda_obs[0]));
   row("lambda_obs z2 flow_spread", Fmt(model.lambda_obs[1]));
   row("lambda evaluations", std::to_string(lambda_evaluations));
+  row("last-step decisions", "non-frontier tracks: " + std::to_string(train_decisions[0][0]) +
+                                 " right, " + std::to_string(train_decisions[0][1]) +
+                                 " FP; frontier tracks: " + std::to_string(train_decisions[1][1]) +
+                                 " right, " + std::to_string(train_decisions[1][0]) + " FN");
+  row("  balanced accuracy", Fmt(train_balanced_accuracy));
   row("train log-likelihood", Fmt(train_log_likelihood));
   row("  per step", Fmt(steps > 0 ? train_log_likelihood / steps : 0.0));
   for (int k = 0; k < 2; ++k) {

@@ -11,12 +11,28 @@
 //     inside sequences, Laplace smoothed;
 //  3. the prior p(s_0) from the first label of each sequence, Laplace
 //     smoothed (or 0.5/0.5 when fit_prior is false, as in the paper);
-//  4. the weights lambda_p, lambda_1, lambda_2 maximising the total
-//     conditional log-likelihood sum_i SequenceLogLikelihood(model, z_i,
-//     labels_i) over a grid: by coordinate ascent from (1, 1, 1) (default)
-//     or by exhaustive search. The objective is concave in the lambdas (they
-//     enter the log-potentials linearly), so coordinate ascent finds the grid
-//     optimum or a neighbour of it.
+//  4. the weights lambda_p, lambda_1, lambda_2 maximising an objective over
+//     a grid: by coordinate ascent from (1, 1, 1) (default) or by exhaustive
+//     search. The objectives (CrfFitObjective):
+//     - kLogLikelihood (default, the paper's ML fit): the total conditional
+//       log-likelihood sum_i SequenceLogLikelihood(model, z_i, labels_i),
+//       computed by the normalised forward algorithm (log Z per sequence).
+//       Concave in the lambdas (they enter the log-potentials linearly), so
+//       coordinate ascent finds the grid optimum or a neighbour of it.
+//     - kClassWeightedLogLikelihood: the same with each sequence weighted by
+//       n / (2 n_c), c its last label (the per-track truth), n_c the
+//       sequences of that class: frontier tracks (the minority) count as
+//       much as non-frontier ones in total. Still concave.
+//     - kBalancedTrackAccuracy: the paper's table metric made
+//       class-balanced: the mean of the per-class rates of correct filtering
+//       decisions (P(frontier) >= decision_threshold) at each sequence's last
+//       step against its last label, ties broken by the class-weighted
+//       log-likelihood. An always-non-frontier model scores 0.5, so any
+//       informative model beats that degenerate solution. Piecewise constant:
+//       use exhaustive_search (the grid is small).
+//     Unbalanced ML on weakly informative, strongly autocorrelated cues
+//     tends to lambda_obs -> 0 (evidence summed over ~60 correlated steps is
+//     overconfident) and then the prior decides: every track non-frontier.
 
 #include <array>
 #include <string>
@@ -34,6 +50,12 @@ struct TrainingSequence {
   std::vector<int> labels;  // per step: 0 non-frontier, 1 frontier
 };
 
+enum class CrfFitObjective {
+  kLogLikelihood,
+  kClassWeightedLogLikelihood,
+  kBalancedTrackAccuracy,
+};
+
 struct CrfFitOptions {
   // Histogram bin edges for z1 (floor_spread, dimensionless). Default: 20
   // bins of 0.05 on [-0.5, 0.5], symmetric about 0; the end bins are open
@@ -46,8 +68,17 @@ struct CrfFitOptions {
   // and prior count; > 0 so that no probability is 0. Default 1.
   double laplace = 1.0;
   // Candidate values for each of lambda_p, lambda_1, lambda_2; finite, >= 0,
-  // strictly increasing. Default 0, 0.25, ..., 3.
-  std::vector<double> lambda_grid = UniformGrid(0.0, 3.0, 0.25);
+  // strictly increasing. Default 0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5,
+  // 0.75, 1, 1.5, 2, 3: fine near 0, where weakly informative cues summed
+  // over long tracks put the optimum.
+  std::vector<double> lambda_grid = {0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3,
+                                     0.5, 0.75, 1.0,  1.5,  2.0, 3.0};
+  // What the lambdas maximise (see the file comment). Default
+  // kLogLikelihood.
+  CrfFitObjective objective = CrfFitObjective::kLogLikelihood;
+  // Decision threshold on P(frontier) for kBalancedTrackAccuracy and the
+  // reported decisions, (0, 1). Default 0.5 (DetectorOptions' default).
+  double decision_threshold = 0.5;
   // true: exhaustive search over lambda_grid^3; false: coordinate ascent on
   // the grid from the grid values nearest to 1 (default), much cheaper.
   bool exhaustive_search = false;
@@ -79,8 +110,12 @@ struct CrfFitReport {
   std::array<std::array<int, 2>, 2> transition_counts{};
   // Raw histogram counts, [feature][state][bin].
   std::array<std::array<std::vector<int>, 2>, 2> bin_counts;
-  // Number of lambda triples whose log-likelihood was evaluated.
+  // Number of lambda triples whose objective was evaluated.
   int lambda_evaluations = 0;
+  // Filtering decisions at the sequences' last steps with the fitted model,
+  // [last label][decision], and their balanced accuracy.
+  std::array<std::array<int, 2>, 2> train_decisions{};
+  double train_balanced_accuracy = 0.0;
 
   // One line: counts, lambdas and the log-likelihood per step.
   std::string Brief() const;

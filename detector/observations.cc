@@ -67,6 +67,10 @@ Status ObservationOptions::Check() const {
   if (sample_step < 1 || sample_step > 8)
     return Error{Field("sample_step", "within 1..8 pixels", sample_step)};
   if (min_strip_pixels < 1) return Error{Field("min_strip_pixels", ">= 1", min_strip_pixels)};
+  if (floor_window_frames < 1 || floor_window_frames > 60)
+    return Error{Field("floor_window_frames", "within 1..60 frames", floor_window_frames)};
+  if (flow_window_frames < 1 || flow_window_frames > 60)
+    return Error{Field("flow_window_frames", "within 1..60 frames", flow_window_frames)};
   if (!(min_ground_flow > 0.0 && std::isfinite(min_ground_flow)))
     return Error{Field("min_ground_flow", "> 0 pixels/frame", min_ground_flow)};
   return Status::Ok();
@@ -100,18 +104,15 @@ std::vector<cv::Rect> ObservationExtractor::Patches(const LineSegment& line, boo
   return rects;
 }
 
-double ObservationExtractor::FloorSpread(const LineSegment& previous_line,
-                                         const cv::Mat& floor_prev, const cv::Mat& floor_cur,
-                                         const Eigen::Matrix3d& H) const {
+ObservationExtractor::SideStats ObservationExtractor::FloorSides(
+    const LineSegment& previous_line, const cv::Mat& floor_prev, const cv::Mat& floor_cur,
+    const Eigen::Matrix3d& H) const {
   MF_CHECK(floor_prev.type() == CV_32FC1 && floor_cur.type() == CV_32FC1);
   MF_CHECK(floor_prev.size() == floor_cur.size());
+  SideStats stats;
   const cv::Rect prev_image(0, 0, floor_prev.cols, floor_prev.rows);
   const Eigen::Matrix3d H_inv = H.inverse();
-  double sums[2] = {0.0, 0.0};
-  int usable[2] = {0, 0};
   for (int left = 0; left < 2; ++left) {
-    if (options_.sides == PatchSides::kLeft && !left) continue;
-    if (options_.sides == PatchSides::kRight && left) continue;
     for (const cv::Rect& r : Patches(previous_line, left == 1)) {
       if ((r & prev_image) != r) continue;
       // Quadrilateral of the patch's pixel area in the current image.
@@ -171,23 +172,53 @@ double ObservationExtractor::FloorSpread(const LineSegment& previous_line,
       }
       // A patch shrunk to a few pixels (far away) says nothing.
       if (count < std::max(4, r.area() / (16 * step * step))) continue;
-      sums[left] += (observed - predicted) / count;
-      ++usable[left];
+      stats.spread[left] += (observed - predicted) / count;
+      stats.floor[left] += 0.5 * (observed + predicted) / count;
+      ++stats.usable[left];
+    }
+    if (stats.usable[left] > 0) {
+      stats.spread[left] /= stats.usable[left];
+      stats.floor[left] /= stats.usable[left];
     }
   }
-  const int wanted =
-      options_.patches_per_side * (options_.sides == PatchSides::kBoth ||
-                                           options_.sides == PatchSides::kLarger
-                                       ? 2
-                                       : 1);
-  const int total = usable[0] + usable[1];
-  if (total == 0 || total < options_.min_usable_patch_fraction * wanted) return kNaN;
-  if (options_.sides == PatchSides::kLarger) {
-    const double right = usable[0] ? sums[0] / usable[0] : 0.0;
-    const double left = usable[1] ? sums[1] / usable[1] : 0.0;
-    return std::abs(left) >= std::abs(right) ? left : right;
+  return stats;
+}
+
+double ObservationExtractor::FloorSpread(const LineSegment& previous_line,
+                                         const cv::Mat& floor_prev, const cv::Mat& floor_cur,
+                                         const Eigen::Matrix3d& H) const {
+  const SideStats st = FloorSides(previous_line, floor_prev, floor_cur, H);
+  const int n = options_.patches_per_side;
+  const double min_usable = options_.min_usable_patch_fraction;
+  // index 0 = right, 1 = left (FloorSides order).
+  switch (options_.sides) {
+    case PatchSides::kLeft:
+      return st.usable[1] > 0 && st.usable[1] >= min_usable * n ? st.spread[1] : kNaN;
+    case PatchSides::kRight:
+      return st.usable[0] > 0 && st.usable[0] >= min_usable * n ? st.spread[0] : kNaN;
+    case PatchSides::kBoth: {
+      const int total = st.usable[0] + st.usable[1];
+      if (total == 0 || total < min_usable * 2 * n) return kNaN;
+      return (st.spread[0] * st.usable[0] + st.spread[1] * st.usable[1]) / total;
+    }
+    case PatchSides::kLarger: {
+      const int total = st.usable[0] + st.usable[1];
+      if (total == 0 || total < min_usable * 2 * n) return kNaN;
+      return std::abs(st.spread[1]) >= std::abs(st.spread[0]) ? st.spread[1] : st.spread[0];
+    }
+    case PatchSides::kMoreFloor: {
+      // The side with more floor (observed and predicted), alone: the open
+      // side of an occluding edge, the wall face's floor strip otherwise.
+      const bool both = st.usable[0] >= min_usable * n && st.usable[1] >= min_usable * n &&
+                        st.usable[0] > 0 && st.usable[1] > 0;
+      if (both) return st.floor[1] >= st.floor[0] ? st.spread[1] : st.spread[0];
+      for (int side = 0; side < 2; ++side) {
+        if (st.usable[side] > 0 && st.usable[side] >= min_usable * n) return st.spread[side];
+      }
+      return kNaN;
+    }
   }
-  return (sums[0] + sums[1]) / total;
+  return kNaN;
 }
 
 double ObservationExtractor::FlowDiscontinuity(const Track& track, const LineSegment& previous_line,
@@ -264,22 +295,67 @@ std::vector<Observation> ObservationSequence::Update(const std::vector<Track>& t
                                                      const cv::Mat& floor_prob_prev,
                                                      const cv::Mat& floor_prob_cur,
                                                      const Eigen::Matrix3d& H) {
+  const ObservationOptions& o = extractor_.options();
+  const size_t floor_window = static_cast<size_t>(o.floor_window_frames);
+  const size_t flow_window = static_cast<size_t>(o.flow_window_frames);
+  const size_t keep = std::max(floor_window, flow_window);
+  // The floor maps are only kept for a window longer than one frame.
+  const bool buffer = floor_window > 1;
+  if (buffer) {
+    if (floors_.empty()) {
+      floors_.push_back(floor_prob_prev.clone());
+      to_current_.push_back(Eigen::Matrix3d::Identity());
+    }
+    for (Eigen::Matrix3d& m : to_current_) m = H * m;
+    floors_.push_back(floor_prob_cur.clone());
+    to_current_.push_back(Eigen::Matrix3d::Identity());
+    while (floors_.size() > keep + 1) {
+      floors_.pop_front();
+      to_current_.pop_front();
+    }
+  }
   std::unordered_map<int, State> next;
   next.reserve(tracks.size());
   std::vector<Observation> out;
   out.reserve(tracks.size());
   for (const Track& track : tracks) {
-    const auto it = state_.find(track.id);
+    auto it = state_.find(track.id);
     if (it == state_.end()) {
       // No previous line: z1 needs one; the discontinuity can already be taken.
-      next[track.id] = State{track.line, extractor_.FlowDiscontinuity(track, track.line, H)};
+      State st;
+      st.lines.push_back(track.line);
+      st.discontinuities.push_back(extractor_.FlowDiscontinuity(track, track.line, H));
+      next[track.id] = std::move(st);
       out.push_back(Observation{});
       continue;
     }
-    double d = kNaN;
-    out.push_back(extractor_.Compute(track, it->second.line, floor_prob_prev, floor_prob_cur, H,
-                                     it->second.discontinuity, &d));
-    next[track.id] = State{track.line, d};
+    State& st = it->second;
+    const LineSegment& previous_line = st.lines.back();
+    // z1 over k = min(window, frames of track history) frames: the track's
+    // line and the floor map k frames ago, the ground homography chained
+    // since (a plane's homographies compose exactly).
+    double z1;
+    if (buffer) {
+      const size_t k = std::min({floor_window, st.lines.size(), floors_.size() - 1});
+      z1 = extractor_.FloorSpread(st.lines[st.lines.size() - k], floors_[floors_.size() - 1 - k],
+                                  floor_prob_cur, to_current_[to_current_.size() - 1 - k]);
+    } else {
+      z1 = extractor_.FloorSpread(previous_line, floor_prob_prev, floor_prob_cur, H);
+    }
+    const double d = extractor_.FlowDiscontinuity(track, previous_line, H);
+    const size_t kf = std::min(flow_window, st.discontinuities.size());
+    const double d_ref = st.discontinuities[st.discontinuities.size() - kf];
+    Observation obs;
+    obs.floor_spread = std::isfinite(z1) ? z1 : 0.0;
+    const bool z2_ok = std::isfinite(d) && (!o.flow_change || std::isfinite(d_ref));
+    obs.flow_spread = z2_ok ? (o.flow_change ? d - d_ref : d) : 0.0;
+    obs.valid = std::isfinite(z1) && z2_ok;
+    out.push_back(obs);
+    st.lines.push_back(track.line);
+    st.discontinuities.push_back(d);
+    while (st.lines.size() > keep) st.lines.pop_front();
+    while (st.discontinuities.size() > keep) st.discontinuities.pop_front();
+    next[track.id] = std::move(st);
   }
   state_.swap(next);
   return out;

@@ -15,7 +15,12 @@
 // and the patch's value is (observed − predicted) / |Q| (|Q| = number of
 // pixels of Q; sums over every `sample_step`-th row and column), a fraction
 // in [−1, 1]. z1 = their mean over the usable
-// patches of the chosen side(s). Floor disoccluded behind an open edge gives
+// patches of the chosen side(s). With `floor_window_frames` = k > 1
+// (ObservationSequence), "previous" is k frames back (or the track's birth
+// if younger): the line then, the floor map then and the ground homography
+// chained from then to now. At 30 fps the per-frame change is a fraction of
+// a pixel of floor, below the floor map's noise; over k frames the floor
+// disoccluded behind an edge adds up. Floor disoccluded behind an open edge gives
 // z1 > 0; a closed door (only floor already seen moves in) gives z1 ≈ 0.
 // A patch is usable when R lies inside the previous image and Q inside the
 // current one.
@@ -28,15 +33,19 @@
 // (component-wise medians; pixels/frame). With `normalise_by_ground_flow`,
 // D is divided by the odometry-predicted ground flow at the previous line's
 // bottom end, ‖H·b − b‖ (floored at `min_ground_flow`), making it a
-// dimensionless parallax ratio. z2 = D_t − D_{t−1}: the change of the spread
+// dimensionless parallax ratio. z2 = D_t − D_{t−k} (k =
+// `flow_window_frames`, 1 by default), or D_t itself with `flow_change`
+// false. The paper's z2 = D_t − D_{t−1}: the change of the spread
 // of the flow vectors across the line. An occluding edge with far space
 // behind shows a growing discontinuity; a line painted on a plane none.
 //
 // Observation::valid is true only when both cues were measured: enough
 // usable patches, both strips with `min_strip_pixels` finite flow vectors,
 // and a finite previous discontinuity (so the first two frames of a track
-// are invalid: no flow at birth, no change of it at the second frame).
+// are invalid: no flow at birth, no change of it at the second frame; with
+// `flow_change` false only the first).
 
+#include <deque>
 #include <unordered_map>
 #include <vector>
 
@@ -54,6 +63,8 @@ enum class PatchSides {
   kLeft,    // left side only (smaller u)
   kRight,   // right side only
   kLarger,  // the side whose mean has the larger magnitude (its signed mean)
+  kMoreFloor,  // the side with more floor (mean of observed and predicted P(floor)):
+               // the open side of an occluding edge (its signed mean)
 };
 
 struct ObservationOptions {
@@ -68,11 +79,23 @@ struct ObservationOptions {
   // patch, pixels (positive = up the line, negative = below the end).
   // Default -6 (a little floor below the contact point is included).
   double patch_bottom_offset = -6.0;
-  // Side(s) entering z1. Default kBoth.
-  PatchSides sides = PatchSides::kBoth;
+  // Side(s) entering z1. Default kLarger (measured on the train suite with
+  // floor_window_frames 20: training-set FP+FN 28.1 % + 40.7 % vs 25.7 % +
+  // 44.3 % for kBoth; ci suite 30.7 % + 48.0 % vs 32.0 % + 50.0 %): the
+  // disoccluded floor is on one side of the edge, averaging both halves it.
+  PatchSides sides = PatchSides::kLarger;
   // Minimum fraction of the chosen patches that must be usable, (0, 1].
   // Default 0.5.
   double min_usable_patch_fraction = 0.5;
+  // Baseline of z1 in frames, 1..60 (ObservationSequence only): z1 compares
+  // the floor map of `floor_window_frames` frames ago (the track's line
+  // then, the ground homography chained since) with the current one instead
+  // of the previous frame's. 1 = the paper's per-frame difference. Default
+  // 20 (2/3 s at 30 fps). Per-step AUC of |z1| (frontier vs non-frontier,
+  // train suite): 0.557 at 1, 0.587 at 10, 0.602 at 20, 0.613 at 30; the
+  // per-track decisions were best at 20: training-set FP+FN 68.8 %, ci
+  // 78.7 %, vs 69.1 % / 88.0 % at 30 and 68.4 % / 82.0 % at 10.
+  int floor_window_frames = 20;
 
   // --- z2 flow strips (full-resolution pixels) ---
   // Distance from the line to the inner strip edge, pixels, >= 0. Default 3
@@ -86,6 +109,12 @@ struct ObservationOptions {
   int sample_step = 2;
   // Minimum finite flow vectors per strip (after sampling), >= 1. Default 30.
   int min_strip_pixels = 30;
+  // Baseline of z2 in frames, 1..60 (ObservationSequence only): z2 =
+  // D_t − D_{t−k}, k = flow_window_frames (1 = the paper's per-frame change).
+  int flow_window_frames = 1;
+  // z2 = the change of D (true, the paper) or D itself (false: the level of
+  // the discontinuity, best with normalise_by_ground_flow). Default true.
+  bool flow_change = true;
   // Divide the discontinuity by the predicted ground flow (see header).
   // Default false (pixels/frame).
   bool normalise_by_ground_flow = false;
@@ -128,6 +157,17 @@ class ObservationExtractor {
   // The z1 patches beside `line` (previous frame), left ones first.
   std::vector<cv::Rect> Patches(const LineSegment& line, bool left) const;
 
+  // Per side ([0] right, [1] left): mean over the usable patches of
+  // (observed − predicted)/|Q| and of (observed + predicted)/(2|Q|), and the
+  // number of usable patches (means 0 when none).
+  struct SideStats {
+    double spread[2] = {0.0, 0.0};
+    double floor[2] = {0.0, 0.0};
+    int usable[2] = {0, 0};
+  };
+  SideStats FloorSides(const LineSegment& previous_line, const cv::Mat& floor_prob_prev,
+                       const cv::Mat& floor_prob_cur, const Eigen::Matrix3d& H) const;
+
   const ObservationOptions& options() const { return options_; }
 
  private:
@@ -149,11 +189,16 @@ class ObservationSequence {
 
  private:
   struct State {
-    LineSegment line;
-    double discontinuity;
+    std::deque<LineSegment> lines;   // oldest first; the newest is the previous frame's
+    std::deque<double> discontinuities;  // D at the same frames
   };
   ObservationExtractor extractor_;
   std::unordered_map<int, State> state_;
+  // Floor maps of the last frames (oldest first; the newest is the current
+  // one after Update) and the ground homography from each to the current
+  // frame; only kept when floor_window_frames > 1.
+  std::deque<cv::Mat> floors_;
+  std::deque<Eigen::Matrix3d> to_current_;
 };
 
 }  // namespace monofrontier::detector

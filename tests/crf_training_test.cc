@@ -96,6 +96,10 @@ TEST(CrfFitOptions, CheckMessages) {
   EXPECT_EQ(o.Check().error().message,
             "CrfFitOptions.lambda_grid[1]: must be greater than the previous value 1, got 0.5");
   o = CrfFitOptions();
+  o.decision_threshold = 1.0;
+  EXPECT_EQ(o.Check().error().message,
+            "CrfFitOptions.decision_threshold: must be within (0, 1), got 1");
+  o = CrfFitOptions();
   o.max_sweeps = 0;
   EXPECT_EQ(o.Check().error().message, "CrfFitOptions.max_sweeps: must be > 0, got 0");
 }
@@ -190,6 +194,31 @@ TEST(FitCrf, LambdaSearchFindsAGridOptimum) {
       }
     }
   }
+}
+
+TEST(FitCrf, BalancedTrackAccuracyObjectiveBeatsTheDegenerateAnswer) {
+  const Generator gen;
+  const std::vector<TrainingSequence> train = gen.DrawMany(6, 200, 30);
+  CrfFitOptions options;
+  options.lambda_grid = {0.0, 0.5, 1.0, 2.0};
+  options.exhaustive_search = true;
+  const Result<CrfFitReport> ml = FitCrf(train, options);
+  options.objective = CrfFitObjective::kBalancedTrackAccuracy;
+  const Result<CrfFitReport> balanced = FitCrf(train, options);
+  options.objective = CrfFitObjective::kClassWeightedLogLikelihood;
+  const Result<CrfFitReport> weighted = FitCrf(train, options);
+  ASSERT_TRUE(ml.ok() && balanced.ok() && weighted.ok());
+  // The decisions cover every track; the balanced objective is at least as
+  // good on its own metric as the ML fit, and far above the 0.5 of a
+  // constant answer.
+  const auto& d = balanced->train_decisions;
+  EXPECT_EQ(d[0][0] + d[0][1] + d[1][0] + d[1][1], 200);
+  EXPECT_GE(balanced->train_balanced_accuracy, ml->train_balanced_accuracy);
+  EXPECT_GT(balanced->train_balanced_accuracy, 0.9);
+  EXPECT_GT(balanced->model.lambda_obs[0], 0.0);
+  EXPECT_GT(weighted->model.lambda_obs[0], 0.0);
+  // The ML fit maximises the plain log-likelihood over the same grid.
+  EXPECT_GE(ml->train_log_likelihood, balanced->train_log_likelihood - 1e-9);
 }
 
 TEST(FitCrf, IsDeterministicAndRoundTripsExactly) {

@@ -83,7 +83,9 @@ TEST(ObservationExtractor, FloorGainedRightOfTheEdgeIsExact) {
   cv::Mat cur = prev.clone();
   cur.colRange(321, kWidth).setTo(0.8);
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  // Both sides averaged (the paper's z1; the default is now kLarger).
   ObservationOptions options;
+  options.sides = PatchSides::kBoth;
   EXPECT_NEAR(ObservationExtractor(options).FloorSpread(line, prev, cur, I), 0.25, 1e-6);
   options.sides = PatchSides::kRight;
   EXPECT_NEAR(ObservationExtractor(options).FloorSpread(line, prev, cur, I), 0.5, 1e-6);
@@ -102,7 +104,11 @@ TEST(ObservationExtractor, FloorGainedWhileDrivingMatchesExpectedAmount) {
   const cv::Mat prev = SmoothFloorMap() * 0.5;
   cv::Mat cur = WarpByH(prev, H);
   cur.colRange(402, kWidth) += 0.5;
-  const ObservationExtractor extractor{ObservationOptions{}};
+  // Both sides averaged (the paper's z1; the default kLarger gives the
+  // right side's 0.5, checked below).
+  ObservationOptions both;
+  both.sides = PatchSides::kBoth;
+  const ObservationExtractor extractor{both};
   // The warped patches really are where the test assumes.
   for (bool left : {true, false}) {
     for (const cv::Rect& r : extractor.Patches(line, left)) {
@@ -117,6 +123,7 @@ TEST(ObservationExtractor, FloorGainedWhileDrivingMatchesExpectedAmount) {
     }
   }
   EXPECT_NEAR(extractor.FloorSpread(line, prev, cur, H), 0.25, 0.02);
+  EXPECT_NEAR(ObservationExtractor(ObservationOptions{}).FloorSpread(line, prev, cur, H), 0.5, 0.04);
 }
 
 TEST(ObservationExtractor, FloorCarriedExactlyByHGivesZero) {
@@ -235,6 +242,45 @@ TEST(ObservationSequence, RemembersTracksByIdAndForgetsDeadOnes) {
   EXPECT_FALSE(o4[0].valid);  // a new life for id 7 starts afresh
 }
 
+TEST(ObservationSequence, WindowedCuesSumTheChangeOverTheWindow) {
+  // Uniform floor maps 0.1, 0.2, ... (identity motion): per frame the floor
+  // gains 0.1 everywhere; over a 3-frame window 0.3. D grows by 0.3 px/frame
+  // each frame: per frame z2 = 0.3, over 3 frames 0.9, and its level is D.
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const LineSegment line = Line(320, 350, 320, 150);
+  auto run = [&](ObservationOptions options) {
+    ObservationSequence sequence{ObservationExtractor(options)};
+    std::vector<Observation> last;
+    for (int f = 1; f <= 5; ++f) {
+      const cv::Mat prev(kHeight, kWidth, CV_32FC1, cv::Scalar(0.1 * (f - 1)));
+      const cv::Mat cur(kHeight, kWidth, CV_32FC1, cv::Scalar(0.1 * f));
+      Track t = FlowTrack(line, {1, 0}, {static_cast<float>(1 + 0.3 * f), 0}, 320.0);
+      last = sequence.Update({t}, prev, cur, I);
+    }
+    return last.at(0);
+  };
+  ObservationOptions per_frame;  // the paper's per-frame z1 (default 20 frames)
+  per_frame.floor_window_frames = 1;
+  const Observation one = run(per_frame);
+  EXPECT_TRUE(one.valid);
+  EXPECT_NEAR(one.floor_spread, 0.1, 1e-5);
+  EXPECT_NEAR(one.flow_spread, 0.3, 1e-5);
+  ObservationOptions windowed;
+  windowed.floor_window_frames = 3;
+  windowed.flow_window_frames = 3;
+  const Observation three = run(windowed);
+  EXPECT_TRUE(three.valid);
+  EXPECT_NEAR(three.floor_spread, 0.3, 1e-5);
+  EXPECT_NEAR(three.flow_spread, 0.9, 1e-5);
+  // A window longer than the track: from its birth (4 frames back at frame 5).
+  windowed.floor_window_frames = 10;
+  windowed.flow_window_frames = 1;
+  windowed.flow_change = false;
+  const Observation level = run(windowed);
+  EXPECT_NEAR(level.floor_spread, 0.4, 1e-5);
+  EXPECT_NEAR(level.flow_spread, 1.5, 1e-5);
+}
+
 TEST(ObservationOptions, CheckMessagesNameTheField) {
   EXPECT_TRUE(ObservationOptions{}.Check().ok());
   auto message = [](auto mutate) {
@@ -255,6 +301,10 @@ TEST(ObservationOptions, CheckMessagesNameTheField) {
             "observations.min_usable_patch_fraction: must be within (0, 1], got 0");
   EXPECT_EQ(message([](auto& o) { o.min_ground_flow = -1; }),
             "observations.min_ground_flow: must be > 0 pixels/frame, got -1");
+  EXPECT_EQ(message([](auto& o) { o.floor_window_frames = 0; }),
+            "observations.floor_window_frames: must be within 1..60 frames, got 0");
+  EXPECT_EQ(message([](auto& o) { o.flow_window_frames = 61; }),
+            "observations.flow_window_frames: must be within 1..60 frames, got 61");
   ObservationOptions bad;
   bad.patch_gap = -1.0;
   const auto created = ObservationExtractor::Create(bad);

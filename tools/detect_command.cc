@@ -398,6 +398,46 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   }
   progress.Finish();
 
+  // Per-step separability of the cues: AUC of frontier vs non-frontier over
+  // the valid steps (0.5 = no information; < 0.5 = informative with the
+  // opposite sign).
+  {
+    auto auc = [&](auto value) {
+      std::vector<std::pair<double, int>> v;
+      for (const detector::TrainingSequence& s : sequences) {
+        for (size_t t = 0; t < s.observations.size(); ++t) {
+          if (!s.observations[t].valid) continue;
+          const double x = value(s.observations[t]);
+          if (std::isfinite(x)) v.emplace_back(x, s.labels[t]);
+        }
+      }
+      std::sort(v.begin(), v.end());
+      double rank_sum = 0.0;
+      long pos = 0, neg = 0;
+      for (size_t i = 0; i < v.size();) {
+        size_t j = i;
+        while (j < v.size() && v[j].first == v[i].first) ++j;
+        const double rank = 0.5 * (i + 1 + j);  // mean 1-based rank of the ties
+        for (size_t k = i; k < j; ++k) {
+          if (v[k].second == 1) {
+            rank_sum += rank;
+            ++pos;
+          } else {
+            ++neg;
+          }
+        }
+        i = j;
+      }
+      if (pos == 0 || neg == 0) return 0.5;
+      return (rank_sum - 0.5 * pos * (pos + 1)) / (static_cast<double>(pos) * neg);
+    };
+    log << std::fixed << std::setprecision(3) << "train: cue AUC: z1 "
+        << auc([](const detector::Observation& z) { return z.floor_spread; }) << ", |z1| "
+        << auc([](const detector::Observation& z) { return std::abs(z.floor_spread); }) << ", z2 "
+        << auc([](const detector::Observation& z) { return z.flow_spread; }) << ", |z2| "
+        << auc([](const detector::Observation& z) { return std::abs(z.flow_spread); }) << "\n";
+  }
+
   // Histogram ranges from the data: symmetric, covering 98 % of the valid
   // values of each cue (fixed edges wasted most bins on empty tails).
   detector::CrfFitOptions fit_options;
@@ -419,11 +459,18 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
       detector::CrfFitOptions::SymmetricEdges(quantile(abs_z1, 0.98, 0.5), 20);
   fit_options.bin_edges_z2 =
       detector::CrfFitOptions::SymmetricEdges(quantile(abs_z2, 0.98, 5.0), 20);
+  // The lambdas on the paper's per-track decision, class-balanced: the plain
+  // conditional log-likelihood drove lambda_z1 = lambda_z2 = 0 (every track
+  // non-frontier: training FN 784/784) with the weak, autocorrelated cues.
+  fit_options.objective = detector::CrfFitObjective::kBalancedTrackAccuracy;
+  fit_options.exhaustive_search = true;
+  fit_options.decision_threshold = detector_options->frontier_threshold;
   auto report = detector::FitCrf(sequences, fit_options);
   if (!report.ok()) return report.error();
   detector::CrfModel model = report->model;
   model.header_comment =
-      "MonoFrontier CRF model, fitted by maximum likelihood (monofrontier train).\n"
+      "MonoFrontier CRF model (monofrontier train): histograms, transitions and prior by\n"
+      "maximum likelihood; lambdas maximising the balanced per-track accuracy.\n"
       "Regenerate with:\n  " + options.command_line + "\n" +
       "Training runs: " + std::to_string(runs.size()) + ", tracks: " +
       std::to_string(sequences.size()) + ".";
