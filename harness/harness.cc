@@ -264,7 +264,11 @@ Status WriteResults(const std::string& out, const json& results, bool reports,
   log << "wrote " << (fs::path(out) / "results.json").string() << "\n";
 #ifdef MONOFRONTIER_HAVE_REPORT
   if (reports) {
-    MF_RETURN_IF_ERROR(report::WriteReports(out, report::ReportOptions{}, log));
+    // 240 runs with every picture: keep the one-file report near 30 MB.
+    report::ReportOptions report_options;
+    report_options.max_image_width_px = 480;
+    report_options.jpeg_quality = 70;
+    MF_RETURN_IF_ERROR(report::WriteReports(out, report_options, log));
   }
 #else
   (void)reports;

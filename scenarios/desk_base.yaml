@@ -18,3 +18,7 @@ trajectory:
     speed: 0.3
     stop_distance: 0.6
     lateral_offset: 0.4
+# 15 frames/s: the detector runs at 15 Hz (2 cm per frame at 0.3 m/s). On a
+# sixth of the paper suite 15 and 30 frames/s gave the same FP + FN (71.7 vs
+# 71.6 %) and 15 frames/s keeps the whole suite within 5 minutes (DESIGN §7).
+fps: 15

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/files.h"
+
 #include "dataset/dataset.h"
 #include "tests/test_util.h"
 
@@ -83,6 +85,38 @@ TEST(RunDataset, ResumeSkipsCompleteRunsAndRedoesPartialOnes) {
   EXPECT_EQ(resumed->runs, 1);
   EXPECT_FALSE(fs::exists(victim + ".partial"));
   EXPECT_EQ(Checksums(tmp.File("d")), before);
+}
+
+TEST(RunDataset, ResumeRedoesARunWhoseScenarioChanged) {
+  testing::TempDir tmp;
+  std::ostringstream log;
+  auto text = ReadFile(testing::SourcePath("scenarios/corridor_30deg_2m.yaml"));
+  ASSERT_TRUE(text.ok());
+  const std::string relative = "world: ../worlds/corridor_t.yaml";
+  std::string scenario = *text;
+  ASSERT_NE(scenario.find(relative), std::string::npos);
+  scenario.replace(scenario.find(relative), relative.size(),
+                   "world: " + testing::SourcePath("worlds/corridor_t.yaml"));
+  ASSERT_NE(scenario.find("fps: 30"), std::string::npos);
+  ASSERT_TRUE(WriteFileAtomic(tmp.File("s.yaml"), scenario).ok());
+  DatasetCommandOptions options;
+  options.input = tmp.File("s.yaml");
+  options.out = tmp.File("d");
+  options.max_frames = 2;
+  options.resume = true;
+  ASSERT_TRUE(RunDataset(options, log).ok());
+  auto again = RunDataset(options, log);
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->skipped, 1);  // unchanged: reused
+  EXPECT_EQ(again->runs, 0);
+  // Another frame rate: the stored run is stale and is rendered again.
+  scenario.replace(scenario.find("fps: 30"), 7, "fps: 20");
+  ASSERT_TRUE(WriteFileAtomic(tmp.File("s.yaml"), scenario).ok());
+  auto changed = RunDataset(options, log);
+  ASSERT_TRUE(changed.ok()) << changed.error().message;
+  EXPECT_EQ(changed->skipped, 0);
+  EXPECT_EQ(changed->runs, 1);
+  EXPECT_NE(log.str().find("(1 complete but from a changed scenario)"), std::string::npos);
 }
 
 TEST(RunDataset, WrittenRunReadsBackWithOracleEdges) {

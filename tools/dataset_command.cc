@@ -96,16 +96,28 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
 
   DatasetCommandResult result;
   std::vector<const scenarios::SuiteRun*> todo;
+  int changed = 0;
   for (const scenarios::SuiteRun& run : *runs) {
     const std::string dir = (fs::path(options.out) / run.name).string();
     if (options.resume && dataset::IsCompleteRun(dir)) {
-      ++result.skipped;
-      continue;
+      // A complete run is reused only if it was made from the same resolved
+      // scenario (an edited base file, e.g. another fps, makes it stale).
+      auto stored = ReadFile((fs::path(dir) / "scenario.yaml").string());
+      auto resolved = scenarios::ResolveScenario(run.scenario);
+      if (!resolved.ok()) return Error{run.name + ": " + resolved.error().message};
+      if (stored.ok() &&
+          *stored == scenarios::ResolvedScenarioYaml(*resolved, MONOFRONTIER_VERSION)) {
+        ++result.skipped;
+        continue;
+      }
+      ++changed;
     }
     todo.push_back(&run);
   }
   log << "dataset: " << runs->size() << " runs, " << result.skipped << " already complete, "
-      << todo.size() << " to write into " << options.out << "\n";
+      << todo.size() << " to write into " << options.out;
+  if (changed > 0) log << " (" << changed << " complete but from a changed scenario)";
+  log << "\n";
 
   Progress progress("dataset", static_cast<long>(todo.size()), "frames");
   std::atomic<size_t> next{0};
