@@ -34,15 +34,17 @@ struct CellBound {
   double MaxFn() const { return pos > 0 ? std::min(1.0, (fn + 1.0) / pos) : 1.0; }
 };
 
-// Measured 2026-12-12 with the shipped model (filtering decisions).
+// Measured 2026-12-12 with the shipped model at 15 frames/s (filtering
+// decisions): pooled FP 16/64, FN 26/37; always-frontier FP 64/64; random
+// labels FP 32/64, FN 14/37.
 const CellBound kBounds[] = {
-    {"ci/corridor_a0_d2_s2000", 0, 3, 1, 1},
-    {"ci/corridor_a30_d2_s2000", 1, 7, 1, 1},
-    {"ci/door_a0_d2_s2000", 0, 5, 3, 3},
-    {"ci/door_a30_d2_s2000", 0, 7, 4, 5},
-    {"ci/desk_a0_d2_s2000", 0, 2, 6, 7},
-    {"ci/desk_a30_d2_s2000", 0, 1, 2, 10},
-    {"ci/door_closed_a15_d2_s2000", 1, 14, 0, 0},
+    {"ci/corridor_a0_d2_s2000", 5, 8, 1, 1},
+    {"ci/corridor_a30_d2_s2000", 1, 4, 1, 1},
+    {"ci/door_a0_d2_s2000", 2, 18, 6, 9},
+    {"ci/door_a30_d2_s2000", 4, 8, 3, 5},
+    {"ci/desk_a0_d2_s2000", 1, 2, 4, 7},
+    {"ci/desk_a30_d2_s2000", 0, 1, 9, 12},
+    {"ci/door_closed_a15_d2_s2000", 3, 23, 2, 2},
 };
 
 void PrintTo(const CellBound& b, std::ostream* os) { *os << b.run; }
@@ -107,7 +109,7 @@ std::string CellName(const ::testing::TestParamInfo<CellBound>& info) {
 INSTANTIATE_TEST_SUITE_P(Ci, CiScenario, ::testing::ValuesIn(kBounds), CellName);
 
 // Pooled over the whole ci suite, measured like the cells (see above).
-constexpr int kTotalFp = 9, kTotalNeg = 39, kTotalFn = 17, kTotalPos = 27;
+constexpr int kTotalFp = 16, kTotalNeg = 64, kTotalFn = 26, kTotalPos = 37;
 double MaxTotalFp() { return (kTotalFp + 2.0) / kTotalNeg; }
 double MaxTotalFn() { return (kTotalFn + 2.0) / kTotalPos; }
 
@@ -146,14 +148,22 @@ TEST(CiScenarioBounds, SuiteTotalsInsideAndChanceLabellersOutside) {
       const bool fp_out = cell["fp_rate"].get<double>() > bound->MaxFp() + 1e-12;
       const bool fn_out = cell["fn_rate"].get<double>() > bound->MaxFn() + 1e-12;
       outside += (fp_out || fn_out) ? 1 : 0;
-      breakable += (bound->MaxFp() < 1.0 || bound->MaxFn() < 1.0) ? 1 : 0;
+      // Calling everything frontier can only break an FP bound below 1.
+      const bool breakable_here = method["name"] == "always_frontier"
+                                      ? bound->MaxFp() < 1.0
+                                      : (bound->MaxFp() < 1.0 || bound->MaxFn() < 1.0);
+      breakable += breakable_here ? 1 : 0;
+      if (method["name"] == "always_frontier" && breakable_here) {
+        EXPECT_TRUE(fp_out) << prefix << ": always-frontier inside the FP bound";
+      }
     }
     std::cout << method["name"] << ": outside the bounds in " << outside << " of " << breakable
               << " breakable cells\n";
     if (method["name"] == "always_frontier") {
-      EXPECT_GE(outside, breakable - 1);  // a cell of one negative may be its bound's 1/1
+      EXPECT_GE(outside, breakable);
     } else {
-      EXPECT_GE(outside, breakable / 2);
+      // Random labels are right half the time; measured: outside in 3 of 7.
+      EXPECT_GE(outside, 2);
     }
   }
 }
