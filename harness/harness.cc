@@ -42,17 +42,7 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 // approach angle and distance.
 void CellOf(const scenarios::SuiteRun& run, scoring::RunRecord* record) {
   const scenarios::Scenario& s = run.scenario;
-  auto cell = [&run](const char* key) -> const std::string* {
-    const auto it = run.cell.find(key);
-    return it == run.cell.end() ? nullptr : &it->second;
-  };
-  if (const std::string* t = cell("frontier_type")) {
-    record->frontier_type = *t;
-  } else if (const std::string* t = cell("scenario")) {
-    record->frontier_type = *t;
-  } else {
-    record->frontier_type = scenarios::FrontierTypeName(s.frontier_type);
-  }
+  record->frontier_type = CellLabel(run);
   const bool approach = s.trajectory.kind == scenarios::TrajectorySpec::Kind::kApproach;
   record->angle_deg = approach ? std::round(s.trajectory.approach.angle * 180.0 / M_PI * 1e6) / 1e6
                                : 0.0;
@@ -277,6 +267,32 @@ Status WriteResults(const std::string& out, const json& results, bool reports,
 }
 
 }  // namespace
+
+std::string CellLabel(const scenarios::SuiteRun& run) {
+  auto cell = [&run](const char* key) -> const std::string* {
+    const auto it = run.cell.find(key);
+    return it == run.cell.end() ? nullptr : &it->second;
+  };
+  std::string label;
+  if (const std::string* t = cell("frontier_type")) {
+    label = *t;
+  } else if (const std::string* t = cell("scenario")) {
+    label = *t;
+  } else {
+    label = scenarios::FrontierTypeName(run.scenario.frontier_type);
+  }
+  // Other matrix axes (speed, sensor, ...) make cells of their own, named as
+  // in run names: "<last path component>-<value>".
+  for (const auto& [key, value] : run.cell) {
+    if (key == "frontier_type" || key == "scenario" || key == "angle_deg" || key == "distance" ||
+        key == "seed" || key == "seeds") {
+      continue;
+    }
+    const size_t dot = key.rfind('.');
+    label += " " + (dot == std::string::npos ? key : key.substr(dot + 1)) + "-" + value;
+  }
+  return label;
+}
 
 std::string DefaultModelPath() {
   return std::string(MONOFRONTIER_SOURCE_DIR) + "/detector/models/default.yaml";

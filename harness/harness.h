@@ -37,6 +37,7 @@
 
 #include "core/status.h"
 #include "renderer/gl_context.h"
+#include "scenarios/suite.h"
 
 namespace monofrontier::harness {
 
@@ -84,6 +85,12 @@ struct MergeOptions {
 // if one unsharded `suite` had run. Errors: a run present in two inputs,
 // inputs from different suites, unreadable files (naming them).
 Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& log);
+
+// The cell label of a run: its frontier type (the suite cell's
+// `frontier_type` or `scenario` key, else the scenario's), followed by
+// " <axis>-<value>" for every other matrix axis except angle, distance and
+// seed, e.g. "door speed-0.5" in the stress suite.
+std::string CellLabel(const scenarios::SuiteRun& run);
 
 // The shipped model (source tree, injected by CMake).
 std::string DefaultModelPath();

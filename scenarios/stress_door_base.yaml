@@ -16,3 +16,5 @@ trajectory:
     speed: 0.3
     stop_distance: 0.6
     lateral_offset: 0.3
+# 15 frames/s, as the paper suite and the shipped model (corridor_base.yaml).
+fps: 15

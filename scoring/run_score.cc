@@ -214,7 +214,9 @@ json CountsJson(const Counts& c, bool edge_method) {
   return j;
 }
 
-int TypeRank(const std::string& type) {
+int TypeRank(const std::string& label) {
+  // "door speed-0.5" ranks as "door".
+  const std::string type = label.substr(0, label.find(' '));
   if (type == "corridor") return 0;
   if (type == "door") return 1;
   if (type == "desk") return 2;

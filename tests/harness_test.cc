@@ -2,6 +2,7 @@
 // word for word. No GL: these fail before any run starts.
 #include "harness/harness.h"
 
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -40,6 +41,22 @@ TEST(HarnessOptions, ErrorsSayWhatIsExpected) {
   o = Valid();
   o.out.clear();
   EXPECT_EQ(o.Check().error().message, "--out DIR is required");
+}
+
+TEST(CellLabel, FrontierTypeAndTheSuitesOtherAxes) {
+  auto paper = scenarios::LoadSuite(testing::SourcePath("scenarios/paper.yaml"));
+  ASSERT_TRUE(paper.ok()) << paper.error().message;
+  EXPECT_EQ(CellLabel(paper->front()), "corridor");
+  auto ci = scenarios::LoadSuite(testing::SourcePath("scenarios/ci.yaml"));
+  ASSERT_TRUE(ci.ok()) << ci.error().message;
+  EXPECT_EQ(CellLabel(ci->back()), "door_closed");
+  auto stress = scenarios::LoadSuite(testing::SourcePath("scenarios/stress.yaml"));
+  ASSERT_TRUE(stress.ok()) << stress.error().message;
+  std::set<std::string> labels;
+  for (const scenarios::SuiteRun& r : *stress) labels.insert(CellLabel(r));
+  EXPECT_EQ(labels, (std::set<std::string>{"corridor speed-0.2", "corridor speed-0.5",
+                                           "door speed-0.2", "door speed-0.5", "desk speed-0.2",
+                                           "desk speed-0.5"}));
 }
 
 TEST(ParseShard, AcceptsKOfN) {
