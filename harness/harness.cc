@@ -17,6 +17,7 @@
 #include "core/files.h"
 #include "core/progress.h"
 #include "detector/detector.h"
+#include "detector/overlay.h"
 #include "harness/method_runner.h"
 #include "harness/parallel.h"
 #include "harness/simulation.h"
@@ -75,14 +76,7 @@ cv::Mat DrawOverlay(const cv::Mat& rgb, const std::vector<dataset::EdgeRecord>& 
     const cv::Scalar c = e.frontier ? cv::Scalar(0, 255, 0) : cv::Scalar(40, 90, 160);
     cv::line(image, Pixel(e.image_bottom), Pixel(e.image_top), c, 1, cv::LINE_AA);
   }
-  for (const detector::TrackState& t : tracks) {
-    const cv::Scalar c = t.frontier ? cv::Scalar(40, 200, 40) : cv::Scalar(30, 80, 140);
-    cv::line(image, Pixel(t.line.bottom), Pixel(t.line.top), c, 4, cv::LINE_AA);
-    char text[32];
-    std::snprintf(text, sizeof(text), "%d %.2f", t.id, t.p_frontier);
-    cv::putText(image, text, Pixel(t.line.top) + cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX,
-                0.6, c, 2, cv::LINE_AA);
-  }
+  detector::DrawTracks(&image, tracks, 4, 0.6);  // halved below
   char label[32];
   std::snprintf(label, sizeof(label), "frame %d", frame);
   cv::putText(image, label, {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {255, 255, 255}, 2,

@@ -4,13 +4,12 @@
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
-#include <mutex>
-#include <thread>
 #include <vector>
 
 #include "core/files.h"
 #include "core/progress.h"
 #include "dataset/dataset.h"
+#include "harness/parallel.h"
 #include "harness/simulation.h"
 #include "oracle/oracle.h"
 #include "oracle/oracle_image.h"
@@ -120,44 +119,20 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
   log << "\n";
 
   Progress progress("dataset", static_cast<long>(todo.size()), "frames");
-  std::atomic<size_t> next{0};
+  std::vector<Worker> workers(static_cast<size_t>(options.jobs));
   std::atomic<int> frames{0};
-  std::mutex error_mutex;
-  std::optional<Error> first_error;
   const auto t0 = std::chrono::steady_clock::now();
-  auto work = [&]() {
-    Worker worker;
-    const Status init = worker.Init(options.gl);
-    if (!init.ok()) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!first_error) first_error = init.error();
-      return;
-    }
-    for (size_t i = next++; i < todo.size(); i = next++) {
-      {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (first_error) return;
-      }
-      auto n = worker.Run(*todo[i], options, &progress);
-      if (!n.ok()) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!first_error) first_error = Error{todo[i]->name + ": " + n.error().message};
-        return;
-      }
-      frames += *n;
-      progress.Advance(1, 0);
-    }
-  };
-  const int workers = std::min<int>(options.jobs, std::max<size_t>(1, todo.size()));
-  if (workers == 1) {
-    work();
-  } else {
-    std::vector<std::thread> threads;
-    for (int w = 0; w < workers; ++w) threads.emplace_back(work);
-    for (std::thread& t : threads) t.join();
-  }
+  const Status status = harness::ForEachParallel(
+      todo.size(), options.jobs, [&](int w) { return workers[w].Init(options.gl); },
+      [&](int w, size_t i) -> Status {
+        auto n = workers[w].Run(*todo[i], options, &progress);
+        if (!n.ok()) return Error{todo[i]->name + ": " + n.error().message};
+        frames += *n;
+        progress.Advance(1, 0);
+        return Status::Ok();
+      });
   progress.Finish();
-  if (first_error) return *first_error;
+  if (!status.ok()) return status.error();
   result.runs = static_cast<int>(todo.size());
   result.frames = frames;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -21,7 +21,9 @@
 #include "detector/crf.h"
 #include "detector/crf_model.h"
 #include "detector/crf_training.h"
+#include "detector/overlay.h"
 #include "scoring/matching.h"
+#include "harness/harness.h"
 #include "tools/dataset_command.h"
 
 namespace monofrontier::tools {
@@ -169,22 +171,6 @@ Result<detector::CrfModel> LoadModel(const std::string& path) {
   return detector::LoadCrfModel(path.empty() ? DefaultModelPath() : path);
 }
 
-// Frontier green, non-frontier brown (the paper's Fig. 4c).
-void DrawOverlay(cv::Mat* image, const std::vector<detector::TrackState>& tracks) {
-  for (const detector::TrackState& t : tracks) {
-    const cv::Scalar colour = t.frontier ? cv::Scalar(40, 200, 40) : cv::Scalar(30, 80, 140);
-    const cv::Point a(static_cast<int>(std::lround(t.line.bottom.x())),
-                      static_cast<int>(std::lround(t.line.bottom.y())));
-    const cv::Point b(static_cast<int>(std::lround(t.line.top.x())),
-                      static_cast<int>(std::lround(t.line.top.y())));
-    cv::line(*image, a, b, colour, 3, cv::LINE_AA);
-    char text[32];
-    std::snprintf(text, sizeof(text), "%d %.2f", t.id, t.p_frontier);
-    cv::putText(*image, text, b + cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1,
-                cv::LINE_AA);
-  }
-}
-
 nlohmann::json LineJson(const detector::LineSegment& l) {
   return {{l.bottom.x(), l.bottom.y()}, {l.top.x(), l.top.y()}};
 }
@@ -220,7 +206,7 @@ std::vector<std::string> RunDirsUnder(const std::string& root) {
 
 }  // namespace
 
-std::string DefaultModelPath() { return std::string(MONOFRONTIER_SOURCE_DIR) + "/detector/models/default.yaml"; }
+std::string DefaultModelPath() { return harness::DefaultModelPath(); }
 
 Status DetectCommandOptions::Check() const {
   const int inputs = !dataset.empty() + !video.empty() + !images.empty();
@@ -292,7 +278,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
     record_ended(result->ended);
     if (options.overlays) {
       cv::Mat overlay = image->clone();
-      DrawOverlay(&overlay, result->tracks);
+      detector::DrawTracks(&overlay, result->tracks);
       MF_RETURN_IF_ERROR(WriteImageAtomic(
           (fs::path(options.out) / "overlay" / (dataset::TimestampName(frames.timestamp(i)) + ".png"))
               .string(),
