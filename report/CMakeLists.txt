@@ -6,4 +6,5 @@ add_library(monofrontier_report ${REPORT_SOURCES})
 add_library(monofrontier::report ALIAS monofrontier_report)
 target_link_libraries(monofrontier_report
   PUBLIC monofrontier::core nlohmann_json::nlohmann_json
+  PRIVATE monofrontier::scoring
   PRIVATE opencv_core opencv_imgcodecs opencv_imgproc)

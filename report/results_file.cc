@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <utility>
+
+#include "scoring/run_score.h"
 
 namespace monofrontier::report {
 namespace {
@@ -335,15 +338,8 @@ Proportion WilsonProportion(int64_t count, int64_t total) {
   p.count = count;
   p.total = total;
   if (total <= 0) return p;
-  constexpr double kZ = 1.96;
-  const double n = static_cast<double>(total);
-  const double rate = static_cast<double>(count) / n;
-  const double denom = 1.0 + kZ * kZ / n;
-  const double centre = (rate + kZ * kZ / (2.0 * n)) / denom;
-  const double half =
-      kZ * std::sqrt(rate * (1.0 - rate) / n + kZ * kZ / (4.0 * n * n)) / denom;
-  p.ci_low = std::max(0.0, centre - half);
-  p.ci_high = std::min(1.0, centre + half);
+  std::tie(p.ci_low, p.ci_high) =
+      scoring::WilsonInterval(static_cast<int>(count), static_cast<int>(total));
   return p;
 }
 

@@ -27,7 +27,7 @@ struct Proportion {
   double Rate() const { return total > 0 ? static_cast<double>(count) / total : 0.0; }
 };
 
-// Wilson score interval at 95 % (z = 1.96) of count/total.
+// Wilson score interval at 95 % of count/total (scoring::WilsonInterval).
 Proportion WilsonProportion(int64_t count, int64_t total);
 
 // The figures of one cell, or of a method's totals.
