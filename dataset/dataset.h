@@ -66,6 +66,10 @@ struct EdgeRecord {
   Eigen::Vector2d image_bottom{0, 0};  // pixels
   Eigen::Vector2d image_top{0, 0};     // pixels
   bool frontier = false;
+  // The label under the oracle's other label version (oracle::EdgeTruth):
+  // scoring counts how many track labels the version changes. Not written
+  // to the dataset files (read back as `frontier`).
+  bool frontier_alt = false;
   double distance_m = 0.0;             // camera to the edge base on the floor
 };
 

@@ -77,8 +77,22 @@ Status Detector::SetOracleFloorMask(const cv::Mat& mask) { return floor_->SetOra
 
 const cv::Mat& Detector::FloorProbability() const { return floor_->FloorProbability(); }
 
+Status Detector::SetExternalFlow(const cv::Mat& flow) { return flow_->SetExternalFlow(flow); }
+
 Result<FrameResult> Detector::Process(const cv::Mat& image, const Eigen::Isometry3d& world_from_camera,
                                       double timestamp) {
+  return Run(image, world_from_camera, timestamp, nullptr);
+}
+
+Result<FrameResult> Detector::ProcessWithLines(
+    const cv::Mat& image, const Eigen::Isometry3d& world_from_camera, double timestamp,
+    const std::vector<std::pair<int, LineSegment>>& lines) {
+  return Run(image, world_from_camera, timestamp, &lines);
+}
+
+Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d& world_from_camera,
+                                  double timestamp,
+                                  const std::vector<std::pair<int, LineSegment>>* given) {
   const auto t_start = std::chrono::steady_clock::now();
   if (image.empty() || image.cols != intrinsics_.width || image.rows != intrinsics_.height) {
     return Error{"detector: image is " + std::to_string(image.cols) + "x" +
@@ -112,19 +126,32 @@ Result<FrameResult> Detector::Process(const cv::Mat& image, const Eigen::Isometr
   t0 = std::chrono::steady_clock::now();
   // World up in the camera frame: the vertical vanishing direction.
   const Eigen::Vector3d vertical = world_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
-  const std::vector<LineSegment> detections =
-      lines_->Detect(bgr, vertical, intrinsics_, floor_->FloorProbability());
+  std::vector<LineSegment> detections;
+  if (given == nullptr) {
+    detections = lines_->Detect(bgr, vertical, intrinsics_, floor_->FloorProbability());
+  }
   result.times.lines = MsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  MF_RETURN_IF_ERROR(tracker_->Update(frame_, prev_gray_, gray_, detections, flow_.get()));
+  if (given == nullptr) {
+    MF_RETURN_IF_ERROR(tracker_->Update(frame_, prev_gray_, gray_, detections, flow_.get()));
+  } else {
+    MF_RETURN_IF_ERROR(tracker_->UpdateWithIds(frame_, prev_gray_, gray_, *given, flow_.get()));
+  }
   result.times.tracking = MsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
   const std::vector<Track>& tracks = tracker_->tracks();
+  ObservationSequence::CameraMotion motion;
+  motion.world_from_prev = frame_ > 0 ? prev_pose_ : world_from_camera;
+  motion.world_from_cur = world_from_camera;
+  motion.fx = intrinsics_.fx;
+  motion.fy = intrinsics_.fy;
+  motion.cx = intrinsics_.cx;
+  motion.cy = intrinsics_.cy;
   const std::vector<Observation> zs =
       observations_->Update(tracks, floor_->PreviousFloorProbability(), floor_->FloorProbability(),
-                            floor_->LastHomography());
+                            floor_->LastHomography(), motion);
   result.times.observations = MsSince(t0);
 
   t0 = std::chrono::steady_clock::now();

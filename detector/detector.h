@@ -83,6 +83,15 @@ class Detector {
   // must increase.
   Result<FrameResult> Process(const cv::Mat& image, const Eigen::Isometry3d& world_from_camera,
                               double timestamp);
+  // The same with stages 1-2 (line detection and tracking) supplied by the
+  // caller: `lines` are this frame's tracked lines with the caller's ids
+  // (LineTracker::UpdateWithIds). Used to run the detector on another
+  // tracker's lines, and by evaluations that feed ground-truth lines. Do not
+  // mix with Process() on one detector.
+  Result<FrameResult> ProcessWithLines(const cv::Mat& image,
+                                       const Eigen::Isometry3d& world_from_camera,
+                                       double timestamp,
+                                       const std::vector<std::pair<int, LineSegment>>& lines);
   ~Detector();
   // Ends every remaining track and returns their smoothed histories.
   std::vector<TrackHistory> Finish();
@@ -90,6 +99,10 @@ class Detector {
   // Ablation only (FloorSegmentationOptions::oracle_mode): the floor mask of
   // the next Process() call.
   Status SetOracleFloorMask(const cv::Mat& mask);
+  // Dense flow previous -> current for the next Process() call, used
+  // wherever the detector uses flow (FlowEstimator::SetExternalFlow); an
+  // empty Mat returns to the estimator.
+  Status SetExternalFlow(const cv::Mat& flow);
   const cv::Mat& FloorProbability() const;
   const DetectorOptions& options() const { return options_; }
 
@@ -97,6 +110,8 @@ class Detector {
   Detector() = default;
   struct Live;
   TrackHistory End(Live* live);
+  Result<FrameResult> Run(const cv::Mat& image, const Eigen::Isometry3d& world_from_camera,
+                          double timestamp, const std::vector<std::pair<int, LineSegment>>* lines);
 
   DetectorOptions options_;
   CrfModel model_;

@@ -86,6 +86,7 @@ struct FlowEstimator::Impl {
   // Kept for all methods but DIS (see Compute()).
   cv::Ptr<cv::DenseOpticalFlow> algorithm;
   cv::Mat crop_flow;
+  cv::Mat external;  // SetExternalFlow(), empty when unset
 };
 
 Result<FlowEstimator> FlowEstimator::Create(const FlowOptions& options) {
@@ -113,6 +114,15 @@ FlowEstimator::FlowEstimator(FlowEstimator&&) noexcept = default;
 FlowEstimator& FlowEstimator::operator=(FlowEstimator&&) noexcept = default;
 FlowEstimator::~FlowEstimator() = default;
 
+Status FlowEstimator::SetExternalFlow(const cv::Mat& full_flow) {
+  if (!full_flow.empty() && full_flow.type() != CV_32FC2) {
+    return Error{"flow: an external flow must be CV_32FC2, got " +
+                 cv::typeToString(full_flow.type())};
+  }
+  impl_->external = full_flow;
+  return Status::Ok();
+}
+
 const FlowOptions& FlowEstimator::options() const { return impl_->options; }
 
 Status FlowEstimator::Compute(const cv::Mat& prev_gray, const cv::Mat& gray, const cv::Rect& roi,
@@ -134,6 +144,14 @@ Status FlowEstimator::Compute(const cv::Mat& prev_gray, const cv::Mat& gray, con
   if (std::max(gray.cols, gray.rows) < kMinCropSide) {
     return Error{"flow: image " + SizeText(gray) + " is too small (needs a side >= " +
                  std::to_string(kMinCropSide) + ")"};
+  }
+  if (!impl_->external.empty()) {
+    if (impl_->external.size() != gray.size()) {
+      return Error{"flow: the external flow is " + SizeText(impl_->external) + ", the images " +
+                   SizeText(gray)};
+    }
+    impl_->external(roi).copyTo(*flow);
+    return Status::Ok();
   }
   const int m = impl_->options.margin_px;
   cv::Rect crop = cv::Rect(roi.x - m, roi.y - m, roi.width + 2 * m, roi.height + 2 * m) & bounds;

@@ -66,6 +66,13 @@ class FlowEstimator {
 
   const FlowOptions& options() const;
 
+  // Dense flow computed elsewhere (another estimator, a GPU, or ground truth
+  // in an evaluation), CV_32FC2 of the image size, previous -> current as
+  // Compute() defines it; non-finite vectors mean "unknown". While set,
+  // Compute() crops it instead of estimating. An empty Mat clears it.
+  // Errors: not CV_32FC2.
+  Status SetExternalFlow(const cv::Mat& full_flow);
+
  private:
   struct Impl;
   explicit FlowEstimator(std::unique_ptr<Impl> impl);

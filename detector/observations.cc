@@ -49,6 +49,27 @@ Eigen::Vector2d Median(std::vector<float>* xs, std::vector<float>* ys) {
 
 }  // namespace
 
+const std::vector<CueInfo>& ObservationCues() {
+  static const std::vector<CueInfo> kCues = {
+      {"floor_spread", -1.0, 1.0},
+      {"abs_floor_spread", 0.0, 1.0},
+      {"flow_spread", -10.0, 10.0},
+      {"abs_flow_spread", 0.0, 10.0},
+      {"parallax", -1.0, 2.0},
+      {"parallax_contrast", -1.0, 2.0},
+      {"floor_beyond", 0.0, 1.0},
+      {"floor_side_max", 0.0, 1.0},
+  };
+  return kCues;
+}
+
+std::vector<double> CueValues(const Observation& z) {
+  const double z1 = z.valid ? z.floor_spread : kNaN, z2 = z.valid ? z.flow_spread : kNaN;
+  return {z1,          std::abs(z1),          z2,
+          std::abs(z2), z.parallax,           z.parallax_contrast,
+          z.floor_beyond, z.floor_side_max};
+}
+
 Status ObservationOptions::Check() const {
   if (patches_per_side < 1 || patches_per_side > 16)
     return Error{Field("patches_per_side", "within 1..16", patches_per_side)};
@@ -73,6 +94,14 @@ Status ObservationOptions::Check() const {
     return Error{Field("flow_window_frames", "within 1..60 frames", flow_window_frames)};
   if (!(min_ground_flow > 0.0 && std::isfinite(min_ground_flow)))
     return Error{Field("min_ground_flow", "> 0 pixels/frame", min_ground_flow)};
+  if (parallax_window_frames < 1 || parallax_window_frames > 60)
+    return Error{Field("parallax_window_frames", "within 1..60 frames", parallax_window_frames)};
+  if (!(min_parallax_px2 > 0.0 && std::isfinite(min_parallax_px2)))
+    return Error{Field("min_parallax_px2", "> 0 pixels^2", min_parallax_px2)};
+  if (floor_beyond_width < 1) return Error{Field("floor_beyond_width", ">= 1 pixel", floor_beyond_width)};
+  if (floor_beyond_height < 1)
+    return Error{Field("floor_beyond_height", ">= 1 pixel", floor_beyond_height)};
+  if (floor_beyond_lift < 0) return Error{Field("floor_beyond_lift", ">= 0 pixels", floor_beyond_lift)};
   return Status::Ok();
 }
 
@@ -295,6 +324,135 @@ std::vector<Observation> ObservationSequence::Update(const std::vector<Track>& t
                                                      const cv::Mat& floor_prob_prev,
                                                      const cv::Mat& floor_prob_cur,
                                                      const Eigen::Matrix3d& H) {
+  return UpdateImpl(tracks, floor_prob_prev, floor_prob_cur, H, nullptr);
+}
+
+std::vector<Observation> ObservationSequence::Update(const std::vector<Track>& tracks,
+                                                     const cv::Mat& floor_prob_prev,
+                                                     const cv::Mat& floor_prob_cur,
+                                                     const Eigen::Matrix3d& H,
+                                                     const CameraMotion& motion) {
+  return UpdateImpl(tracks, floor_prob_prev, floor_prob_cur, H, &motion);
+}
+
+void ObservationSequence::GeometricCues(const Track& track, const LineSegment& prev_line,
+                                        const cv::Mat& floor_cur, const CameraMotion& m,
+                                        State* st, Observation* obs) const {
+  const ObservationOptions& o = extractor_.options();
+  // Parallax of each side against the edge's depth (previous frame).
+  std::array<double, 4> sums = {kNaN, kNaN, kNaN, kNaN};
+  const Eigen::Matrix3d R_wp = m.world_from_prev.linear();
+  const Eigen::Vector3d centre = m.world_from_prev.translation();
+  const auto ray_of = [&m](const Eigen::Vector2d& p) {
+    return Eigen::Vector3d((p.x() - m.cx) / m.fx, (p.y() - m.cy) / m.fy, 1.0);
+  };
+  const double down = (R_wp * ray_of(prev_line.bottom)).z();
+  const cv::Mat& flow = track.patch_flow;
+  const double dv = prev_line.bottom.y() - prev_line.top.y();
+  if (down < -1e-9 && centre.z() > 0 && !flow.empty() && flow.type() == CV_32FC2 &&
+      flow.size() == track.patch.size() && dv >= 1.0) {
+    const double z_e = centre.z() / -down;
+    const Eigen::Isometry3d cur_from_prev = m.world_from_cur.inverse() * m.world_from_prev;
+    const auto project = [&m](const Eigen::Vector3d& x, Eigen::Vector2d* q) {
+      if (!(x.z() > 1e-9)) return false;
+      *q = Eigen::Vector2d(m.fx * x.x() / x.z() + m.cx, m.fy * x.y() / x.z() + m.cy);
+      return true;
+    };
+    const int v0 = std::max(track.patch.y, static_cast<int>(std::ceil(prev_line.top.y())));
+    const int v1 = std::min(track.patch.y + track.patch.height - 1,
+                            static_cast<int>(std::floor(prev_line.bottom.y())));
+    thread_local std::vector<float> fx, fy;
+    for (int side = 0; side < 2 && v1 >= v0; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      fx.clear();
+      fy.clear();
+      for (int v = v0; v <= v1; v += o.sample_step) {
+        const double u_line =
+            prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv * (prev_line.top.x() - prev_line.bottom.x());
+        const double a = u_line + sign * o.strip_gap, b = u_line + sign * (o.strip_gap + o.strip_width);
+        const int c0 = std::max(track.patch.x, static_cast<int>(std::ceil(std::min(a, b))));
+        const int c1 = std::min(track.patch.x + track.patch.width - 1,
+                                static_cast<int>(std::floor(std::max(a, b))));
+        const float* row = flow.ptr<float>(v - track.patch.y);
+        for (int c = c0; c <= c1; ++c) {
+          const float x = row[2 * (c - track.patch.x)], y = row[2 * (c - track.patch.x) + 1];
+          if (!std::isfinite(x) || !std::isfinite(y)) continue;
+          fx.push_back(x);
+          fy.push_back(y);
+        }
+      }
+      if (fx.size() < static_cast<size_t>(o.min_strip_pixels)) continue;
+      const Eigen::Vector2d f_obs = Median(&fx, &fy);
+      const double v_mid = 0.5 * (v0 + v1);
+      const double u_mid = prev_line.bottom.x() +
+                           (prev_line.bottom.y() - v_mid) / dv * (prev_line.top.x() - prev_line.bottom.x()) +
+                           sign * (o.strip_gap + 0.5 * o.strip_width);
+      const Eigen::Vector2d p(u_mid, v_mid);
+      const Eigen::Vector3d ray = ray_of(p);
+      Eigen::Vector2d q_e, q_inf;
+      if (!project(cur_from_prev * (ray * z_e), &q_e) ||
+          !project(cur_from_prev.linear() * ray, &q_inf)) {
+        continue;
+      }
+      const Eigen::Vector2d f_e = q_e - p, d = q_inf - q_e;
+      sums[2 * side] = (f_obs - f_e).dot(d);
+      sums[2 * side + 1] = d.squaredNorm();
+    }
+  }
+  st->parallax.push_back(sums);
+  while (st->parallax.size() > static_cast<size_t>(o.parallax_window_frames)) st->parallax.pop_front();
+  double alpha[2] = {kNaN, kNaN};
+  for (int side = 0; side < 2; ++side) {
+    double num = 0.0, den = 0.0;
+    for (const auto& f : st->parallax) {
+      if (std::isfinite(f[2 * side]) && std::isfinite(f[2 * side + 1])) {
+        num += f[2 * side];
+        den += f[2 * side + 1];
+      }
+    }
+    if (den >= o.min_parallax_px2) alpha[side] = num / den;
+  }
+  // Floor above the base row on each side (current frame).
+  double floor[2] = {kNaN, kNaN};
+  if (!floor_cur.empty() && floor_cur.type() == CV_32FC1) {
+    const Eigen::Vector2d b = track.line.bottom;
+    const cv::Rect image(0, 0, floor_cur.cols, floor_cur.rows);
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      const int x0 = static_cast<int>(std::lround(
+          side == 0 ? b.x() + o.patch_gap : b.x() - o.patch_gap - o.floor_beyond_width));
+      const int y1 = static_cast<int>(std::lround(b.y())) - o.floor_beyond_lift;
+      const cv::Rect box = cv::Rect(x0, y1 - o.floor_beyond_height, o.floor_beyond_width,
+                                    o.floor_beyond_height) & image;
+      (void)sign;
+      if (box.area() < o.floor_beyond_width * o.floor_beyond_height / 2) continue;
+      floor[side] = cv::mean(floor_cur(box))[0];
+    }
+  }
+  const bool both_alpha = std::isfinite(alpha[0]) && std::isfinite(alpha[1]);
+  int far = -1;
+  if (both_alpha) {
+    far = alpha[0] >= alpha[1] ? 0 : 1;
+  } else if (std::isfinite(alpha[0]) || std::isfinite(alpha[1])) {
+    far = std::isfinite(alpha[0]) ? 0 : 1;
+  }
+  if (far >= 0) {
+    obs->parallax = alpha[far];
+    if (both_alpha) obs->parallax_contrast = alpha[far] - alpha[1 - far];
+  }
+  if (far < 0 && std::isfinite(floor[0]) && std::isfinite(floor[1])) far = floor[0] >= floor[1] ? 0 : 1;
+  if (far >= 0 && std::isfinite(floor[far])) obs->floor_beyond = floor[far];
+  if (std::isfinite(floor[0]) || std::isfinite(floor[1])) {
+    obs->floor_side_max = std::max(std::isfinite(floor[0]) ? floor[0] : 0.0,
+                                   std::isfinite(floor[1]) ? floor[1] : 0.0);
+  }
+}
+
+std::vector<Observation> ObservationSequence::UpdateImpl(const std::vector<Track>& tracks,
+                                                         const cv::Mat& floor_prob_prev,
+                                                         const cv::Mat& floor_prob_cur,
+                                                         const Eigen::Matrix3d& H,
+                                                         const CameraMotion* motion) {
   const ObservationOptions& o = extractor_.options();
   const size_t floor_window = static_cast<size_t>(o.floor_window_frames);
   const size_t flow_window = static_cast<size_t>(o.flow_window_frames);
@@ -325,8 +483,10 @@ std::vector<Observation> ObservationSequence::Update(const std::vector<Track>& t
       State st;
       st.lines.push_back(track.line);
       st.discontinuities.push_back(extractor_.FlowDiscontinuity(track, track.line, H));
+      Observation first;
+      if (motion) GeometricCues(track, track.line, floor_prob_cur, *motion, &st, &first);
       next[track.id] = std::move(st);
-      out.push_back(Observation{});
+      out.push_back(first);
       continue;
     }
     State& st = it->second;
@@ -350,6 +510,7 @@ std::vector<Observation> ObservationSequence::Update(const std::vector<Track>& t
     const bool z2_ok = std::isfinite(d) && (!o.flow_change || std::isfinite(d_ref));
     obs.flow_spread = z2_ok ? (o.flow_change ? d - d_ref : d) : 0.0;
     obs.valid = std::isfinite(z1) && z2_ok;
+    if (motion) GeometricCues(track, previous_line, floor_prob_cur, *motion, &st, &obs);
     out.push_back(obs);
     st.lines.push_back(track.line);
     st.discontinuities.push_back(d);

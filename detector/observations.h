@@ -39,17 +39,45 @@
 // of the flow vectors across the line. An occluding edge with far space
 // behind shows a growing discontinuity; a line painted on a plane none.
 //
+// Geometric cues (ObservationSequence::Update with a CameraMotion). The base
+// of a vertical edge lies on the floor: the ray through the line's lower end
+// b meets the floor plane (world z = 0, from the odometry pose) at the
+// edge's depth Z_e in the previous camera frame (NaN above the horizon).
+// With the previous -> current camera motion (R, t) from odometry, a point
+// seen at previous pixel p and depth Z moves to π(R Z K⁻¹p̃ + t); so the
+// flow of a point at the edge's depth is f_e(p) and that of a point at
+// infinity f_∞(p) = π(R K⁻¹p̃) − p. For each side of the line, from the
+// median flow f_obs of that side's strip (the z2 strips, at the previous
+// line) at the strip's median pixel p, the parallax fraction
+//   α = Σ (f_obs − f_e)·(f_∞ − f_e) / Σ |f_∞ − f_e|²
+// summed over the last `parallax_window_frames` frames of the track: 0 for
+// a surface at the edge's depth (a concave corner, a paint seam, a closed
+// door's leaf a few cm behind its frame), 1 − Z_e/Z_b for a background at
+// depth Z_b (the far side of an occluding edge). Observation::parallax is
+// the larger side's α (the far side), parallax_contrast that minus the
+// other side's. Undefined (NaN) until Σ|f_∞ − f_e|² reaches
+// `min_parallax_px2` (no translation, no parallax).
+// floor_beyond / floor_side_max: mean P(floor) of the current floor map in
+// a `floor_beyond_width` × `floor_beyond_height` box on each side of the
+// current line, `patch_gap` from it, whose bottom is `floor_beyond_lift`
+// pixels above the line's lower end: floor seen there lies beyond the
+// edge's base (the floor goes on behind an occluding edge; a wall or a
+// closed door stands there otherwise). floor_beyond takes the far side (the
+// larger α; the side with more floor while α is undefined).
+//
 // Observation::valid is true only when both cues were measured: enough
 // usable patches, both strips with `min_strip_pixels` finite flow vectors,
 // and a finite previous discontinuity (so the first two frames of a track
 // are invalid: no flow at birth, no change of it at the second frame; with
 // `flow_change` false only the first).
 
+#include <array>
 #include <deque>
 #include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "core/status.h"
@@ -121,10 +149,33 @@ struct ObservationOptions {
   // Floor of that normaliser, pixels/frame, > 0. Default 0.5.
   double min_ground_flow = 0.5;
 
+  // --- geometric cues (see the header comment) ---
+  // Frames summed into the parallax fraction, 1..60. Default 10.
+  int parallax_window_frames = 10;
+  // Minimum Σ|f_∞ − f_e|² for a defined parallax fraction, pixels², > 0.
+  // Default 0.5.
+  double min_parallax_px2 = 0.5;
+  // The floor boxes beside the line, pixels: width >= 1 (default 16),
+  // height >= 1 (default 24), lift >= 0 above the lower end (default 4).
+  int floor_beyond_width = 16;
+  int floor_beyond_height = 24;
+  int floor_beyond_lift = 4;
+
   // Returns an error naming the first bad field, e.g.
   // "observations.patch_size: must be within 4..256 pixels, got 2".
   Status Check() const;
 };
+
+// The observation's cues by name, for evaluation (per-step AUC) and tools:
+// name, and a range that holds nearly all values (for fixed-bin histograms).
+struct CueInfo {
+  const char* name;
+  double lo, hi;
+};
+const std::vector<CueInfo>& ObservationCues();
+// The values of ObservationCues() for `z`, in that order (NaN when `z` is
+// not valid).
+std::vector<double> CueValues(const Observation& z);
 
 // Stateless: the caller keeps each track's previous line and discontinuity
 // (or uses ObservationSequence below).
@@ -185,13 +236,37 @@ class ObservationSequence {
   std::vector<Observation> Update(const std::vector<Track>& tracks, const cv::Mat& floor_prob_prev,
                                   const cv::Mat& floor_prob_cur,
                                   const Eigen::Matrix3d& ground_homography_prev_to_cur);
+
+  // The camera motion the geometric cues need (odometry poses, world z up,
+  // floor at z = 0; ideal pinhole intrinsics of the images).
+  struct CameraMotion {
+    Eigen::Isometry3d world_from_prev = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d world_from_cur = Eigen::Isometry3d::Identity();
+    double fx = 525, fy = 525, cx = 319.5, cy = 239.5;
+  };
+  // The same plus the geometric cues of Observation.
+  std::vector<Observation> Update(const std::vector<Track>& tracks, const cv::Mat& floor_prob_prev,
+                                  const cv::Mat& floor_prob_cur,
+                                  const Eigen::Matrix3d& ground_homography_prev_to_cur,
+                                  const CameraMotion& motion);
   void Reset() { state_.clear(); }
 
  private:
   struct State {
     std::deque<LineSegment> lines;   // oldest first; the newest is the previous frame's
     std::deque<double> discontinuities;  // D at the same frames
+    // Per frame, per side ([0] right, [1] left): Σ numerator and denominator
+    // of the parallax fraction (NaN when not measured that frame).
+    std::deque<std::array<double, 4>> parallax;
   };
+  // Adds the geometric cues to `obs` for `track` (state `st` before this
+  // frame's line is appended).
+  std::vector<Observation> UpdateImpl(const std::vector<Track>& tracks,
+                                      const cv::Mat& floor_prob_prev, const cv::Mat& floor_prob_cur,
+                                      const Eigen::Matrix3d& H, const CameraMotion* motion);
+  void GeometricCues(const Track& track, const LineSegment& previous_line,
+                     const cv::Mat& floor_prob_cur, const CameraMotion& motion, State* st,
+                     Observation* obs) const;
   ObservationExtractor extractor_;
   std::unordered_map<int, State> state_;
   // Floor maps of the last frames (oldest first; the newest is the current

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <tuple>
 #include <utility>
@@ -129,34 +130,24 @@ LineTracker::LineTracker(const TrackerOptions& options) : options_(options) {}
 
 std::vector<Track> LineTracker::TakeDead() { return std::exchange(dead_, {}); }
 
-Status LineTracker::Update(int frame, const cv::Mat& prev_gray, const cv::Mat& gray,
-                           const std::vector<LineSegment>& detections, FlowEstimator* flow) {
-  const auto start = Clock::now();
-  MF_RETURN_IF_ERROR(options_.Check());
-  if (gray.empty() || gray.type() != CV_8UC1) {
-    return Error{"tracker: the image must be non-empty CV_8UC1, got " +
-                 (gray.empty() ? std::string("an empty image") : cv::typeToString(gray.type()))};
-  }
-  const bool have_prev = !prev_gray.empty();
-  if (have_prev && (prev_gray.type() != CV_8UC1 || prev_gray.size() != gray.size())) {
-    return Error{"tracker: the previous image must be CV_8UC1 of the current image's size"};
-  }
-  if (have_prev && !tracks_.empty() && flow == nullptr) {
-    return Error{"tracker: a flow estimator is needed when there is a previous image"};
-  }
+Status LineTracker::PatchFlows(const cv::Mat& prev_gray, const cv::Mat& gray,
+                               FlowEstimator* flow, std::vector<cv::Rect>* patches_out,
+                               std::vector<cv::Mat>* flows_out,
+                               std::vector<Eigen::Vector2d>* motion_out) {
   const TrackerOptions& o = options_;
   const cv::Size size = gray.size();
-  dead_.clear();
-  stats_ = TrackerStats{};
-
+  const bool have_prev = !prev_gray.empty();
   // 1. Patches, grouped into flow rois where one computation is cheaper.
   const int n = static_cast<int>(tracks_.size());
-  std::vector<cv::Rect> patches(n);
+  std::vector<cv::Rect>& patches = *patches_out;
+  patches.assign(n, cv::Rect());
   for (int i = 0; i < n; ++i) {
     patches[i] = PatchAroundLine(tracks_[i].line, o.patch_half_width_px, o.patch_margin_px, size);
   }
-  std::vector<Eigen::Vector2d> motion(n, Eigen::Vector2d::Zero());
-  std::vector<cv::Mat> patch_flows(n);
+  std::vector<Eigen::Vector2d>& motion = *motion_out;
+  motion.assign(n, Eigen::Vector2d::Zero());
+  std::vector<cv::Mat>& patch_flows = *flows_out;
+  patch_flows.assign(n, cv::Mat());
   if (have_prev && n > 0) {
     const int margin = flow->options().margin_px;
     const cv::Rect bounds(0, 0, size.width, size.height);
@@ -202,6 +193,102 @@ Status LineTracker::Update(int frame, const cv::Mat& prev_gray, const cv::Mat& g
     }
     stats_.flow_ms = MsSince(flow_start);
   }
+
+  return Status::Ok();
+}
+
+Status LineTracker::UpdateWithIds(int frame, const cv::Mat& prev_gray, const cv::Mat& gray,
+                                  const std::vector<std::pair<int, LineSegment>>& lines,
+                                  FlowEstimator* flow) {
+  const auto start = Clock::now();
+  MF_RETURN_IF_ERROR(options_.Check());
+  if (gray.empty() || gray.type() != CV_8UC1) {
+    return Error{"tracker: the image must be non-empty CV_8UC1, got " +
+                 (gray.empty() ? std::string("an empty image") : cv::typeToString(gray.type()))};
+  }
+  const bool have_prev = !prev_gray.empty();
+  if (have_prev && (prev_gray.type() != CV_8UC1 || prev_gray.size() != gray.size())) {
+    return Error{"tracker: the previous image must be CV_8UC1 of the current image's size"};
+  }
+  if (have_prev && !tracks_.empty() && flow == nullptr) {
+    return Error{"tracker: a flow estimator is needed when there is a previous image"};
+  }
+  std::map<int, const LineSegment*> given;
+  for (const auto& [id, line] : lines) {
+    if (id < 1) return Error{"tracker: line ids must be >= 1, got " + std::to_string(id)};
+    if (!given.emplace(id, &line).second) {
+      return Error{"tracker: line id " + std::to_string(id) + " is given twice"};
+    }
+  }
+  dead_.clear();
+  stats_ = TrackerStats{};
+  std::vector<cv::Rect> patches;
+  std::vector<cv::Mat> patch_flows;
+  std::vector<Eigen::Vector2d> motion;
+  MF_RETURN_IF_ERROR(PatchFlows(prev_gray, gray, flow, &patches, &patch_flows, &motion));
+  const cv::Size size = gray.size();
+  const TrackerOptions& o = options_;
+  std::vector<Track> alive;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    Track t = std::move(tracks_[i]);
+    const auto it = given.find(t.id);
+    if (it == given.end()) {
+      ++stats_.died;
+      dead_.push_back(std::move(t));
+      continue;
+    }
+    t.patch = patches[i];
+    t.patch_flow = std::move(patch_flows[i]);
+    t.age = frame - t.first_frame;
+    t.line = *it->second;
+    t.last_seen = frame;
+    t.missed = 0;
+    ++stats_.matched;
+    alive.push_back(std::move(t));
+    given.erase(it);
+  }
+  for (const auto& [id, line] : given) {
+    Track t;
+    t.id = id;
+    t.line = *line;
+    t.first_frame = frame;
+    t.last_seen = frame;
+    t.patch = PatchAroundLine(*line, o.patch_half_width_px, o.patch_margin_px, size);
+    ++stats_.born;
+    alive.push_back(std::move(t));
+  }
+  std::sort(alive.begin(), alive.end(), [](const Track& a, const Track& b) { return a.id < b.id; });
+  tracks_ = std::move(alive);
+  stats_.total_ms = MsSince(start);
+  return Status::Ok();
+}
+
+Status LineTracker::Update(int frame, const cv::Mat& prev_gray, const cv::Mat& gray,
+                           const std::vector<LineSegment>& detections, FlowEstimator* flow) {
+  const auto start = Clock::now();
+  MF_RETURN_IF_ERROR(options_.Check());
+  if (gray.empty() || gray.type() != CV_8UC1) {
+    return Error{"tracker: the image must be non-empty CV_8UC1, got " +
+                 (gray.empty() ? std::string("an empty image") : cv::typeToString(gray.type()))};
+  }
+  const bool have_prev = !prev_gray.empty();
+  if (have_prev && (prev_gray.type() != CV_8UC1 || prev_gray.size() != gray.size())) {
+    return Error{"tracker: the previous image must be CV_8UC1 of the current image's size"};
+  }
+  if (have_prev && !tracks_.empty() && flow == nullptr) {
+    return Error{"tracker: a flow estimator is needed when there is a previous image"};
+  }
+  const TrackerOptions& o = options_;
+  const cv::Size size = gray.size();
+  dead_.clear();
+  stats_ = TrackerStats{};
+
+  // 1. Patches, grouped into flow rois where one computation is cheaper.
+  const int n = static_cast<int>(tracks_.size());
+  std::vector<cv::Rect> patches;
+  std::vector<cv::Mat> patch_flows;
+  std::vector<Eigen::Vector2d> motion;
+  MF_RETURN_IF_ERROR(PatchFlows(prev_gray, gray, flow, &patches, &patch_flows, &motion));
 
   // 2. Predictions.
   std::vector<LineSegment> predicted(n);

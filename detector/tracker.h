@@ -38,8 +38,10 @@
 // (patch.x + x, patch.y + y). The line of the previous frame lies at the
 // patch's centre column ± the flow.
 
+#include <utility>
 #include <vector>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "core/status.h"
@@ -101,6 +103,15 @@ class LineTracker {
   Status Update(int frame, const cv::Mat& prev_gray, const cv::Mat& gray,
                 const std::vector<LineSegment>& detections, FlowEstimator* flow);
 
+  // Caller-supplied tracking (another tracker, or ground truth in an
+  // evaluation): `lines` are this frame's lines with the caller's ids
+  // (>= 1, unique). A known id continues its track (its patch flow computed
+  // around its previous line, as in Update()), a new id is born and a track
+  // whose id is absent dies: no association, no coasting. Do not mix with
+  // Update() on one tracker. Errors: bad images, an id < 1 or repeated.
+  Status UpdateWithIds(int frame, const cv::Mat& prev_gray, const cv::Mat& gray,
+                       const std::vector<std::pair<int, LineSegment>>& lines, FlowEstimator* flow);
+
   // Alive tracks, ordered by id.
   const std::vector<Track>& tracks() const { return tracks_; }
   // Tracks that died in the last Update() (their last state), ordered by id;
@@ -111,6 +122,12 @@ class LineTracker {
   const TrackerOptions& options() const { return options_; }
 
  private:
+  // Step 1 of both updates: the patch around each track's line, the dense
+  // flow inside it (grouped into shared rois) and its median motion.
+  Status PatchFlows(const cv::Mat& prev_gray, const cv::Mat& gray, FlowEstimator* flow,
+                    std::vector<cv::Rect>* patches, std::vector<cv::Mat>* flows,
+                    std::vector<Eigen::Vector2d>* motion);
+
   TrackerOptions options_;
   std::vector<Track> tracks_;
   std::vector<Track> dead_;

@@ -5,6 +5,7 @@
 // The detector sees only images, odometry, intrinsics and the mount: no
 // OpenGL, renderer or oracle (it runs on real footage).
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,6 +28,19 @@ struct Observation {
   // z2: change of the flow discontinuity across the line, pixels/frame.
   double flow_spread = 0.0;
   bool valid = false;  // false when the patches left the image or had no data
+
+  // Geometric cues (ObservationSequence::Update with the camera motion;
+  // detector/observations.h documents the geometry). NaN = not measured.
+  // Parallax fraction of the far side: 0 = at the edge's depth, -> 1 = at
+  // infinity, over the observation window.
+  double parallax = std::numeric_limits<double>::quiet_NaN();
+  // Far side's parallax fraction minus the near side's.
+  double parallax_contrast = std::numeric_limits<double>::quiet_NaN();
+  // Mean P(floor) above the base row on the far side (floor that goes on
+  // behind the edge), [0, 1].
+  double floor_beyond = std::numeric_limits<double>::quiet_NaN();
+  // The larger of the two sides' mean P(floor) above the base row, [0, 1].
+  double floor_side_max = std::numeric_limits<double>::quiet_NaN();
 };
 
 // One tracked vertical line at the current frame.

@@ -147,6 +147,7 @@ class Worker {
     const auto t0 = std::chrono::steady_clock::now();
     SimulationOptions sim_options;
     sim_options.max_frames = options.max_frames;
+    sim_options.label_version = options.label_version;
     auto sim = SimulatedRun::Create(context_.get(), run.scenario, sim_options);
     if (!sim.ok()) return sim.error();
     const scenarios::Scenario& s = (*sim)->resolved().scenario;
@@ -295,7 +296,8 @@ std::string DefaultModelPath() {
 const std::vector<std::string>& KnownMethods() {
   static const std::vector<std::string> kMethods = {
       "crf",           "crf_deepflow", "crf_farneback",    "crf_dualtvl1",
-      "crf_floor_only", "crf_flow_only", "crf_oracle_floor", "sparse_map",
+      "crf_floor_only", "crf_flow_only", "crf_oracle_floor", "crf_oracle_lines",
+      "crf_oracle_flow", "crf_oracle_odometry", "crf_oracle_all", "sparse_map",
       "always_frontier", "random_labels"};
   return kMethods;
 }
@@ -322,6 +324,9 @@ Status HarnessOptions::Check() const {
                  "/" + std::to_string(shard_count)};
   }
   if (max_frames < 0) return Error{"--max-frames: must be >= 0, got " + std::to_string(max_frames)};
+  if (label_version != 1 && label_version != 2) {
+    return Error{"--labels: must be 1 or 2, got " + std::to_string(label_version)};
+  }
   if (overlays < 0 || overlays > 10) {
     return Error{"--overlays: must be within 0..10, got " + std::to_string(overlays)};
   }
@@ -430,6 +435,7 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   meta.shard_count = options.shard_count;
   meta.methods = options.methods;
   meta.max_frames = options.max_frames;
+  meta.label_version = options.label_version;
   meta.opencv_threads = 1;
   meta.wall_s = summary.wall_s;
   summary.results = scoring::AggregateResults(std::move(records), meta);
@@ -474,6 +480,7 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
       meta.model = results.value("model", "");
       methods_requested = results.value("methods_requested", json::array());
       max_frames = results.value("max_frames", json(0));
+      meta.label_version = results.value("oracle_labels", json::object()).value("version", 2);
       shard_count = n;
       first_input = input;
       first = false;
@@ -489,6 +496,9 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
         return differs("--methods");
       }
       if (results.value("max_frames", json(0)) != max_frames) return differs("--max-frames");
+      if (results.value("oracle_labels", json::object()).value("version", 2) != meta.label_version) {
+        return differs("--labels");
+      }
       if (n != shard_count) {
         return Error{path + ": shard " + std::to_string(k) + "/" + std::to_string(n) +
                      " is not part of the " + std::to_string(shard_count) + "-way split of " +

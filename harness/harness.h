@@ -21,6 +21,15 @@
 //   crf_flow_only     the shipped model with lambda_z1 = 0 (flow cue only)
 //   crf_oracle_floor  floor segmentation replaced by the true floor mask
 //                     (ablation only: the class image of the renderer)
+//   The oracle ladder (DESIGN §5): one stage at a time replaced by ground
+//   truth the harness has, never inside detector/:
+//   crf_oracle_lines  stages 1-2: the oracle's visible candidate edges
+//                     projected into the image, tracked by edge id
+//   crf_oracle_flow   the exact flow from the rendered depth and the true
+//                     poses wherever the detector uses flow
+//   crf_oracle_odometry  the true camera poses instead of the noisy odometry
+//   crf_oracle_all    all four (lines, flow, floor, odometry): the ceiling of
+//                     the cue and CRF design
 //   sparse_map        the PTAM-like sparse-map baseline (baseline/), scored
 //                     on the oracle's edges directly (no line detector)
 //   always_frontier   sanity check of the scoring: the crf tracks, every
@@ -52,6 +61,7 @@ struct HarnessOptions {
   renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
   std::vector<std::string> runs;          // only these run names (empty = all); each must exist
   int max_frames = 0;                     // > 0: stop each run after N frames
+  int label_version = 2;                  // oracle labels (DESIGN §4): 2 occlusion frontiers, 1 the old rule
   std::string model;                      // CRF model YAML; "" = the shipped model
   int overlays = 3;                       // overlay frames per run, 0..10; default 3
   bool reports = true;                    // write table.md and report.html

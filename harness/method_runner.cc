@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
@@ -31,6 +32,43 @@ scoring::MatchOptions MatchOptionsFor(const detector::DetectorOptions&, const or
   return m;
 }
 
+}  // namespace
+
+cv::Mat ExactFlow(const cv::Mat& prev_depth, const Eigen::Isometry3d& world_from_prev,
+                  const Eigen::Isometry3d& world_from_cur, const CameraIntrinsics& k) {
+  cv::Mat flow(prev_depth.size(), CV_32FC2);
+  const Eigen::Isometry3d cur_from_prev = world_from_cur.inverse() * world_from_prev;
+  const Eigen::Matrix3d r = cur_from_prev.linear();
+  const Eigen::Vector3d t = cur_from_prev.translation();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int y = 0; y < prev_depth.rows; ++y) {
+    const float* d = prev_depth.ptr<float>(y);
+    cv::Vec2f* out = flow.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < prev_depth.cols; ++x) {
+      const Eigen::Vector3d ray((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0);
+      // No return: a point at infinity moves with the rotation alone.
+      const Eigen::Vector3d p = d[x] > 0 ? Eigen::Vector3d(r * (ray * d[x]) + t) : Eigen::Vector3d(r * ray);
+      if (!(p.z() > 1e-6)) {
+        out[x] = cv::Vec2f(nan, nan);
+        continue;
+      }
+      const Eigen::Vector2d q = k.Project(p);
+      out[x] = cv::Vec2f(static_cast<float>(q.x() - x), static_cast<float>(q.y() - y));
+    }
+  }
+  return flow;
+}
+
+namespace {
+
+// What a ladder rung replaces by ground truth (DESIGN §5, the oracle ladder).
+struct OracleStages {
+  bool lines = false;     // stages 1-2: the oracle's visible edges, tracked by edge id
+  bool flow = false;      // the exact flow from the rendered depth and the true poses
+  bool floor = false;     // the true floor mask
+  bool odometry = false;  // the true camera poses
+};
+
 // The CRF detector and its ablations.
 class CrfRunner : public MethodRunner {
  public:
@@ -38,11 +76,13 @@ class CrfRunner : public MethodRunner {
   // the scoring's sanity checks (every label frontier, random labels).
   enum class Labels { kCrf, kAlwaysFrontier, kRandom };
 
-  CrfRunner(std::string name, std::unique_ptr<detector::Detector> detector, bool oracle_floor,
+  CrfRunner(std::string name, std::unique_ptr<detector::Detector> detector, OracleStages stages,
             Labels labels, uint64_t seed, const oracle::Oracle& oracle)
       : MethodRunner(std::move(name)),
         detector_(std::move(detector)),
-        oracle_floor_(oracle_floor),
+        oracle_floor_(stages.floor),
+        stages_(stages),
+        intrinsics_(oracle.intrinsics()),
         labels_(labels),
         rng_(seed),
         truth_(MatchOptionsFor(detector_->options(), oracle)) {
@@ -55,9 +95,33 @@ class CrfRunner : public MethodRunner {
     const cv::Mat floor_truth = frame.buffers->class_mask ==
                                 static_cast<uint8_t>(worlds::ClassId::kFloor);
     if (oracle_floor_) MF_RETURN_IF_ERROR(detector_->SetOracleFloorMask(floor_truth));
+    if (stages_.flow) {
+      cv::Mat flow;
+      if (!prev_depth_.empty()) {
+        flow = ExactFlow(prev_depth_, prev_pose_truth_, frame.world_from_camera_truth, intrinsics_);
+      }
+      MF_RETURN_IF_ERROR(detector_->SetExternalFlow(flow));
+      frame.buffers->depth.copyTo(prev_depth_);
+      prev_pose_truth_ = frame.world_from_camera_truth;
+    }
+    const Eigen::Isometry3d& pose =
+        stages_.odometry ? frame.world_from_camera_truth : frame.world_from_camera_odometry;
     const auto t0 = std::chrono::steady_clock::now();
-    auto result = detector_->Process(frame.buffers->rgb, frame.world_from_camera_odometry,
-                                     frame.t);
+    Result<detector::FrameResult> result = Error{""};
+    if (stages_.lines) {
+      // The oracle's visible edges as lines, tracked by edge id (ids >= 1).
+      std::vector<std::pair<int, detector::LineSegment>> lines;
+      for (const dataset::EdgeRecord& e : edges) {
+        detector::LineSegment l;
+        l.bottom = e.image_bottom;
+        l.top = e.image_top;
+        if (l.Length() < 1.0) continue;
+        lines.emplace_back(e.id + 1, l);
+      }
+      result = detector_->ProcessWithLines(frame.buffers->rgb, pose, frame.t, lines);
+    } else {
+      result = detector_->Process(frame.buffers->rgb, pose, frame.t);
+    }
     total_ms_ += MsSince(t0);
     if (!result.ok()) return result.error();
     path_m_.push_back(frame.path_m);
@@ -121,6 +185,21 @@ class CrfRunner : public MethodRunner {
       }
       scoring::TrackRecord r = scoring::ScoreTrack(h, truth_, path_m_,
                                                    detector_->options().frontier_threshold);
+      // Per-step cue values against the label carried to each frame.
+      const std::vector<detector::CueInfo>& cues = detector::ObservationCues();
+      if (record_.cues.empty()) {
+        for (const detector::CueInfo& c : cues) {
+          scoring::CueHistogram hist;
+          hist.name = c.name;
+          hist.lo = c.lo;
+          hist.hi = c.hi;
+          record_.cues.push_back(std::move(hist));
+        }
+      }
+      for (size_t k = 0; k < h.observations.size() && k < r.labels.size(); ++k) {
+        const std::vector<double> values = detector::CueValues(h.observations[k]);
+        for (size_t c = 0; c < values.size(); ++c) record_.cues[c].Add(values[c], r.labels[k] != 0);
+      }
       if (r.edge_id >= 0) {
         const auto it = kinds_.find(r.edge_id);
         r.edge_kind = it == kinds_.end() ? "" : it->second;
@@ -132,6 +211,10 @@ class CrfRunner : public MethodRunner {
 
   std::unique_ptr<detector::Detector> detector_;
   bool oracle_floor_;
+  OracleStages stages_;
+  CameraIntrinsics intrinsics_;
+  cv::Mat prev_depth_;  // the rendered depth of the previous frame (oracle flow)
+  Eigen::Isometry3d prev_pose_truth_ = Eigen::Isometry3d::Identity();
   Labels labels_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
@@ -325,7 +408,7 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
   if (name.rfind("crf", 0) == 0 || sanity) {
     detector::DetectorOptions options;
     detector::CrfModel m = model;
-    bool oracle_floor = false;
+    OracleStages stages;
     if (name == "crf_deepflow" || name == "crf_farneback" || name == "crf_dualtvl1") {
       auto method = detector::ParseFlowMethod(name.substr(4));
       if (!method.ok()) return method.error();
@@ -335,18 +418,26 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
     } else if (name == "crf_flow_only") {
       m.lambda_obs[0] = 0.0;
     } else if (name == "crf_oracle_floor") {
-      options.floor.oracle_mode = true;
-      oracle_floor = true;
+      stages.floor = true;
+    } else if (name == "crf_oracle_lines") {
+      stages.lines = true;
+    } else if (name == "crf_oracle_flow") {
+      stages.flow = true;
+    } else if (name == "crf_oracle_odometry") {
+      stages.odometry = true;
+    } else if (name == "crf_oracle_all") {
+      stages = {true, true, true, true};
     } else if (name != "crf" && !sanity) {
       return Error{"unknown method \"" + name + "\""};
     }
+    options.floor.oracle_mode = stages.floor;
     const CrfRunner::Labels labels = name == "always_frontier" ? CrfRunner::Labels::kAlwaysFrontier
                                      : name == "random_labels" ? CrfRunner::Labels::kRandom
                                                                : CrfRunner::Labels::kCrf;
     auto detector = detector::Detector::Create(options, m, scenario.camera, scenario.mount);
     if (!detector.ok()) return detector.error();
     return std::unique_ptr<MethodRunner>(
-        new CrfRunner(name, std::move(detector).value(), oracle_floor, labels,
+        new CrfRunner(name, std::move(detector).value(), stages, labels,
                       scenarios::DeriveSeed(scenario.seed, "random_labels"), oracle));
   }
 #ifdef MONOFRONTIER_HAVE_BASELINE

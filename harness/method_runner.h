@@ -54,6 +54,15 @@ class MethodRunner {
   double total_ms_ = 0.0;
 };
 
+// Dense optical flow from `prev_depth` (CV_32FC1 metres along the optical
+// axis, 0 = no return, treated as infinitely far) and two camera poses, as
+// detector::FlowEstimator defines it: flow(y, x) is where previous-image
+// pixel (x, y) moves to, minus (x, y). Pixels that end behind the camera are
+// NaN. The ideal-pinhole intrinsics are used (no distortion): the oracle
+// flow rung of the ladder.
+cv::Mat ExactFlow(const cv::Mat& prev_depth, const Eigen::Isometry3d& world_from_prev,
+                  const Eigen::Isometry3d& world_from_cur, const CameraIntrinsics& intrinsics);
+
 // `model` is the CRF model of the crf methods; `oracle` gives the grid the
 // map methods use.
 Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name,

@@ -14,6 +14,9 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 
 Status SimulationOptions::Check() const {
   if (max_frames < 0) return Error{"max_frames: must be >= 0, got " + std::to_string(max_frames)};
+  if (label_version != 1 && label_version != 2) {
+    return Error{"label_version: must be 1 or 2, got " + std::to_string(label_version)};
+  }
   return Status::Ok();
 }
 
@@ -28,14 +31,16 @@ std::vector<dataset::EdgeRecord> EdgeRecords(const oracle::FrameTruth& truth) {
     r.image_bottom = e.image_bottom;
     r.image_top = e.image_top;
     r.frontier = e.frontier;
+    r.frontier_alt = e.frontier == e.frontier_v2 ? e.frontier_v1 : e.frontier_v2;
     r.distance_m = e.distance_m;
     out.push_back(r);
   }
   return out;
 }
 
-oracle::OracleOptions OracleOptionsFor(const scenarios::Scenario& scenario) {
+oracle::OracleOptions OracleOptionsFor(const scenarios::Scenario& scenario, int label_version) {
   oracle::OracleOptions o;
+  o.label_version = label_version;
   o.robot_radius_m = scenario.mount.robot_radius;
   o.robot_height_m = scenario.robot_height;
   return o;
@@ -51,7 +56,7 @@ Result<std::unique_ptr<SimulatedRun>> SimulatedRun::Create(renderer::GlContext* 
   const scenarios::Scenario& s = resolved->scenario;
   auto profile = renderer::SensorProfileByName(options.sensor_effects ? s.sensor : "ideal");
   if (!profile.ok()) return profile.error();
-  auto oracle = oracle::Oracle::Create(resolved->world, s.camera, s.mount, OracleOptionsFor(s));
+  auto oracle = oracle::Oracle::Create(resolved->world, s.camera, s.mount, OracleOptionsFor(s, options.label_version));
   if (!oracle.ok()) return oracle.error();
   renderer::SensorSimulator sensor(*profile, scenarios::DeriveSeed(s.seed, "sensor"));
   scenarios::OdometryModel odometry(s.odometry, scenarios::DeriveSeed(s.seed, "odometry"));

@@ -29,6 +29,7 @@ namespace monofrontier::harness {
 struct SimulationOptions {
   bool sensor_effects = true;  // false: render through the "ideal" profile; default true
   int max_frames = 0;          // > 0: stop after this many frames; default 0 (all)
+  int label_version = 2;       // the oracle's label version (OracleOptions), 1 or 2; default 2
   Status Check() const;
 };
 
@@ -86,6 +87,6 @@ class SimulatedRun {
 std::vector<dataset::EdgeRecord> EdgeRecords(const oracle::FrameTruth& truth);
 
 // The oracle options a scenario implies (robot radius and height).
-oracle::OracleOptions OracleOptionsFor(const scenarios::Scenario& scenario);
+oracle::OracleOptions OracleOptionsFor(const scenarios::Scenario& scenario, int label_version = 2);
 
 }  // namespace monofrontier::harness

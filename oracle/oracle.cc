@@ -85,6 +85,10 @@ Status OracleOptions::Check() const {
   MF_RETURN_IF_ERROR(positive("range_m", range_m));
   MF_RETURN_IF_ERROR(non_negative("frontier_radius_m", frontier_radius_m));
   MF_RETURN_IF_ERROR(non_negative("robot_radius_m", robot_radius_m));
+  MF_RETURN_IF_ERROR(non_negative("occlusion_radius_m", occlusion_radius_m));
+  if (label_version != 1 && label_version != 2) {
+    return Error{"label_version: must be 1 or 2, got " + std::to_string(label_version)};
+  }
   MF_RETURN_IF_ERROR(positive("robot_height_m", robot_height_m));
   if (!std::isfinite(min_edge_height_m)) {
     return Error{"min_edge_height_m: must be finite (< 0: the camera height), got " +
@@ -522,22 +526,75 @@ FrameTruth Oracle::Observe(const Pose2& base_pose) {
     e.distance_m = distance;
     if (edge.kind != "window_frame" && robot_component_ > 0) {
       const Eigen::Vector2i center = CellOf(edge.base);
-      for (int dr = -reach; dr <= reach && !e.frontier; ++dr) {
-        for (int dc = -reach; dc <= reach; ++dc) {
+      const uint8_t* known = known_.ptr<uint8_t>();
+      const uint8_t* trav = traversable_.ptr<uint8_t>();
+      const int* comp = components_.ptr<int>();
+      for (int dr = -reach; dr <= reach && !(e.frontier_v1 && e.frontier_v2); ++dr) {
+        for (int dc = -reach; dc <= reach && !(e.frontier_v1 && e.frontier_v2); ++dc) {
           const int c = center.x() + dc, r = center.y() + dr;
           if (!InGrid(c, r) || frontier_candidate_.at<uint8_t>(r, c) == 0 ||
               components_.at<int>(r, c) != robot_component_ ||
               (CellCenter(c, r) - edge.base).norm() > rf) {
             continue;
           }
-          e.frontier = true;
-          break;
+          e.frontier_v1 = true;
+          // Version 2: an unknown traversable neighbour hidden by this edge.
+          for (int nr = -1; nr <= 1 && !e.frontier_v2; ++nr) {
+            for (int nc = -1; nc <= 1 && !e.frontier_v2; ++nc) {
+              if ((nr == 0 && nc == 0) || !InGrid(c + nc, r + nr)) continue;
+              const int n = (r + nr) * cols_ + (c + nc);
+              if (trav[n] == 0 || known[n] != 0 || comp[n] != robot_component_) continue;
+              e.frontier_v2 = HiddenBy(camera, base_pose.yaw, n, edge.base);
+            }
+          }
         }
       }
     }
+    e.frontier = options_.label_version == 1 ? e.frontier_v1 : e.frontier_v2;
     truth.visible_edges.push_back(std::move(e));
   }
   return truth;
+}
+
+bool Oracle::HiddenBy(const Vector2d& camera, double yaw, int unknown_index,
+                      const Vector2d& base) const {
+  const Vector2d target = CellCenter(unknown_index % cols_, unknown_index / cols_);
+  const double length = (target - camera).norm();
+  if (!(length > 0) || length > options_.range_m) return false;
+  // Only a cell the camera would see but for the edge is hidden by it: one
+  // inside this frame's field of view (outside it nothing hides anything).
+  const double bearing = std::remainder(std::atan2(target.y() - camera.y(), target.x() - camera.x()) - yaw,
+                                        2.0 * M_PI);
+  if (bearing > fov_left_ || bearing < -fov_right_) return false;
+  const Vector2d dir = (target - camera) / length;
+  const double cell = options_.cell_m;
+  const Eigen::Vector2i start = CellOf(camera);
+  bool hidden = false;
+  Traverse(origin_, cell, camera, dir, length, [&](int c, int r) {
+    if (!InGrid(c, r)) return false;
+    if (c == start.x() && r == start.y()) return true;  // the camera's own cell
+    if (occupancy_.at<uint8_t>(r, c) != 255) return true;
+    // The ray's entry point into this occupied cell: the slab intersection.
+    const Vector2d lo = origin_ + cell * Vector2d(c, r);
+    double t_enter = 0.0;
+    for (int axis = 0; axis < 2; ++axis) {
+      if (std::abs(dir[axis]) < 1e-15) continue;
+      const double t0 = (lo[axis] - camera[axis]) / dir[axis];
+      const double t1 = (lo[axis] + cell - camera[axis]) / dir[axis];
+      t_enter = std::max(t_enter, std::min(t0, t1));
+    }
+    // The ray is blocked at an obstacle near the edge and passes the edge's
+    // base within r_occ on the way: the edge's silhouette hides u. (The
+    // closest approach, not the entry point, is held to r_occ: a ray
+    // grazing a wall at a shallow angle enters the wall's cells well before
+    // the corner it passes.)
+    const double along = (base - camera).dot(dir);
+    const double pass = (camera + std::clamp(along, 0.0, length) * dir - base).norm();
+    hidden = along <= length && pass <= options_.occlusion_radius_m &&
+             (camera + t_enter * dir - base).norm() <= options_.frontier_radius_m;
+    return false;  // the first blocker decides
+  });
+  return hidden;
 }
 
 cv::Mat Oracle::FrontierMask() const {

@@ -32,9 +32,28 @@
 //     inside the image (CameraIntrinsics::Project, distortion included), and
 //     the 2-D segment from the camera to its base, stopped kEdgeOcclusionSlack
 //     short of the base, crosses no footprint (exact polygon test, so a ray
-//     grazing the edge's own wall does not count as occluded). A visible
-//     edge is frontier iff a frontier cell centre lies within
-//     frontier_radius_m of its base.
+//     grazing the edge's own wall does not count as occluded).
+//  6. Label, version 2 (occlusion frontiers, the default; DESIGN §4): a
+//     visible edge is frontier iff the edge itself hides unknown traversable
+//     space next to known free space: some frontier cell f (of the robot's
+//     component) has its centre within frontier_radius_m of the base b, and
+//     some unknown traversable 8-neighbour u of f (same component) is hidden
+//     by this edge: u's centre lies inside this frame's field of view and
+//     range (outside it, nothing hides anything), and the 2-D ray from the
+//     camera's floor position at this frame to u's centre is blocked (it enters an occupied cell, the
+//     occluders of step 2, the camera's own cell excepted) at a point
+//     within frontier_radius_m of b, and passes b within occlusion_radius_m
+//     before reaching u. (Measured as the ray's closest approach to b, not
+//     its entry point: a ray grazing a wall at a shallow angle enters the
+//     wall's cells a cell width / tan(angle) before the corner it passes,
+//     0.28 m at 10 degrees.) Frontier cells that exist only because the
+//     cells beside them were never inside the field of view or range (the
+//     sides and far arc of the view cone) label nothing.
+//     Version 1 (label_version 1, selectable for one round): a visible edge
+//     is frontier iff a frontier cell centre lies within frontier_radius_m
+//     of its base, whatever made that cell. Both labels are computed every
+//     frame (EdgeTruth::frontier_v1, frontier_v2); EdgeTruth::frontier is
+//     the selected one.
 //
 // Frames and units: world frame (z up, floor z = 0), metres, radians, image
 // pixels as in core/camera.h.
@@ -81,6 +100,11 @@ struct OracleOptions {
                                     // default -1
   bool include_window_frames = true;  // list window-frame edges as candidates
                                       // (always non-frontier); default true
+  int label_version = 2;            // 2: occlusion frontiers; 1: any frontier
+                                    // cell within r_f (step 6); default 2
+  double occlusion_radius_m = 0.15; // metres, r_occ: the ray to the hidden
+                                    // cell must be blocked this close to the
+                                    // base (version 2), >= 0; default 0.15
 
   // Errors name the field: "cell_m: must be > 0 metres, got 0".
   Status Check() const;
@@ -92,7 +116,9 @@ struct EdgeTruth {
   std::string kind;           // VerticalEdge::kind
   std::string owner;          // VerticalEdge::owner, e.g. "walls[0]"
   Eigen::Vector2d base{0, 0}; // metres, world (x, y) of the edge on the floor
-  bool frontier = false;      // the label (DESIGN §4 step 5)
+  bool frontier = false;      // the label of options().label_version (DESIGN §4 step 5)
+  bool frontier_v1 = false;   // version 1: a frontier cell within r_f of the base
+  bool frontier_v2 = false;   // version 2: this edge hides unknown space beside a frontier cell
   double distance_m = 0.0;    // metres, camera centre to base on the floor plan
   // Pixels: projections of the lower and upper end of the part of the edge
   // that lies inside the image (distortion included).
@@ -177,6 +203,9 @@ class Oracle {
   bool ProjectEdge(const Eigen::Isometry3d& cam_from_world, const worlds::VerticalEdge& edge,
                    Eigen::Vector2d* bottom, Eigen::Vector2d* top) const;
   bool InsideImage(const Eigen::Vector3d& point_in_cam, Eigen::Vector2d* pixel) const;
+  // Version 2 test for the cell `unknown_index` behind frontier cells near `base`.
+  bool HiddenBy(const Eigen::Vector2d& camera, double yaw, int unknown_index,
+                const Eigen::Vector2d& base) const;
 
   std::vector<Eigen::Vector2d> floor_;  // the floor polygon
   CameraIntrinsics intrinsics_;

@@ -77,7 +77,10 @@ std::vector<int> MatchLines(const std::vector<detector::LineSegment>& lines,
 void TrackTruth::AddFrame(int frame, const std::vector<int>& track_ids,
                           const std::vector<detector::LineSegment>& lines,
                           const std::vector<dataset::EdgeRecord>& edges) {
-  for (const dataset::EdgeRecord& e : edges) edge_labels_[e.id][frame] = e.frontier;
+  for (const dataset::EdgeRecord& e : edges) {
+    edge_labels_[e.id][frame] = e.frontier;
+    edge_labels_alt_[e.id][frame] = e.frontier_alt;
+  }
   const std::vector<int> match = MatchLines(lines, edges, options_);
   for (size_t i = 0; i < track_ids.size(); ++i) {
     if (match[i] < 0) continue;
@@ -108,6 +111,11 @@ TrackTruth::Truth TrackTruth::Get(int track_id, int last_frame) const {
     truth.frontier = std::prev(at)->second;
   } else {
     truth.frontier = labels->second.begin()->second;
+  }
+  const auto alt = edge_labels_alt_.find(truth.edge_id);
+  if (alt != edge_labels_alt_.end() && !alt->second.empty()) {
+    auto a = alt->second.upper_bound(last_frame);
+    truth.frontier_alt = a != alt->second.begin() ? std::prev(a)->second : alt->second.begin()->second;
   }
   return truth;
 }

@@ -50,6 +50,7 @@ class TrackTruth {
   struct Truth {
     int edge_id = -1;        // the edge matched most often, -1 if none
     bool frontier = false;   // its label at the track's last frame
+    bool frontier_alt = false;  // the same under the oracle's other label version
     int matched_frames = 0;
     std::map<int, bool> label_at;  // frame -> label of edge_id when visible then
   };
@@ -70,6 +71,7 @@ class TrackTruth {
   // Labels of every edge seen so far, by frame (an edge's label when it was
   // visible even if this track did not match it then).
   std::map<int, std::map<int, bool>> edge_labels_;
+  std::map<int, std::map<int, bool>> edge_labels_alt_;  // EdgeRecord::frontier_alt
 };
 
 }  // namespace monofrontier::scoring

@@ -119,6 +119,10 @@ struct Counts {
   int tracks_pos = 0, tracks_neg = 0, fp = 0, fn = 0;
   long frames_pos = 0, frames_neg = 0, frame_fp = 0, frame_fn = 0;
   long lines_visible = 0, lines_matched = 0;
+  // Under the oracle's other label version, and how many track labels it changes.
+  int alt_pos = 0, alt_neg = 0, alt_fp = 0, alt_fn = 0, labels_differ = 0;
+  // Track purity: frames matched to the track's edge over all track frames.
+  long purity_matched = 0, purity_frames = 0;
   double floor_i = 0, floor_u = 0;
   std::vector<double> latency_frames, latency_m;
   long frontier_cells = 0, into_walls = 0, true_frontier_edges = 0, missed_unseen = 0,
@@ -159,6 +163,16 @@ void AddRun(const MethodRecord& m, bool smoothing, Counts* c) {
       ++c->tracks_neg;
       c->fp += decision ? 1 : 0;
     }
+    if (t.truth_alt) {
+      ++c->alt_pos;
+      c->alt_fn += decision ? 0 : 1;
+    } else {
+      ++c->alt_neg;
+      c->alt_fp += decision ? 1 : 0;
+    }
+    c->labels_differ += t.truth != t.truth_alt ? 1 : 0;
+    c->purity_matched += t.matched_frames;
+    c->purity_frames += t.last_frame - t.first_frame + 1;
     const TrackRecord::FrameCounts& f = smoothing ? t.frames_smoothing : t.frames_filtering;
     c->frames_pos += f.pos;
     c->frames_neg += f.neg;
@@ -211,6 +225,15 @@ json CountsJson(const Counts& c, bool edge_method) {
   j["line_recall"] = c.lines_visible > 0 ? json(rate(c.lines_matched, c.lines_visible))
                                          : json(nullptr);
   j["floor_iou"] = c.floor_u > 0 ? json(Round9(c.floor_i / c.floor_u)) : json(nullptr);
+  j["track_purity"] = c.purity_frames > 0 ? json(rate(c.purity_matched, c.purity_frames))
+                                          : json(nullptr);
+  j["alt_labels"] = {{"tracks_pos", c.alt_pos},
+                     {"tracks_neg", c.alt_neg},
+                     {"fp", c.alt_fp},
+                     {"fn", c.alt_fn},
+                     {"fp_rate", rate(c.alt_fp, c.alt_neg)},
+                     {"fn_rate", rate(c.alt_fn, c.alt_pos)},
+                     {"labels_differ", c.labels_differ}};
   return j;
 }
 
@@ -237,6 +260,32 @@ std::pair<double, double> WilsonInterval(int k, int n, double z) {
 
 std::string RunDirName(const std::string& run_name) { return "runs/" + run_name; }
 
+void CueHistogram::Add(double value, bool frontier) {
+  if (!std::isfinite(value)) return;
+  if (pos.empty()) pos.assign(kBins, 0), neg.assign(kBins, 0);
+  const double f = (value - lo) / (hi - lo);
+  const int bin = std::clamp(static_cast<int>(std::floor(f * kBins)), 0, kBins - 1);
+  ++(frontier ? pos : neg)[bin];
+}
+
+long CueHistogram::Steps() const {
+  long n = 0;
+  for (size_t i = 0; i < pos.size(); ++i) n += pos[i] + neg[i];
+  return n;
+}
+
+double CueHistogram::Auc() const {
+  long n_pos = 0, n_neg = 0;
+  for (size_t i = 0; i < pos.size(); ++i) n_pos += pos[i], n_neg += neg[i];
+  if (n_pos == 0 || n_neg == 0) return 0.5;
+  double below = 0.0, sum = 0.0;  // non-frontier steps in lower bins
+  for (size_t i = 0; i < pos.size(); ++i) {
+    sum += pos[i] * (below + 0.5 * neg[i]);
+    below += neg[i];
+  }
+  return sum / (static_cast<double>(n_pos) * n_neg);
+}
+
 TrackRecord ScoreTrack(const detector::TrackHistory& history, const TrackTruth& truth,
                        const std::vector<double>& path_m, double threshold) {
   TrackRecord r;
@@ -250,6 +299,8 @@ TrackRecord ScoreTrack(const detector::TrackHistory& history, const TrackTruth& 
   const TrackTruth::Truth t = truth.Get(history.id, r.last_frame);
   r.edge_id = t.edge_id;
   r.truth = t.edge_id >= 0 && t.frontier;
+  r.truth_alt = t.edge_id >= 0 && t.frontier_alt;
+  r.matched_frames = t.matched_frames;
   r.labels = truth.Labels(history.id, history.frames);
   r.truth_at.reserve(r.frames.size());
   for (int f : r.frames) {
@@ -335,6 +386,11 @@ nlohmann::json RunRecordToJson(const RunRecord& run) {
       jm["map_points_walls"] = m.map_points_walls;
       jm["map_points_floor"] = m.map_points_floor;
     } else {
+      jm["cues"] = json::array();
+      for (const CueHistogram& c : m.cues) {
+        jm["cues"].push_back({{"name", c.name}, {"lo", c.lo}, {"hi", c.hi}, {"pos", c.pos},
+                              {"neg", c.neg}});
+      }
       jm["tracks"] = json::array();
       for (const TrackRecord& t : m.tracks) {
         json jt;
@@ -344,6 +400,8 @@ nlohmann::json RunRecordToJson(const RunRecord& run) {
         jt["edge_id"] = t.edge_id;
         jt["edge_kind"] = t.edge_kind;
         jt["truth"] = t.truth;
+        jt["truth_alt"] = t.truth_alt;
+        jt["matched_frames"] = t.matched_frames;
         jt["filtering"] = t.filtering;
         jt["smoothing"] = t.smoothing;
         jt["latency_frames"] = OptionalJson(t.latency_frames);
@@ -429,6 +487,27 @@ Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& 
       m.map_points_walls = r.Integer(methods[i], p, "map_points_walls");
       m.map_points_floor = r.Integer(methods[i], p, "map_points_floor");
     } else {
+      // Optional: run.json files written before cue histograms existed.
+      static const json kNoCues = json::array();
+      const json& cues = methods[i].is_object() && methods[i].contains("cues")
+                             ? r.List(methods[i], p, "cues")
+                             : kNoCues;
+      for (size_t k = 0; k < cues.size() && !r.error; ++k) {
+        const std::string pc = Index(p, "cues", k);
+        CueHistogram c;
+        c.name = r.String(cues[k], pc, "name");
+        c.lo = r.Number(cues[k], pc, "lo");
+        c.hi = r.Number(cues[k], pc, "hi");
+        c.pos = r.Array<long>(cues[k], pc, "pos");
+        c.neg = r.Array<long>(cues[k], pc, "neg");
+        if (!r.error && (c.pos.size() != c.neg.size() ||
+                         (!c.pos.empty() && c.pos.size() != CueHistogram::kBins) ||
+                         !(c.hi > c.lo))) {
+          r.Fail(pc, "expected " + std::to_string(CueHistogram::kBins) +
+                         " counts in pos and neg and hi > lo");
+        }
+        m.cues.push_back(std::move(c));
+      }
       const json& tracks = r.List(methods[i], p, "tracks");
       for (size_t k = 0; k < tracks.size() && !r.error; ++k) {
         const std::string pt = Index(p, "tracks", k);
@@ -440,6 +519,12 @@ Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& 
         t.edge_id = static_cast<int>(r.Integer(jt, pt, "edge_id"));
         t.edge_kind = r.String(jt, pt, "edge_kind");
         t.truth = r.Bool(jt, pt, "truth");
+        // Optional: written since oracle label version 2.
+        t.truth_alt = jt.is_object() && jt.contains("truth_alt") ? r.Bool(jt, pt, "truth_alt")
+                                                                 : t.truth;
+        t.matched_frames = jt.is_object() && jt.contains("matched_frames")
+                               ? static_cast<int>(r.Integer(jt, pt, "matched_frames"))
+                               : 0;
         t.filtering = r.Bool(jt, pt, "filtering");
         t.smoothing = r.Bool(jt, pt, "smoothing");
         t.latency_frames = r.Optional<int>(jt, pt, "latency_frames");
@@ -495,6 +580,8 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
   j["shard"] = {{"index", meta.shard_index}, {"count", meta.shard_count}};
   j["methods_requested"] = meta.methods;
   j["max_frames"] = meta.max_frames;
+  j["oracle_labels"] = {{"version", meta.label_version},
+                        {"alt_version", meta.label_version == 2 ? 1 : 2}};
   j["opencv_threads"] = meta.opencv_threads;
   j["runs"] = json::array();
   for (const RunRecord& r : runs) {
@@ -548,6 +635,33 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
         jm["cells"].push_back(std::move(c));
       }
       jm["totals"] = CountsJson(totals, edge_method);
+      if (!edge_method) {
+        // Per-step AUC of each cue, pooled over the runs.
+        std::vector<CueHistogram> pooled;
+        for (const RunRecord& r : runs) {
+          for (const MethodRecord& m : r.methods) {
+            if (m.name != name) continue;
+            for (const CueHistogram& c : m.cues) {
+              auto it = std::find_if(pooled.begin(), pooled.end(),
+                                     [&](const CueHistogram& p) { return p.name == c.name; });
+              if (it == pooled.end()) {
+                pooled.push_back(c);
+                continue;
+              }
+              if (it->pos.empty()) it->pos.assign(c.pos.size(), 0), it->neg.assign(c.neg.size(), 0);
+              for (size_t b = 0; b < c.pos.size() && b < it->pos.size(); ++b) {
+                it->pos[b] += c.pos[b];
+                it->neg[b] += c.neg[b];
+              }
+            }
+          }
+        }
+        json auc = json::object();
+        for (const CueHistogram& c : pooled) {
+          auc[c.name] = {{"auc", Round9(c.Auc())}, {"steps", c.Steps()}};
+        }
+        jm["cue_auc"] = auc;
+      }
       // Time inside the method, frame-weighted over the runs (wall clock).
       double ms = 0;
       long frames = 0;

@@ -47,6 +47,8 @@ struct TrackRecord {
   int edge_id = -1;               // -1: never matched
   std::string edge_kind;          // "" when unmatched
   bool truth = false;
+  bool truth_alt = false;         // truth under the oracle's other label version
+  int matched_frames = 0;         // frames matched to edge_id (purity = this / frames)
   bool filtering = false;         // decision of the filter at the last frame
   bool smoothing = false;         // majority of smoothed labels
   std::optional<int> latency_frames;
@@ -71,6 +73,21 @@ struct EdgeDecision {
   int last_frame = 0;
 };
 
+// Per-step values of one cue split by the step's label (the track's edge
+// label carried to that frame), on fixed bins: enough to pool runs and
+// compute the per-step AUC (DESIGN §5) without keeping every value.
+struct CueHistogram {
+  static constexpr int kBins = 400;
+  std::string name;
+  double lo = -1.0, hi = 1.0;       // values outside are clamped to the end bins
+  std::vector<long> pos, neg;       // kBins counts each (empty = nothing added)
+  void Add(double value, bool frontier);
+  // P(value of a frontier step > value of a non-frontier step), ties count
+  // half (within a bin); 0.5 when a class is empty.
+  double Auc() const;
+  long Steps() const;
+};
+
 struct MethodRecord {
   std::string name;                 // "crf", "crf_deepflow", ..., "sparse_map"
   std::vector<TrackRecord> tracks;  // track methods
@@ -84,6 +101,7 @@ struct MethodRecord {
   long map_points_walls = 0;  // within 0.15 m of an obstacle, above 5 cm
   long map_points_floor = 0;  // within 5 cm of the floor plane
   double ms_per_frame = 0.0;        // time inside the method (wall clock)
+  std::vector<CueHistogram> cues;   // track methods: per-step cue values by label
   bool edge_method() const { return name == "sparse_map"; }
 };
 
@@ -122,6 +140,7 @@ struct ResultsMeta {
   std::string suite, version, model;
   std::vector<std::string> methods;  // as asked for (--methods)
   int max_frames = 0;
+  int label_version = 2;  // the oracle's label version the tracks' truth uses
   int opencv_threads = 1;
   int shard_index = 1, shard_count = 1;
   double wall_s = 0;  // whole command

@@ -219,3 +219,35 @@ TEST(FlowEstimator, PrintTimings) {
 
 }  // namespace
 }  // namespace monofrontier::detector
+
+namespace monofrontier::detector {
+namespace {
+
+TEST(FlowEstimator, ExternalFlowIsCroppedInsteadOfEstimated) {
+  auto flow = FlowEstimator::Create(FlowOptions{});
+  ASSERT_TRUE(flow.ok());
+  cv::Mat full(480, 640, CV_32FC2);
+  for (int y = 0; y < full.rows; ++y) {
+    for (int x = 0; x < full.cols; ++x) full.at<cv::Vec2f>(y, x) = cv::Vec2f(x * 0.01f, y * 0.02f);
+  }
+  ASSERT_TRUE(flow->SetExternalFlow(full).ok());
+  const cv::Mat a(480, 640, CV_8UC1, cv::Scalar(0)), b = a.clone();
+  cv::Mat out;
+  ASSERT_TRUE(flow->Compute(a, b, cv::Rect(100, 50, 20, 30), &out).ok());
+  ASSERT_EQ(out.size(), cv::Size(20, 30));
+  EXPECT_FLOAT_EQ(out.at<cv::Vec2f>(0, 0)[0], 1.0f);
+  EXPECT_FLOAT_EQ(out.at<cv::Vec2f>(29, 19)[1], 79 * 0.02f);
+  // Wrong type, then wrong size for the images.
+  EXPECT_EQ(flow->SetExternalFlow(cv::Mat(4, 4, CV_8UC1)).error().message,
+            "flow: an external flow must be CV_32FC2, got CV_8UC1");
+  ASSERT_TRUE(flow->SetExternalFlow(cv::Mat(10, 10, CV_32FC2)).ok());
+  EXPECT_EQ(flow->Compute(a, b, cv::Rect(0, 0, 5, 5), &out).error().message,
+            "flow: the external flow is 10x10, the images 640x480");
+  // Cleared: estimated again (a blank pair has zero flow).
+  ASSERT_TRUE(flow->SetExternalFlow(cv::Mat()).ok());
+  ASSERT_TRUE(flow->Compute(a, b, cv::Rect(100, 50, 20, 30), &out).ok());
+  EXPECT_NEAR(out.at<cv::Vec2f>(10, 10)[0], 0.0f, 1e-3);
+}
+
+}  // namespace
+}  // namespace monofrontier::detector

@@ -26,8 +26,12 @@ TEST(HarnessOptions, ErrorsSayWhatIsExpected) {
   o.methods = {"crf", "ptam"};
   EXPECT_EQ(o.Check().error().message,
             "--methods: unknown method \"ptam\" (known: crf, crf_deepflow, crf_farneback, "
-            "crf_dualtvl1, crf_floor_only, crf_flow_only, crf_oracle_floor, sparse_map, "
+            "crf_dualtvl1, crf_floor_only, crf_flow_only, crf_oracle_floor, crf_oracle_lines, "
+            "crf_oracle_flow, crf_oracle_odometry, crf_oracle_all, sparse_map, "
             "always_frontier, random_labels)");
+  o = Valid();
+  o.label_version = 3;
+  EXPECT_EQ(o.Check().error().message, "--labels: must be 1 or 2, got 3");
   o.methods = {"crf", "crf"};
   EXPECT_EQ(o.Check().error().message, "--methods: \"crf\" is listed twice");
   o.methods = {};

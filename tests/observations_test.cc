@@ -348,5 +348,81 @@ TEST(ObservationExtractor, PrintsTimings) {
               best, best_floor, best_flow);
 }
 
+// A level camera 0.3 m above the floor looking along world x, moved 5 cm
+// to its right (camera x): a point at depth Z moves -525 * 0.05 / Z px. An
+// edge whose base sits at depth 2 m (v = 239.5 + 525 * 0.3 / 2): its left
+// side moves with it (a surface at the edge's depth), its right side not at
+// all (a background at infinity), so the parallax fractions are 0 and 1.
+TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
+  ObservationSequence::CameraMotion motion;
+  Eigen::Matrix3d r;
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // columns: camera x, y, z in the world
+  motion.world_from_prev.linear() = r;
+  motion.world_from_prev.translation() = Eigen::Vector3d(0, 0, 0.3);
+  motion.world_from_cur = motion.world_from_prev;
+  motion.world_from_cur.translation() = Eigen::Vector3d(0, -0.05, 0.3);
+  const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
+  const double shift = -525.0 * 0.05 / 2.0;
+
+  Track track;
+  track.id = 4;
+  track.line.top = Eigen::Vector2d(400, 150);
+  track.line.bottom = Eigen::Vector2d(400, v_base);
+  track.patch = cv::Rect(370, 140, 60, 200);
+  track.patch_flow = cv::Mat(track.patch.size(), CV_32FC2, cv::Scalar(0, 0));
+  for (int y = 0; y < track.patch_flow.rows; ++y) {
+    for (int x = 0; x < track.patch_flow.cols; ++x) {
+      if (track.patch.x + x < 400) track.patch_flow.at<cv::Vec2f>(y, x) = cv::Vec2f(shift, 0);
+    }
+  }
+  // Floor beyond the base on the right (the far side) only.
+  cv::Mat floor(480, 640, CV_32FC1, cv::Scalar(0));
+  floor(cv::Rect(400, 200, 240, 280)).setTo(1.0);
+  floor(cv::Rect(0, static_cast<int>(v_base), 640, 480 - static_cast<int>(v_base))).setTo(1.0);
+
+  ObservationSequence sequence{ObservationExtractor(ObservationOptions{})};
+  const Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+  // Birth: no flow yet, so no parallax; the floor boxes are single-frame.
+  Track born = track;
+  born.patch_flow = cv::Mat();
+  std::vector<Observation> zs = sequence.Update({born}, floor, floor, h, motion);
+  ASSERT_EQ(zs.size(), 1u);
+  EXPECT_TRUE(std::isnan(zs[0].parallax));
+  EXPECT_NEAR(zs[0].floor_side_max, 1.0, 1e-9);
+  zs = sequence.Update({track}, floor, floor, h, motion);
+  EXPECT_NEAR(zs[0].parallax, 1.0, 1e-6);
+  EXPECT_NEAR(zs[0].parallax_contrast, 1.0, 1e-6);
+  EXPECT_NEAR(zs[0].floor_beyond, 1.0, 1e-9);
+  EXPECT_NEAR(zs[0].floor_side_max, 1.0, 1e-9);
+  // Degenerate: no motion, no parallax defined.
+  ObservationSequence still{ObservationExtractor(ObservationOptions{})};
+  ObservationSequence::CameraMotion rest = motion;
+  rest.world_from_cur = rest.world_from_prev;
+  still.Update({born}, floor, floor, h, rest);
+  zs = still.Update({track}, floor, floor, h, rest);
+  EXPECT_TRUE(std::isnan(zs[0].parallax));
+  // A line whose lower end is above the horizon has no depth.
+  Track high = track;
+  high.line.bottom = Eigen::Vector2d(400, 200);
+  Track high_born = high;
+  high_born.patch_flow = cv::Mat();
+  ObservationSequence sky{ObservationExtractor(ObservationOptions{})};
+  sky.Update({high_born}, floor, floor, h, motion);
+  EXPECT_TRUE(std::isnan(sky.Update({high}, floor, floor, h, motion)[0].parallax));
+}
+
+TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
+  ObservationOptions o;
+  o.parallax_window_frames = 0;
+  EXPECT_EQ(o.Check().error().message,
+            "observations.parallax_window_frames: must be within 1..60 frames, got 0");
+  o = {};
+  o.min_parallax_px2 = 0;
+  EXPECT_EQ(o.Check().error().message, "observations.min_parallax_px2: must be > 0 pixels^2, got 0");
+  o = {};
+  o.floor_beyond_lift = -1;
+  EXPECT_EQ(o.Check().error().message, "observations.floor_beyond_lift: must be >= 0 pixels, got -1");
+}
+
 }  // namespace
 }  // namespace monofrontier::detector

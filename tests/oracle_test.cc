@@ -304,8 +304,8 @@ TEST(Oracle, TJunctionBranchCornersAreFrontierWhenApproached) {
     const EdgeTruth* far = Find(truth, kFarCorner);
     ASSERT_NE(near, nullptr) << "x = " << x;
     ASSERT_NE(far, nullptr) << "x = " << x;
-    EXPECT_TRUE(near->frontier) << "x = " << x;
-    EXPECT_TRUE(far->frontier) << "x = " << x;
+    EXPECT_TRUE(near->frontier_v1) << "x = " << x;
+    EXPECT_TRUE(far->frontier_v1) << "x = " << x;
     EXPECT_GT(truth.frontier_cells, 0);
     ++frames;
   }
@@ -330,7 +330,7 @@ TEST(Oracle, LabelsChangeOnceTheRobotHasSeenBehindTheCorners) {
   ASSERT_NE(Find(before, kNearCorner), nullptr);
   ASSERT_NE(Find(before, kFarCorner), nullptr);
   EXPECT_TRUE(Find(before, kNearCorner)->frontier);
-  EXPECT_TRUE(Find(before, kFarCorner)->frontier);
+  EXPECT_TRUE(Find(before, kFarCorner)->frontier_v1);  // version 2: it hides nothing
   // Drive into the junction and up the branch, looking around on the way.
   LookAround(&oracle, 6.0, 1.0);
   for (double y = 1.0; y <= 5.0 + 1e-9; y += 0.5) oracle.Observe({6.0, y, M_PI / 2});
@@ -426,6 +426,139 @@ TEST(Oracle, DoorOpenTenCentimetresIsNotFrontier) {
   // reachable and becomes frontier space.
   Oracle wider = MakeOracle(DoorWorld(std::asin(0.6 / (0.9 - 2 * worlds::kDoorLeafGap))));
   EXPECT_GT(LookAround(&wider, 3.0, 1.0).frontier_cells, 0);
+}
+
+// ---------------------------------------------------------------------------
+// Label version 2 (occlusion frontiers, DESIGN §4 step 5) against version 1.
+
+TEST(OracleOptions, LabelVersionAndOcclusionRadiusAreChecked) {
+  OracleOptions options;
+  EXPECT_EQ(options.label_version, 2);
+  options.label_version = 3;
+  EXPECT_EQ(options.Check().error().message, "label_version: must be 1 or 2, got 3");
+  options = {};
+  options.occlusion_radius_m = -0.1;
+  EXPECT_EQ(options.Check().error().message,
+            "occlusion_radius_m: must be >= 0 metres, got -0.1");
+}
+
+// A 4 x 3 m room, nothing else in it.
+World SmallRoom() {
+  World world;
+  world.name = "small_room";
+  const std::vector<Vector2d> outline = {{0, 0}, {4, 0}, {4, 3}, {0, 3}};
+  world.walls.push_back(MakeWall(outline, true));
+  world.floor.polygon = outline;
+  return world;
+}
+
+TEST(OracleLabelV2, ConeSideNearAConcaveCornerLabelsNothing) {
+  // The camera at (3.4, 2.5) turned so that the right border of the view
+  // cone meets the south wall at x = 3.6, 0.35 m short of the concave
+  // corner (3.95, 0.05): the unseen sliver between the cone's side and the
+  // wall makes frontier cells 0.4 m from the corner. Nothing hides them.
+  Oracle oracle = MakeOracle(SmallRoom());
+  const Vector2d camera(3.4, 2.5);
+  const double yaw = std::atan2(0.05 - 2.5, 3.6 - 3.4) + oracle.fov_right();
+  const FrameTruth truth = oracle.Observe({camera.x(), camera.y(), yaw});
+  const EdgeTruth* corner = Find(truth, {3.95, 0.05});
+  ASSERT_NE(corner, nullptr);
+  EXPECT_EQ(corner->kind, "concave_corner");
+  EXPECT_GT(truth.frontier_cells, 0);
+  EXPECT_TRUE(corner->frontier_v1);   // version 1: a frontier cell within r_f
+  EXPECT_FALSE(corner->frontier_v2);  // version 2: the corner hides nothing
+  EXPECT_FALSE(corner->frontier);     // version 2 is the default
+  // Version 1 selected: the same geometry, the old label.
+  OracleOptions v1;
+  v1.label_version = 1;
+  Oracle old = MakeOracle(SmallRoom(), v1);
+  const EdgeTruth* old_corner = Find(old.Observe({camera.x(), camera.y(), yaw}), {3.95, 0.05});
+  ASSERT_NE(old_corner, nullptr);
+  EXPECT_TRUE(old_corner->frontier);
+}
+
+TEST(OracleLabelV2, DeskOnTheConeSideIsNotFrontier) {
+  // A four-legged desk whose far-left leg lies just inside the left border
+  // of the view cone; the floor beyond the border was never in view. The
+  // legs hide no floor a robot could reach and no desk edge is frontier,
+  // while version 1 calls the legs by the cone's side frontier.
+  World world = BigRoom();
+  worlds::Desk desk;
+  desk.name = "desk";
+  desk.center = {4.0, 8.2};
+  world.desks.push_back(desk);
+  Oracle oracle = MakeOracle(world);
+  // The left border through (4.6, 8.6) at the last pose: just past the
+  // rear right leg at (4.57, 8.47).
+  const double yaw = std::atan2(8.6 - 7.0, 4.6 - 2.0) - oracle.fov_left() + 0.02;
+  // Driving 1 m while turning left 0.03 rad per 0.1 m: the border sweeps
+  // outwards, so the floor beyond its last place was never in view; the
+  // legs' shadows were seen from the other places.
+  FrameTruth truth;
+  for (int k = 0; k <= 10; ++k) truth = oracle.Observe({1.0 + 0.1 * k, 7.0, yaw - 0.03 * (10 - k)});
+  int desk_edges = 0, v1_frontier = 0;
+  for (const EdgeTruth& e : truth.visible_edges) {
+    if (e.kind != "desk_edge") continue;
+    ++desk_edges;
+    v1_frontier += e.frontier_v1 ? 1 : 0;
+    EXPECT_FALSE(e.frontier_v2) << "desk edge at " << e.base.transpose();
+  }
+  EXPECT_GT(desk_edges, 0);
+  EXPECT_GT(v1_frontier, 0);
+}
+
+TEST(OracleLabelV2, TJunctionCornerBeforeAndAfterTheRobotPassesIt) {
+  // Approaching along the corridor: the near branch corner hides the
+  // unexplored branch (frontier); the far corner hides nothing (the
+  // branch's shadow line passes 0.3 m from it, which made it frontier in
+  // version 1).
+  Oracle oracle = MakeOracle(TWorld());
+  for (double x = 2.0; x <= 3.0 + 1e-9; x += 0.25) {
+    const FrameTruth truth = oracle.Observe({x, 1.4, 0.0});
+    const EdgeTruth* near = Find(truth, kNearCorner);
+    const EdgeTruth* far = Find(truth, kFarCorner);
+    ASSERT_NE(near, nullptr) << "x = " << x;
+    ASSERT_NE(far, nullptr) << "x = " << x;
+    EXPECT_TRUE(near->frontier_v2) << "x = " << x;
+    EXPECT_TRUE(near->frontier_v1) << "x = " << x;
+    EXPECT_FALSE(far->frontier_v2) << "x = " << x;
+    EXPECT_TRUE(far->frontier_v1) << "x = " << x;
+  }
+  // Past the junction, the branch looked into and driven up: turned back
+  // west, both corners are in view again and hide nothing unknown.
+  LookAround(&oracle, 6.0, 1.0);
+  for (double y = 1.0; y <= 5.0 + 1e-9; y += 0.5) oracle.Observe({6.0, y, M_PI / 2});
+  LookAround(&oracle, 6.0, 5.0);
+  const FrameTruth after = oracle.Observe({9.0, 1.0, M_PI});
+  const EdgeTruth* near = Find(after, kNearCorner);
+  const EdgeTruth* far = Find(after, kFarCorner);
+  ASSERT_NE(near, nullptr);
+  ASSERT_NE(far, nullptr);
+  EXPECT_FALSE(near->frontier_v2);
+  EXPECT_FALSE(far->frontier_v2);
+}
+
+TEST(OracleLabelV2, BothJambsOfAnOpenDoor) {
+  // The door opened 90 degrees towards the robot; room A looked around,
+  // then the robot faces the doorway: the room-B corners of both jambs
+  // bound the view into unexplored room B and hide the rest of it.
+  Oracle oracle = MakeOracle(DoorWorld(M_PI / 2, Door::Swing::kRight));
+  LookAround(&oracle, 3.0, 1.0);
+  const FrameTruth truth = oracle.Observe(Looking(3.3, 0.7, 3.0, 2.0));
+  const EdgeTruth* hinge = Find(truth, {2.55, 2.06});
+  const EdgeTruth* latch = Find(truth, {3.45, 2.06});
+  ASSERT_NE(hinge, nullptr);
+  ASSERT_NE(latch, nullptr);
+  EXPECT_TRUE(hinge->frontier_v2);
+  EXPECT_TRUE(latch->frontier_v2);
+  // Closed, the same pose: room B is unreachable, no jamb is frontier in
+  // either version.
+  Oracle closed = MakeOracle(DoorWorld(0.0));
+  LookAround(&closed, 3.0, 1.0);
+  for (const EdgeTruth& e : closed.Observe(Looking(3.3, 0.7, 3.0, 2.0)).visible_edges) {
+    EXPECT_FALSE(e.frontier_v1) << e.kind << " at " << e.base.transpose();
+    EXPECT_FALSE(e.frontier_v2) << e.kind << " at " << e.base.transpose();
+  }
 }
 
 TEST(Oracle, WindowFrameEdgesAreCandidatesButNeverFrontier) {

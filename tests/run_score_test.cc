@@ -315,3 +315,85 @@ TEST(StripSeries, KeepsTheAggregate) {
 
 }  // namespace
 }  // namespace monofrontier::scoring
+
+namespace monofrontier::scoring {
+namespace {
+
+TEST(CueHistogram, AucOfSeparatedEqualAndReversedCues) {
+  CueHistogram h;
+  h.name = "z";
+  EXPECT_EQ(h.Auc(), 0.5);  // empty
+  for (int i = 0; i < 10; ++i) {
+    h.Add(0.5 + 0.01 * i, true);
+    h.Add(-0.5 - 0.01 * i, false);
+  }
+  EXPECT_DOUBLE_EQ(h.Auc(), 1.0);
+  EXPECT_EQ(h.Steps(), 20);
+  CueHistogram reversed = h;
+  std::swap(reversed.pos, reversed.neg);
+  EXPECT_DOUBLE_EQ(reversed.Auc(), 0.0);
+  // The same values for both classes: ties count half.
+  CueHistogram same;
+  for (double v : {-0.3, 0.1, 0.7}) {
+    same.Add(v, true);
+    same.Add(v, false);
+  }
+  EXPECT_DOUBLE_EQ(same.Auc(), 0.5);
+  // Out of range values fall in the end bins; NaN is not counted.
+  CueHistogram clamp;
+  clamp.Add(-50.0, false);
+  clamp.Add(50.0, true);
+  clamp.Add(std::nan(""), true);
+  EXPECT_DOUBLE_EQ(clamp.Auc(), 1.0);
+  EXPECT_EQ(clamp.Steps(), 2);
+}
+
+TEST(RunRecordJson, CueHistogramsAlternativeLabelsAndPurityRoundTrip) {
+  RunRecord run;
+  run.name = "r";
+  run.frontier_type = "door";
+  MethodRecord m;
+  m.name = "crf_oracle_all";
+  CueHistogram c;
+  c.name = "floor_spread";
+  c.Add(0.25, true);
+  c.Add(-0.25, false);
+  m.cues.push_back(c);
+  TrackRecord t;
+  t.id = 3;
+  t.first_frame = 0;
+  t.last_frame = 3;
+  t.truth = true;
+  t.truth_alt = false;
+  t.matched_frames = 3;
+  t.filtering = true;
+  m.tracks.push_back(t);
+  run.methods.push_back(m);
+  auto back = RunRecordFromJson(RunRecordToJson(run), "run.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->methods[0].cues.size(), 1u);
+  EXPECT_EQ(back->methods[0].cues[0].pos, c.pos);
+  EXPECT_EQ(back->methods[0].cues[0].neg, c.neg);
+  EXPECT_FALSE(back->methods[0].tracks[0].truth_alt);
+  EXPECT_EQ(back->methods[0].tracks[0].matched_frames, 3);
+  // Pooled into results.json: AUC, purity 3/4, and the other version's
+  // labels (the one track is a false positive there).
+  const nlohmann::json results = AggregateResults({*back}, ResultsMeta{});
+  const nlohmann::json& method = results["methods"][0];
+  EXPECT_EQ(method["cue_auc"]["floor_spread"]["auc"], 1.0);
+  EXPECT_EQ(method["cue_auc"]["floor_spread"]["steps"], 2);
+  EXPECT_EQ(method["totals"]["track_purity"], 0.75);
+  EXPECT_EQ(method["totals"]["alt_labels"]["fp"], 1);
+  EXPECT_EQ(method["totals"]["alt_labels"]["labels_differ"], 1);
+  EXPECT_EQ(results["oracle_labels"]["version"], 2);
+  // A histogram of the wrong size is refused with its place.
+  nlohmann::json j = RunRecordToJson(run);
+  j["methods"][0]["cues"][0]["pos"] = {1, 2};
+  auto bad = RunRecordFromJson(j, "run.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message,
+            "run.json: methods[0].cues[0]: expected 400 counts in pos and neg and hi > lo");
+}
+
+}  // namespace
+}  // namespace monofrontier::scoring

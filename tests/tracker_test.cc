@@ -481,5 +481,48 @@ TEST(LineTracker, PrintTimingsTenTracks) {
   cv::setNumThreads(saved_threads);
 }
 
+TEST(LineTracker, UpdateWithIdsContinuesBirthsAndEnds) {
+  const cv::Mat base = BaseImage(kBars);
+  FlowEstimator flow = MakeFlow();
+  LineTracker tracker{TrackerOptions{}};
+  cv::Mat prev;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Mat gray = Frame(base, ShiftAt(k));
+    std::vector<std::pair<int, LineSegment>> lines = {{7, EdgeOf(kBars[0], ShiftAt(k))}};
+    if (k < 2) lines.push_back({3, EdgeOf(kBars[1], ShiftAt(k))});   // ends after frame 1
+    if (k >= 2) lines.push_back({9, EdgeOf(kBars[2], ShiftAt(k))});  // born at frame 2
+    ASSERT_TRUE(tracker.UpdateWithIds(k, prev, gray, lines, &flow).ok());
+    std::vector<int> ids;
+    for (const Track& t : tracker.tracks()) ids.push_back(t.id);
+    if (k < 2) EXPECT_EQ(ids, (std::vector<int>{3, 7})) << "frame " << k;
+    if (k >= 2) EXPECT_EQ(ids, (std::vector<int>{7, 9})) << "frame " << k;
+    const Track* seven = FindTrack(tracker, 7);
+    ASSERT_NE(seven, nullptr);
+    EXPECT_EQ(seven->first_frame, 0);
+    EXPECT_EQ(seven->age, k);
+    EXPECT_NEAR(seven->line.bottom.x(), EdgeOf(kBars[0], ShiftAt(k)).bottom.x(), 1e-12);
+    if (k > 0) {
+      // The patch flow around the previous line: the frame step.
+      const cv::Point2d median = MedianFlow(seven->patch_flow);
+      EXPECT_NEAR(median.x, 1.3, 0.15) << "frame " << k;
+    }
+    const std::vector<Track> dead = tracker.TakeDead();
+    EXPECT_EQ(dead.size(), k == 2 ? 1u : 0u) << "frame " << k;
+    if (k == 2) EXPECT_EQ(dead[0].id, 3);
+    prev = gray;
+  }
+  // Ids must be >= 1 and unique.
+  const cv::Mat gray = Frame(base, ShiftAt(4));
+  EXPECT_EQ(tracker.UpdateWithIds(4, prev, gray, {{0, EdgeOf(kBars[0], ShiftAt(4))}}, &flow)
+                .error().message,
+            "tracker: line ids must be >= 1, got 0");
+  EXPECT_EQ(tracker.UpdateWithIds(4, prev, gray,
+                                  {{5, EdgeOf(kBars[0], ShiftAt(4))},
+                                   {5, EdgeOf(kBars[1], ShiftAt(4))}},
+                                  &flow)
+                .error().message,
+            "tracker: line id 5 is given twice");
+}
+
 }  // namespace
 }  // namespace monofrontier::detector

@@ -225,7 +225,8 @@ int main(int argc, char** argv) {
                                 "default ") + (suite ? "out/suite" : "out/run"));
     cmd->add_option("--methods", harness_methods,
                     "Comma-separated methods: crf, crf_deepflow, crf_farneback, crf_dualtvl1, "
-                    "crf_floor_only, crf_flow_only, crf_oracle_floor, sparse_map, "
+                    "crf_floor_only, crf_flow_only, crf_oracle_floor, crf_oracle_lines, "
+                    "crf_oracle_flow, crf_oracle_odometry, crf_oracle_all, sparse_map, "
                     "always_frontier, random_labels (harness/README.md)")
         ->capture_default_str();
     cmd->add_option("--model", harness_opts.model,
@@ -233,6 +234,12 @@ int main(int argc, char** argv) {
     cmd->add_option("--max-frames", harness_opts.max_frames, "Stop each run after N frames (0 = all)")
         ->capture_default_str();
     cmd->add_option("--overlays", harness_opts.overlays, "Overlay frames saved per run (0..10)")
+        ->capture_default_str();
+    cmd->add_option("--labels", harness_opts.label_version,
+                    "Oracle label version the truth uses (DESIGN §4): 2 = occlusion frontiers, "
+                    "1 = any frontier cell within r_f (kept for one round); results.json also "
+                    "scores the other version under alt_labels")
+        ->check(CLI::IsMember({1, 2}))
         ->capture_default_str();
     cmd->add_flag("--no-reports", harness_no_reports, "Write results.json and runs/ only");
     cmd->add_flag("--quiet", harness_quiet, "No progress bar");
