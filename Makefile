@@ -64,7 +64,7 @@ bench: build
 	@$(BUILD_DIR)/bin/monofrontier dataset scenarios/corridor_30deg_2m.yaml --out out/bench --resume > /dev/null
 	@for flow in dis farneback deepflow; do \
 	  printf 'detect %-10s ' $$flow; \
-	  $(BUILD_DIR)/bin/monofrontier bench detect out/bench/corridor_30deg_2m --flow $$flow --frames 60 | tail -n 1; \
+	  $(BUILD_DIR)/bin/monofrontier bench detect out/bench/corridor_30deg_2m --flow $$flow --frames 60 | tail -n 3 | tr '\n' ' '; echo; \
 	done
 
 clean:

@@ -222,6 +222,17 @@ Status DetectCommandOptions::Check() const {
   return Status::Ok();
 }
 
+// Every named cue of the observation (null when not measured).
+static nlohmann::json CuesJson(const detector::Observation& z) {
+  nlohmann::json j = nlohmann::json::object();
+  const std::vector<double> values = detector::CueValues(z);
+  const std::vector<detector::CueInfo>& cues = detector::ObservationCues();
+  for (size_t k = 0; k < cues.size(); ++k) {
+    j[cues[k].name] = std::isfinite(values[k]) ? nlohmann::json(values[k]) : nlohmann::json(nullptr);
+  }
+  return j;
+}
+
 Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
   auto detector_options = OptionsWithFlow(options.flow);
@@ -271,6 +282,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
                        {"z1", t.observation.floor_spread},
                        {"z2", t.observation.flow_spread},
                        {"valid", t.observation.valid},
+                       {"cues", CuesJson(t.observation)},
                        {"p", t.p_frontier},
                        {"label", t.frontier ? "frontier" : "non_frontier"}};
       jsonl += j.dump() + "\n";
@@ -550,7 +562,29 @@ Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& l
       << ", flow=" << options.flow << ", one thread; median ms: lines " << Median(lines)
       << ", floor " << Median(floor) << ", tracking+flow " << Median(tracking)
       << ", observations " << Median(observations) << ", crf " << Median(crf) << "\n";
+  // The yardstick of DESIGN §7, timed in the same run on the same frames:
+  // OpenCV's LSD (the paper's stage 1 alone) on every full grey frame.
+  std::vector<double> lsd_ms;
+  {
+    cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector();
+    cv::Mat gray;
+    std::vector<cv::Vec4f> segments;
+    for (size_t i = 0; i < n; ++i) {
+      if (images[i].channels() == 3) {
+        cv::cvtColor(images[i], gray, cv::COLOR_BGR2GRAY);
+      } else {
+        gray = images[i];
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      lsd->detect(gray, segments);
+      lsd_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
   const double ms = Median(total);
+  const double lsd = Median(lsd_ms);
+  log << std::fixed << std::setprecision(3) << "lsd_ms_per_frame=" << lsd << "\n";
+  log << "ratio_to_lsd=" << (lsd > 0 ? ms / lsd : 0.0) << "\n";
   log << "ms_per_frame=" << std::setprecision(3) << ms << "\n";
   return ms;
 }
