@@ -49,7 +49,7 @@ demo: build
 	@echo "tables: out/paper/table.md   report: out/paper/report.html"
 
 # Every canonical world rendered into one contact sheet, and one scenario
-# through the detector (the demo of the earlier issues).
+# through the detector (`monofrontier demo`).
 overview: build
 	$(BUILD_DIR)/bin/monofrontier demo --worlds worlds --out out/demo \
 	  --scenario scenarios/corridor_30deg_2m.yaml

@@ -1,8 +1,9 @@
-# The sparse-map baseline of the paper's Section 4 (issue 6): PTAM-like
+# The sparse-map baseline of the paper's Section 4 (DESIGN §5.5): PTAM-like
 # sparse monocular mapping on the given odometry, a 2-D occupancy grid from
 # the map points and Yamauchi frontiers. Like detector/, it runs on real
 # footage: images, odometry, intrinsics and mount only; no OpenGL, renderer,
-# oracle, scenarios, worlds, dataset or tools (tests/baseline_architecture_test.cc).
+# oracle, scenarios, worlds, dataset or tools (tests/architecture_test.cc:
+# Architecture.BaselineIncludesNoSimulationCode, BaselineLinksNoSimulationLibrary).
 file(GLOB BASELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(monofrontier_baseline ${BASELINE_SOURCES})
 add_library(monofrontier::baseline ALIAS monofrontier_baseline)

@@ -1,7 +1,7 @@
 #pragma once
 
 // The 2-D occupancy grid of the sparse-map baseline and its Yamauchi
-// frontiers, the "usual sparse-map recipe" (issue 6):
+// frontiers, the usual sparse-map recipe (DESIGN §5.6):
 //
 //  - Each Integrate() call is one scan: a camera centre and the map points
 //    it sees, all in the world frame (z up, floor z = 0, metres).
@@ -27,7 +27,8 @@
 //    Regions: 8-connected components of frontier cells; a region is
 //    kept when cells x cell_m >= min_frontier_size_m (explore_lite's rule and
 //    default, 0.5 m). explore_lite marks the unknown cells next to free ones
-//    instead; the issue asks for Yamauchi's free-side cells.
+//    instead; we keep Yamauchi's free-side cells, the oracle's definition
+//    (DESIGN §4.3).
 //
 // Grid layout (the same as oracle/oracle.h, so the two compare cell by
 // cell): cell (col, row) covers x in [origin.x + col * cell_m, ... + cell_m)

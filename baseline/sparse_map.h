@@ -1,6 +1,6 @@
 #pragma once
 
-// The sparse-map baseline of the paper's Section 4 (issue 6): a PTAM-like
+// The sparse-map baseline of the paper's Section 4 (DESIGN §5.6): a PTAM-like
 // sparse monocular map on the given odometry, its 2-D occupancy grid and
 // Yamauchi frontiers. Inputs are those of the CRF detector
 // (detector/detector.h): images, odometry poses (world_from_camera, world z

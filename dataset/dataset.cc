@@ -65,8 +65,9 @@ nlohmann::json EdgeJson(const EdgeRecord& e) {
 // Lines of a "timestamp path" list (rgb.txt, depth.txt), comments skipped.
 Status ReadFileList(const std::string& path, std::vector<double>* timestamps,
                     std::vector<std::string>* files) {
-  std::ifstream in(path);
-  if (!in) return Error{"cannot read " + path + ": No such file or directory"};
+  auto text = ReadFile(path);  // the error gives the system's reason
+  if (!text.ok()) return text.error();
+  std::istringstream in(*text);
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
@@ -142,11 +143,11 @@ std::string CalibrationYaml(const Calibration& c) {
 }
 
 Result<Calibration> ReadCalibration(const std::string& path) {
+  auto text = ReadFile(path);  // the error gives the system's reason
+  if (!text.ok()) return text.error();
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return Error{"cannot read " + path + ": No such file or directory"};
+    root = YAML::Load(*text);
   } catch (const YAML::ParserException& e) {
     return Error{Where(path, e.mark) + ": YAML syntax error: " + e.msg};
   }
@@ -209,8 +210,9 @@ std::string TumTrajectoryText(const std::vector<StampedPose>& poses) {
 }
 
 Result<std::vector<StampedPose>> ReadTumTrajectory(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Error{"cannot read " + path + ": No such file or directory"};
+  auto text = ReadFile(path);  // the error gives the system's reason
+  if (!text.ok()) return text.error();
+  std::istringstream in(*text);
   std::vector<StampedPose> poses;
   std::string line;
   int number = 0;

@@ -12,7 +12,7 @@
 //  - measurement potential log Psi_m(s_t, z_t, z_{t-1}) = sum_k lambda_obs[k] * log p(x_k,t | s_t)
 //    with x_1,t = z1 (Observation::floor_spread) and x_2,t = z2
 //    (Observation::flow_spread). The observations already are the changes
-//    h(z_t) - h(z_{t-1}) of eq. (5) (DESIGN §2.4-2.5). An invalid observation
+//    h(z_t) - h(z_{t-1}) of eq. (5) (DESIGN §2.4, §2.5). An invalid observation
 //    (Observation::valid == false), or a non-finite feature value, contributes
 //    0 (no evidence) for that feature.
 //  - the chain starts with the prior: log alpha_0(s) = log prior[s] + log Psi_m(s, z_0).

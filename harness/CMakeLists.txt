@@ -1,4 +1,4 @@
-# The harness (issue 5): scenarios driven through the renderer, the oracle
+# The harness (DESIGN §1, §5): scenarios driven through the renderer, the oracle
 # and the detectors, scored (scoring/) and reported (report/). Suites run in
 # parallel workers with one GL context each, or sharded across machines.
 file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
@@ -7,15 +7,7 @@ add_library(monofrontier::harness ALIAS monofrontier_harness)
 target_link_libraries(monofrontier_harness
   PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::scenarios
          monofrontier::oracle monofrontier::dataset monofrontier::detector monofrontier::scoring
-         nlohmann_json::nlohmann_json
+         monofrontier::report monofrontier::baseline nlohmann_json::nlohmann_json
   PRIVATE ${OpenCV_LIBS})
-if(TARGET monofrontier::report)
-  target_link_libraries(monofrontier_harness PUBLIC monofrontier::report)
-  target_compile_definitions(monofrontier_harness PRIVATE MONOFRONTIER_HAVE_REPORT=1)
-endif()
-if(TARGET monofrontier::baseline)
-  target_link_libraries(monofrontier_harness PUBLIC monofrontier::baseline)
-  target_compile_definitions(monofrontier_harness PRIVATE MONOFRONTIER_HAVE_BASELINE=1)
-endif()
 target_compile_definitions(monofrontier_harness PRIVATE
   MONOFRONTIER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -25,9 +25,7 @@
 #include "scenarios/suite.h"
 #include "scoring/run_score.h"
 #include "worlds/plan_image.h"
-#ifdef MONOFRONTIER_HAVE_REPORT
 #include "report/report.h"
-#endif
 
 namespace monofrontier::harness {
 namespace fs = std::filesystem;
@@ -246,7 +244,6 @@ Status WriteResults(const std::string& out, const json& results, bool reports,
   MF_RETURN_IF_ERROR(
       WriteFileAtomic((fs::path(out) / "results.json").string(), results.dump(1) + "\n"));
   log << "wrote " << (fs::path(out) / "results.json").string() << "\n";
-#ifdef MONOFRONTIER_HAVE_REPORT
   if (reports) {
     // 240 runs with every picture: keep the one-file report near 30 MB.
     report::ReportOptions report_options;
@@ -254,9 +251,6 @@ Status WriteResults(const std::string& out, const json& results, bool reports,
     report_options.jpeg_quality = 70;
     MF_RETURN_IF_ERROR(report::WriteReports(out, report_options, log));
   }
-#else
-  (void)reports;
-#endif
   return Status::Ok();
 }
 

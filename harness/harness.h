@@ -1,6 +1,6 @@
 #pragma once
 
-// The harness (issue 5, DESIGN §5): scenario runs driven through the real
+// The harness (DESIGN §1.2, §5): scenario runs driven through the real
 // renderer, the oracle and the detectors; every run scored; the suite
 // aggregated into results.json and reported as table.md and report.html.
 //

@@ -9,10 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detector/flow.h"
-#ifdef MONOFRONTIER_HAVE_BASELINE
 #include "baseline/sparse_map.h"
 #include "scoring/sparse_map_metrics.h"
-#endif
 #include "worlds/plan_image.h"
 #include "scoring/matching.h"
 #include "worlds/world.h"
@@ -143,8 +141,7 @@ class CrfRunner : public MethodRunner {
   scoring::MethodRecord record_;
 };
 
-#ifdef MONOFRONTIER_HAVE_BASELINE
-// The sparse-map baseline (issue 6), scored detector-free on the oracle's
+// The sparse-map baseline (the paper's Section 4), scored detector-free on the oracle's
 // edges: each edge's decision is the baseline's label (a kept frontier
 // cell within r_f of its base) at the edge's last visible frame, against
 // the oracle's label then.
@@ -313,7 +310,6 @@ class SparseMapRunner : public MethodRunner {
   Eigen::Vector2d robot_xy_{0, 0};
   double radius_ = 0.5;
 };
-#endif
 
 }  // namespace
 
@@ -349,7 +345,6 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
         new CrfRunner(name, std::move(detector).value(), oracle_floor, labels,
                       scenarios::DeriveSeed(scenario.seed, "random_labels"), oracle));
   }
-#ifdef MONOFRONTIER_HAVE_BASELINE
   if (name == "sparse_map") {
     baseline::SparseMapOptions options;
     // The oracle's grid layout, so that scoring compares cell by cell (the
@@ -365,7 +360,6 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
     if (!map.ok()) return map.error();
     return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map).value(), oracle));
   }
-#endif
   return Error{"unknown method \"" + name + "\""};
 }
 

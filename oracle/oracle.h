@@ -150,8 +150,6 @@ class Oracle {
 
   // --- Geometry ---
   const std::vector<worlds::VerticalEdge>& candidate_edges() const { return edges_; }
-  // True for window-frame candidates (never frontier).
-  bool IsWindowFrame(int edge_index) const { return edges_[edge_index].kind == "window_frame"; }
   const std::vector<worlds::Footprint>& footprints() const { return footprints_; }
   const OracleOptions& options() const { return options_; }
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }

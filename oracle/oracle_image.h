@@ -1,6 +1,6 @@
 #pragma once
 
-// Top-down picture of one oracle frame (issue 3, `monofrontier oracle`): the
+// Top-down picture of one oracle frame (`monofrontier oracle`, DESIGN §4): the
 // world's plan (worlds/plan_image.h) with the oracle drawn on top.
 //
 // Drawn: occupied cells (obstacles up to the robot's height, red tint),

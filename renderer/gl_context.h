@@ -5,7 +5,9 @@
 //  - EGL surfaceless: EGL_PLATFORM_SURFACELESS_MESA, no surface at all; the
 //    renderer draws into its own framebuffer object. This is the path that
 //    survives OSMesa's removal from Mesa 25.1.
-// Contexts are move-only RAII objects; TryCreate never throws or exits.
+// Contexts are RAII objects that can be neither copied nor moved: own them
+// through the std::unique_ptr TryCreateGlContext returns; destroying one
+// destroys its GL context. TryCreateGlContext never throws or exits.
 
 #include <memory>
 #include <string>

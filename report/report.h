@@ -1,7 +1,7 @@
 #pragma once
 
-// Reports from a harness output directory OUT (contract: harness output
-// format, issue 5):
+// Reports from a harness output directory OUT (contract: the harness output
+// format of harness/README.md):
 //   reads   OUT/results.json, OUT/<runs[i].dir>/run.json and the images it names
 //   writes  OUT/table.md     the paper's tables (per method and distance: FP % and
 //                            FN % per frontier type × approach angle, the paper's

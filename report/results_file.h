@@ -1,7 +1,8 @@
 #pragma once
 
 // Typed, validated views of the harness outputs the report reads (contract:
-// harness output format, issue 5): OUT/results.json and OUT/<run dir>/run.json.
+// the harness output format of harness/README.md): OUT/results.json and
+// OUT/<run dir>/run.json.
 // Extra fields are ignored; optional fields that are absent or null become
 // nullopt (shown as "–"). Errors name the field path and what was expected,
 // e.g. "methods[0].cells[2].fp: expected a number"; callers prefix the file.

@@ -46,7 +46,9 @@ const std::vector<std::string>& FrontierTypeNames();
 // Sensor profile names a scenario may use. Kept in step with
 // renderer::SensorProfileNames() (the scenarios library does not link the
 // renderer).
-const std::vector<std::string>& KnownSensorProfiles();  // {"ideal", "kinect_v1"}
+// {"ideal", "kinect_v1", "kinect_v1_motion_blur", "low_light"}; equality is
+// tested in tests/sensor_profiles_test.cc.
+const std::vector<std::string>& KnownSensorProfiles();
 
 // Which candidate edge (worlds::CandidateVerticalEdges(world, mount.height))
 // an approach targets. Either `edge` (an id), or filters: `kind` and/or

@@ -1,6 +1,6 @@
 #pragma once
 
-// Metrics of the sparse-map baseline (issue 6) against the oracle: how much
+// Metrics of the sparse-map baseline (DESIGN §5.6) against the oracle: how much
 // of the baseline's frontier leads into walls (the paper's Section 4
 // failure), how close its occupied cells are to true obstacles, and how its
 // edge labels compare with the oracle's on the oracle's visible edges (the

@@ -5,13 +5,10 @@ include(GoogleTest)
 file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 list(FILTER UNIT_TEST_SOURCES EXCLUDE REGEX "_gl_test\\.cc$")
 add_executable(monofrontier_tests test_main.cc ${UNIT_TEST_SOURCES})
-foreach(lib scenarios oracle dataset detector scoring baseline report harness)
-  if(TARGET monofrontier::${lib})
-    target_link_libraries(monofrontier_tests PRIVATE monofrontier::${lib})
-  endif()
-endforeach()
 target_link_libraries(monofrontier_tests PRIVATE
-  monofrontier::core monofrontier::worlds monofrontier::commands
+  monofrontier::core monofrontier::worlds monofrontier::scenarios monofrontier::oracle
+  monofrontier::dataset monofrontier::detector monofrontier::scoring monofrontier::baseline
+  monofrontier::report monofrontier::harness monofrontier::commands
   GTest::gtest GTest::gmock ${OpenCV_LIBS} yaml-cpp assimp::assimp)
 target_compile_definitions(monofrontier_tests PRIVATE
   MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MF_BINARY_DIR="${CMAKE_BINARY_DIR}")
@@ -22,13 +19,10 @@ file(GLOB GL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_gl_tes
 if(GL_TEST_SOURCES)
   add_executable(monofrontier_gl_tests test_main.cc ${GL_TEST_SOURCES})
   target_link_libraries(monofrontier_gl_tests PRIVATE
-    monofrontier::core monofrontier::worlds monofrontier::renderer
+    monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::scenarios
+    monofrontier::oracle monofrontier::dataset monofrontier::detector monofrontier::scoring
+    monofrontier::baseline monofrontier::report monofrontier::harness
     monofrontier::commands GTest::gtest GTest::gmock ${OpenCV_LIBS})
-  foreach(lib scenarios oracle dataset detector scoring baseline report harness)
-    if(TARGET monofrontier::${lib})
-      target_link_libraries(monofrontier_gl_tests PRIVATE monofrontier::${lib})
-    endif()
-  endforeach()
   target_compile_definitions(monofrontier_gl_tests PRIVATE
     MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MF_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(monofrontier_gl_tests DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,6 @@
 // detector/ and baseline/ must run on real footage: they may not include
 // OpenGL, the renderer, the oracle, scenarios, worlds, the dataset layer or
-// the tools (DESIGN §1; issue 6 for the baseline).
+// the tools (DESIGN §1.1; the baseline: DESIGN §5.6).
 #include <filesystem>
 #include <fstream>
 #include <iterator>

@@ -1,4 +1,4 @@
-// CI scenario tests (issue 5): every run of scenarios/ci.yaml driven through
+// CI scenario tests (DESIGN §6.5): every run of scenarios/ci.yaml driven through
 // the real renderer, oracle and detector (the shipped model), its per-cell
 // FP and FN rates held to bounds set from measured results; and the proof
 // that the bounds can fail: the same harness scoring labellers that say

@@ -165,6 +165,27 @@ TEST(DatasetReader, BadInputsAreClearErrors) {
             "dataset " + tmp.File("nothing") + ": not a directory");
 }
 
+// Each file error gives the system's reason (errno), not "No such file or
+// directory" for every failure.
+TEST(DatasetReader, FileErrorsGiveTheSystemsReason) {
+  testing::TempDir tmp;
+  WriteText(tmp.File("plain.txt"), "a regular file\n");
+  const std::string under_file = tmp.File("plain.txt") + "/odometry.txt";  // ENOTDIR
+  EXPECT_EQ(ReadTumTrajectory(under_file).error().message,
+            "cannot read " + under_file + ": Not a directory");
+  EXPECT_EQ(ReadCalibration(tmp.File("plain.txt") + "/calibration.yaml").error().message,
+            "cannot read " + tmp.File("plain.txt") + "/calibration.yaml: Not a directory");
+  EXPECT_EQ(ReadTumTrajectory(tmp.File("missing.txt")).error().message,
+            "cannot read " + tmp.File("missing.txt") + ": No such file or directory");
+  EXPECT_EQ(ReadCalibration(tmp.path()).error().message,
+            "cannot read " + tmp.path() + ": Is a directory");
+  // A directory where the frame list belongs.
+  WriteText(tmp.File("d/calibration.yaml"), CalibrationYaml(Calibration{}));
+  fs::create_directories(tmp.File("d/rgb.txt"));
+  EXPECT_EQ(DatasetReader::Open(tmp.File("d")).error().message,
+            "cannot read " + tmp.File("d/rgb.txt") + ": Is a directory");
+}
+
 TEST(ReadCalibration, ErrorsNameLineAndField) {
   testing::TempDir tmp;
   WriteText(tmp.File("c.yaml"), "camera:\n  width: 640\n  fx: abc\n");

@@ -1,4 +1,4 @@
-// The sparse-map baseline on rendered frames (issue 6): the same scenario
+// The sparse-map baseline on rendered frames (DESIGN §5.6): the same scenario
 // with textured and with plain walls, fed the scenario's noisy odometry,
 // scored against the oracle on its grid. Driver: Mesa 22.3 llvmpipe
 // (OSMesa), Debian 12.

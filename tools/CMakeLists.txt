@@ -9,15 +9,8 @@ add_library(monofrontier::commands ALIAS monofrontier_commands)
 target_link_libraries(monofrontier_commands
   PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::dataset
          monofrontier::scenarios monofrontier::oracle monofrontier::detector
-         monofrontier::scoring
+         monofrontier::scoring monofrontier::baseline monofrontier::report monofrontier::harness
   PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp nlohmann_json::nlohmann_json)
-foreach(lib baseline report harness)
-  if(TARGET monofrontier::${lib})
-    string(TOUPPER ${lib} upper)
-    target_link_libraries(monofrontier_commands PUBLIC monofrontier::${lib})
-    target_compile_definitions(monofrontier_commands PRIVATE MONOFRONTIER_HAVE_${upper}=1)
-  endif()
-endforeach()
 target_compile_definitions(monofrontier_commands PRIVATE
   MONOFRONTIER_YAML_CPP_VERSION="${yaml-cpp_VERSION}"
   MONOFRONTIER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

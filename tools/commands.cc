@@ -24,9 +24,7 @@
 #include "worlds/plan_image.h"
 #include "worlds/scene_mesh.h"
 #include "worlds/world_loader.h"
-#ifdef MONOFRONTIER_HAVE_REPORT
 #include "report/report.h"
-#endif
 
 namespace monofrontier::tools {
 namespace fs = std::filesystem;
@@ -404,13 +402,13 @@ Status RunDemo(const DemoOptions& options, std::ostream& log) {
     const fs::path dir = fs::path(options.out) / name;
     const cv::Mat rgb = cv::imread((dir / "rgb.png").string(), cv::IMREAD_COLOR);
     const cv::Mat classes = cv::imread((dir / "class.png").string(), cv::IMREAD_UNCHANGED);
-    const cv::Mat depth_mm = cv::imread((dir / "depth.png").string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat depth_tum = cv::imread((dir / "depth.png").string(), cv::IMREAD_UNCHANGED);
     const cv::Mat plan = cv::imread(plan_path, cv::IMREAD_COLOR);
-    if (rgb.empty() || classes.empty() || depth_mm.empty() || plan.empty()) {
+    if (rgb.empty() || classes.empty() || depth_tum.empty() || plan.empty()) {
       return Error{"demo: cannot read back the images of " + name + " in " + dir.string()};
     }
     cv::Mat depth;
-    depth_mm.convertTo(depth, CV_32FC1, 1.0 / 5000.0);
+    depth_tum.convertTo(depth, CV_32FC1, 1.0 / 5000.0);  // TUM RGB-D: metres x 5000
     std::vector<cv::Mat> tiles = {Tile(rgb, 320, 240, name + ": rgb.png"),
                                   Tile(ColourClasses(classes), 320, 240, "class.png"),
                                   Tile(ColourDepth(depth), 320, 240, "depth.png (0-8 m)"),
@@ -458,12 +456,7 @@ std::vector<std::string> SplitList(const std::string& text) {
 }
 
 void PrintResultTables(const nlohmann::json& results, std::ostream& out) {
-#ifdef MONOFRONTIER_HAVE_REPORT
   report::PrintTables(results, out);
-#else
-  (void)results;
-  out << "(built without report/: the tables are in results.json)\n";
-#endif
 }
 
 }  // namespace monofrontier::tools

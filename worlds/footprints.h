@@ -1,7 +1,7 @@
 #pragma once
 
 // 2-D obstacle footprints of a world on the floor plan: what blocks a robot
-// of a given height (DESIGN §4 step 1). Shared by the oracle's occupancy
+// of a given height (DESIGN §4.1). Shared by the oracle's occupancy
 // grid and the scenario collision check so both agree.
 
 #include <string>
@@ -27,9 +27,11 @@ struct Footprint {
 // (their yawed bounding box) whose bottom is below max_height.
 std::vector<Footprint> ObstacleFootprints(const World& world, double max_height);
 
-// Distance from `p` to the nearest footprint polygon (0 inside one), and
-// whether `p` lies inside the floor polygon. The collision check of a robot
-// of radius r at p is: inside the floor and distance >= r.
+// Distance in metres from `p` to the nearest footprint polygon: 0 inside one,
+// +infinity without footprints (polygons of fewer than 3 vertices are
+// skipped). It does not look at the floor polygon: the collision check of a
+// robot of radius r at p (scenarios::FirstCollision) is worlds::PointInPolygon(p,
+// floor polygon) and this distance >= r.
 double DistanceToObstacles(const std::vector<Footprint>& footprints, const Eigen::Vector2d& p);
 
 }  // namespace monofrontier::worlds
