@@ -21,7 +21,7 @@
 //   crf_flow_only     the shipped model with lambda_z1 = 0 (flow cue only)
 //   crf_oracle_floor  floor segmentation replaced by the true floor mask
 //                     (ablation only: the class image of the renderer)
-//   The oracle ladder (DESIGN §5): one stage at a time replaced by ground
+//   The oracle ladder (DESIGN §5.7): one stage at a time replaced by ground
 //   truth the harness has, never inside detector/:
 //   crf_oracle_lines  stages 1-2: the oracle's visible candidate edges
 //                     projected into the image, tracked by edge id

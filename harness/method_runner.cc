@@ -59,7 +59,7 @@ cv::Mat ExactFlow(const cv::Mat& prev_depth, const Eigen::Isometry3d& world_from
 
 namespace {
 
-// What a ladder rung replaces by ground truth (DESIGN §5, the oracle ladder).
+// What a ladder rung replaces by ground truth (DESIGN §5.7, the oracle ladder).
 struct OracleStages {
   bool lines = false;     // stages 1-2: the oracle's visible edges, tracked by edge id
   bool flow = false;      // the exact flow from the rendered depth and the true poses

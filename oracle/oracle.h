@@ -33,7 +33,7 @@
 //     the 2-D segment from the camera to its base, stopped kEdgeOcclusionSlack
 //     short of the base, crosses no footprint (exact polygon test, so a ray
 //     grazing the edge's own wall does not count as occluded).
-//  6. Label, version 2 (occlusion frontiers, the default; DESIGN §4): a
+//  6. Label, version 2 (occlusion frontiers, the default; DESIGN §4.5): a
 //     visible edge is frontier iff the edge itself hides unknown traversable
 //     space next to known free space: some frontier cell f (of the robot's
 //     component) has its centre within frontier_radius_m of the base b, and

@@ -75,7 +75,7 @@ struct EdgeDecision {
 
 // Per-step values of one cue split by the step's label (the track's edge
 // label carried to that frame), on fixed bins: enough to pool runs and
-// compute the per-step AUC (DESIGN §5) without keeping every value.
+// compute the per-step AUC (DESIGN §5.7) without keeping every value.
 struct CueHistogram {
   static constexpr int kBins = 400;
   std::string name;
