@@ -35,6 +35,7 @@ add_subdirectory(oracle)
 add_subdirectory(dataset)
 add_subdirectory(detector)
 add_subdirectory(scoring)
+add_subdirectory(training)
 # Folders filled in by issues 5 and 6; each has one job (README "Layout").
 foreach(dir baseline report harness)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -1,11 +1,14 @@
 add_library(monofrontier_core
   camera.cc
+  edge_kind.cc
   files.cc
+  parallel.cc
   progress.cc
 )
 add_library(monofrontier::core ALIAS monofrontier_core)
+find_package(Threads REQUIRED)
 target_link_libraries(monofrontier_core
   PUBLIC Eigen3::Eigen
-  PRIVATE ${OpenCV_LIBS})
+  PRIVATE ${OpenCV_LIBS} Threads::Threads)
 target_compile_definitions(monofrontier_core PUBLIC
   MONOFRONTIER_VERSION="${PROJECT_VERSION}")

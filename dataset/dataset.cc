@@ -54,7 +54,7 @@ std::string PoseLine(const StampedPose& p) {
 
 nlohmann::json EdgeJson(const EdgeRecord& e) {
   return nlohmann::json{{"id", e.id},
-                        {"kind", e.kind},
+                        {"kind", EdgeKindName(e.kind)},
                         {"owner", e.owner},
                         {"image", {{e.image_bottom.x(), e.image_bottom.y()},
                                    {e.image_top.x(), e.image_top.y()}}},
@@ -402,7 +402,13 @@ Result<DatasetReader> DatasetReader::Open(const std::string& dir, const ReaderOp
         try {
           EdgeRecord rec;
           rec.id = e.at("id").get<int>();
-          rec.kind = e.at("kind").get<std::string>();
+          const std::string kind = e.at("kind").get<std::string>();
+          const std::optional<EdgeKind> parsed = ParseEdgeKind(kind);
+          if (!parsed) {
+            return Error{(root / "edges.jsonl").string() + ":" + std::to_string(number) +
+                         ": malformed edge: unknown kind \"" + kind + "\""};
+          }
+          rec.kind = *parsed;
           rec.owner = e.value("owner", "");
           rec.image_bottom = {e.at("image")[0][0].get<double>(), e.at("image")[0][1].get<double>()};
           rec.image_top = {e.at("image")[1][0].get<double>(), e.at("image")[1][1].get<double>()};

@@ -30,6 +30,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/camera.h"
+#include "core/edge_kind.h"
 #include "core/status.h"
 
 namespace monofrontier::dataset {
@@ -61,7 +62,7 @@ Result<Eigen::Isometry3d> InterpolatePose(const std::vector<StampedPose>& poses,
 // One visible candidate edge of a frame (from the oracle).
 struct EdgeRecord {
   int id = 0;
-  std::string kind;
+  EdgeKind kind = EdgeKind::kConvexCorner;  // "kind" in edges.jsonl: EdgeKindName
   std::string owner;
   Eigen::Vector2d image_bottom{0, 0};  // pixels
   Eigen::Vector2d image_top{0, 0};     // pixels

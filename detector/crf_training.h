@@ -1,8 +1,9 @@
 #pragma once
 
 // Maximum-likelihood fitting of the CRF parameters (detector/crf_model.h)
-// from labelled observation sequences: what `monofrontier train` runs after
-// stages 1-4 and the matching of tracks to the oracle's edges.
+// from labelled observation sequences: what training::TrainCrf
+// (training/training.h, `monofrontier train`) runs after stages 1-4 and the
+// matching of tracks to the oracle's edges.
 //
 // The fit, deterministic (no randomness, no threads):
 //  1. likelihood histograms p(x_k | s) by counting the valid observations of
@@ -14,7 +15,9 @@
 //  4. the weights lambda_p, lambda_1, lambda_2 maximising an objective over
 //     a grid: by coordinate ascent from (1, 1, 1) (default) or by exhaustive
 //     search. The objectives (CrfFitObjective):
-//     - kLogLikelihood (default, the paper's ML fit): the total conditional
+//     - kLogLikelihood (CrfFitOptions' default, the paper's ML fit; the
+//       shipped model is fitted on kBalancedTrackAccuracy instead, by
+//       exhaustive search: training/training.h): the total conditional
 //       log-likelihood sum_i SequenceLogLikelihood(model, z_i, labels_i),
 //       computed by the normalised forward algorithm (log Z per sequence).
 //       Concave in the lambdas (they enter the log-potentials linearly), so

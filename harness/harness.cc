@@ -15,13 +15,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/files.h"
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "detector/detector.h"
-#include "detector/overlay.h"
 #include "harness/method_runner.h"
-#include "harness/parallel.h"
 #include "harness/simulation.h"
 #include "oracle/oracle_image.h"
+#include "report/run_pictures.h"
 #include "scenarios/suite.h"
 #include "scoring/run_score.h"
 #include "worlds/plan_image.h"
@@ -63,73 +63,10 @@ std::vector<int> OverlayFrames(int frames, int count) {
   return out;
 }
 
-cv::Point Pixel(const Eigen::Vector2d& p) {
-  return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))};
-}
-
-// Half-size overlay: true edges thin (green frontier, brown not), detector
-// tracks thick with their label colour and P(frontier).
-cv::Mat DrawOverlay(const cv::Mat& rgb, const std::vector<dataset::EdgeRecord>& edges,
-                    const std::vector<detector::TrackState>& tracks, int frame) {
-  cv::Mat image = rgb.clone();
-  for (const dataset::EdgeRecord& e : edges) {
-    const cv::Scalar c = e.frontier ? cv::Scalar(0, 255, 0) : cv::Scalar(40, 90, 160);
-    cv::line(image, Pixel(e.image_bottom), Pixel(e.image_top), c, 1, cv::LINE_AA);
-  }
-  detector::DrawTracks(&image, tracks, 4, 0.6);  // halved below
-  char label[32];
-  std::snprintf(label, sizeof(label), "frame %d", frame);
-  cv::putText(image, label, {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {255, 255, 255}, 2,
-              cv::LINE_AA);
-  cv::Mat half;
-  cv::resize(image, half, cv::Size(image.cols / 2, image.rows / 2), 0, 0, cv::INTER_AREA);
-  return half;
-}
-
 std::string OverlayName(int frame) {
   char name[32];
   std::snprintf(name, sizeof(name), "overlay_%04d.jpg", frame);
   return name;
-}
-
-// Fig. 5 of the paper puts the detector's frontiers in the sparse map's
-// plan: the first crf method's decision on each oracle edge its tracks
-// followed, drawn at the edge's base (filled green: called frontier, filled
-// brown: called non-frontier; a red ring when the decision is wrong).
-Status DrawTrackDecisions(const scoring::RunRecord& record, const worlds::World& world,
-                          const oracle::Oracle& oracle, cv::Mat* image) {
-  const scoring::MethodRecord* crf = nullptr;
-  for (const scoring::MethodRecord& m : record.methods) {
-    if (!m.edge_method() && m.name.rfind("crf", 0) == 0) {
-      crf = &m;
-      break;
-    }
-  }
-  if (crf == nullptr) return Status::Ok();
-  auto layout = worlds::ComputePlanLayout(world, worlds::PlanImageOptions{});
-  if (!layout.ok()) return layout.error();
-  std::map<int, Eigen::Vector2d> bases;
-  for (const worlds::VerticalEdge& e : oracle.candidate_edges()) bases[e.id] = e.base;
-  // The last track on each edge decides (tracks are sorted by id = birth).
-  std::map<int, const scoring::TrackRecord*> by_edge;
-  for (const scoring::TrackRecord& t : crf->tracks) {
-    if (t.edge_id >= 0) by_edge[t.edge_id] = &t;
-  }
-  for (const auto& [edge, track] : by_edge) {
-    const auto it = bases.find(edge);
-    if (it == bases.end()) continue;
-    const Eigen::Vector2d p = layout->transform.PixelFromWorld(it->second);
-    const cv::Point c(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
-    const cv::Scalar fill = track->filtering ? cv::Scalar(40, 200, 40) : cv::Scalar(30, 80, 140);
-    cv::circle(*image, c, 7, fill, cv::FILLED, cv::LINE_AA);
-    if (track->filtering != track->truth) {
-      cv::circle(*image, c, 10, cv::Scalar(0, 0, 230), 2, cv::LINE_AA);
-    }
-  }
-  cv::putText(*image, crf->name + " decisions: green frontier, brown not, red ring wrong",
-              cv::Point(10, image->rows - 10), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
-  return Status::Ok();
 }
 
 // One worker: a GL context reused for every run it takes.
@@ -191,7 +128,8 @@ class Worker {
         const std::string file = OverlayName(frame.index);
         MF_RETURN_IF_ERROR(WriteImageAtomic(
             (fs::path(dir) / file).string(),
-            DrawOverlay(frame.buffers->rgb, edges, *overlay_source->LastTracks(), frame.index)));
+            report::DrawOverlay(frame.buffers->rgb, edges, *overlay_source->LastTracks(),
+                                frame.index)));
         record.overlays.emplace_back(frame.index, file);
       }
       progress->Advance(0, 1);
@@ -206,7 +144,7 @@ class Worker {
       // per-method times are in each method's record.
       if (m->edge_method()) {
         baseline_ms += r->total_ms();
-      } else if (detect_ms == 0.0 || r->name() == "crf") {
+      } else if (detect_ms == 0.0 || r->name() == scoring::kShippedMethod) {
         detect_ms = r->total_ms();
       }
       record.methods.push_back(std::move(m).value());
@@ -216,7 +154,7 @@ class Worker {
       if (!picture) continue;
       if (!picture->ok()) return picture->error();
       cv::Mat image = **picture;
-      MF_RETURN_IF_ERROR(DrawTrackDecisions(record, (*sim)->world(), (*sim)->oracle(), &image));
+      MF_RETURN_IF_ERROR(report::DrawTrackDecisions(record, (*sim)->world(), (*sim)->oracle(), &image));
       record.sparse_map_image = r->name() + ".png";
       MF_RETURN_IF_ERROR(WriteImageAtomic((fs::path(dir) / record.sparse_map_image).string(), image));
     }
@@ -292,25 +230,15 @@ std::string DefaultModelPath() {
   return std::string(MONOFRONTIER_SOURCE_DIR) + "/detector/models/default.yaml";
 }
 
-const std::vector<std::string>& KnownMethods() {
-  static const std::vector<std::string> kMethods = {
-      "crf",           "crf_deepflow", "crf_farneback",    "crf_dualtvl1",
-      "crf_floor_only", "crf_flow_only", "crf_oracle_floor", "sparse_map",
-      "always_frontier", "random_labels"};
-  return kMethods;
-}
-
 Status HarnessOptions::Check() const {
   if (input.empty()) return Error{"a SCENARIO or SUITE file is required"};
   if (out.empty()) return Error{"--out DIR is required"};
   if (methods.empty()) return Error{"--methods: at least one method is required"};
   std::set<std::string> seen;
   for (const std::string& m : methods) {
-    const auto& known = KnownMethods();
-    if (std::find(known.begin(), known.end(), m) == known.end()) {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      return Error{"--methods: unknown method \"" + m + "\" (known: " + list + ")"};
+    if (scoring::FindMethod(m) == nullptr) {
+      return Error{"--methods: unknown method \"" + m + "\" (known: " + scoring::MethodNameList() +
+                   ")"};
     }
     if (!seen.insert(m).second) return Error{"--methods: \"" + m + "\" is listed twice"};
   }

@@ -14,19 +14,8 @@
 // byte-identical run.json and results.json whatever `jobs`, apart from the
 // "timing" objects (wall-clock measurements).
 //
-// Methods (`methods`):
-//   crf               the detector as shipped: DIS flow, the shipped model
-//   crf_deepflow, crf_farneback, crf_dualtvl1   the same with another flow
-//   crf_floor_only    the shipped model with lambda_z2 = 0 (floor cue only)
-//   crf_flow_only     the shipped model with lambda_z1 = 0 (flow cue only)
-//   crf_oracle_floor  floor segmentation replaced by the true floor mask
-//                     (ablation only: the class image of the renderer)
-//   sparse_map        the PTAM-like sparse-map baseline (baseline/), scored
-//                     on the oracle's edges directly (no line detector)
-//   always_frontier   sanity check of the scoring: the crf tracks, every
-//                     label "frontier"
-//   random_labels     sanity check: the crf tracks with P(frontier) drawn
-//                     uniformly at random per frame (seeded by the run's seed)
+// Methods (`methods`): the names of scoring::Methods() (scoring/methods.h),
+// which says what each is; harness/method_runner.cc builds them.
 // The detector is fed the rendered images and the noisy odometry only.
 
 #include <ostream>
@@ -38,15 +27,15 @@
 #include "core/status.h"
 #include "renderer/gl_context.h"
 #include "scenarios/suite.h"
+#include "scoring/methods.h"
 
 namespace monofrontier::harness {
-
-const std::vector<std::string>& KnownMethods();
 
 struct HarnessOptions {
   std::string input;                      // scenario or suite YAML
   std::string out;                        // output folder
-  std::vector<std::string> methods{"crf"};  // KnownMethods() names, no repeats; default crf
+  // scoring::Methods() names, no repeats; default the shipped crf.
+  std::vector<std::string> methods{scoring::kShippedMethod};
   int jobs = 1;                           // parallel workers (one GL context each), 1..64
   int shard_index = 1, shard_count = 1;   // run the K-th (1-based) of N slices
   renderer::GlBackend gl = renderer::GlBackend::kOsMesa;

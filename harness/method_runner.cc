@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
 
@@ -15,6 +16,7 @@
 #endif
 #include "worlds/plan_image.h"
 #include "scoring/matching.h"
+#include "scoring/methods.h"
 #include "worlds/world.h"
 
 namespace monofrontier::harness {
@@ -123,7 +125,7 @@ class CrfRunner : public MethodRunner {
                                                    detector_->options().frontier_threshold);
       if (r.edge_id >= 0) {
         const auto it = kinds_.find(r.edge_id);
-        r.edge_kind = it == kinds_.end() ? "" : it->second;
+        if (it != kinds_.end()) r.edge_kind = it->second;
       }
       record_.tracks.push_back(std::move(r));
       truth_.Forget(h.id);
@@ -137,7 +139,7 @@ class CrfRunner : public MethodRunner {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   scoring::TrackTruth truth_;
   scoring::MatchOptions truth_options_;
-  std::map<int, std::string> kinds_;
+  std::map<int, EdgeKind> kinds_;
   std::vector<double> path_m_;
   std::vector<detector::TrackState> last_tracks_;
   scoring::MethodRecord record_;
@@ -307,7 +309,7 @@ class SparseMapRunner : public MethodRunner {
   }
 
   std::unique_ptr<baseline::SparseMap> map_;
-  std::map<int, std::string> kinds_;
+  std::map<int, EdgeKind> kinds_;
   std::map<int, scoring::EdgeDecision> decisions_;
   std::map<int, bool> unseen_;
   Eigen::Vector2d robot_xy_{0, 0};
@@ -315,58 +317,98 @@ class SparseMapRunner : public MethodRunner {
 };
 #endif
 
+// What a method is built from.
+struct MethodContext {
+  const detector::CrfModel& model;  // the crf methods' model
+  const scenarios::Scenario& scenario;
+  const oracle::Oracle& oracle;     // the map methods' grid layout
+};
+using MethodBuilder = std::function<Result<std::unique_ptr<MethodRunner>>(
+    const std::string& name, const MethodContext& context)>;
+
+// A CRF detector method: the default detector options and the given model,
+// changed by `change`.
+struct CrfSetup {
+  detector::DetectorOptions options;
+  detector::CrfModel model;
+  bool oracle_floor = false;  // feed the renderer's floor mask (ablation only)
+  CrfRunner::Labels labels = CrfRunner::Labels::kCrf;
+};
+MethodBuilder Crf(void (*change)(CrfSetup*)) {
+  return [change](const std::string& name,
+                  const MethodContext& c) -> Result<std::unique_ptr<MethodRunner>> {
+    CrfSetup setup{detector::DetectorOptions{}, c.model};
+    change(&setup);
+    auto detector = detector::Detector::Create(setup.options, setup.model, c.scenario.camera,
+                                               c.scenario.mount);
+    if (!detector.ok()) return detector.error();
+    return std::unique_ptr<MethodRunner>(
+        new CrfRunner(name, std::move(detector).value(), setup.oracle_floor, setup.labels,
+                      scenarios::DeriveSeed(c.scenario.seed, "random_labels"), c.oracle));
+  };
+}
+
+#ifdef MONOFRONTIER_HAVE_BASELINE
+Result<std::unique_ptr<MethodRunner>> BuildSparseMap(const std::string&, const MethodContext& c) {
+  const scenarios::Scenario& scenario = c.scenario;
+  const oracle::Oracle& oracle = c.oracle;
+  baseline::SparseMapOptions options;
+  // The oracle's grid layout, so that scoring compares cell by cell (the
+  // grid's extent is the world's bounding box; no labels are read).
+  options.grid.grid.origin = oracle.grid_origin();
+  options.grid.grid.cols = oracle.cols();
+  options.grid.grid.rows = oracle.rows();
+  options.grid.grid.cell_m = oracle.cell_m();
+  // The robot's own height band and radius (the TurtleBot values by default).
+  options.grid.band_max_m = scenario.robot_height;
+  options.grid.inflation_radius_m = scenario.mount.robot_radius;
+  auto map = baseline::SparseMap::Create(options, scenario.camera, scenario.mount);
+  if (!map.ok()) return map.error();
+  return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map).value(), oracle));
+}
+#endif
+
+// The construction of every scoring::Methods() row.
+const std::map<std::string, MethodBuilder>& Builders() {
+  using Flow = detector::FlowOptions::Method;
+  static const std::map<std::string, MethodBuilder> kBuilders = {
+      {"crf", Crf([](CrfSetup*) {})},
+      {"crf_deepflow", Crf([](CrfSetup* s) { s->options.flow.method = Flow::kDeepFlow; })},
+      {"crf_farneback", Crf([](CrfSetup* s) { s->options.flow.method = Flow::kFarneback; })},
+      {"crf_dualtvl1", Crf([](CrfSetup* s) { s->options.flow.method = Flow::kDualTvl1; })},
+      {"crf_floor_only", Crf([](CrfSetup* s) { s->model.lambda_obs[1] = 0.0; })},
+      {"crf_flow_only", Crf([](CrfSetup* s) { s->model.lambda_obs[0] = 0.0; })},
+      {"crf_oracle_floor", Crf([](CrfSetup* s) {
+         s->options.floor.oracle_mode = true;
+         s->oracle_floor = true;
+       })},
+      {"always_frontier",
+       Crf([](CrfSetup* s) { s->labels = CrfRunner::Labels::kAlwaysFrontier; })},
+      {"random_labels", Crf([](CrfSetup* s) { s->labels = CrfRunner::Labels::kRandom; })},
+#ifdef MONOFRONTIER_HAVE_BASELINE
+      {"sparse_map", BuildSparseMap},
+#endif
+  };
+  return kBuilders;
+}
+
 }  // namespace
+
+std::vector<std::string> BuiltMethods() {
+  std::vector<std::string> names;
+  for (const auto& [name, builder] : Builders()) names.push_back(name);
+  return names;
+}
 
 Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name,
                                                          const detector::CrfModel& model,
                                                          const scenarios::Scenario& scenario,
                                                          const oracle::Oracle& oracle) {
-  const bool sanity = name == "always_frontier" || name == "random_labels";
-  if (name.rfind("crf", 0) == 0 || sanity) {
-    detector::DetectorOptions options;
-    detector::CrfModel m = model;
-    bool oracle_floor = false;
-    if (name == "crf_deepflow" || name == "crf_farneback" || name == "crf_dualtvl1") {
-      auto method = detector::ParseFlowMethod(name.substr(4));
-      if (!method.ok()) return method.error();
-      options.flow.method = *method;
-    } else if (name == "crf_floor_only") {
-      m.lambda_obs[1] = 0.0;
-    } else if (name == "crf_flow_only") {
-      m.lambda_obs[0] = 0.0;
-    } else if (name == "crf_oracle_floor") {
-      options.floor.oracle_mode = true;
-      oracle_floor = true;
-    } else if (name != "crf" && !sanity) {
-      return Error{"unknown method \"" + name + "\""};
-    }
-    const CrfRunner::Labels labels = name == "always_frontier" ? CrfRunner::Labels::kAlwaysFrontier
-                                     : name == "random_labels" ? CrfRunner::Labels::kRandom
-                                                               : CrfRunner::Labels::kCrf;
-    auto detector = detector::Detector::Create(options, m, scenario.camera, scenario.mount);
-    if (!detector.ok()) return detector.error();
-    return std::unique_ptr<MethodRunner>(
-        new CrfRunner(name, std::move(detector).value(), oracle_floor, labels,
-                      scenarios::DeriveSeed(scenario.seed, "random_labels"), oracle));
+  const auto it = Builders().find(name);
+  if (it == Builders().end() || scoring::FindMethod(name) == nullptr) {
+    return Error{"unknown method \"" + name + "\""};
   }
-#ifdef MONOFRONTIER_HAVE_BASELINE
-  if (name == "sparse_map") {
-    baseline::SparseMapOptions options;
-    // The oracle's grid layout, so that scoring compares cell by cell (the
-    // grid's extent is the world's bounding box; no labels are read).
-    options.grid.grid.origin = oracle.grid_origin();
-    options.grid.grid.cols = oracle.cols();
-    options.grid.grid.rows = oracle.rows();
-    options.grid.grid.cell_m = oracle.cell_m();
-    // The robot's own height band and radius (the TurtleBot values by default).
-    options.grid.band_max_m = scenario.robot_height;
-    options.grid.inflation_radius_m = scenario.mount.robot_radius;
-    auto map = baseline::SparseMap::Create(options, scenario.camera, scenario.mount);
-    if (!map.ok()) return map.error();
-    return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map).value(), oracle));
-  }
-#endif
-  return Error{"unknown method \"" + name + "\""};
+  return it->second(name, MethodContext{model, scenario, oracle});
 }
 
 }  // namespace monofrontier::harness

@@ -1,6 +1,6 @@
 #pragma once
 
-// One method (harness.h "Methods") over one run: fed frame by frame with
+// One method (scoring/methods.h) over one run: fed frame by frame with
 // what a robot would have (the image and the noisy odometry) plus, for
 // scoring only, the oracle's edges of the frame; scored at the end.
 
@@ -54,11 +54,14 @@ class MethodRunner {
   double total_ms_ = 0.0;
 };
 
-// `model` is the CRF model of the crf methods; `oracle` gives the grid the
-// map methods use.
+// Builds the scoring::Methods() method `name`. `model` is the CRF model of
+// the crf methods; `oracle` gives the grid the map methods use.
 Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name,
                                                          const detector::CrfModel& model,
                                                          const scenarios::Scenario& scenario,
                                                          const oracle::Oracle& oracle);
+// The names CreateMethodRunner can build (sorted): every scoring::Methods()
+// name (tested).
+std::vector<std::string> BuiltMethods();
 
 }  // namespace monofrontier::harness

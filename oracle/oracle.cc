@@ -8,6 +8,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "worlds/polygon.h"
+
 namespace monofrontier::oracle {
 namespace {
 
@@ -139,7 +141,7 @@ Result<Oracle> Oracle::Create(const worlds::World& world, const CameraIntrinsics
   oracle.footprints_ = worlds::ObstacleFootprints(world, options.robot_height_m);
   const double min_height = options.min_edge_height_m < 0 ? mount.height : options.min_edge_height_m;
   for (const worlds::VerticalEdge& edge : worlds::CandidateVerticalEdges(world, min_height)) {
-    const bool window = edge.kind == "window_frame";
+    const bool window = edge.kind == EdgeKind::kWindowFrame;
     if (window ? options.include_window_frames : edge.z_bottom <= kFloorEdgeTolerance) {
       oracle.edges_.push_back(edge);
     }
@@ -520,7 +522,7 @@ FrameTruth Oracle::Observe(const Pose2& base_pose) {
     e.owner = edge.owner;
     e.base = edge.base;
     e.distance_m = distance;
-    if (edge.kind != "window_frame" && robot_component_ > 0) {
+    if (edge.kind != EdgeKind::kWindowFrame && robot_component_ > 0) {
       const Eigen::Vector2i center = CellOf(edge.base);
       for (int dr = -reach; dr <= reach && !e.frontier; ++dr) {
         for (int dc = -reach; dc <= reach; ++dc) {

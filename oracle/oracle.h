@@ -89,7 +89,7 @@ struct OracleOptions {
 // One candidate edge as seen at one frame (only visible edges are listed).
 struct EdgeTruth {
   int id = 0;                 // VerticalEdge::id (CandidateVerticalEdges order)
-  std::string kind;           // VerticalEdge::kind
+  EdgeKind kind = EdgeKind::kConvexCorner;  // VerticalEdge::kind
   std::string owner;          // VerticalEdge::owner, e.g. "walls[0]"
   Eigen::Vector2d base{0, 0}; // metres, world (x, y) of the edge on the floor
   bool frontier = false;      // the label (DESIGN §4 step 5)
@@ -151,7 +151,9 @@ class Oracle {
   // --- Geometry ---
   const std::vector<worlds::VerticalEdge>& candidate_edges() const { return edges_; }
   // True for window-frame candidates (never frontier).
-  bool IsWindowFrame(int edge_index) const { return edges_[edge_index].kind == "window_frame"; }
+  bool IsWindowFrame(int edge_index) const {
+    return edges_[edge_index].kind == EdgeKind::kWindowFrame;
+  }
   const std::vector<worlds::Footprint>& footprints() const { return footprints_; }
   const OracleOptions& options() const { return options_; }
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }

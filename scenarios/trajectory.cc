@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <limits>
 
+#include "worlds/plan_geometry.h"
+#include "worlds/polygon.h"
+#include "worlds/props.h"
+
 namespace monofrontier::scenarios {
 namespace {
 
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
+using worlds::Cross;
 
 Eigen::Vector2d Direction(double yaw) { return {std::cos(yaw), std::sin(yaw)}; }
 
@@ -40,10 +42,6 @@ bool ParseOwner(const std::string& owner, const std::string& list, size_t* index
   return true;
 }
 
-Eigen::Vector2d SegmentDir(const worlds::Wall& wall, int segment) {
-  return (worlds::SegmentEnd(wall, segment) - worlds::SegmentStart(wall, segment)).normalized();
-}
-
 // Faces of a box corner: the box is centred at `center` with unit axes
 // x_axis and its +90 degree rotation.
 void BoxCornerFaces(const Eigen::Vector2d& center, const Eigen::Vector2d& x_axis,
@@ -64,7 +62,7 @@ bool OpeningFace(const worlds::World& world, const worlds::OpeningPlacement& at,
   const worlds::Wall& wall = world.walls[at.wall];
   if (at.segment < 0 || at.segment >= wall.NumSegments()) return false;
   const Eigen::Vector2d origin = worlds::SegmentStart(wall, at.segment);
-  const Eigen::Vector2d d = SegmentDir(wall, at.segment);
+  const Eigen::Vector2d d = worlds::SegmentDirection(wall, at.segment);
   const Eigen::Vector2d normal = worlds::SegmentLeftNormal(wall, at.segment);
   const double u = (base - origin).dot(d);
   const double side = (base - origin).dot(normal) >= 0.0 ? 1.0 : -1.0;
@@ -367,7 +365,7 @@ std::vector<ApproachFace> ApproachFaces(const worlds::World& world,
       if ((outline.right[i] - edge.base).norm() < kMatch) side = -1.0;
       if (side == 0.0) continue;
       auto add = [&](int segment, bool towards_end) {
-        const Eigen::Vector2d d = SegmentDir(wall, segment);
+        const Eigen::Vector2d d = worlds::SegmentDirection(wall, segment);
         faces.push_back({towards_end ? d : Eigen::Vector2d(-d),
                          side * worlds::SegmentLeftNormal(wall, segment),
                          edge.owner + " segment " + std::to_string(segment)});
@@ -382,7 +380,7 @@ std::vector<ApproachFace> ApproachFaces(const worlds::World& world,
       break;
     }
   } else if (ParseOwner(edge.owner, "doors", &index) && index < world.doors.size()) {
-    if (edge.kind == "door_leaf_edge") {
+    if (edge.kind == EdgeKind::kDoorLeafEdge) {
       const worlds::PlanBox leaf = worlds::DoorLeafBox(world, static_cast<int>(index));
       const double y = (edge.base - leaf.origin).dot(leaf.YAxis());
       const double side = y >= 0.5 * (leaf.y0 + leaf.y1) ? 1.0 : -1.0;

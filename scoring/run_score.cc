@@ -68,6 +68,15 @@ class Reader {
     if (!v->is_string()) return Fail(Join(path, key), "expected a string"), "";
     return v->get<std::string>();
   }
+  // An EdgeKindName; "" is none when `empty_ok`.
+  std::optional<EdgeKind> Kind(const json& o, const std::string& path, const char* key,
+                               bool empty_ok) {
+    const std::string name = String(o, path, key);
+    if (error || (empty_ok && name.empty())) return std::nullopt;
+    const std::optional<EdgeKind> kind = ParseEdgeKind(name);
+    if (!kind) Fail(Join(path, key), "unknown edge kind \"" + name + "\"");
+    return kind;
+  }
   template <typename T>
   std::optional<T> Optional(const json& o, const std::string& path, const char* key) {
     const json* v = Field(o, path, key);
@@ -322,7 +331,7 @@ nlohmann::json RunRecordToJson(const RunRecord& run) {
       jm["edges"] = json::array();
       for (const EdgeDecision& e : m.edges) {
         jm["edges"].push_back({{"edge_id", e.edge_id},
-                               {"edge_kind", e.edge_kind},
+                               {"edge_kind", EdgeKindName(e.edge_kind)},
                                {"truth", e.truth},
                                {"decision", e.decision},
                                {"last_frame", e.last_frame}});
@@ -342,7 +351,7 @@ nlohmann::json RunRecordToJson(const RunRecord& run) {
         jt["first_frame"] = t.first_frame;
         jt["last_frame"] = t.last_frame;
         jt["edge_id"] = t.edge_id;
-        jt["edge_kind"] = t.edge_kind;
+        jt["edge_kind"] = t.edge_kind ? EdgeKindName(*t.edge_kind) : "";
         jt["truth"] = t.truth;
         jt["filtering"] = t.filtering;
         jt["smoothing"] = t.smoothing;
@@ -415,7 +424,7 @@ Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& 
         const std::string pe = Index(p, "edges", k);
         EdgeDecision e;
         e.edge_id = static_cast<int>(r.Integer(edges[k], pe, "edge_id"));
-        e.edge_kind = r.String(edges[k], pe, "edge_kind");
+        e.edge_kind = r.Kind(edges[k], pe, "edge_kind", /*empty_ok=*/false).value_or(e.edge_kind);
         e.truth = r.Bool(edges[k], pe, "truth");
         e.decision = r.Bool(edges[k], pe, "decision");
         e.last_frame = static_cast<int>(r.Integer(edges[k], pe, "last_frame"));
@@ -438,7 +447,7 @@ Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& 
         t.first_frame = static_cast<int>(r.Integer(jt, pt, "first_frame"));
         t.last_frame = static_cast<int>(r.Integer(jt, pt, "last_frame"));
         t.edge_id = static_cast<int>(r.Integer(jt, pt, "edge_id"));
-        t.edge_kind = r.String(jt, pt, "edge_kind");
+        t.edge_kind = r.Kind(jt, pt, "edge_kind", /*empty_ok=*/true);
         t.truth = r.Bool(jt, pt, "truth");
         t.filtering = r.Bool(jt, pt, "filtering");
         t.smoothing = r.Bool(jt, pt, "smoothing");
@@ -518,7 +527,7 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
   using CellKey = std::tuple<int, std::string, double, double>;
   j["methods"] = json::array();
   for (const std::string& name : method_names) {
-    const bool edge_method = name == "sparse_map";
+    const bool edge_method = IsMapMethod(name);
     const std::vector<std::pair<std::string, bool>> modes =
         edge_method ? std::vector<std::pair<std::string, bool>>{{"map", false}}
                     : std::vector<std::pair<std::string, bool>>{{"filtering", false},

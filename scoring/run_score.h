@@ -31,9 +31,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/edge_kind.h"
 #include "core/status.h"
 #include "detector/detector.h"
 #include "scoring/matching.h"
+#include "scoring/methods.h"
 
 namespace monofrontier::scoring {
 
@@ -45,7 +47,7 @@ struct TrackRecord {
   int id = 0;
   int first_frame = 0, last_frame = 0;
   int edge_id = -1;               // -1: never matched
-  std::string edge_kind;          // "" when unmatched
+  std::optional<EdgeKind> edge_kind;  // none when unmatched ("" in run.json)
   bool truth = false;
   bool filtering = false;         // decision of the filter at the last frame
   bool smoothing = false;         // majority of smoothed labels
@@ -65,14 +67,14 @@ struct TrackRecord {
 // Baseline decisions on the oracle's edges (no line detector involved).
 struct EdgeDecision {
   int edge_id = 0;
-  std::string edge_kind;
+  EdgeKind edge_kind = EdgeKind::kConvexCorner;
   bool truth = false;       // oracle label at the edge's last visible frame
   bool decision = false;    // the method's label at that frame
   int last_frame = 0;
 };
 
 struct MethodRecord {
-  std::string name;                 // "crf", "crf_deepflow", ..., "sparse_map"
+  std::string name;                 // a scoring::Methods() name
   std::vector<TrackRecord> tracks;  // track methods
   std::vector<EdgeDecision> edges;  // edge methods (sparse_map)
   long lines_visible = 0, lines_matched = 0;
@@ -84,7 +86,8 @@ struct MethodRecord {
   long map_points_walls = 0;  // within 0.15 m of an obstacle, above 5 cm
   long map_points_floor = 0;  // within 5 cm of the floor plane
   double ms_per_frame = 0.0;        // time inside the method (wall clock)
-  bool edge_method() const { return name == "sparse_map"; }
+  // Scored on the oracle's edges (`edges`) rather than per track.
+  bool edge_method() const { return IsMapMethod(name); }
 };
 
 struct RunTiming {

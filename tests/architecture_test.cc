@@ -51,6 +51,19 @@ TEST(Architecture, BaselineIncludesNoSimulationCode) {
   EXPECT_GE(files, 4);
 }
 
+TEST(Architecture, TrainingIncludesNoSimulationCode) {
+  const int files = ExpectNoForbiddenIncludes(
+      "training", {"\"renderer/", "\"oracle/", "\"scenarios/", "\"worlds/", "\"tools/",
+                   "\"harness/", "\"report/", "<GL/", "<EGL/"});
+  EXPECT_GE(files, 2);
+}
+
+TEST(Architecture, ReportIncludesNoHarnessOrGl) {
+  const int files = ExpectNoForbiddenIncludes(
+      "report", {"\"harness/", "\"renderer/", "\"tools/", "<GL/", "<EGL/"});
+  EXPECT_GE(files, 8);
+}
+
 TEST(Architecture, BaselineLinksNoSimulationLibrary) {
   std::ifstream in(testing::SourcePath("baseline/CMakeLists.txt"));
   const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

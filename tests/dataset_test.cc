@@ -53,7 +53,7 @@ TEST(DatasetWriter, RoundTripsThroughTheReader) {
   ASSERT_TRUE(writer.ok()) << writer.error().message;
   EdgeRecord edge;
   edge.id = 7;
-  edge.kind = "convex_corner";
+  edge.kind = EdgeKind::kConvexCorner;
   edge.owner = "walls[1]";
   edge.image_bottom = {10.25, 23.0};
   edge.image_top = {10.5, 1.0};

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "tests/test_util.h"
-#include "worlds/vertical_edges.h"
+#include "worlds/plan_geometry.h"
+#include "worlds/polygon.h"
+#include "worlds/props.h"
 
 namespace monofrontier::worlds {
 namespace {

@@ -11,6 +11,7 @@
 
 #include "oracle/oracle_image.h"
 #include "tests/test_util.h"
+#include "worlds/plan_geometry.h"
 #include "worlds/plan_image.h"
 #include "worlds/world_loader.h"
 
@@ -264,7 +265,7 @@ TEST(Oracle, EdgeProjectionIsAnalytic) {
   const FrameTruth truth = oracle.Observe({3.0, 1.4, 0.0});
   const EdgeTruth* e = Find(truth, kNearCorner);
   ASSERT_NE(e, nullptr);
-  EXPECT_EQ(e->kind, "convex_corner");
+  EXPECT_EQ(e->kind, EdgeKind::kConvexCorner);
   EXPECT_EQ(e->owner, "walls[0]");
   const double depth = kNearCorner.x() - 3.0, left = kNearCorner.y() - 1.4;
   EXPECT_NEAR(e->distance_m, std::hypot(depth, left), kGeomTol);
@@ -319,7 +320,7 @@ TEST(Oracle, ConcaveRoomCornersAreNotFrontier) {
   for (const Vector2d& corner : {Vector2d(0.05, 0.05), Vector2d(0.05, 1.95)}) {
     const EdgeTruth* e = Find(truth, corner);
     ASSERT_NE(e, nullptr) << corner.transpose();
-    EXPECT_EQ(e->kind, "concave_corner");
+    EXPECT_EQ(e->kind, EdgeKind::kConcaveCorner);
     EXPECT_FALSE(e->frontier);
   }
 }
@@ -356,8 +357,8 @@ TEST(Oracle, ClosedDoorJambsAreNotFrontier) {
     const FrameTruth truth = oracle.Observe(Looking(x, 0.7, 3.0, 2.0));
     EXPECT_EQ(truth.frontier_cells, 0);
     for (const EdgeTruth& e : truth.visible_edges) {
-      EXPECT_FALSE(e.frontier) << e.kind << " at " << e.base.transpose();
-      if (e.kind == "door_jamb") seen.insert(std::to_string(e.id));
+      EXPECT_FALSE(e.frontier) << EdgeKindName(e.kind) << " at " << e.base.transpose();
+      if (e.kind == EdgeKind::kDoorJamb) seen.insert(std::to_string(e.id));
     }
   }
   EXPECT_EQ(seen.size(), 2u);  // the two room-A faces of the jambs
@@ -375,7 +376,7 @@ TEST(Oracle, DoorOpen90DegreesHasFrontierJambs) {
     const EdgeTruth* latch = Find(truth, {3.45, 2.06});
     ASSERT_NE(hinge, nullptr);
     ASSERT_NE(latch, nullptr);
-    EXPECT_EQ(hinge->kind, "door_jamb");
+    EXPECT_EQ(hinge->kind, EdgeKind::kDoorJamb);
     EXPECT_TRUE(hinge->frontier);
     EXPECT_TRUE(latch->frontier);
   }
@@ -394,7 +395,7 @@ TEST(Oracle, DoorOpen90DegreesHasFrontierJambs) {
     EXPECT_TRUE(latch->frontier);
     bool leaf_frontier = false;
     for (const EdgeTruth& e : truth.visible_edges) {
-      if (e.kind == "door_leaf_edge" && e.frontier) leaf_frontier = true;
+      if (e.kind == EdgeKind::kDoorLeafEdge && e.frontier) leaf_frontier = true;
     }
     EXPECT_TRUE(leaf_frontier);
   }
@@ -417,8 +418,8 @@ TEST(Oracle, DoorOpenTenCentimetresIsNotFrontier) {
     const FrameTruth truth = oracle.Observe(Looking(x, 0.7, 3.0, 2.0));
     EXPECT_EQ(truth.frontier_cells, 0);
     for (const EdgeTruth& e : truth.visible_edges) {
-      EXPECT_FALSE(e.frontier) << e.kind << " at " << e.base.transpose();
-      jambs += e.kind == "door_jamb" ? 1 : 0;
+      EXPECT_FALSE(e.frontier) << EdgeKindName(e.kind) << " at " << e.base.transpose();
+      jambs += e.kind == EdgeKind::kDoorJamb ? 1 : 0;
     }
   }
   EXPECT_GT(jambs, 0);
@@ -432,7 +433,7 @@ TEST(Oracle, WindowFrameEdgesAreCandidatesButNeverFrontier) {
   Oracle oracle = MakeOracle(WindowWorld());
   int window_edges = 0;
   for (const auto& edge : oracle.candidate_edges()) {
-    if (edge.kind != "window_frame") continue;
+    if (edge.kind != EdgeKind::kWindowFrame) continue;
     ++window_edges;
     EXPECT_NEAR(edge.z_bottom, 0.9, kGeomTol);
   }
@@ -442,7 +443,7 @@ TEST(Oracle, WindowFrameEdgesAreCandidatesButNeverFrontier) {
   for (double x = 1.0; x <= 5.0 + 1e-9; x += 0.5) {
     for (const EdgeTruth& e : oracle.Observe(Looking(x, 0.6, 3.0, 2.0)).visible_edges) {
       EXPECT_FALSE(e.frontier);
-      visible += e.kind == "window_frame" ? 1 : 0;
+      visible += e.kind == EdgeKind::kWindowFrame ? 1 : 0;
     }
   }
   EXPECT_GT(visible, 0);
@@ -451,7 +452,7 @@ TEST(Oracle, WindowFrameEdgesAreCandidatesButNeverFrontier) {
   const Oracle without = MakeOracle(WindowWorld(), no_windows);
   EXPECT_EQ(without.candidate_edges().size(), oracle.candidate_edges().size() - 4);
   for (const auto& edge : without.candidate_edges()) {
-    EXPECT_NE(edge.kind, "window_frame");
+    EXPECT_NE(edge.kind, EdgeKind::kWindowFrame);
   }
 }
 

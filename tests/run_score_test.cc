@@ -33,7 +33,7 @@ TEST(WilsonInterval, EmptyDenominatorIsZeroZero) {
 dataset::EdgeRecord Edge(int id, double u, bool frontier) {
   dataset::EdgeRecord e;
   e.id = id;
-  e.kind = "wall_end";
+  e.kind = EdgeKind::kWallEnd;
   e.image_bottom = {u, 400};
   e.image_top = {u, 100};
   e.frontier = frontier;
@@ -210,7 +210,7 @@ TEST(RunRecordJson, SparseMapEdgesRoundTrip) {
   RunRecord run = MakeRun("paper/desk_a0_d3_s2", "desk", 0, {});
   MethodRecord m;
   m.name = "sparse_map";
-  m.edges = {{3, "desk_edge", true, false, 40}, {8, "door_jamb", false, true, 12}};
+  m.edges = {{3, EdgeKind::kDeskEdge, true, false, 40}, {8, EdgeKind::kDoorJamb, false, true, 12}};
   m.frontier_cells = 120;
   m.frontier_cells_into_walls = 30;
   m.true_frontier_edges = 1;
@@ -255,6 +255,12 @@ TEST(RunRecordJson, ErrorsNameTheFileAndTheField) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message,
             "run.json: methods[0].tracks[0].frame_counts.smoothing: expected 4 counts");
+  j = RunRecordToJson(MakeRun("a/b", "door", 0, {{true, true}}));
+  j["methods"][0]["tracks"][0]["edge_kind"] = "wall_edn";
+  r = RunRecordFromJson(j, "run.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message,
+            "run.json: methods[0].tracks[0].edge_kind: unknown edge kind \"wall_edn\"");
 }
 
 TEST(AggregateResults, CellsInPaperOrderWithRatesAndIntervals) {

@@ -257,7 +257,7 @@ TEST(ResolveScenario, WorkedExampleGeometry) {
   ASSERT_TRUE(s.ok()) << s.error().message;
   const ResolvedScenario r = ResolveOk(*s);
   ASSERT_TRUE(r.target.has_value());
-  EXPECT_EQ(r.target->kind, "wall_end");
+  EXPECT_EQ(r.target->kind, EdgeKind::kWallEnd);
   EXPECT_EQ(r.target->owner, "walls[3]");
   // The corridor-side end of north_west, at the branch opening.
   const double corridor_width = r.parameters_used.at("corridor_width");

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/test_util.h"
+#include "worlds/plan_geometry.h"
 #include "worlds/vertical_edges.h"
 
 namespace monofrontier::worlds {
@@ -602,7 +603,7 @@ TEST(VerticalEdges, LWallHasEndsAndBothCornerSides) {
                                           "convex_corner",  "wall_end", "wall_end"};
   for (size_t i = 0; i < edges.size(); ++i) {
     EXPECT_EQ(edges[i].id, static_cast<int>(i));
-    EXPECT_EQ(edges[i].kind, kinds[i]);
+    EXPECT_EQ(EdgeKindName(edges[i].kind), kinds[i]);
     EXPECT_EQ(edges[i].owner, "walls[0]");
     EXPECT_DOUBLE_EQ(edges[i].height, 2.5);
     EXPECT_DOUBLE_EQ(edges[i].z_bottom, 0.0);
@@ -633,11 +634,11 @@ TEST(VerticalEdges, EveryEdgeIsAMeshCornerWithin1mm) {
   const auto edges = CandidateVerticalEdges(world, 0.3);
   std::map<std::string, int> count;
   for (const VerticalEdge& e : edges) {
-    ++count[e.kind];
+    ++count[EdgeKindName(e.kind)];
     EXPECT_TRUE(HasVertexNear(mesh, {e.base.x(), e.base.y(), e.z_bottom}, 1e-3))
-        << e.id << " " << e.kind << " bottom";
+        << e.id << " " << EdgeKindName(e.kind) << " bottom";
     EXPECT_TRUE(HasVertexNear(mesh, {e.base.x(), e.base.y(), e.height}, 1e-3))
-        << e.id << " " << e.kind << " top";
+        << e.id << " " << EdgeKindName(e.kind) << " top";
     EXPECT_GE(e.height, 0.3);
   }
   EXPECT_EQ(count["convex_corner"], 4);
@@ -649,7 +650,7 @@ TEST(VerticalEdges, EveryEdgeIsAMeshCornerWithin1mm) {
   EXPECT_EQ(count["desk_edge"], 16 + 8);
   EXPECT_EQ(count["prop_edge"], 4);
   for (const VerticalEdge& e : edges) {
-    if (e.kind == "window_frame") {
+    if (e.kind == EdgeKind::kWindowFrame) {
       EXPECT_DOUBLE_EQ(e.z_bottom, 0.9);
     }
   }
@@ -658,10 +659,10 @@ TEST(VerticalEdges, EveryEdgeIsAMeshCornerWithin1mm) {
 TEST(VerticalEdges, ClosedDoorHasNoLeafEdges) {
   const auto edges =
       CandidateVerticalEdges(DoorWorld(0.0, Door::Hinge::kStart, Door::Swing::kLeft), 0.3);
-  for (const VerticalEdge& e : edges) EXPECT_NE(e.kind, "door_leaf_edge");
+  for (const VerticalEdge& e : edges) EXPECT_NE(e.kind, EdgeKind::kDoorLeafEdge);
   int jambs = 0;
   for (const VerticalEdge& e : edges) {
-    if (e.kind != "door_jamb") continue;
+    if (e.kind != EdgeKind::kDoorJamb) continue;
     ++jambs;
     EXPECT_NEAR(std::abs(e.base.y()), 0.06, 1e-12);
     EXPECT_TRUE(std::abs(e.base.x() - 1.55) < 1e-12 || std::abs(e.base.x() - 2.45) < 1e-12);

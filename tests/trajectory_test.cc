@@ -270,7 +270,7 @@ TEST(ApproachFaces, ConvexWallCornerHasBothFaces) {
   const std::vector<worlds::VerticalEdge> edges = worlds::CandidateVerticalEdges(*world, 0.3);
   const worlds::VerticalEdge* convex = nullptr;
   for (const worlds::VerticalEdge& e : edges) {
-    if (e.kind == "convex_corner") convex = &e;
+    if (e.kind == EdgeKind::kConvexCorner) convex = &e;
   }
   ASSERT_NE(convex, nullptr);
   EXPECT_NEAR((convex->base - Eigen::Vector2d(4.1, -0.1)).norm(), 0.0, 1e-9);

@@ -9,7 +9,7 @@ add_library(monofrontier::commands ALIAS monofrontier_commands)
 target_link_libraries(monofrontier_commands
   PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::dataset
          monofrontier::scenarios monofrontier::oracle monofrontier::detector
-         monofrontier::scoring
+         monofrontier::scoring monofrontier::training
   PRIVATE ${OpenCV_LIBS} yaml-cpp assimp::assimp nlohmann_json::nlohmann_json)
 foreach(lib baseline report harness)
   if(TARGET monofrontier::${lib})

@@ -9,7 +9,7 @@
 #include "core/files.h"
 #include "core/progress.h"
 #include "dataset/dataset.h"
-#include "harness/parallel.h"
+#include "core/parallel.h"
 #include "harness/simulation.h"
 #include "oracle/oracle.h"
 #include "oracle/oracle_image.h"
@@ -122,7 +122,7 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
   std::vector<Worker> workers(static_cast<size_t>(options.jobs));
   std::atomic<int> frames{0};
   const auto t0 = std::chrono::steady_clock::now();
-  const Status status = harness::ForEachParallel(
+  const Status status = ForEachParallel(
       todo.size(), options.jobs, [&](int w) { return workers[w].Init(options.gl); },
       [&](int w, size_t i) -> Status {
         auto n = workers[w].Run(*todo[i], options, &progress);

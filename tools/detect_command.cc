@@ -20,11 +20,10 @@
 #include "dataset/dataset.h"
 #include "detector/crf.h"
 #include "detector/crf_model.h"
-#include "detector/crf_training.h"
 #include "detector/overlay.h"
-#include "scoring/matching.h"
 #include "harness/harness.h"
 #include "tools/dataset_command.h"
+#include "training/training.h"
 
 namespace monofrontier::tools {
 namespace fs = std::filesystem;
@@ -334,153 +333,30 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
     if (!rendered.ok()) return rendered.error();
     root = options.data;
   }
-  const std::vector<std::string> runs = RunDirsUnder(root);
-  if (runs.empty()) return Error{"train: no dataset runs under " + root};
+  training::TrainingOptions train;
+  train.runs = RunDirsUnder(root);
+  if (train.runs.empty()) return Error{"train: no dataset runs under " + root};
   auto detector_options = OptionsWithFlow(options.flow);
   if (!detector_options.ok()) return detector_options.error();
-  const detector::CrfModel untrained = detector::DefaultUntrainedModel();
+  train.detector = *detector_options;
+  train.max_frames = options.max_frames;
+  auto result = training::TrainCrf(train, log);
+  if (!result.ok()) return result.error();
 
-  std::vector<detector::TrainingSequence> sequences;
-  Progress progress("train: observations", static_cast<long>(runs.size()), "frames");
-  for (const std::string& run : runs) {
-    auto reader = dataset::DatasetReader::Open(run);
-    if (!reader.ok()) return reader.error();
-    if (!reader->has_edges()) return Error{"train: " + run + " has no edges.jsonl (ground truth)"};
-    auto detector = detector::Detector::Create(*detector_options, untrained,
-                                               reader->calibration().camera,
-                                               reader->calibration().mount);
-    if (!detector.ok()) return detector.error();
-    scoring::TrackTruth truth(scoring::MatchOptions{});
-    auto collect = [&](const std::vector<detector::TrackHistory>& ended) {
-      for (const detector::TrackHistory& h : ended) {
-        detector::TrainingSequence s;
-        s.observations = h.observations;
-        s.labels = truth.Labels(h.id, h.frames);
-        sequences.push_back(std::move(s));
-        truth.Forget(h.id);
-      }
-    };
-    const size_t n = options.max_frames > 0 ? std::min<size_t>(reader->size(), options.max_frames)
-                                            : reader->size();
-    for (size_t i = 0; i < n; ++i) {
-      auto image = reader->ReadRgb(i);
-      if (!image.ok()) return image.error();
-      auto pose = reader->Odometry(i);
-      if (!pose.ok()) return pose.error();
-      auto result = (*detector)->Process(*image, *pose, reader->timestamp(i));
-      if (!result.ok()) return Error{reader->rgb_path(i) + ": " + result.error().message};
-      std::vector<int> ids;
-      std::vector<detector::LineSegment> lines;
-      for (const detector::TrackState& t : result->tracks) {
-        ids.push_back(t.id);
-        lines.push_back(t.line);
-      }
-      truth.AddFrame(static_cast<int>(i), ids, lines, reader->Edges(i));
-      collect(result->ended);
-      progress.Advance(0, 1);
-    }
-    collect((*detector)->Finish());
-    progress.Advance(1, 0);
-  }
-  progress.Finish();
-
-  // Per-step separability of the cues: AUC of frontier vs non-frontier over
-  // the valid steps (0.5 = no information; < 0.5 = informative with the
-  // opposite sign).
-  {
-    auto auc = [&](auto value) {
-      std::vector<std::pair<double, int>> v;
-      for (const detector::TrainingSequence& s : sequences) {
-        for (size_t t = 0; t < s.observations.size(); ++t) {
-          if (!s.observations[t].valid) continue;
-          const double x = value(s.observations[t]);
-          if (std::isfinite(x)) v.emplace_back(x, s.labels[t]);
-        }
-      }
-      std::sort(v.begin(), v.end());
-      double rank_sum = 0.0;
-      long pos = 0, neg = 0;
-      for (size_t i = 0; i < v.size();) {
-        size_t j = i;
-        while (j < v.size() && v[j].first == v[i].first) ++j;
-        const double rank = 0.5 * (i + 1 + j);  // mean 1-based rank of the ties
-        for (size_t k = i; k < j; ++k) {
-          if (v[k].second == 1) {
-            rank_sum += rank;
-            ++pos;
-          } else {
-            ++neg;
-          }
-        }
-        i = j;
-      }
-      if (pos == 0 || neg == 0) return 0.5;
-      return (rank_sum - 0.5 * pos * (pos + 1)) / (static_cast<double>(pos) * neg);
-    };
-    log << std::fixed << std::setprecision(3) << "train: cue AUC: z1 "
-        << auc([](const detector::Observation& z) { return z.floor_spread; }) << ", |z1| "
-        << auc([](const detector::Observation& z) { return std::abs(z.floor_spread); }) << ", z2 "
-        << auc([](const detector::Observation& z) { return z.flow_spread; }) << ", |z2| "
-        << auc([](const detector::Observation& z) { return std::abs(z.flow_spread); }) << "\n";
-  }
-
-  // Histogram ranges from the data: symmetric, covering 98 % of the valid
-  // values of each cue (fixed edges wasted most bins on empty tails).
-  detector::CrfFitOptions fit_options;
-  std::vector<double> abs_z1, abs_z2;
-  for (const detector::TrainingSequence& s : sequences) {
-    for (const detector::Observation& z : s.observations) {
-      if (!z.valid) continue;
-      if (std::isfinite(z.floor_spread)) abs_z1.push_back(std::abs(z.floor_spread));
-      if (std::isfinite(z.flow_spread)) abs_z2.push_back(std::abs(z.flow_spread));
-    }
-  }
-  auto quantile = [](std::vector<double> v, double q, double fallback) {
-    if (v.empty()) return fallback;
-    const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
-    std::nth_element(v.begin(), v.begin() + k, v.end());
-    return v[k] > 0 ? v[k] : fallback;
-  };
-  fit_options.bin_edges_z1 =
-      detector::CrfFitOptions::SymmetricEdges(quantile(abs_z1, 0.98, 0.5), 20);
-  fit_options.bin_edges_z2 =
-      detector::CrfFitOptions::SymmetricEdges(quantile(abs_z2, 0.98, 5.0), 20);
-  // The lambdas on the paper's per-track decision, class-balanced: the plain
-  // conditional log-likelihood drove lambda_z1 = lambda_z2 = 0 (every track
-  // non-frontier: training FN 784/784) with the weak, autocorrelated cues.
-  fit_options.objective = detector::CrfFitObjective::kBalancedTrackAccuracy;
-  fit_options.exhaustive_search = true;
-  fit_options.decision_threshold = detector_options->frontier_threshold;
-  auto report = detector::FitCrf(sequences, fit_options);
-  if (!report.ok()) return report.error();
-  detector::CrfModel model = report->model;
+  detector::CrfModel model = result->report.model;
   model.header_comment =
       "MonoFrontier CRF model (monofrontier train): histograms, transitions and prior by\n"
       "maximum likelihood; lambdas maximising the balanced per-track accuracy.\n"
       "Regenerate with:\n  " + options.command_line + "\n" +
-      "Training runs: " + std::to_string(runs.size()) + ", tracks: " +
-      std::to_string(sequences.size()) + ".";
+      "Training runs: " + std::to_string(result->runs) + ", tracks: " +
+      std::to_string(result->tracks) + ".";
   MF_RETURN_IF_ERROR(detector::SaveCrfModel(model, options.out));
-  log << report->Full() << "\n";
-
-  // Training-set FP/FN with the fitted model: the filtering decision at each
-  // track's last frame against its truth there.
-  int fp = 0, fn = 0, positives = 0, negatives = 0;
-  for (const detector::TrainingSequence& s : sequences) {
-    if (s.labels.empty()) continue;
-    const std::vector<double> p = detector::FilterMarginals(model, s.observations);
-    const bool said = p.back() >= detector_options->frontier_threshold;
-    if (s.labels.back() == 1) {
-      ++positives;
-      fn += !said;
-    } else {
-      ++negatives;
-      fp += said;
-    }
-  }
-  log << std::fixed << std::setprecision(1) << "train: training-set FP " << fp << "/" << negatives
-      << " (" << (negatives ? 100.0 * fp / negatives : 0.0) << " %), FN " << fn << "/"
-      << positives << " (" << (positives ? 100.0 * fn / positives : 0.0) << " %)\n";
+  log << result->report.Full() << "\n";
+  const training::TrainingSetScore& t = result->training_set;
+  log << std::fixed << std::setprecision(1) << "train: training-set FP " << t.fp << "/"
+      << t.negatives << " (" << (t.negatives ? 100.0 * t.fp / t.negatives : 0.0) << " %), FN "
+      << t.fn << "/" << t.positives << " ("
+      << (t.positives ? 100.0 * t.fn / t.positives : 0.0) << " %)\n";
   log << "wrote " << options.out << "\n";
   return Status::Ok();
 }

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "harness/harness.h"
+#include "scoring/methods.h"
 #include "tools/commands.h"
 #include "tools/dataset_command.h"
 #include "tools/detect_command.h"
@@ -212,7 +213,8 @@ int main(int argc, char** argv) {
   mf::tools::BenchDetectOptions bench_detect;
   // run / suite / merge (the harness)
   mf::harness::HarnessOptions harness_opts;
-  std::string harness_gl = "osmesa", harness_methods = "crf", harness_shard = "1/1",
+  std::string harness_gl = "osmesa", harness_methods = mf::scoring::kShippedMethod,
+              harness_shard = "1/1",
               harness_runs;
   bool harness_no_reports = false, harness_quiet = false;
   auto add_harness_flags = [&](CLI::App* cmd, bool suite) {
@@ -224,9 +226,8 @@ int main(int argc, char** argv) {
                     std::string("Output folder (results.json, table.md, report.html, runs/); "
                                 "default ") + (suite ? "out/suite" : "out/run"));
     cmd->add_option("--methods", harness_methods,
-                    "Comma-separated methods: crf, crf_deepflow, crf_farneback, crf_dualtvl1, "
-                    "crf_floor_only, crf_flow_only, crf_oracle_floor, sparse_map, "
-                    "always_frontier, random_labels (harness/README.md)")
+                    "Comma-separated methods: " + mf::scoring::MethodNameList() +
+                        " (harness/README.md)")
         ->capture_default_str();
     cmd->add_option("--model", harness_opts.model,
                     "CRF model YAML (default: the shipped detector/models/default.yaml)");

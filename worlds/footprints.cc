@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "worlds/vertical_edges.h"
+#include "worlds/plan_geometry.h"
+#include "worlds/polygon.h"
+#include "worlds/props.h"
 
 namespace monofrontier::worlds {
 namespace {

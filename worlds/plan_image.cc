@@ -7,7 +7,9 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "worlds/vertical_edges.h"
+#include "worlds/plan_geometry.h"
+#include "worlds/polygon.h"
+#include "worlds/props.h"
 
 namespace monofrontier::worlds {
 namespace {

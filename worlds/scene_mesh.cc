@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 
-#include "worlds/vertical_edges.h"
+#include "worlds/plan_geometry.h"
+#include "worlds/polygon.h"
+#include "worlds/props.h"
 
-// Geometry conventions (the shared plan geometry is in vertical_edges.h):
+// Geometry conventions (the shared plan geometry is in plan_geometry.h):
 //  - Walls: mitered outline (ComputeWallOutline), both faces cut into a grid
 //    at every opening edge (s) and every opening height of the wall (z), so
 //    that a wall is a closed surface except its bottom, without T-junctions.

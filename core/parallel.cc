@@ -1,4 +1,4 @@
-#include "harness/parallel.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <atomic>
@@ -7,7 +7,7 @@
 #include <thread>
 #include <vector>
 
-namespace monofrontier::harness {
+namespace monofrontier {
 
 Status ForEachParallel(size_t items, int jobs, const std::function<Status(int worker)>& init,
                        const std::function<Status(int worker, size_t item)>& work) {
@@ -53,4 +53,4 @@ Status ForEachParallel(size_t items, int jobs, const std::function<Status(int wo
   return Status::Ok();
 }
 
-}  // namespace monofrontier::harness
+}  // namespace monofrontier
