@@ -98,6 +98,10 @@ Status ObservationOptions::Check() const {
     return Error{Field("parallax_window_frames", "within 1..60 frames", parallax_window_frames)};
   if (!(min_parallax_px2 > 0.0 && std::isfinite(min_parallax_px2)))
     return Error{Field("min_parallax_px2", "> 0 pixels^2", min_parallax_px2)};
+  if (!(parallax_strip_gap >= 0.0 && std::isfinite(parallax_strip_gap)))
+    return Error{Field("parallax_strip_gap", ">= 0 pixels", parallax_strip_gap)};
+  if (!(parallax_strip_width >= 1.0 && std::isfinite(parallax_strip_width)))
+    return Error{Field("parallax_strip_width", ">= 1 pixel", parallax_strip_width)};
   if (floor_beyond_width < 1) return Error{Field("floor_beyond_width", ">= 1 pixel", floor_beyond_width)};
   if (floor_beyond_height < 1)
     return Error{Field("floor_beyond_height", ">= 1 pixel", floor_beyond_height)};
@@ -369,7 +373,8 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
       for (int v = v0; v <= v1; v += o.sample_step) {
         const double u_line =
             prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv * (prev_line.top.x() - prev_line.bottom.x());
-        const double a = u_line + sign * o.strip_gap, b = u_line + sign * (o.strip_gap + o.strip_width);
+        const double a = u_line + sign * o.parallax_strip_gap,
+                     b = u_line + sign * (o.parallax_strip_gap + o.parallax_strip_width);
         const int c0 = std::max(track.patch.x, static_cast<int>(std::ceil(std::min(a, b))));
         const int c1 = std::min(track.patch.x + track.patch.width - 1,
                                 static_cast<int>(std::floor(std::max(a, b))));
@@ -386,7 +391,7 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
       const double v_mid = 0.5 * (v0 + v1);
       const double u_mid = prev_line.bottom.x() +
                            (prev_line.bottom.y() - v_mid) / dv * (prev_line.top.x() - prev_line.bottom.x()) +
-                           sign * (o.strip_gap + 0.5 * o.strip_width);
+                           sign * (o.parallax_strip_gap + 0.5 * o.parallax_strip_width);
       const Eigen::Vector2d p(u_mid, v_mid);
       const Eigen::Vector3d ray = ray_of(p);
       Eigen::Vector2d q_e, q_inf;

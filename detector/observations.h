@@ -48,7 +48,8 @@
 // flow of a point at the edge's depth is f_e(p) and that of a point at
 // infinity f_∞(p) = π(R K⁻¹p̃) − p. For each side of the line, from the
 // median flow f_obs of that side's strip (the z2 strips, at the previous
-// line) at the strip's median pixel p, the parallax fraction
+// line, `parallax_strip_gap` and `parallax_strip_width`) at the strip's
+// median pixel p, the parallax fraction
 //   α = Σ (f_obs − f_e)·(f_∞ − f_e) / Σ |f_∞ − f_e|²
 // summed over the last `parallax_window_frames` frames of the track: 0 for
 // a surface at the edge's depth (a concave corner, a paint seam, a closed
@@ -152,6 +153,14 @@ struct ObservationOptions {
   // --- geometric cues (see the header comment) ---
   // Frames summed into the parallax fraction, 1..60. Default 10.
   int parallax_window_frames = 10;
+  // The parallax strips beside the line, pixels: gap from the line >= 0 and
+  // width >= 1. Defaults 10 and 12: dense flow (DIS works at half
+  // resolution with 8-px patches) is smoothed across an occluding edge, so
+  // the far side's own motion shows only a little away from it; the strips
+  // stay inside the tracker's patch (TrackerOptions::patch_half_width_px,
+  // 24 px).
+  double parallax_strip_gap = 10.0;
+  double parallax_strip_width = 12.0;
   // Minimum Σ|f_∞ − f_e|² for a defined parallax fraction, pixels², > 0.
   // Default 0.5.
   double min_parallax_px2 = 0.5;

@@ -113,7 +113,7 @@ struct OracleOptions {
 // One candidate edge as seen at one frame (only visible edges are listed).
 struct EdgeTruth {
   int id = 0;                 // VerticalEdge::id (CandidateVerticalEdges order)
-  std::string kind;           // VerticalEdge::kind
+  EdgeKind kind = EdgeKind::kConvexCorner;  // VerticalEdge::kind
   std::string owner;          // VerticalEdge::owner, e.g. "walls[0]"
   Eigen::Vector2d base{0, 0}; // metres, world (x, y) of the edge on the floor
   bool frontier = false;      // the label of options().label_version (DESIGN §4 step 5)

@@ -31,9 +31,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/edge_kind.h"
 #include "core/status.h"
 #include "detector/detector.h"
 #include "scoring/matching.h"
+#include "scoring/methods.h"
 
 namespace monofrontier::scoring {
 
@@ -45,7 +47,7 @@ struct TrackRecord {
   int id = 0;
   int first_frame = 0, last_frame = 0;
   int edge_id = -1;               // -1: never matched
-  std::string edge_kind;          // "" when unmatched
+  std::optional<EdgeKind> edge_kind;  // none when unmatched ("" in run.json)
   bool truth = false;
   bool truth_alt = false;         // truth under the oracle's other label version
   int matched_frames = 0;         // frames matched to edge_id (purity = this / frames)
@@ -67,7 +69,7 @@ struct TrackRecord {
 // Baseline decisions on the oracle's edges (no line detector involved).
 struct EdgeDecision {
   int edge_id = 0;
-  std::string edge_kind;
+  EdgeKind edge_kind = EdgeKind::kConvexCorner;
   bool truth = false;       // oracle label at the edge's last visible frame
   bool decision = false;    // the method's label at that frame
   int last_frame = 0;
@@ -89,7 +91,7 @@ struct CueHistogram {
 };
 
 struct MethodRecord {
-  std::string name;                 // "crf", "crf_deepflow", ..., "sparse_map"
+  std::string name;                 // a scoring::Methods() name
   std::vector<TrackRecord> tracks;  // track methods
   std::vector<EdgeDecision> edges;  // edge methods (sparse_map)
   long lines_visible = 0, lines_matched = 0;
@@ -102,7 +104,8 @@ struct MethodRecord {
   long map_points_floor = 0;  // within 5 cm of the floor plane
   double ms_per_frame = 0.0;        // time inside the method (wall clock)
   std::vector<CueHistogram> cues;   // track methods: per-step cue values by label
-  bool edge_method() const { return name == "sparse_map"; }
+  // Scored on the oracle's edges (`edges`) rather than per track.
+  bool edge_method() const { return IsMapMethod(name); }
 };
 
 struct RunTiming {

@@ -7,7 +7,7 @@ list(FILTER UNIT_TEST_SOURCES EXCLUDE REGEX "_gl_test\\.cc$")
 add_executable(monofrontier_tests test_main.cc ${UNIT_TEST_SOURCES})
 target_link_libraries(monofrontier_tests PRIVATE
   monofrontier::core monofrontier::worlds monofrontier::scenarios monofrontier::oracle
-  monofrontier::dataset monofrontier::detector monofrontier::scoring monofrontier::baseline
+  monofrontier::dataset monofrontier::detector monofrontier::scoring monofrontier::training monofrontier::baseline
   monofrontier::report monofrontier::harness monofrontier::commands
   GTest::gtest GTest::gmock ${OpenCV_LIBS} yaml-cpp assimp::assimp)
 target_compile_definitions(monofrontier_tests PRIVATE
@@ -20,7 +20,7 @@ if(GL_TEST_SOURCES)
   add_executable(monofrontier_gl_tests test_main.cc ${GL_TEST_SOURCES})
   target_link_libraries(monofrontier_gl_tests PRIVATE
     monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::scenarios
-    monofrontier::oracle monofrontier::dataset monofrontier::detector monofrontier::scoring
+    monofrontier::oracle monofrontier::dataset monofrontier::detector monofrontier::scoring monofrontier::training
     monofrontier::baseline monofrontier::report monofrontier::harness
     monofrontier::commands GTest::gtest GTest::gmock ${OpenCV_LIBS})
   target_compile_definitions(monofrontier_gl_tests PRIVATE
