@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "detector/observations.h"
+
 namespace monofrontier::detector {
 namespace {
 
@@ -15,10 +17,12 @@ double LogSumExp(double a, double b) {
 
 struct Chain {
   std::array<std::array<double, 2>, 2> log_transition;  // [from][to]
+  std::vector<int> cue_index;                           // model.CueIndices()
 };
 
 Chain MakeChain(const CrfModel& model) {
   Chain chain;
+  chain.cue_index = model.CueIndices();
   for (int from = 0; from < kCrfStates; ++from) {
     for (int to = 0; to < kCrfStates; ++to) {
       chain.log_transition[from][to] = model.lambda_transition * std::log(model.transition(from, to));
@@ -29,14 +33,15 @@ Chain MakeChain(const CrfModel& model) {
 
 // One normalised forward step: from normalised log alpha_{t-1} (or the
 // prior when `first`) to normalised log alpha_t. Returns the log normaliser.
-double ForwardStep(const CrfModel& model, const Chain& chain, const std::array<double, 2>& prev,
+double ForwardStep(const CrfModel& model, const std::array<std::array<double, 2>, 2>& log_transition,
+                   const std::vector<int>& cue_index, const std::array<double, 2>& prev,
                    bool first, const Observation& z, std::array<double, 2>* next) {
-  const std::array<double, 2> m = MeasurementLogPotential(model, z);
+  const std::array<double, 2> m = MeasurementLogPotential(model, cue_index, CueValues(z));
   std::array<double, 2> raw;
   for (int s = 0; s < kCrfStates; ++s) {
     const double incoming = first ? std::log(model.prior[s])
-                                  : LogSumExp(prev[0] + chain.log_transition[0][s],
-                                              prev[1] + chain.log_transition[1][s]);
+                                  : LogSumExp(prev[0] + log_transition[0][s],
+                                              prev[1] + log_transition[1][s]);
     raw[s] = incoming + m[s];
   }
   const double c = LogSumExp(raw[0], raw[1]);
@@ -56,30 +61,39 @@ double FrontierProbability(const std::array<double, 2>& log_p) {
 
 }  // namespace
 
-std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z) {
+std::array<double, 2> MeasurementLogPotential(const CrfModel& model,
+                                              const std::vector<int>& cue_index,
+                                              const std::vector<double>& cues) {
+  MF_CHECK(cue_index.size() == model.features.size());
   std::array<double, 2> out{0.0, 0.0};
-  if (!z.valid) return out;
-  const double x[2] = {z.floor_spread, z.flow_spread};
-  for (int k = 0; k < kCrfFeatures; ++k) {
-    if (std::isnan(x[k])) continue;  // no evidence; +-inf fall in the end bins
-    if (model.lambda_obs[k] == 0.0) continue;
-    const CrfModel::Histogram& h = model.likelihood[k];
-    const int bin = h.Bin(x[k]);
-    for (int s = 0; s < kCrfStates; ++s) out[s] += model.lambda_obs[k] * h.log_prob[s][bin];
+  for (size_t k = 0; k < model.features.size(); ++k) {
+    const CrfModel::Feature& feature = model.features[k];
+    const double x = cues[cue_index[k]];
+    if (std::isnan(x)) continue;  // no evidence; +-inf fall in the end bins
+    if (feature.lambda == 0.0) continue;
+    const int bin = feature.likelihood.Bin(x);
+    for (int s = 0; s < kCrfStates; ++s) {
+      out[s] += feature.lambda * feature.likelihood.log_prob[s][bin];
+    }
   }
   return out;
 }
 
+std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z) {
+  return MeasurementLogPotential(model, model.CueIndices(), CueValues(z));
+}
+
 CrfFilter::CrfFilter(const CrfModel& model) : model_(model) {
   MF_CHECK(model_.Check().ok());
-  log_transition_ = MakeChain(model_).log_transition;
+  const Chain chain = MakeChain(model_);
+  log_transition_ = chain.log_transition;
+  cue_index_ = chain.cue_index;
   log_alpha_ = {std::log(model_.prior[0]), std::log(model_.prior[1])};
 }
 
 double CrfFilter::Step(const Observation& z) {
-  const Chain chain{log_transition_};
   std::array<double, 2> next;
-  log_z_ += ForwardStep(model_, chain, log_alpha_, steps_ == 0, z, &next);
+  log_z_ += ForwardStep(model_, log_transition_, cue_index_, log_alpha_, steps_ == 0, z, &next);
   log_alpha_ = next;
   ++steps_;
   return probability();
@@ -103,7 +117,7 @@ std::vector<double> SmoothMarginals(const CrfModel& model, const std::vector<Obs
   // Forward (eqs. 7-8), normalised per step.
   std::vector<std::array<double, 2>> alpha(n);
   for (size_t t = 0; t < n; ++t) {
-    ForwardStep(model, chain, t == 0 ? alpha[0] : alpha[t - 1], t == 0, zs[t], &alpha[t]);
+    ForwardStep(model, chain.log_transition, chain.cue_index, t == 0 ? alpha[0] : alpha[t - 1], t == 0, zs[t], &alpha[t]);
   }
   // Backward (eqs. 9-10), also normalised per step: the scale of beta_t does
   // not change the marginal alpha_t * beta_t / Z (eq. 12).
@@ -111,7 +125,8 @@ std::vector<double> SmoothMarginals(const CrfModel& model, const std::vector<Obs
   std::array<double, 2> beta{0.0, 0.0};
   out[n - 1] = FrontierProbability(alpha[n - 1]);
   for (size_t t = n - 1; t-- > 0;) {
-    const std::array<double, 2> m = MeasurementLogPotential(model, zs[t + 1]);
+    const std::array<double, 2> m =
+        MeasurementLogPotential(model, chain.cue_index, CueValues(zs[t + 1]));
     std::array<double, 2> prev;
     for (int s = 0; s < kCrfStates; ++s) {
       prev[s] = LogSumExp(chain.log_transition[s][0] + m[0] + beta[0],
@@ -137,10 +152,10 @@ double SequenceLogLikelihood(const CrfModel& model, const std::vector<Observatio
   for (size_t t = 0; t < zs.size(); ++t) {
     const int s = labels[t];
     MF_CHECK(s == 0 || s == 1);
-    score += MeasurementLogPotential(model, zs[t])[s];
+    score += MeasurementLogPotential(model, chain.cue_index, CueValues(zs[t]))[s];
     score += t == 0 ? std::log(model.prior[s]) : chain.log_transition[labels[t - 1]][s];
     std::array<double, 2> next;
-    log_z += ForwardStep(model, chain, alpha, t == 0, zs[t], &next);
+    log_z += ForwardStep(model, chain.log_transition, chain.cue_index, alpha, t == 0, zs[t], &next);
     alpha = next;
   }
   return score - log_z;

@@ -17,8 +17,15 @@
 
 namespace monofrontier::detector {
 
-// log Psi_m(s, z) for both states: sum_k lambda_obs[k] * log p(x_k | s), 0
-// for an invalid observation and for a non-finite feature value.
+// log Psi_m(s, z) for both states: sum_k lambda_k * log p(x_k | s) over the
+// model's features, x_k = cues[cue_index[k]]; a NaN value contributes 0.
+// `cues` = CueValues(z), `cue_index` = model.CueIndices() (resolved once per
+// model, not per step).
+std::array<double, 2> MeasurementLogPotential(const CrfModel& model,
+                                              const std::vector<int>& cue_index,
+                                              const std::vector<double>& cues);
+// The same for one observation, resolving the feature names on every call
+// (tests and tools; the filter and the chain functions below resolve once).
 std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z);
 
 // Online filtering P(s_t | z_0..t) for one track (eqs. 7-8, normalised).
@@ -39,6 +46,7 @@ class CrfFilter {
 
  private:
   CrfModel model_;
+  std::vector<int> cue_index_;  // model_.CueIndices()
   // lambda_p * log p(s_t | s_{t-1}), [from][to].
   std::array<std::array<double, 2>, 2> log_transition_;
   std::array<double, 2> log_alpha_;  // normalised: log P(s_t | z_0..t)

@@ -11,17 +11,17 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/files.h"
+#include "detector/observations.h"
 
 namespace monofrontier::detector {
 namespace {
 
 constexpr const char* kFormat = "monofrontier-crf-model";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
 constexpr double kSumTolerance = 1e-6;
 constexpr size_t kMaxFileBytes = 16u << 20;
 constexpr size_t kMaxBins = 100000;
 const char* const kStateNames[2] = {"non_frontier", "frontier"};
-const char* const kFeatureNames[2] = {"floor_spread", "flow_spread"};
 
 // ---- Number formatting ------------------------------------------------------
 
@@ -43,6 +43,8 @@ std::string Exact(double value) {
 }
 
 // ---- Constraints, shared by Check() and the loader ("" = satisfied) ---------
+
+std::string QuoteName(const std::string& name) { return "'" + name + "'"; }
 
 std::string PositiveProbability(double p) {
   return p > 0.0 && p <= 1.0 ? "" : "must be in (0, 1], got " + Fmt(p);
@@ -88,8 +90,16 @@ std::string BinCount(size_t count, int bins) {
                    std::to_string(count);
 }
 
-std::string HistogramPath(int feature) {
-  return std::string("likelihood.") + kFeatureNames[feature];
+std::string FeaturePath(size_t feature) { return "features[" + std::to_string(feature) + "]"; }
+
+// "" when `name` is an ObservationCues() name, else the message naming them.
+std::string KnownCue(const std::string& name) {
+  std::string known;
+  for (const CueInfo& cue : ObservationCues()) {
+    if (name == cue.name) return "";
+    known += (known.empty() ? "" : ", ") + std::string(cue.name);
+  }
+  return "unknown cue " + QuoteName(name) + " (known: " + known + ")";
 }
 
 // ---- A small self-contained YAML reader (same message style as worlds/) -----
@@ -270,18 +280,19 @@ class Loader {
   explicit Loader(const std::string& path) : r_(path) {}
 
   Result<CrfModel> Load(const YAML::Node& root, std::string header) {
+    MF_RETURN_IF_ERROR(RefuseVersion1(root));
     CrfModel model;
     model.header_comment = std::move(header);
     Reader::Map top;
     MF_RETURN_IF_ERROR(r_.OpenMap(root, "", root.Mark(),
                                   {"format", "version", "prior", "transition",
-                                   "lambda_transition", "lambda_obs", "likelihood"},
+                                   "lambda_transition", "features"},
                                   &top));
     MF_RETURN_IF_ERROR(ReadHeaderKeys(top));
     MF_RETURN_IF_ERROR(ReadPrior(top, &model));
     MF_RETURN_IF_ERROR(ReadTransition(top, &model));
-    MF_RETURN_IF_ERROR(ReadLambdas(top, &model));
-    MF_RETURN_IF_ERROR(ReadLikelihoods(top, &model));
+    MF_RETURN_IF_ERROR(ReadLambdaTransition(top, &model));
+    MF_RETURN_IF_ERROR(ReadFeatures(top, &model));
     // Every constraint was checked above with its position; this is a last
     // line of defence that the two sets of checks agree.
     const Status status = model.Check();
@@ -292,6 +303,24 @@ class Loader {
  private:
   const YAML::Node& Value(const Reader::Map& map, const std::string& key) const {
     return map.entries.at(key).value;
+  }
+
+  // A version 1 file would fail on its keys (lambda_obs, likelihood) before
+  // its version is read: look at the version first and say what to do.
+  Status RefuseVersion1(const YAML::Node& root) const {
+    if (!root.IsMap()) return Status::Ok();
+    for (auto it = root.begin(); it != root.end(); ++it) {
+      const YAML::Node key = it->first;
+      const YAML::Node value = it->second;
+      if (!key.IsScalar() || key.Scalar() != "version" || !value.IsScalar()) continue;
+      double version = 0.0;
+      if (ParseNumber(value.Scalar(), &version) && version == 1.0) {
+        return r_.Make(value.Mark().is_null() ? key.Mark() : value.Mark(), "version",
+                       "version 1 model files (two fixed cues) are no longer read; this build "
+                       "reads version 2 (named features): retrain with monofrontier train");
+      }
+    }
+    return Status::Ok();
   }
 
   Status ReadHeaderKeys(const Reader::Map& top) const {
@@ -366,44 +395,64 @@ class Loader {
     return Status::Ok();
   }
 
-  Status ReadLambdas(const Reader::Map& top, CrfModel* model) const {
+  Status ReadLambdaTransition(const Reader::Map& top, CrfModel* model) const {
     MF_RETURN_IF_ERROR(r_.Number(Value(top, "lambda_transition"), top.MarkOf("lambda_transition"),
                                  "lambda_transition", &model->lambda_transition));
     const std::string violation = Lambda(model->lambda_transition);
     if (!violation.empty()) {
       return r_.Make(top.MarkOf("lambda_transition"), "lambda_transition", violation);
     }
-    const YAML::Node& node = Value(top, "lambda_obs");
-    const YAML::Mark mark = top.MarkOf("lambda_obs");
-    std::vector<double> lambdas;
-    MF_RETURN_IF_ERROR(r_.Numbers(node, mark, "lambda_obs", 2,
-                                  "must be a list of 2 numbers [floor_spread, flow_spread]",
-                                  &lambdas));
-    for (size_t k = 0; k < 2; ++k) {
-      MF_RETURN_IF_ERROR(
-          At(node, mark, k, "lambda_obs[" + std::to_string(k) + "]", Lambda(lambdas[k])));
-    }
-    model->lambda_obs = {lambdas[0], lambdas[1]};
     return Status::Ok();
   }
 
-  Status ReadLikelihoods(const Reader::Map& top, CrfModel* model) const {
-    Reader::Map likelihood;
-    MF_RETURN_IF_ERROR(r_.OpenMap(Value(top, "likelihood"), "likelihood",
-                                  top.MarkOf("likelihood"), {kFeatureNames[0], kFeatureNames[1]},
-                                  &likelihood));
-    for (int k = 0; k < kCrfFeatures; ++k) {
-      MF_RETURN_IF_ERROR(ReadHistogram(likelihood, k, &model->likelihood[k]));
+  Status ReadFeatures(const Reader::Map& top, CrfModel* model) const {
+    const YAML::Node& node = Value(top, "features");
+    const YAML::Mark mark = top.MarkOf("features");
+    const std::string shape = "must be a non-empty list of features {name, lambda, edges, log_density}";
+    if (!node.IsSequence()) return r_.Make(mark, "features", shape + ", got " + Describe(node));
+    if (node.size() == 0) return r_.Make(mark, "features", shape + ", got 0 items");
+    if (node.size() > kMaxBins) {
+      return r_.Make(mark, "features", shape + ", got " + std::to_string(node.size()) + " items");
+    }
+    std::map<std::string, int> first_line;  // name -> 1-based line of its first use
+    model->features.resize(node.size());
+    for (size_t k = 0; k < node.size(); ++k) {
+      const YAML::Node& item = node[k];
+      const YAML::Mark item_mark = item.Mark().is_null() ? mark : item.Mark();
+      const std::string path = FeaturePath(k);
+      CrfModel::Feature& feature = model->features[k];
+      Reader::Map map;
+      MF_RETURN_IF_ERROR(r_.OpenMap(item, path, item_mark,
+                                    {"name", "lambda", "edges", "log_density"}, &map));
+      const YAML::Node& name = Value(map, "name");
+      const YAML::Mark name_mark = map.MarkOf("name");
+      if (!name.IsScalar() || name.Scalar().empty()) {
+        return r_.Make(name_mark, map.Field("name"),
+                       "must be a cue name, got " + Describe(name));
+      }
+      feature.name = name.Scalar();
+      if (const std::string v = KnownCue(feature.name); !v.empty()) {
+        return r_.Make(name_mark, map.Field("name"), v);
+      }
+      const auto seen = first_line.find(feature.name);
+      if (seen != first_line.end()) {
+        return r_.Make(name_mark, map.Field("name"),
+                       "duplicate feature " + QuoteName(feature.name) + " (first at line " +
+                           std::to_string(seen->second) + ")");
+      }
+      first_line[feature.name] = name_mark.line + 1;
+      MF_RETURN_IF_ERROR(r_.Number(Value(map, "lambda"), map.MarkOf("lambda"),
+                                   map.Field("lambda"), &feature.lambda));
+      if (const std::string v = Lambda(feature.lambda); !v.empty()) {
+        return r_.Make(map.MarkOf("lambda"), map.Field("lambda"), v);
+      }
+      MF_RETURN_IF_ERROR(ReadHistogram(map, &feature.likelihood));
     }
     return Status::Ok();
   }
 
-  Status ReadHistogram(const Reader::Map& parent, int feature,
-                       CrfModel::Histogram* out) const {
-    const std::string name = kFeatureNames[feature];
-    Reader::Map map;
-    MF_RETURN_IF_ERROR(r_.OpenMap(parent.entries.at(name).value, parent.Field(name),
-                                  parent.MarkOf(name), {"edges", "log_density"}, &map));
+  // The edges and log_density of the feature map `map`.
+  Status ReadHistogram(const Reader::Map& map, CrfModel::Histogram* out) const {
     const std::string edges_field = map.Field("edges");
     const YAML::Node& edges_node = Value(map, "edges");
     const YAML::Mark edges_mark = map.MarkOf("edges");
@@ -479,6 +528,28 @@ int CrfModel::Histogram::Bin(double x) const {
   return static_cast<int>(std::upper_bound(first, last, x) - first);
 }
 
+int CrfModel::FeatureIndex(const std::string& name) const {
+  for (size_t k = 0; k < features.size(); ++k) {
+    if (features[k].name == name) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+std::vector<int> CrfModel::CueIndices() const {
+  const std::vector<CueInfo>& cues = ObservationCues();
+  std::vector<int> out;
+  out.reserve(features.size());
+  for (const Feature& feature : features) {
+    int index = -1;
+    for (size_t c = 0; c < cues.size(); ++c) {
+      if (feature.name == cues[c].name) index = static_cast<int>(c);
+    }
+    MF_CHECK(index >= 0);
+    out.push_back(index);
+  }
+  return out;
+}
+
 Status CrfModel::Check() const {
   for (int s = 0; s < kCrfStates; ++s) {
     const std::string violation = PositiveProbability(prior[s]);
@@ -500,14 +571,26 @@ Status CrfModel::Check() const {
   if (const std::string v = Lambda(lambda_transition); !v.empty()) {
     return Error{"lambda_transition: " + v};
   }
-  for (int k = 0; k < kCrfFeatures; ++k) {
-    if (const std::string v = Lambda(lambda_obs[k]); !v.empty()) {
-      return Error{"lambda_obs[" + std::to_string(k) + "]: " + v};
-    }
+  if (features.empty()) {
+    return Error{"features: must be a non-empty list of features {name, lambda, edges, "
+                 "log_density}, got 0 items"};
   }
-  for (int k = 0; k < kCrfFeatures; ++k) {
-    const Histogram& h = likelihood[k];
-    const std::string path = HistogramPath(k);
+  for (size_t k = 0; k < features.size(); ++k) {
+    const Feature& feature = features[k];
+    const std::string path = FeaturePath(k);
+    if (const std::string v = KnownCue(feature.name); !v.empty()) {
+      return Error{path + ".name: " + v};
+    }
+    for (size_t j = 0; j < k; ++j) {
+      if (features[j].name == feature.name) {
+        return Error{path + ".name: duplicate feature " + QuoteName(feature.name) +
+                     " (first at " + FeaturePath(j) + ")"};
+      }
+    }
+    if (const std::string v = Lambda(feature.lambda); !v.empty()) {
+      return Error{path + ".lambda: " + v};
+    }
+    const Histogram& h = feature.likelihood;
     if (h.edges.size() < 2) {
       return Error{path + ".edges: must be a list of at least 2 increasing numbers (1 bin), got " +
                    std::to_string(h.edges.size()) + (h.edges.size() == 1 ? " item" : " items")};
@@ -556,7 +639,7 @@ Result<CrfModel> LoadCrfModelFromString(const std::string& yaml, const std::stri
   }
   if (documents.empty() || documents[0].IsNull()) {
     return Error{path + ": empty document (expected a CRF model map with format, version, prior, "
-                        "transition, lambda_transition, lambda_obs, likelihood)"};
+                        "transition, lambda_transition, features)"};
   }
   if (documents.size() > 1) {
     return reader.Make(documents[1].Mark(), "",
@@ -598,9 +681,6 @@ std::string CrfModelToString(const CrfModel& model) {
   out << "format: " << kFormat << '\n';
   out << "version: " << kVersion << '\n';
   out << "# states: 0 = non_frontier, 1 = frontier\n";
-  out << "prior: ";
-  WriteList(out, {model.prior[0], model.prior[1]});
-  out << '\n';
   out << "# p(s_t | s_{t-1}): one row per previous state s_{t-1}, columns s_t\n";
   out << "transition:\n";
   for (int from = 0; from < kCrfStates; ++from) {
@@ -609,16 +689,14 @@ std::string CrfModelToString(const CrfModel& model) {
     out << "  # from " << kStateNames[from] << '\n';
   }
   out << "lambda_transition: " << Exact(model.lambda_transition) << '\n';
-  out << "# [floor_spread z1, flow_spread z2]\n";
-  out << "lambda_obs: ";
-  WriteList(out, {model.lambda_obs[0], model.lambda_obs[1]});
-  out << '\n';
-  out << "# log p(x_k | s) as log densities on the bins [e_i, e_{i+1}); the end bins\n"
-         "# are open ended\n";
-  out << "likelihood:\n";
-  for (int k = 0; k < kCrfFeatures; ++k) {
-    const CrfModel::Histogram& h = model.likelihood[k];
-    out << "  " << kFeatureNames[k] << ":\n";
+  out << "# log Psi_m(s, z) = sum_k lambda_k log p(x_k | s), x_k the cue `name` of the\n"
+         "# observation; log p(x_k | s) as log densities on the bins [e_i, e_{i+1}); the\n"
+         "# end bins are open ended\n";
+  out << "features:\n";
+  for (const CrfModel::Feature& feature : model.features) {
+    const CrfModel::Histogram& h = feature.likelihood;
+    out << "  - name: " << feature.name << '\n';
+    out << "    lambda: " << Exact(feature.lambda) << '\n';
     out << "    edges: ";
     WriteList(out, h.edges);
     out << "\n    log_density:\n";
@@ -628,6 +706,12 @@ std::string CrfModelToString(const CrfModel& model) {
       out << '\n';
     }
   }
+  // The prior last: a flow list ending the file, so that a file truncated
+  // anywhere (even between two features) fails to load.
+  out << "# p(s_0): [non_frontier, frontier]\n";
+  out << "prior: ";
+  WriteList(out, {model.prior[0], model.prior[1]});
+  out << '\n';
   return out.str();
 }
 
@@ -644,11 +728,14 @@ CrfModel DefaultUntrainedModel() {
   model.prior = {0.5, 0.5};
   model.transition << 0.9, 0.1, 0.1, 0.9;
   model.lambda_transition = 1.0;
-  model.lambda_obs = {1.0, 1.0};
+  const char* const names[2] = {"floor_spread", "flow_spread"};
   const double half_range[2] = {0.5, 5.0};
   constexpr int kBins = 20;
-  for (int k = 0; k < kCrfFeatures; ++k) {
-    CrfModel::Histogram& h = model.likelihood[k];
+  model.features.resize(2);
+  for (int k = 0; k < 2; ++k) {
+    model.features[k].name = names[k];
+    model.features[k].lambda = 1.0;
+    CrfModel::Histogram& h = model.features[k].likelihood;
     h.edges.resize(kBins + 1);
     for (int i = 0; i <= kBins; ++i) {
       h.edges[i] = half_range[k] * (2 * i - kBins) / kBins;  // exactly symmetric

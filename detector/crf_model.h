@@ -9,12 +9,14 @@
 //  - transition potential  log Psi_p(s_t, s_{t-1}) = lambda_transition * log p(s_t | s_{t-1}).
 //    The p(s_{t-1} | z_{t-1}) factor of eq. (4) is exactly what the forward
 //    recursion (eq. 8) carries in alpha_{t-1}, so it is not a parameter.
-//  - measurement potential log Psi_m(s_t, z_t, z_{t-1}) = sum_k lambda_obs[k] * log p(x_k,t | s_t)
-//    with x_1,t = z1 (Observation::floor_spread) and x_2,t = z2
-//    (Observation::flow_spread). The observations already are the changes
-//    h(z_t) - h(z_{t-1}) of eq. (5) (DESIGN §2.4-2.5). An invalid observation
-//    (Observation::valid == false), or a non-finite feature value, contributes
-//    0 (no evidence) for that feature.
+//  - measurement potential log Psi_m(s_t, z_t, z_{t-1}) = sum_k lambda_k * log p(x_k,t | s_t)
+//    over the model's N named features (CrfModel::features). Feature k's
+//    value x_k,t is the cue of that name among ObservationCues() /
+//    CueValues(z_t) (detector/observations.h), e.g. floor_spread (z1) or
+//    flow_spread (z2). The observations already are the changes
+//    h(z_t) - h(z_{t-1}) of eq. (5) (DESIGN §2.4-2.5). A NaN value (not
+//    measured; CueValues gives NaN for z1/z2 of an invalid observation)
+//    contributes 0 (no evidence) for that feature; +-inf fall in the end bins.
 //  - the chain starts with the prior: log alpha_0(s) = log prior[s] + log Psi_m(s, z_0).
 //
 // Likelihoods p(x_k | s) are 1-D histograms on fixed bin edges (robust to the
@@ -33,7 +35,6 @@ namespace monofrontier::detector {
 inline constexpr int kNonFrontier = 0;
 inline constexpr int kFrontier = 1;
 inline constexpr int kCrfStates = 2;
-inline constexpr int kCrfFeatures = 2;  // 0: z1 floor_spread, 1: z2 flow_spread
 
 struct CrfModel {
   // p(s_0), indexed by state; each > 0, sums to 1. Default 0.5/0.5 (paper §2.7).
@@ -42,8 +43,6 @@ struct CrfModel {
   Eigen::Matrix2d transition = Eigen::Matrix2d::Constant(0.5);
   // lambda_p of the transition potential; finite, >= 0. 0 makes the states independent.
   double lambda_transition = 1.0;
-  // lambda_k of the measurement potential, [z1, z2]; finite, >= 0.
-  std::array<double, 2> lambda_obs{1.0, 1.0};
 
   // A piecewise-constant density on bins [e_i, e_{i+1}) of `edges`
   // (e_0 < e_1 < ... < e_n, n >= 1 bins). The first and last bins are open
@@ -61,8 +60,25 @@ struct CrfModel {
     // log p(x | state); requires a checked histogram and finite x.
     double LogDensity(int state, double x) const { return log_prob[state][Bin(x)]; }
   };
-  // Indexed by feature: [0] z1 floor_spread, [1] z2 flow_spread.
-  std::array<Histogram, 2> likelihood;
+  // One term of the measurement potential: lambda * log p(x | s), x the
+  // cue called `name`.
+  struct Feature {
+    // An ObservationCues() name; unique within the model.
+    std::string name;
+    // lambda_k; finite, >= 0. 0 switches the feature off.
+    double lambda = 1.0;
+    // p(x_k | s).
+    Histogram likelihood;
+  };
+  // The features, at least one, in file order (the order does not change
+  // the potentials).
+  std::vector<Feature> features;
+
+  // The index of the feature called `name`, or -1.
+  int FeatureIndex(const std::string& name) const;
+  // For every feature, the index of its cue in ObservationCues() /
+  // CueValues(). Requires Check() to pass (every name is known).
+  std::vector<int> CueIndices() const;
 
   // Free text kept as the "# ..." lines at the top of the model file (one
   // line per '\n'-separated line, without the "# "). Says how the model was
@@ -70,7 +86,8 @@ struct CrfModel {
   std::string header_comment;
 
   // Ok, or the first violated constraint as "<field>: <message>", e.g.
-  // "transition[1]: must sum to 1, got 1.2".
+  // "transition[1]: must sum to 1, got 1.2" or
+  // "features[2].name: unknown cue 'x' (known: floor_spread, ...)".
   Status Check() const;
 };
 
@@ -81,20 +98,27 @@ struct CrfModel {
 // Format (keys in any order; all required; unknown and duplicate keys rejected):
 //   # header comment lines
 //   format: monofrontier-crf-model
-//   version: 1
-//   prior: [p_non_frontier, p_frontier]
+//   version: 2
 //   transition:            # rows s_{t-1}, columns s_t
 //     - [p(0|0), p(1|0)]
 //     - [p(0|1), p(1|1)]
 //   lambda_transition: 1
-//   lambda_obs: [lambda_z1, lambda_z2]
-//   likelihood:
-//     floor_spread:         # z1
+//   features:              # a non-empty list, names unique
+//     - name: floor_spread # an ObservationCues() name
+//       lambda: 0.5
 //       edges: [e_0, ..., e_n]
 //       log_density:
 //         non_frontier: [n numbers]
 //         frontier: [n numbers]
-//     flow_spread:          # z2, same layout
+//     - name: flow_spread  # same layout
+//       ...
+//   prior: [p_non_frontier, p_frontier]
+// The writer puts the prior last, so that a file truncated anywhere (even
+// between two features) is an error rather than a model with fewer features.
+// Version 1 files (two fixed cues, lambda_obs and likelihood keys) are
+// refused with "<path>:<line>:<col>: version: version 1 model files (two
+// fixed cues) are no longer read; this build reads version 2 (named
+// features): retrain with monofrontier train".
 Result<CrfModel> LoadCrfModel(const std::string& path);
 // The same from text; `path` is used in messages only.
 Result<CrfModel> LoadCrfModelFromString(const std::string& yaml, const std::string& path);
@@ -107,9 +131,10 @@ std::string CrfModelToString(const CrfModel& model);
 Status SaveCrfModel(const CrfModel& model, const std::string& path);
 
 // An UNTRAINED model for tests and bootstrapping only: prior 0.5/0.5,
-// transition [[0.9, 0.1], [0.1, 0.9]], all lambdas 1, and uniform (equal for
-// both states, hence uninformative) likelihoods on z1 in [-0.5, 0.5] and z2
-// in [-5, 5], 20 bins each. Its header comment says it is untrained.
+// transition [[0.9, 0.1], [0.1, 0.9]], all lambdas 1, and two features,
+// floor_spread on [-0.5, 0.5] and flow_spread on [-5, 5], 20 bins each, with
+// uniform (equal for both states, hence uninformative) likelihoods. Its
+// header comment says it is untrained.
 CrfModel DefaultUntrainedModel();
 
 }  // namespace monofrontier::detector

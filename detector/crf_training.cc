@@ -4,17 +4,20 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <map>
+#include <memory>
 #include <sstream>
-#include <tuple>
+
+#include <ceres/first_order_function.h>
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
 
 #include "detector/crf.h"
+#include "detector/observations.h"
 
 namespace monofrontier::detector {
 namespace {
 
 const char* const kStateNames[2] = {"non_frontier", "frontier"};
-const char* const kFeatureNames[2] = {"floor_spread z1", "flow_spread z2"};
 
 std::string Fmt(double value, const char* format = "%.6g") {
   if (value == 0.0) value = 0.0;
@@ -25,98 +28,36 @@ std::string Fmt(double value, const char* format = "%.6g") {
 
 std::string Prefix(const std::string& message) { return "CRF training: " + message; }
 
-Status CheckEdges(const std::vector<double>& edges, const std::string& field) {
-  if (edges.size() < 2) {
-    return Error{field + ": must have at least 2 edges (1 bin), got " +
-                 std::to_string(edges.size())};
-  }
-  for (size_t i = 0; i < edges.size(); ++i) {
-    if (!std::isfinite(edges[i])) {
-      return Error{field + "[" + std::to_string(i) + "]: must be finite, got " + Fmt(edges[i])};
-    }
-    if (i > 0 && !(edges[i] > edges[i - 1])) {
-      return Error{field + "[" + std::to_string(i) + "]: must be greater than the previous edge " +
-                   Fmt(edges[i - 1]) + ", got " + Fmt(edges[i])};
-    }
-  }
-  return Status::Ok();
-}
-
-// Per-step evidence of one sequence with the histograms fixed: the lambdas
-// are all that changes during the search, so log p(x_k | s) is looked up once.
-struct Evidence {
-  // [step][feature][state]; 0 where the feature gives no evidence.
-  std::vector<std::array<std::array<double, 2>, 2>> log_density;
-  std::vector<int> labels;
-};
-
 double LogSumExp(double a, double b) {
   const double m = std::max(a, b);
+  if (m == -std::numeric_limits<double>::infinity()) return m;
   return m + std::log(std::exp(a - m) + std::exp(b - m));
 }
 
-// The objective's ingredients for given lambdas: the same arithmetic as
-// detector/crf.cc (forward algorithm, normalised per step) on precomputed
-// evidence.
-struct Evaluation {
-  double log_likelihood = 0.0;           // sum of SequenceLogLikelihood
-  double weighted_log_likelihood = 0.0;  // sum of weight(last label) * SequenceLogLikelihood
-  // Filtering decision at each sequence's last step against its last label:
-  // [truth][decision].
-  std::array<std::array<int, 2>, 2> decisions{};
-  double BalancedAccuracy() const {
-    double sum = 0.0;
-    int classes = 0;
-    for (int c = 0; c < 2; ++c) {
-      const int n = decisions[c][0] + decisions[c][1];
-      if (n == 0) continue;
-      sum += static_cast<double>(decisions[c][c]) / n;
-      ++classes;
-    }
-    return classes ? sum / classes : 0.0;
+int CueIndex(const std::string& name) {
+  const std::vector<CueInfo>& cues = ObservationCues();
+  for (size_t c = 0; c < cues.size(); ++c) {
+    if (name == cues[c].name) return static_cast<int>(c);
   }
-};
-
-Evaluation Evaluate(const std::vector<Evidence>& data, const CrfModel& base, double lambda_p,
-                    double lambda_1, double lambda_2, const std::array<double, 2>& class_weight,
-                    double threshold) {
-  double log_t[2][2];
-  for (int a = 0; a < 2; ++a) {
-    for (int b = 0; b < 2; ++b) log_t[a][b] = lambda_p * std::log(base.transition(a, b));
-  }
-  const double log_prior[2] = {std::log(base.prior[0]), std::log(base.prior[1])};
-  Evaluation result;
-  for (const Evidence& e : data) {
-    if (e.labels.empty()) continue;
-    double score = 0.0;
-    double log_z = 0.0;
-    double alpha[2] = {0.0, 0.0};
-    for (size_t t = 0; t < e.labels.size(); ++t) {
-      double m[2];
-      for (int s = 0; s < 2; ++s) {
-        m[s] = lambda_1 * e.log_density[t][0][s] + lambda_2 * e.log_density[t][1][s];
-      }
-      const int s = e.labels[t];
-      score += m[s] + (t == 0 ? log_prior[s] : log_t[e.labels[t - 1]][s]);
-      double raw[2];
-      for (int j = 0; j < 2; ++j) {
-        const double incoming =
-            t == 0 ? log_prior[j] : LogSumExp(alpha[0] + log_t[0][j], alpha[1] + log_t[1][j]);
-        raw[j] = incoming + m[j];
-      }
-      const double c = LogSumExp(raw[0], raw[1]);
-      alpha[0] = raw[0] - c;
-      alpha[1] = raw[1] - c;
-      log_z += c;
-    }
-    const double ll = score - log_z;
-    const int truth = e.labels.back();
-    result.log_likelihood += ll;
-    result.weighted_log_likelihood += class_weight[truth] * ll;
-    ++result.decisions[truth][std::exp(alpha[1]) >= threshold ? 1 : 0];
-  }
-  return result;
+  return -1;
 }
+
+// CrfObjective for ceres (which owns it; the objective outlives the solve).
+class CeresObjective : public ceres::FirstOrderFunction {
+ public:
+  explicit CeresObjective(const CrfObjective* objective) : objective_(objective) {}
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
+    const std::vector<double> theta(parameters, parameters + NumParameters());
+    std::vector<double> g;
+    *cost = objective_->Evaluate(theta, gradient != nullptr ? &g : nullptr);
+    if (gradient != nullptr) std::copy(g.begin(), g.end(), gradient);
+    return std::isfinite(*cost);
+  }
+  int NumParameters() const override { return objective_->parameters(); }
+
+ private:
+  const CrfObjective* objective_;
+};
 
 std::string BinName(const std::vector<double>& edges, size_t bin) {
   const std::string lo = bin == 0 ? "-inf" : Fmt(edges[bin], "%.4g");
@@ -130,50 +71,283 @@ std::string Pad(const std::string& text, size_t width, bool left = false) {
   return left ? text + pad : pad + text;
 }
 
+
 }  // namespace
 
-std::vector<double> CrfFitOptions::SymmetricEdges(double half_range, int bins) {
-  MF_CHECK(half_range > 0.0 && bins >= 1);
-  std::vector<double> edges(bins + 1);
-  // Sign-symmetric arithmetic: edges[bins - i] == -edges[i] exactly.
-  for (int i = 0; i <= bins; ++i) edges[i] = half_range * (2 * i - bins) / bins;
-  return edges;
-}
-
-std::vector<double> CrfFitOptions::UniformGrid(double lo, double hi, double step) {
-  MF_CHECK(step > 0.0 && hi >= lo);
-  std::vector<double> grid;
-  for (int i = 0; lo + i * step <= hi + step * 1e-3; ++i) grid.push_back(lo + i * step);
-  return grid;
+std::vector<std::string> AllCueNames() {
+  std::vector<std::string> names;
+  for (const CueInfo& cue : ObservationCues()) names.emplace_back(cue.name);
+  return names;
 }
 
 Status CrfFitOptions::Check() const {
-  MF_RETURN_IF_ERROR(CheckEdges(bin_edges_z1, "CrfFitOptions.bin_edges_z1"));
-  MF_RETURN_IF_ERROR(CheckEdges(bin_edges_z2, "CrfFitOptions.bin_edges_z2"));
+  if (features.empty()) {
+    return Error{"CrfFitOptions.features: must name at least one cue"};
+  }
+  for (size_t k = 0; k < features.size(); ++k) {
+    const std::string field = "CrfFitOptions.features[" + std::to_string(k) + "]";
+    if (CueIndex(features[k]) < 0) {
+      std::string known;
+      for (const std::string& name : AllCueNames()) known += (known.empty() ? "" : ", ") + name;
+      return Error{field + ": unknown cue '" + features[k] + "' (known: " + known + ")"};
+    }
+    for (size_t j = 0; j < k; ++j) {
+      if (features[j] == features[k]) {
+        return Error{field + ": duplicate feature '" + features[k] + "' (first at features[" +
+                     std::to_string(j) + "])"};
+      }
+    }
+  }
+  if (bins < 1 || bins > 1000) {
+    return Error{"CrfFitOptions.bins: must be within 1..1000, got " + std::to_string(bins)};
+  }
+  if (!(tail >= 0.0 && tail < 0.5)) {
+    return Error{"CrfFitOptions.tail: must be within [0, 0.5), got " + Fmt(tail)};
+  }
   if (!(laplace > 0.0) || !std::isfinite(laplace)) {
     return Error{"CrfFitOptions.laplace: must be > 0, got " + Fmt(laplace)};
   }
-  if (lambda_grid.empty()) {
-    return Error{"CrfFitOptions.lambda_grid: must not be empty"};
-  }
-  for (size_t i = 0; i < lambda_grid.size(); ++i) {
-    const std::string field = "CrfFitOptions.lambda_grid[" + std::to_string(i) + "]";
-    if (!std::isfinite(lambda_grid[i]) || lambda_grid[i] < 0.0) {
-      return Error{field + ": must be finite and >= 0, got " + Fmt(lambda_grid[i])};
-    }
-    if (i > 0 && !(lambda_grid[i] > lambda_grid[i - 1])) {
-      return Error{field + ": must be greater than the previous value " +
-                   Fmt(lambda_grid[i - 1]) + ", got " + Fmt(lambda_grid[i])};
-    }
+  if (!(l2_weight >= 0.0) || !std::isfinite(l2_weight)) {
+    return Error{"CrfFitOptions.l2_weight: must be >= 0, got " + Fmt(l2_weight)};
   }
   if (!(decision_threshold > 0.0 && decision_threshold < 1.0)) {
     return Error{"CrfFitOptions.decision_threshold: must be within (0, 1), got " +
                  Fmt(decision_threshold)};
   }
-  if (max_sweeps <= 0) {
-    return Error{"CrfFitOptions.max_sweeps: must be > 0, got " + std::to_string(max_sweeps)};
+  if (max_iterations <= 0) {
+    return Error{"CrfFitOptions.max_iterations: must be > 0, got " +
+                 std::to_string(max_iterations)};
+  }
+  const std::pair<const char*, double> tolerances[3] = {
+      {"function_tolerance", function_tolerance},
+      {"gradient_tolerance", gradient_tolerance},
+      {"parameter_tolerance", parameter_tolerance}};
+  for (const auto& [name, value] : tolerances) {
+    if (!(value >= 0.0) || !std::isfinite(value)) {
+      return Error{std::string("CrfFitOptions.") + name + ": must be >= 0, got " + Fmt(value)};
+    }
   }
   return Status::Ok();
+}
+
+std::vector<double> QuantileEdges(std::vector<double> values, int bins, double tail) {
+  MF_CHECK(bins >= 1 && tail >= 0.0 && tail < 0.5);
+  values.erase(std::remove_if(values.begin(), values.end(),
+                              [](double v) { return !std::isfinite(v); }),
+               values.end());
+  MF_CHECK(!values.empty());
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  std::vector<double> edges;
+  for (int i = 0; i <= bins; ++i) {
+    const double q = tail + (1.0 - 2.0 * tail) * i / bins;
+    const size_t k = std::min(n - 1, static_cast<size_t>(std::floor(q * (n - 1) + 0.5)));
+    const double edge = values[k];
+    if (edges.empty() || edge > edges.back()) edges.push_back(edge);
+  }
+  if (edges.size() < 2) {
+    const double v = edges[0];
+    edges = {v - 0.5, v + 0.5};
+  }
+  return edges;
+}
+
+double TrackDecisions::BalancedAccuracy() const {
+  double sum = 0.0;
+  int classes = 0;
+  for (int c = 0; c < 2; ++c) {
+    const int n = counts[c][0] + counts[c][1];
+    if (n == 0) continue;
+    sum += static_cast<double>(counts[c][c]) / n;
+    ++classes;
+  }
+  return classes ? sum / classes : 0.0;
+}
+
+std::string TrackDecisions::Text() const {
+  auto rate = [](int k, int n) { return Fmt(n ? 100.0 * k / n : 0.0, "%.1f"); };
+  return "FP " + std::to_string(false_positives()) + "/" + std::to_string(negatives()) + " (" +
+         rate(false_positives(), negatives()) + " %), FN " + std::to_string(false_negatives()) +
+         "/" + std::to_string(positives()) + " (" + rate(false_negatives(), positives()) + " %)";
+}
+
+TrackDecisions EvaluateDecisions(const CrfModel& model,
+                                 const std::vector<TrainingSequence>& sequences,
+                                 double threshold) {
+  TrackDecisions out;
+  CrfFilter prototype(model);
+  for (const TrainingSequence& s : sequences) {
+    if (s.labels.empty()) continue;
+    CrfFilter filter = prototype;
+    for (const Observation& z : s.observations) filter.Step(z);
+    ++out.counts[s.labels.back() == 1 ? 1 : 0][filter.probability() >= threshold ? 1 : 0];
+  }
+  return out;
+}
+
+double CueAuc(const std::vector<TrainingSequence>& sequences, int cue, long* steps) {
+  std::vector<std::pair<double, int>> v;
+  for (const TrainingSequence& s : sequences) {
+    for (size_t t = 0; t < s.observations.size() && t < s.labels.size(); ++t) {
+      const double x = CueValues(s.observations[t])[cue];
+      if (!std::isnan(x)) v.emplace_back(x, s.labels[t]);
+    }
+  }
+  if (steps != nullptr) *steps = static_cast<long>(v.size());
+  std::sort(v.begin(), v.end());
+  double rank_sum = 0.0;
+  long pos = 0, neg = 0;
+  for (size_t i = 0; i < v.size();) {
+    size_t j = i;
+    while (j < v.size() && v[j].first == v[i].first) ++j;
+    const double rank = 0.5 * static_cast<double>(i + 1 + j);  // mean 1-based rank of the ties
+    for (size_t k = i; k < j; ++k) {
+      if (v[k].second == 1) {
+        rank_sum += rank;
+        ++pos;
+      } else {
+        ++neg;
+      }
+    }
+    i = j;
+  }
+  if (pos == 0 || neg == 0) return 0.5;
+  return (rank_sum - 0.5 * static_cast<double>(pos) * static_cast<double>(pos + 1)) /
+         (static_cast<double>(pos) * static_cast<double>(neg));
+}
+
+uint64_t Fnv1a64(const std::string& text) {
+  uint64_t hash = 14695981039346656037ull;
+  for (const char c : text) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+bool IsValidationRun(const std::string& name, double fraction) {
+  if (!(fraction > 0.0)) return false;
+  if (fraction >= 1.0) return true;
+  // The top 53 bits as a fraction of 1, exactly representable.
+  const double u = static_cast<double>(Fnv1a64(name) >> 11) / 9007199254740992.0;
+  return u >= 1.0 - fraction;
+}
+
+CrfObjective::CrfObjective(const CrfModel& model, const std::vector<TrainingSequence>& sequences,
+                           const std::vector<double>& weights, double l2_weight)
+    : features_(static_cast<int>(model.features.size())), l2_weight_(l2_weight) {
+  MF_CHECK(model.Check().ok());
+  MF_CHECK(weights.size() == sequences.size());
+  for (int s = 0; s < kCrfStates; ++s) log_prior_[s] = std::log(model.prior[s]);
+  for (int a = 0; a < kCrfStates; ++a) {
+    for (int b = 0; b < kCrfStates; ++b) log_transition_[a][b] = std::log(model.transition(a, b));
+  }
+  const std::vector<int> cue_index = model.CueIndices();
+  const size_t K = model.features.size();
+  for (size_t i = 0; i < sequences.size(); ++i) {
+    const TrainingSequence& seq = sequences[i];
+    MF_CHECK(seq.labels.size() == seq.observations.size());
+    if (seq.labels.empty() || weights[i] == 0.0) continue;
+    Sequence out;
+    out.labels = seq.labels;
+    out.weight = weights[i];
+    out.phi.assign(seq.labels.size() * K * 2, 0.0);
+    for (size_t t = 0; t < seq.labels.size(); ++t) {
+      const std::vector<double> cues = CueValues(seq.observations[t]);
+      for (size_t k = 0; k < K; ++k) {
+        const double x = cues[cue_index[k]];
+        if (std::isnan(x)) continue;
+        const CrfModel::Histogram& h = model.features[k].likelihood;
+        const int bin = h.Bin(x);
+        for (int s = 0; s < kCrfStates; ++s) out.phi[(t * K + k) * 2 + s] = h.log_prob[s][bin];
+      }
+    }
+    total_weight_ += out.weight * static_cast<double>(seq.labels.size());
+    sequences_.push_back(std::move(out));
+  }
+}
+
+double CrfObjective::Evaluate(const std::vector<double>& theta,
+                              std::vector<double>* gradient) const {
+  MF_CHECK(static_cast<int>(theta.size()) == parameters());
+  const int K = features_;
+  std::vector<double> lambda(theta.size());
+  for (size_t j = 0; j < theta.size(); ++j) lambda[j] = std::exp(theta[j]);
+  double log_a[2][2];  // lambda_p * psi(a, b)
+  for (int a = 0; a < 2; ++a) {
+    for (int b = 0; b < 2; ++b) log_a[a][b] = lambda[0] * log_transition_[a][b];
+  }
+  // dL/dlambda (L = weighted log-likelihood), accumulated over sequences.
+  std::vector<double> d_lambda(theta.size(), 0.0);
+  double log_likelihood = 0.0;
+  std::vector<std::array<double, 2>> m, alpha, beta;
+  for (const Sequence& seq : sequences_) {
+    const size_t n = seq.labels.size();
+    m.assign(n, {0.0, 0.0});
+    for (size_t t = 0; t < n; ++t) {
+      for (int k = 0; k < K; ++k) {
+        const double* phi = &seq.phi[(t * K + k) * 2];
+        m[t][0] += lambda[1 + k] * phi[0];
+        m[t][1] += lambda[1 + k] * phi[1];
+      }
+    }
+    // Forward (unnormalised log alpha) and backward (log beta).
+    alpha.resize(n);
+    beta.resize(n);
+    for (int s = 0; s < 2; ++s) alpha[0][s] = log_prior_[s] + m[0][s];
+    for (size_t t = 1; t < n; ++t) {
+      for (int s = 0; s < 2; ++s) {
+        alpha[t][s] =
+            LogSumExp(alpha[t - 1][0] + log_a[0][s], alpha[t - 1][1] + log_a[1][s]) + m[t][s];
+      }
+    }
+    beta[n - 1] = {0.0, 0.0};
+    for (size_t t = n - 1; t-- > 0;) {
+      for (int a = 0; a < 2; ++a) {
+        beta[t][a] = LogSumExp(log_a[a][0] + m[t + 1][0] + beta[t + 1][0],
+                               log_a[a][1] + m[t + 1][1] + beta[t + 1][1]);
+      }
+    }
+    const double log_z = LogSumExp(alpha[n - 1][0], alpha[n - 1][1]);
+    double score = log_prior_[seq.labels[0]];
+    for (size_t t = 0; t < n; ++t) {
+      const int y = seq.labels[t];
+      score += m[t][y];
+      if (t > 0) score += log_a[seq.labels[t - 1]][y];
+    }
+    log_likelihood += seq.weight * (score - log_z);
+    if (gradient == nullptr) continue;
+    for (size_t t = 0; t < n; ++t) {
+      const int y = seq.labels[t];
+      const double p1 = std::exp(alpha[t][1] + beta[t][1] - log_z);
+      const double p[2] = {1.0 - p1, p1};
+      for (int k = 0; k < K; ++k) {
+        const double* phi = &seq.phi[(t * K + k) * 2];
+        d_lambda[1 + k] += seq.weight * (phi[y] - p[0] * phi[0] - p[1] * phi[1]);
+      }
+      if (t == 0) continue;
+      double expected = 0.0;
+      for (int a = 0; a < 2; ++a) {
+        for (int b = 0; b < 2; ++b) {
+          const double pair =
+              std::exp(alpha[t - 1][a] + log_a[a][b] + m[t][b] + beta[t][b] - log_z);
+          expected += pair * log_transition_[a][b];
+        }
+      }
+      d_lambda[0] += seq.weight * (log_transition_[seq.labels[t - 1]][y] - expected);
+    }
+  }
+  const double scale = total_weight_ > 0.0 ? 1.0 / total_weight_ : 0.0;
+  double penalty = 0.0;
+  for (const double l : lambda) penalty += 0.5 * l2_weight_ * l * l;
+  if (gradient != nullptr) {
+    gradient->assign(theta.size(), 0.0);
+    for (size_t j = 0; j < theta.size(); ++j) {
+      // df/dtheta = df/dlambda * lambda (lambda = exp(theta)).
+      (*gradient)[j] = (-scale * d_lambda[j] + l2_weight_ * lambda[j]) * lambda[j];
+    }
+  }
+  return -scale * log_likelihood + penalty;
 }
 
 Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
@@ -204,6 +378,7 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
       ++report.steps_per_state[label];
       ++report.steps;
     }
+    if (!seq.labels.empty()) ++report.tracks_per_class[seq.labels.back()];
   }
   if (report.steps == 0) {
     return Error{Prefix("the training set has no steps (" + std::to_string(sequences.size()) +
@@ -221,36 +396,68 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
                           "): the model cannot be fitted without examples of both classes")};
     }
   }
+  const int tracks = report.tracks_per_class[0] + report.tracks_per_class[1];
+  if (options.class_weighting) {
+    for (int missing = 0; missing < 2; ++missing) {
+      if (report.tracks_per_class[missing] > 0) continue;
+      return Error{Prefix("class weighting needs tracks of both classes by their last label (" +
+                          std::to_string(tracks) + (tracks == 1 ? " track, " : " tracks, all ") +
+                          (missing == kFrontier ? "non-frontier" : "frontier") + ")")};
+    }
+    for (int c = 0; c < 2; ++c) {
+      report.class_weight[c] = tracks / (2.0 * report.tracks_per_class[c]);
+    }
+  }
 
   CrfModel& model = report.model;
-  const std::vector<double>* edges[2] = {&options.bin_edges_z1, &options.bin_edges_z2};
+  const size_t K = options.features.size();
+  std::vector<int> cue_index(K);
+  for (size_t k = 0; k < K; ++k) cue_index[k] = CueIndex(options.features[k]);
 
-  // 1. Likelihood histograms by counting valid observations per state.
-  for (int k = 0; k < kCrfFeatures; ++k) {
-    model.likelihood[k].edges = *edges[k];
+  // 1. Bin edges from the quantiles, then the histograms by counting.
+  std::vector<std::vector<double>> values(K);
+  for (const TrainingSequence& seq : sequences) {
+    for (const Observation& z : seq.observations) {
+      const std::vector<double> cues = CueValues(z);
+      for (size_t k = 0; k < K; ++k) {
+        if (std::isfinite(cues[cue_index[k]])) values[k].push_back(cues[cue_index[k]]);
+      }
+    }
+  }
+  model.features.resize(K);
+  report.bin_counts.resize(K);
+  report.measured_steps.assign(K, {0, 0});
+  for (size_t k = 0; k < K; ++k) {
+    if (values[k].empty()) {
+      return Error{Prefix("feature " + options.features[k] +
+                          " is never measured (NaN at every step): it cannot be fitted")};
+    }
+    model.features[k].name = options.features[k];
+    model.features[k].lambda = 1.0;
+    model.features[k].likelihood.edges = QuantileEdges(std::move(values[k]), options.bins,
+                                                       options.tail);
     for (int s = 0; s < kCrfStates; ++s) {
-      report.bin_counts[k][s].assign(model.likelihood[k].bins(), 0);
+      report.bin_counts[k][s].assign(model.features[k].likelihood.bins(), 0);
     }
   }
   std::array<int, 2> first_labels{0, 0};
   for (const TrainingSequence& seq : sequences) {
     for (size_t t = 0; t < seq.labels.size(); ++t) {
-      const Observation& z = seq.observations[t];
       const int s = seq.labels[t];
       if (t == 0) ++first_labels[s];
       if (t > 0) ++report.transition_counts[seq.labels[t - 1]][s];
-      if (!z.valid) continue;
-      ++report.valid_steps_per_state[s];
-      const double x[2] = {z.floor_spread, z.flow_spread};
-      for (int k = 0; k < kCrfFeatures; ++k) {
-        if (std::isnan(x[k])) continue;  // no evidence, as in inference
-        ++report.bin_counts[k][s][model.likelihood[k].Bin(x[k])];
+      const std::vector<double> cues = CueValues(seq.observations[t]);
+      for (size_t k = 0; k < K; ++k) {
+        const double x = cues[cue_index[k]];
+        if (std::isnan(x)) continue;  // no evidence, as in inference
+        ++report.measured_steps[k][s];
+        ++report.bin_counts[k][s][model.features[k].likelihood.Bin(x)];
       }
     }
   }
   const double laplace = options.laplace;
-  for (int k = 0; k < kCrfFeatures; ++k) {
-    CrfModel::Histogram& h = model.likelihood[k];
+  for (size_t k = 0; k < K; ++k) {
+    CrfModel::Histogram& h = model.features[k].likelihood;
     const int bins = h.bins();
     for (int s = 0; s < kCrfStates; ++s) {
       double total = 0.0;
@@ -264,7 +471,7 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
     }
   }
 
-  // 2. Transition matrix and 3. prior, by counting.
+  // 2. Transition matrix and prior, by counting.
   for (int from = 0; from < kCrfStates; ++from) {
     const double row = report.transition_counts[from][0] + report.transition_counts[from][1] +
                        2.0 * laplace;
@@ -278,120 +485,51 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
   } else {
     model.prior = {0.5, 0.5};
   }
+  model.lambda_transition = 1.0;
+  MF_CHECK(model.Check().ok());
 
-  // 4. The lambdas on the grid.
-  std::vector<Evidence> data(sequences.size());
+  // 3. The lambdas: the class-weighted conditional log-likelihood by L-BFGS.
+  std::vector<double> weights(sequences.size(), 1.0);
   for (size_t i = 0; i < sequences.size(); ++i) {
-    const TrainingSequence& seq = sequences[i];
-    Evidence& e = data[i];
-    e.labels = seq.labels;
-    e.log_density.resize(seq.labels.size());
-    for (size_t t = 0; t < seq.labels.size(); ++t) {
-      const Observation& z = seq.observations[t];
-      const double x[2] = {z.floor_spread, z.flow_spread};
-      for (int k = 0; k < kCrfFeatures; ++k) {
-        for (int s = 0; s < kCrfStates; ++s) {
-          e.log_density[t][k][s] = z.valid && !std::isnan(x[k])
-                                       ? model.likelihood[k].LogDensity(s, x[k])
-                                       : 0.0;
-        }
-      }
-    }
+    if (!sequences[i].labels.empty()) weights[i] = report.class_weight[sequences[i].labels.back()];
   }
-  const std::vector<double>& grid = options.lambda_grid;
-  const int n = static_cast<int>(grid.size());
-  // Class weights by the sequences' last labels (the per-track truth).
-  std::array<int, 2> last_labels{0, 0};
-  for (const TrainingSequence& seq : sequences) {
-    if (!seq.labels.empty()) ++last_labels[seq.labels.back()];
-  }
-  std::array<double, 2> class_weight{1.0, 1.0};
-  if (options.objective != CrfFitObjective::kLogLikelihood) {
-    const double total = last_labels[0] + last_labels[1];
-    for (int c = 0; c < 2; ++c) {
-      class_weight[c] = last_labels[c] > 0 ? total / (2.0 * last_labels[c]) : 0.0;
-    }
-  }
-  const double per_step = 1.0 / std::max(1, report.steps);
-  std::map<std::tuple<int, int, int>, double> cache;
-  auto evaluate = [&](int ip, int i1, int i2) {
-    const auto key = std::make_tuple(ip, i1, i2);
-    const auto it = cache.find(key);
-    if (it != cache.end()) return it->second;
-    const Evaluation e = Evaluate(data, model, grid[ip], grid[i1], grid[i2], class_weight,
-                                  options.decision_threshold);
-    double value = e.log_likelihood;
-    if (options.objective == CrfFitObjective::kClassWeightedLogLikelihood) {
-      value = e.weighted_log_likelihood;
-    } else if (options.objective == CrfFitObjective::kBalancedTrackAccuracy) {
-      // Lexicographic: balanced accuracy (steps of >= 1/(2 n) >> 1e-6), then
-      // the class-weighted log-likelihood per step (within about [-1, 0]).
-      value = 1e6 * e.BalancedAccuracy() + e.weighted_log_likelihood * per_step;
-    }
-    cache.emplace(key, value);
-    return value;
-  };
-  std::array<int, 3> best{0, 0, 0};
-  if (options.exhaustive_search) {
-    double best_value = -std::numeric_limits<double>::infinity();
-    for (int ip = 0; ip < n; ++ip) {
-      for (int i1 = 0; i1 < n; ++i1) {
-        for (int i2 = 0; i2 < n; ++i2) {
-          const double value = evaluate(ip, i1, i2);
-          if (value > best_value) {
-            best_value = value;
-            best = {ip, i1, i2};
-          }
-        }
-      }
-    }
-  } else {
-    int start = 0;
-    for (int i = 1; i < n; ++i) {
-      if (std::abs(grid[i] - 1.0) < std::abs(grid[start] - 1.0)) start = i;
-    }
-    best = {start, start, start};
-    double best_value = evaluate(start, start, start);
-    for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
-      bool changed = false;
-      for (int c = 0; c < 3; ++c) {
-        for (int i = 0; i < n; ++i) {
-          std::array<int, 3> candidate = best;
-          candidate[c] = i;
-          const double value = evaluate(candidate[0], candidate[1], candidate[2]);
-          if (value > best_value) {
-            best_value = value;
-            best = candidate;
-            changed = true;
-          }
-        }
-      }
-      if (!changed) break;
-    }
-  }
-  report.lambda_evaluations = static_cast<int>(cache.size());
-  model.lambda_transition = grid[best[0]];
-  model.lambda_obs = {grid[best[1]], grid[best[2]]};
+  const CrfObjective objective(model, sequences, weights, options.l2_weight);
+  std::vector<double> theta(objective.parameters(), 0.0);
+  report.initial_objective = objective.Evaluate(theta, nullptr);
+  ceres::GradientProblem problem(new CeresObjective(&objective));
+  ceres::GradientProblemSolver::Options solver_options;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = options.gradient_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(solver_options, problem, theta.data(), &summary);
+  report.iterations = static_cast<int>(summary.iterations.size());
+  report.solver_message = summary.message;
+  report.final_objective = objective.Evaluate(theta, nullptr);
+  model.lambda_transition = std::exp(theta[0]);
+  for (size_t k = 0; k < K; ++k) model.features[k].lambda = std::exp(theta[1 + k]);
   MF_CHECK(model.Check().ok());
 
   report.train_log_likelihood = 0.0;
   for (const TrainingSequence& seq : sequences) {
     report.train_log_likelihood += SequenceLogLikelihood(model, seq.observations, seq.labels);
   }
-  const Evaluation fitted =
-      Evaluate(data, model, model.lambda_transition, model.lambda_obs[0], model.lambda_obs[1],
-               class_weight, options.decision_threshold);
-  report.train_decisions = fitted.decisions;
-  report.train_balanced_accuracy = fitted.BalancedAccuracy();
+  report.train_decisions = EvaluateDecisions(model, sequences, options.decision_threshold);
   return report;
 }
 
 std::string CrfFitReport::Brief() const {
+  std::string lambdas;
+  for (const CrfModel::Feature& f : model.features) {
+    lambdas += ", lambda " + f.name + " " + Fmt(f.lambda);
+  }
   return "CRF fit: " + std::to_string(sequences) + " sequences, " + std::to_string(steps) +
          " steps (" + std::to_string(steps_per_state[0]) + " non-frontier, " +
          std::to_string(steps_per_state[1]) + " frontier); lambda_p " +
-         Fmt(model.lambda_transition) + ", lambda_z1 " + Fmt(model.lambda_obs[0]) +
-         ", lambda_z2 " + Fmt(model.lambda_obs[1]) + "; log-likelihood " +
+         Fmt(model.lambda_transition) + lambdas + "; log-likelihood " +
          Fmt(train_log_likelihood) + " (" +
          Fmt(steps > 0 ? train_log_likelihood / steps : 0.0) + " per step)";
 }
@@ -405,9 +543,11 @@ std::string CrfFitReport::Full() const {
   row("sequences", std::to_string(sequences));
   row("steps", std::to_string(steps));
   for (int s = 0; s < 2; ++s) {
-    row(std::string("  ") + kStateNames[s], std::to_string(steps_per_state[s]) + " (valid " +
-                                                std::to_string(valid_steps_per_state[s]) + ")");
+    row(std::string("  ") + kStateNames[s], std::to_string(steps_per_state[s]));
   }
+  row("tracks by last label", std::to_string(tracks_per_class[0]) + " non-frontier, " +
+                                  std::to_string(tracks_per_class[1]) + " frontier");
+  row("  class weights", "[" + Fmt(class_weight[0]) + ", " + Fmt(class_weight[1]) + "]");
   row("prior p(s_0)", "[" + Fmt(model.prior[0]) + ", " + Fmt(model.prior[1]) + "]");
   out << "  transition p(s_t | s_{t-1})        rows s_{t-1}, columns s_t\n";
   for (int a = 0; a < 2; ++a) {
@@ -417,27 +557,32 @@ std::string CrfFitReport::Full() const {
             std::to_string(transition_counts[a][1]) + ")");
   }
   row("lambda_transition", Fmt(model.lambda_transition));
-  row("lambda_obs z1 floor_spread", Fmt(model.lambda_obs[0]));
-  row("lambda_obs z2 flow_spread", Fmt(model.lambda_obs[1]));
-  row("lambda evaluations", std::to_string(lambda_evaluations));
-  row("last-step decisions", "non-frontier tracks: " + std::to_string(train_decisions[0][0]) +
-                                 " right, " + std::to_string(train_decisions[0][1]) +
-                                 " FP; frontier tracks: " + std::to_string(train_decisions[1][1]) +
-                                 " right, " + std::to_string(train_decisions[1][0]) + " FN");
-  row("  balanced accuracy", Fmt(train_balanced_accuracy));
+  for (const CrfModel::Feature& f : model.features) row("lambda " + f.name, Fmt(f.lambda));
+  row("objective", Fmt(initial_objective) + " -> " + Fmt(final_objective) +
+                       " (weighted nats per step + L2)");
+  row("solver iterations", std::to_string(iterations));
+  row("  termination", solver_message);
+  row("last-step decisions", train_decisions.Text());
+  row("  balanced accuracy", Fmt(train_decisions.BalancedAccuracy()));
   row("train log-likelihood", Fmt(train_log_likelihood));
   row("  per step", Fmt(steps > 0 ? train_log_likelihood / steps : 0.0));
-  for (int k = 0; k < 2; ++k) {
-    const CrfModel::Histogram& h = model.likelihood[k];
-    out << "  likelihood " << kFeatureNames[k] << "\n";
+  for (size_t k = 0; k < model.features.size(); ++k) {
+    const CrfModel::Histogram& h = model.features[k].likelihood;
+    out << "  likelihood " << model.features[k].name;
+    if (k < measured_steps.size()) {
+      out << " (measured at " << measured_steps[k][0] << " non-frontier, " << measured_steps[k][1]
+          << " frontier steps)";
+    }
+    out << "\n";
     out << "    " << Pad("bin", 22, true) << Pad("n_nonfr", 9) << Pad("n_front", 9)
         << Pad("p_nonfr", 11) << Pad("p_front", 11) << Pad("log ratio", 11) << '\n';
+    const bool have_counts = k < bin_counts.size() &&
+                             bin_counts[k][0].size() == static_cast<size_t>(h.bins()) &&
+                             bin_counts[k][1].size() == static_cast<size_t>(h.bins());
     for (int b = 0; b < h.bins(); ++b) {
       const double width = h.edges[b + 1] - h.edges[b];
       const double p0 = std::exp(h.log_prob[0][b]) * width;
       const double p1 = std::exp(h.log_prob[1][b]) * width;
-      const bool have_counts = bin_counts[k][0].size() == static_cast<size_t>(h.bins()) &&
-                               bin_counts[k][1].size() == static_cast<size_t>(h.bins());
       out << "    " << Pad(BinName(h.edges, b), 22, true)
           << Pad(have_counts ? std::to_string(bin_counts[k][0][b]) : "-", 9)
           << Pad(have_counts ? std::to_string(bin_counts[k][1][b]) : "-", 9)

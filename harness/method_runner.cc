@@ -414,9 +414,9 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
       if (!method.ok()) return method.error();
       options.flow.method = *method;
     } else if (name == "crf_floor_only") {
-      m.lambda_obs[1] = 0.0;
+      if (const int k = m.FeatureIndex("flow_spread"); k >= 0) m.features[k].lambda = 0.0;
     } else if (name == "crf_flow_only") {
-      m.lambda_obs[0] = 0.0;
+      if (const int k = m.FeatureIndex("floor_spread"); k >= 0) m.features[k].lambda = 0.0;
     } else if (name == "crf_oracle_floor") {
       stages.floor = true;
     } else if (name == "crf_oracle_lines") {

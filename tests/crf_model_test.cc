@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "core/files.h"
+#include "detector/observations.h"
 #include "tests/test_util.h"
 
 namespace monofrontier::detector {
@@ -28,9 +29,13 @@ CrfModel TestModel() {
   model.prior = {1.0 / 3.0, 2.0 / 3.0};
   model.transition << 0.95, 0.05, 1.0 / 7.0, 6.0 / 7.0;
   model.lambda_transition = 1.25;
-  model.lambda_obs = {0.1, 2.0 / 3.0};
+  model.features.resize(2);
+  model.features[0].name = "floor_spread";
+  model.features[0].lambda = 0.1;
+  model.features[1].name = "flow_spread";
+  model.features[1].lambda = 2.0 / 3.0;
   for (int k = 0; k < 2; ++k) {
-    CrfModel::Histogram& h = model.likelihood[k];
+    CrfModel::Histogram& h = model.features[k].likelihood;
     h.edges = {-0.3, -0.1, 0.1, 0.3 + k};
     const double p0[3] = {0.7, 0.2, 0.1};
     const double p1[3] = {0.15, 0.25, 0.6};
@@ -50,10 +55,12 @@ void ExpectSameModel(const CrfModel& a, const CrfModel& b) {
   EXPECT_EQ(a.prior, b.prior);
   EXPECT_EQ(a.transition, b.transition);
   EXPECT_EQ(a.lambda_transition, b.lambda_transition);
-  EXPECT_EQ(a.lambda_obs, b.lambda_obs);
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(a.likelihood[k].edges, b.likelihood[k].edges);
-    EXPECT_EQ(a.likelihood[k].log_prob, b.likelihood[k].log_prob);
+  ASSERT_EQ(a.features.size(), b.features.size());
+  for (size_t k = 0; k < a.features.size(); ++k) {
+    EXPECT_EQ(a.features[k].name, b.features[k].name);
+    EXPECT_EQ(a.features[k].lambda, b.features[k].lambda);
+    EXPECT_EQ(a.features[k].likelihood.edges, b.features[k].likelihood.edges);
+    EXPECT_EQ(a.features[k].likelihood.log_prob, b.features[k].likelihood.log_prob);
   }
   EXPECT_EQ(a.header_comment, b.header_comment);
 }
@@ -63,6 +70,15 @@ std::string Message(const Result<CrfModel>& result) {
 }
 
 std::string Message(const Status& status) { return status.ok() ? "(ok)" : status.error().message; }
+
+// "floor_spread, abs_floor_spread, ...": every ObservationCues() name.
+std::string KnownCues() {
+  std::string known;
+  for (const CueInfo& cue : ObservationCues()) {
+    known += (known.empty() ? "" : ", ") + std::string(cue.name);
+  }
+  return known;
+}
 
 // The model text with `from` replaced by `to` (which must occur).
 std::string Edited(const std::string& from, const std::string& to) {
@@ -77,13 +93,18 @@ TEST(CrfModel, DefaultUntrainedModelIsValidUniformAndSaysSo) {
   const CrfModel model = DefaultUntrainedModel();
   EXPECT_TRUE(model.Check().ok()) << Message(model.Check());
   EXPECT_EQ(model.prior[0], 0.5);
-  EXPECT_EQ(model.likelihood[0].bins(), 20);
-  EXPECT_EQ(model.likelihood[1].bins(), 20);
-  EXPECT_EQ(model.likelihood[0].edges.front(), -0.5);
-  EXPECT_EQ(model.likelihood[0].edges[10], 0.0);
-  EXPECT_EQ(model.likelihood[1].edges.back(), 5.0);
+  ASSERT_EQ(model.features.size(), 2u);
+  EXPECT_EQ(model.features[0].name, "floor_spread");
+  EXPECT_EQ(model.features[1].name, "flow_spread");
+  EXPECT_EQ(model.features[0].lambda, 1.0);
+  EXPECT_EQ(model.features[1].lambda, 1.0);
+  EXPECT_EQ(model.features[0].likelihood.bins(), 20);
+  EXPECT_EQ(model.features[1].likelihood.bins(), 20);
+  EXPECT_EQ(model.features[0].likelihood.edges.front(), -0.5);
+  EXPECT_EQ(model.features[0].likelihood.edges[10], 0.0);
+  EXPECT_EQ(model.features[1].likelihood.edges.back(), 5.0);
   for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(model.likelihood[k].log_prob[0], model.likelihood[k].log_prob[1]);
+    EXPECT_EQ(model.features[k].likelihood.log_prob[0], model.features[k].likelihood.log_prob[1]);
   }
   EXPECT_NE(model.header_comment.find("UNTRAINED"), std::string::npos);
 }
@@ -124,9 +145,15 @@ TEST(CrfModel, RoundTripOfRandomModelsAndHeaders) {
     const double q = unit(rng);
     model.transition << q, 1.0 - q, 1.0 - q, q;
     model.lambda_transition = unit(rng) * 3;
-    model.lambda_obs = {unit(rng) * 1e-3, unit(rng) * 1e3};
-    for (int k = 0; k < 2; ++k) {
-      CrfModel::Histogram& h = model.likelihood[k];
+    model.features[0].lambda = unit(rng) * 1e-3;
+    model.features[1].lambda = unit(rng) * 1e3;
+    if (trial % 2 == 1) {  // three features, other names and order
+      model.features.push_back(model.features[0]);
+      model.features[0].name = "parallax";
+      model.features[2].name = "floor_beyond";
+    }
+    for (size_t k = 0; k < model.features.size(); ++k) {
+      CrfModel::Histogram& h = model.features[k].likelihood;
       for (int s = 0; s < 2; ++s) {
         double total = 0.0;
         std::vector<double> w(h.bins());
@@ -161,33 +188,43 @@ TEST(CrfModel, CheckMessages) {
   m.lambda_transition = -1.0;
   EXPECT_EQ(Message(m.Check()), "lambda_transition: must be >= 0, got -1");
   m = TestModel();
-  m.lambda_obs[1] = std::nan("");
-  EXPECT_EQ(Message(m.Check()), "lambda_obs[1]: must be >= 0, got nan");
+  m.features[1].lambda = std::nan("");
+  EXPECT_EQ(Message(m.Check()), "features[1].lambda: must be >= 0, got nan");
   m = TestModel();
-  m.likelihood[0].edges[2] = -0.1;
+  m.features.clear();
   EXPECT_EQ(Message(m.Check()),
-            "likelihood.floor_spread.edges[2]: must be greater than the previous edge -0.1, "
-            "got -0.1");
+            "features: must be a non-empty list of features {name, lambda, edges, log_density}, "
+            "got 0 items");
   m = TestModel();
-  m.likelihood[1].edges = {1.0};
+  m.features[1].name = "flow_sprea";
   EXPECT_EQ(Message(m.Check()),
-            "likelihood.flow_spread.edges: must be a list of at least 2 increasing numbers "
-            "(1 bin), got 1 item");
+            "features[1].name: unknown cue 'flow_sprea' (known: " + KnownCues() + ")");
   m = TestModel();
-  m.likelihood[1].log_prob[1].pop_back();
+  m.features[1].name = "floor_spread";
   EXPECT_EQ(Message(m.Check()),
-            "likelihood.flow_spread.log_density.frontier: must be a list of 3 numbers (one per "
-            "bin), got 2");
+            "features[1].name: duplicate feature 'floor_spread' (first at features[0])");
   m = TestModel();
-  m.likelihood[0].log_prob[0][1] = -std::numeric_limits<double>::infinity();
+  m.features[0].likelihood.edges[2] = -0.1;
   EXPECT_EQ(Message(m.Check()),
-            "likelihood.floor_spread.log_density.non_frontier[1]: must be a finite number, got "
-            "-inf");
+            "features[0].edges[2]: must be greater than the previous edge -0.1, got -0.1");
   m = TestModel();
-  m.likelihood[0].log_prob[0][0] += std::log(2.0);
+  m.features[1].likelihood.edges = {1.0};
   EXPECT_EQ(Message(m.Check()),
-            "likelihood.floor_spread.log_density.non_frontier: densities must integrate to 1 "
-            "over the bins, got 1.7");
+            "features[1].edges: must be a list of at least 2 increasing numbers (1 bin), got 1 "
+            "item");
+  m = TestModel();
+  m.features[1].likelihood.log_prob[1].pop_back();
+  EXPECT_EQ(Message(m.Check()),
+            "features[1].log_density.frontier: must be a list of 3 numbers (one per bin), got 2");
+  m = TestModel();
+  m.features[0].likelihood.log_prob[0][1] = -std::numeric_limits<double>::infinity();
+  EXPECT_EQ(Message(m.Check()),
+            "features[0].log_density.non_frontier[1]: must be a finite number, got -inf");
+  m = TestModel();
+  m.features[0].likelihood.log_prob[0][0] += std::log(2.0);
+  EXPECT_EQ(Message(m.Check()),
+            "features[0].log_density.non_frontier: densities must integrate to 1 over the bins, "
+            "got 1.7");
 }
 
 TEST(CrfModel, SaveRejectsInvalidModel) {
@@ -208,10 +245,10 @@ TEST(CrfModelLoad, FileErrors) {
   EXPECT_EQ(Message(LoadCrfModel(dir.path())), "cannot read " + dir.path() + ": Is a directory");
   EXPECT_EQ(Message(LoadCrfModelFromString("", "m.yaml")),
             "m.yaml: empty document (expected a CRF model map with format, version, prior, "
-            "transition, lambda_transition, lambda_obs, likelihood)");
+            "transition, lambda_transition, features)");
   EXPECT_EQ(Message(LoadCrfModelFromString("# only a comment\n", "m.yaml")),
             "m.yaml: empty document (expected a CRF model map with format, version, prior, "
-            "transition, lambda_transition, lambda_obs, likelihood)");
+            "transition, lambda_transition, features)");
   EXPECT_EQ(Message(LoadCrfModelFromString("prior: [0.5, 0.5\n", "m.yaml")),
             "m.yaml:2:1: YAML syntax error: end of sequence flow not found");
   EXPECT_EQ(Message(LoadCrfModelFromString("- 1\n- 2\n", "m.yaml")),
@@ -223,82 +260,153 @@ TEST(CrfModelLoad, FileErrors) {
 TEST(CrfModelLoad, FieldErrorsWordForWord) {
   const std::string text = CrfModelToString(TestModel());
   // Line numbers of the saved layout: 2 header lines, a blank line, then
-  // format (4), version (5), comment (6), prior (7), comment (8),
-  // transition (9) with rows 10-11, lambda_transition (12), comment (13),
-  // lambda_obs (14), 2 comments, likelihood (17), floor_spread (18),
-  // edges (19), log_density (20), non_frontier (21), frontier (22).
+  // format (4), version (5), 2 comments, transition (8) with rows 9-10,
+  // lambda_transition (11), 3 comments, features (15): floor_spread's name
+  // (16), lambda (17), edges (18), log_density (19), non_frontier (20),
+  // frontier (21); flow_spread's name (22) .. frontier (27); a comment, prior (29).
   struct Case {
     std::string from, to, message;
   };
+  const std::string edges0 =
+      "    edges: [-0.29999999999999999, -0.10000000000000001, 0.10000000000000001, "
+      "0.29999999999999999]";
   const Case cases[] = {
       {"format: monofrontier-crf-model", "format: something-else",
        "m.yaml:4:9: format: must be 'monofrontier-crf-model', got 'something-else'"},
-      {"version: 1", "version: 2",
-       "m.yaml:5:10: version: unsupported version 2 (this build reads version 1)"},
-      {"version: 1", "version: one", "m.yaml:5:10: version: must be a number, got 'one'"},
-      {"version: 1", "versoin: 1",
+      {"version: 2", "version: 3",
+       "m.yaml:5:10: version: unsupported version 3 (this build reads version 2)"},
+      {"version: 2", "version: one", "m.yaml:5:10: version: must be a number, got 'one'"},
+      {"version: 2", "versoin: 2",
        "m.yaml:5:1: versoin: unknown key (expected one of: format, version, prior, transition, "
-       "lambda_transition, lambda_obs, likelihood)"},
-      {"version: 1\n", "",
-       "m.yaml:4:1: version: missing (required)"},
-      {"version: 1", "version: 1\nformat: x",
+       "lambda_transition, features)"},
+      {"version: 2\n", "", "m.yaml:4:1: version: missing (required)"},
+      {"version: 2", "version: 2\nformat: x",
        "m.yaml:6:1: format: duplicate key (first at line 4)"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5]",
-       "m.yaml:7:8: prior: must be a list of 2 numbers [non_frontier, frontier], got 1 item"},
+       "m.yaml:29:8: prior: must be a list of 2 numbers [non_frontier, frontier], got 1 item"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior:",
-       "m.yaml:7:1: prior: must be a list of 2 numbers [non_frontier, frontier], got null"},
+       "m.yaml:29:1: prior: must be a list of 2 numbers [non_frontier, frontier], got null"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0, 1]",
-       "m.yaml:7:9: prior[0]: must be in (0, 1], got 0"},
+       "m.yaml:29:9: prior[0]: must be in (0, 1], got 0"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, .nan]",
-       "m.yaml:7:14: prior[1]: must be a number, got '.nan'"},
+       "m.yaml:29:14: prior[1]: must be a number, got '.nan'"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, 1e999]",
-       "m.yaml:7:14: prior[1]: must be a finite number, got '1e999'"},
+       "m.yaml:29:14: prior[1]: must be a finite number, got '1e999'"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, 0.6]",
-       "m.yaml:7:8: prior: must sum to 1, got 1.1"},
+       "m.yaml:29:8: prior: must sum to 1, got 1.1"},
       {"  - [0.94999999999999996, 0.050000000000000003]", "  - [0.95, 0.1]",
-       "m.yaml:10:5: transition[0]: must sum to 1, got 1.05"},
+       "m.yaml:9:5: transition[0]: must sum to 1, got 1.05"},
       {"  - [0.94999999999999996, 0.050000000000000003]", "  - [1.5, -0.5]",
-       "m.yaml:10:6: transition[0][0]: must be in (0, 1], got 1.5"},
+       "m.yaml:9:6: transition[0][0]: must be in (0, 1], got 1.5"},
       {"  - [0.94999999999999996, 0.050000000000000003]", "  - [0.95]",
-       "m.yaml:10:5: transition[0]: must be a list of 2 numbers [p(non_frontier|non_frontier), "
+       "m.yaml:9:5: transition[0]: must be a list of 2 numbers [p(non_frontier|non_frontier), "
        "p(frontier|non_frontier)], got 1 item"},
       {"lambda_transition: 1.25", "lambda_transition: -1",
-       "m.yaml:12:20: lambda_transition: must be >= 0, got -1"},
-      {"lambda_obs: [0.10000000000000001, 0.66666666666666663]", "lambda_obs: {a: 1}",
-       "m.yaml:14:13: lambda_obs: must be a list of 2 numbers [floor_spread, flow_spread], got "
-       "a map"},
-      {"  floor_spread:\n", "  floor_sprad:\n",
-       "m.yaml:18:3: likelihood.floor_sprad: unknown key (expected one of: floor_spread, "
-       "flow_spread)"},
-      {"    edges: [-0.29999999999999999, -0.10000000000000001, 0.10000000000000001, "
-       "0.29999999999999999]",
+       "m.yaml:11:20: lambda_transition: must be >= 0, got -1"},
+      {"  - name: floor_spread", "  - name: floor_sprad",
+       "m.yaml:16:11: features[0].name: unknown cue 'floor_sprad' (known: " + KnownCues() +
+           ")"},
+      {"  - name: flow_spread", "  - name: floor_spread",
+       "m.yaml:22:11: features[1].name: duplicate feature 'floor_spread' (first at line 16)"},
+      {"  - name: floor_spread", "  - name: [floor_spread]",
+       "m.yaml:16:11: features[0].name: must be a cue name, got a list"},
+      {"  - name: floor_spread\n", "  - nam: floor_spread\n",
+       "m.yaml:16:5: features[0].nam: unknown key (expected one of: name, lambda, edges, "
+       "log_density)"},
+      {"    lambda: 0.10000000000000001\n", "",
+       "m.yaml:16:5: features[0].lambda: missing (required)"},
+      {"    lambda: 0.66666666666666663", "    lambda: -0.5",
+       "m.yaml:23:13: features[1].lambda: must be >= 0, got -0.5"},
+      {"    lambda: 0.66666666666666663", "    lambda: x",
+       "m.yaml:23:13: features[1].lambda: must be a number, got 'x'"},
+      {edges0,
        "    edges: [-0.29999999999999999, 0.10000000000000001, -0.10000000000000001, "
        "0.29999999999999999]",
-       "m.yaml:19:56: likelihood.floor_spread.edges[2]: must be greater than the previous edge "
-       "0.1, got -0.1"},
-      {"    edges: [-0.29999999999999999, -0.10000000000000001, 0.10000000000000001, "
-       "0.29999999999999999]",
-       "    edges: [1]",
-       "m.yaml:19:12: likelihood.floor_spread.edges: must be a list of at least 2 increasing "
-       "numbers (1 bin), got 1 item"},
+       "m.yaml:18:56: features[0].edges[2]: must be greater than the previous edge 0.1, got "
+       "-0.1"},
+      {edges0, "    edges: [1]",
+       "m.yaml:18:12: features[0].edges: must be a list of at least 2 increasing numbers "
+       "(1 bin), got 1 item"},
       {"      frontier: [", "      frontier: [-1, ",
-       "m.yaml:22:17: likelihood.floor_spread.log_density.frontier: must be a list of 3 numbers "
-       "(one per bin), got 4 items"},
+       "m.yaml:21:17: features[0].log_density.frontier: must be a list of 3 numbers (one per "
+       "bin), got 4 items"},
       {"      non_frontier: [", "      non_frontier: [0x",
-       "m.yaml:21:22: likelihood.floor_spread.log_density.non_frontier[0]: must be a number, got "
+       "m.yaml:20:22: features[0].log_density.non_frontier[0]: must be a number, got "
        "'0x1.2527629684953681'"},
+      {"      non_frontier: [", "      non_frntier: [",
+       "m.yaml:20:7: features[0].log_density.non_frntier: unknown key (expected one of: "
+       "non_frontier, frontier)"},
   };
   for (const Case& c : cases) {
     const std::string edited = Edited(c.from, c.to);
     EXPECT_EQ(Message(LoadCrfModelFromString(edited, "m.yaml")), c.message) << c.to;
   }
+  // An empty feature list, and a map instead of a list.
+  std::string text_empty = text;
+  const size_t start = text_empty.find("features:\n");
+  const size_t end = text_empty.find("# p(s_0)");
+  ASSERT_NE(start, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  text_empty.replace(start, end - start, "features: []\n");
+  EXPECT_EQ(Message(LoadCrfModelFromString(text_empty, "m.yaml")),
+            "m.yaml:15:11: features: must be a non-empty list of features {name, lambda, edges, "
+            "log_density}, got 0 items");
+  std::string text_map = text;
+  text_map.replace(start, end - start, "features: {a: 1}\n");
+  EXPECT_EQ(Message(LoadCrfModelFromString(text_map, "m.yaml")),
+            "m.yaml:15:11: features: must be a non-empty list of features {name, lambda, edges, "
+            "log_density}, got a map");
   // A density that is not normalised: the last bin's log density + 1.
   const std::string bad = Edited("-0.69314718055994529]", "0.30685281944005471]");
   EXPECT_EQ(Message(LoadCrfModelFromString(bad, "m.yaml")),
-            "m.yaml:27:17: likelihood.flow_spread.log_density.frontier: densities must integrate "
-            "to 1 over the bins, got 2.03096909708");
+            "m.yaml:27:17: features[1].log_density.frontier: densities must integrate to 1 over "
+            "the bins, got 2.03096909708");
   const std::string good = CrfModelToString(TestModel());
   ASSERT_TRUE(LoadCrfModelFromString(good, "m.yaml").ok());
+}
+
+TEST(CrfModelLoad, Version1FilesAreRefusedWithWhatToDo) {
+  // The head of a version 1 file (the shipped model before the conversion).
+  const std::string v1 =
+      "format: monofrontier-crf-model\n"
+      "version: 1\n"
+      "prior: [0.5, 0.5]\n"
+      "lambda_obs: [0.5, 0.75]\n"
+      "likelihood:\n"
+      "  floor_spread: {}\n";
+  EXPECT_EQ(Message(LoadCrfModelFromString(v1, "detector/models/old.yaml")),
+            "detector/models/old.yaml:2:10: version: version 1 model files (two fixed cues) are "
+            "no longer read; this build reads version 2 (named features): retrain with "
+            "monofrontier train");
+  TempDir dir;
+  const std::string path = dir.File("old.yaml");
+  {
+    std::ofstream out(path);
+    out << "# an old model\n" << v1;
+  }
+  EXPECT_EQ(Message(LoadCrfModel(path)),
+            path + ":3:10: version: version 1 model files (two fixed cues) are no longer read; "
+                   "this build reads version 2 (named features): retrain with monofrontier "
+                   "train");
+}
+
+TEST(CrfModel, ShippedModelIsVersion2WithTheTwoConvertedFeatures) {
+  const std::string path = std::string(MF_SOURCE_DIR) + "/detector/models/default.yaml";
+  const Result<CrfModel> model = LoadCrfModel(path);
+  ASSERT_TRUE(model.ok()) << Message(model);
+  ASSERT_EQ(model->features.size(), 2u);
+  EXPECT_EQ(model->features[0].name, "floor_spread");
+  EXPECT_EQ(model->features[0].lambda, 0.5);
+  EXPECT_EQ(model->features[1].name, "flow_spread");
+  EXPECT_EQ(model->features[1].lambda, 0.75);
+  EXPECT_EQ(model->lambda_transition, 3.0);
+  EXPECT_EQ(model->prior[0], 0.60595238095238091);
+  EXPECT_EQ(model->features[1].likelihood.log_prob[1].back(), -3.9532820401709947);
+  EXPECT_NE(model->header_comment.find("Converted by hand from version 1"), std::string::npos);
+  // The file is in the writer's canonical layout.
+  const Result<std::string> text = ReadFile(path);
+  ASSERT_TRUE(text.ok());
+  EXPECT_EQ(CrfModelToString(*model), *text);
 }
 
 TEST(CrfModelLoad, TruncatedFilesAreErrorsNeverCrashes) {

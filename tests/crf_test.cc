@@ -5,22 +5,27 @@
 
 #include "detector/crf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "detector/crf_model.h"
+#include "detector/observations.h"
 
 namespace monofrontier::detector {
 namespace {
 
 constexpr double kTol = 1e-12;
 
-// A random valid model: random prior, transitions, lambdas in [0, 3] and
-// histograms with random edges and random normalised densities.
+// A random valid model: random prior, transitions, three features
+// (floor_spread, flow_spread and the geometric parallax, in a shuffled
+// order) with lambdas in [0, 3] and histograms with random edges and random
+// normalised densities.
 CrfModel RandomModel(std::mt19937* rng) {
   std::uniform_real_distribution<double> unit(0.02, 0.98);
   std::uniform_real_distribution<double> lambda(0.0, 3.0);
@@ -33,9 +38,13 @@ CrfModel RandomModel(std::mt19937* rng) {
     model.transition(a, 1) = q;
   }
   model.lambda_transition = lambda(*rng);
-  model.lambda_obs = {lambda(*rng), lambda(*rng)};
-  for (int k = 0; k < 2; ++k) {
-    CrfModel::Histogram& h = model.likelihood[k];
+  std::vector<std::string> names = {"floor_spread", "flow_spread", "parallax"};
+  std::shuffle(names.begin(), names.end(), *rng);
+  model.features.resize(3);
+  for (int k = 0; k < 3; ++k) {
+    model.features[k].name = names[k];
+    model.features[k].lambda = lambda(*rng);
+    CrfModel::Histogram& h = model.features[k].likelihood;
     const int bins = 1 + static_cast<int>((*rng)() % 6);
     double edge = -1.0;
     h.edges.push_back(edge);
@@ -64,6 +73,7 @@ std::vector<Observation> RandomObservations(std::mt19937* rng, int n) {
     z.floor_spread = value(*rng);
     z.flow_spread = value(*rng);
     z.valid = (*rng)() % 4 != 0;
+    z.parallax = (*rng)() % 3 != 0 ? value(*rng) : std::numeric_limits<double>::quiet_NaN();
   }
   return zs;
 }
@@ -83,9 +93,14 @@ double Potential(const CrfModel& m, const std::vector<Observation>& zs,
   double value = m.prior[s[0]];
   for (size_t t = 0; t < zs.size(); ++t) {
     if (t > 0) value *= std::pow(m.transition(s[t - 1], s[t]), m.lambda_transition);
-    if (zs[t].valid) {
-      value *= std::pow(Density(m.likelihood[0], s[t], zs[t].floor_spread), m.lambda_obs[0]);
-      value *= std::pow(Density(m.likelihood[1], s[t], zs[t].flow_spread), m.lambda_obs[1]);
+    // Each feature's cue by name; NaN (z1, z2 of an invalid observation,
+    // an unmeasured parallax) gives no evidence.
+    for (const CrfModel::Feature& f : m.features) {
+      double x = std::numeric_limits<double>::quiet_NaN();
+      if (f.name == "floor_spread" && zs[t].valid) x = zs[t].floor_spread;
+      if (f.name == "flow_spread" && zs[t].valid) x = zs[t].flow_spread;
+      if (f.name == "parallax") x = zs[t].parallax;
+      if (!std::isnan(x)) value *= std::pow(Density(f.likelihood, s[t], x), f.lambda);
     }
   }
   return value;
@@ -195,9 +210,12 @@ CrfModel ExtremeModel() {
   model.prior = {0.5, 0.5};
   model.transition << 1.0 - 1e-9, 1e-9, 1e-9, 1.0 - 1e-9;
   model.lambda_transition = 3.0;
-  model.lambda_obs = {3.0, 3.0};
+  model.features.resize(2);
+  model.features[0].name = "floor_spread";
+  model.features[1].name = "flow_spread";
   for (int k = 0; k < 2; ++k) {
-    CrfModel::Histogram& h = model.likelihood[k];
+    model.features[k].lambda = 3.0;
+    CrfModel::Histogram& h = model.features[k].likelihood;
     h.edges = {-1.0, 0.0, 1.0};
     const double tiny = 1e-30;
     h.log_prob[0] = {std::log(1.0 - tiny), std::log(tiny)};
@@ -274,9 +292,10 @@ TEST(CrfMarginals, EmptySequenceGivesEmptyResult) {
 
 TEST(CrfMarginals, OneFrameTrackIsPriorTimesMeasurement) {
   CrfModel model = ExtremeModel();
-  model.likelihood[0].log_prob[0] = {std::log(0.2), std::log(0.8)};
-  model.likelihood[0].log_prob[1] = {std::log(0.6), std::log(0.4)};
-  model.lambda_obs = {2.0, 0.0};
+  model.features[0].likelihood.log_prob[0] = {std::log(0.2), std::log(0.8)};
+  model.features[0].likelihood.log_prob[1] = {std::log(0.6), std::log(0.4)};
+  model.features[0].lambda = 2.0;
+  model.features[1].lambda = 0.0;
   model.prior = {0.25, 0.75};
   Observation z;
   z.valid = true;
@@ -292,7 +311,7 @@ TEST(CrfMarginals, OneFrameTrackIsPriorTimesMeasurement) {
 
 TEST(CrfMarginals, AllInvalidObservationsPropagateThePrior) {
   CrfModel model = DefaultUntrainedModel();
-  model.likelihood[0] = ExtremeModel().likelihood[0];  // would be decisive if used
+  model.features[0] = ExtremeModel().features[0];  // would be decisive if used
   model.prior = {0.9, 0.1};
   model.transition << 0.8, 0.2, 0.3, 0.7;
   std::vector<Observation> zs(30);
@@ -348,6 +367,33 @@ TEST(CrfMeasurement, InvalidAndNanGiveNoEvidence) {
   const std::array<double, 2> m = MeasurementLogPotential(model, z);
   EXPECT_DOUBLE_EQ(m[0], 3.0 * std::log(1e-30));
   EXPECT_DOUBLE_EQ(m[1], 3.0 * std::log(1.0 - 1e-30));
+}
+
+TEST(CrfMeasurement, FeaturesReadTheirCueByName) {
+  // One feature on floor_beyond, nothing else: z1/z2 are ignored, and the
+  // resolved-index overload gives the same as the by-name one.
+  CrfModel model = ExtremeModel();
+  model.features.resize(1);
+  model.features[0].name = "floor_beyond";
+  model.features[0].lambda = 0.5;
+  model.features[0].likelihood.edges = {0.0, 0.5, 1.0};
+  model.features[0].likelihood.log_prob[0] = {std::log(1.6), std::log(0.4)};
+  model.features[0].likelihood.log_prob[1] = {std::log(0.4), std::log(1.6)};
+  ASSERT_TRUE(model.Check().ok()) << model.Check().error().message;
+  const std::vector<int> index = model.CueIndices();
+  ASSERT_EQ(index.size(), 1u);
+  EXPECT_EQ(std::string(ObservationCues()[index[0]].name), "floor_beyond");
+  Observation z;
+  z.valid = true;
+  z.floor_spread = -0.5;
+  z.flow_spread = -0.5;
+  z.floor_beyond = 0.75;
+  const std::array<double, 2> m = MeasurementLogPotential(model, z);
+  EXPECT_DOUBLE_EQ(m[0], 0.5 * std::log(0.4));
+  EXPECT_DOUBLE_EQ(m[1], 0.5 * std::log(1.6));
+  EXPECT_EQ(MeasurementLogPotential(model, index, CueValues(z)), m);
+  z.floor_beyond = std::numeric_limits<double>::quiet_NaN();  // not measured
+  EXPECT_EQ(MeasurementLogPotential(model, z), (std::array<double, 2>{0.0, 0.0}));
 }
 
 TEST(CrfHistogram, EndBinsAreOpenAndBinsHalfOpen) {

@@ -1,12 +1,16 @@
-// CRF parameter fitting (detector/crf_training.h): recovery of a known
-// generative model from synthetic sequences, held-out filtering accuracy,
-// the lambda search, determinism, error messages word for word.
+// CRF fitting (detector/crf_training.h): the objective's analytic gradient
+// against central finite differences and against SequenceLogLikelihood, an
+// informative feature kept and a noise feature dropped, held-out accuracy on
+// a known generative model, quantile bins, Laplace counting, the run split,
+// decisions and AUC, determinism, error messages word for word.
 
 #include "detector/crf_training.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -14,6 +18,7 @@
 #include "core/files.h"
 #include "detector/crf.h"
 #include "detector/crf_model.h"
+#include "detector/observations.h"
 #include "tests/test_util.h"
 
 namespace monofrontier::detector {
@@ -55,178 +60,234 @@ struct Generator {
 
 std::string Message(const Result<CrfFitReport>& r) { return r.ok() ? "(ok)" : r.error().message; }
 
-TEST(CrfFitOptions, DefaultsAreSymmetricAndValid) {
+// Options for data that has floor_spread and flow_spread only (the
+// geometric cues are never measured in these synthetic sequences).
+CrfFitOptions TwoCues() {
+  CrfFitOptions options;
+  options.features = {"floor_spread", "flow_spread"};
+  return options;
+}
+
+TEST(CrfFitOptions, DefaultsUseEveryCueAndAreValid) {
   const CrfFitOptions options;
-  EXPECT_TRUE(options.Check().ok());
-  ASSERT_EQ(options.bin_edges_z1.size(), 21u);
-  ASSERT_EQ(options.bin_edges_z2.size(), 21u);
-  EXPECT_EQ(options.bin_edges_z1.front(), -0.5);
-  EXPECT_EQ(options.bin_edges_z1.back(), 0.5);
-  EXPECT_EQ(options.bin_edges_z1[10], 0.0);
-  EXPECT_EQ(options.bin_edges_z2.front(), -5.0);
-  EXPECT_EQ(options.bin_edges_z2.back(), 5.0);
-  for (size_t i = 0; i < 21; ++i) {
-    EXPECT_EQ(options.bin_edges_z1[i], -options.bin_edges_z1[20 - i]);
-    EXPECT_EQ(options.bin_edges_z2[i], -options.bin_edges_z2[20 - i]);
+  EXPECT_TRUE(options.Check().ok()) << options.Check().error().message;
+  ASSERT_EQ(options.features.size(), ObservationCues().size());
+  for (size_t c = 0; c < ObservationCues().size(); ++c) {
+    EXPECT_EQ(options.features[c], ObservationCues()[c].name);
   }
-  ASSERT_EQ(options.lambda_grid.size(), 13u);
-  EXPECT_EQ(options.lambda_grid.front(), 0.0);
-  EXPECT_EQ(options.lambda_grid.back(), 3.0);
+  EXPECT_EQ(options.bins, 20);
+  EXPECT_TRUE(options.class_weighting);
 }
 
 TEST(CrfFitOptions, CheckMessages) {
+  auto message = [](const CrfFitOptions& o) {
+    const Status s = o.Check();
+    return s.ok() ? std::string("(ok)") : s.error().message;
+  };
+  std::string known;
+  for (const CueInfo& cue : ObservationCues()) known += (known.empty() ? "" : ", ") + std::string(cue.name);
   CrfFitOptions o;
-  o.bin_edges_z1 = {0.0};
-  EXPECT_EQ(o.Check().error().message,
-            "CrfFitOptions.bin_edges_z1: must have at least 2 edges (1 bin), got 1");
+  o.features = {};
+  EXPECT_EQ(message(o), "CrfFitOptions.features: must name at least one cue");
+  o.features = {"floor_spread", "z9"};
+  EXPECT_EQ(message(o), "CrfFitOptions.features[1]: unknown cue 'z9' (known: " + known + ")");
+  o.features = {"flow_spread", "floor_spread", "flow_spread"};
+  EXPECT_EQ(message(o),
+            "CrfFitOptions.features[2]: duplicate feature 'flow_spread' (first at features[0])");
   o = CrfFitOptions();
-  o.bin_edges_z2 = {0.0, 1.0, 1.0};
-  EXPECT_EQ(o.Check().error().message,
-            "CrfFitOptions.bin_edges_z2[2]: must be greater than the previous edge 1, got 1");
+  o.bins = 0;
+  EXPECT_EQ(message(o), "CrfFitOptions.bins: must be within 1..1000, got 0");
+  o = CrfFitOptions();
+  o.tail = 0.5;
+  EXPECT_EQ(message(o), "CrfFitOptions.tail: must be within [0, 0.5), got 0.5");
   o = CrfFitOptions();
   o.laplace = 0.0;
-  EXPECT_EQ(o.Check().error().message, "CrfFitOptions.laplace: must be > 0, got 0");
+  EXPECT_EQ(message(o), "CrfFitOptions.laplace: must be > 0, got 0");
   o = CrfFitOptions();
-  o.lambda_grid = {};
-  EXPECT_EQ(o.Check().error().message, "CrfFitOptions.lambda_grid: must not be empty");
-  o.lambda_grid = {0.0, -1.0};
-  EXPECT_EQ(o.Check().error().message,
-            "CrfFitOptions.lambda_grid[1]: must be finite and >= 0, got -1");
-  o.lambda_grid = {1.0, 0.5};
-  EXPECT_EQ(o.Check().error().message,
-            "CrfFitOptions.lambda_grid[1]: must be greater than the previous value 1, got 0.5");
+  o.l2_weight = -1.0;
+  EXPECT_EQ(message(o), "CrfFitOptions.l2_weight: must be >= 0, got -1");
   o = CrfFitOptions();
   o.decision_threshold = 1.0;
-  EXPECT_EQ(o.Check().error().message,
-            "CrfFitOptions.decision_threshold: must be within (0, 1), got 1");
+  EXPECT_EQ(message(o), "CrfFitOptions.decision_threshold: must be within (0, 1), got 1");
   o = CrfFitOptions();
-  o.max_sweeps = 0;
-  EXPECT_EQ(o.Check().error().message, "CrfFitOptions.max_sweeps: must be > 0, got 0");
+  o.max_iterations = 0;
+  EXPECT_EQ(message(o), "CrfFitOptions.max_iterations: must be > 0, got 0");
+  o = CrfFitOptions();
+  o.gradient_tolerance = -1e-3;
+  EXPECT_EQ(message(o), "CrfFitOptions.gradient_tolerance: must be >= 0, got -0.001");
 }
 
-TEST(FitCrf, RecoversTheGenerativeModel) {
-  const Generator gen;
-  const std::vector<TrainingSequence> train = gen.DrawMany(1, 400, 60);
-  const Result<CrfFitReport> report = FitCrf(train, CrfFitOptions());
-  ASSERT_TRUE(report.ok()) << Message(report);
-  const CrfModel& m = report->model;
-  EXPECT_TRUE(m.Check().ok());
-  EXPECT_EQ(report->sequences, 400);
-  EXPECT_EQ(report->steps, 400 * 60);
-  EXPECT_EQ(report->steps_per_state[0] + report->steps_per_state[1], report->steps);
-  // ~23600 transitions: the standard error of each entry is < 0.004.
-  for (int a = 0; a < 2; ++a) {
-    for (int b = 0; b < 2; ++b) {
-      EXPECT_NEAR(m.transition(a, b), gen.transition(a, b), 0.03) << a << b;
+TEST(QuantileEdges, EqualCountsTiesMergedConstantGetsOneBin) {
+  std::vector<double> values;
+  for (int i = 0; i <= 100; ++i) values.push_back(i);
+  values.push_back(std::numeric_limits<double>::quiet_NaN());  // left out
+  EXPECT_EQ(QuantileEdges(values, 4, 0.0), (std::vector<double>{0, 25, 50, 75, 100}));
+  EXPECT_EQ(QuantileEdges(values, 2, 0.1), (std::vector<double>{10, 50, 90}));
+  // Three distinct values, ten bins asked: the repeated quantiles merge.
+  const std::vector<double> few = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2};
+  EXPECT_EQ(QuantileEdges(few, 10, 0.0), (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(QuantileEdges({3.0, 3.0, 3.0}, 5, 0.01), (std::vector<double>{2.5, 3.5}));
+}
+
+// A small random problem: random labels, three features (one NaN at times).
+std::vector<TrainingSequence> RandomSequences(uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<TrainingSequence> out;
+  for (int i = 0; i < 8; ++i) {
+    TrainingSequence seq;
+    const int length = 3 + static_cast<int>(rng() % 10);
+    int s = static_cast<int>(rng() % 2);
+    for (int t = 0; t < length; ++t) {
+      if (rng() % 5 == 0) s = 1 - s;
+      Observation z;
+      z.valid = rng() % 6 != 0;
+      z.floor_spread = 0.3 * s + 0.3 * noise(rng);
+      z.flow_spread = noise(rng) - 0.5 * s;
+      z.parallax = rng() % 3 == 0 ? std::numeric_limits<double>::quiet_NaN() : noise(rng) + s;
+      seq.observations.push_back(z);
+      seq.labels.push_back(s);
+    }
+    out.push_back(seq);
+  }
+  return out;
+}
+
+TEST(CrfObjective, GradientMatchesCentralFiniteDifferences) {
+  const std::vector<TrainingSequence> seqs = RandomSequences(11);
+  CrfFitOptions options;
+  options.features = {"floor_spread", "flow_spread", "parallax"};
+  options.bins = 4;
+  options.class_weighting = false;
+  options.max_iterations = 1;
+  const Result<CrfFitReport> fit = FitCrf(seqs, options);
+  ASSERT_TRUE(fit.ok()) << Message(fit);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> uniform(-1.5, 1.5), weight(0.2, 2.0);
+  std::vector<double> weights(seqs.size());
+  for (double& w : weights) w = weight(rng);
+  const CrfObjective objective(fit->model, seqs, weights, 0.3);
+  ASSERT_EQ(objective.parameters(), 4);
+  // Central differences with h = 1e-5 on an objective of order 1: truncation
+  // error ~h^2 and rounding ~1e-16 / h, so agreement to 1e-7 absolute plus
+  // 1e-6 relative is well above both and far below any real mistake.
+  constexpr double kH = 1e-5;
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<double> theta(4);
+    for (double& x : theta) x = uniform(rng);
+    std::vector<double> gradient;
+    objective.Evaluate(theta, &gradient);
+    ASSERT_EQ(gradient.size(), 4u);
+    for (int j = 0; j < 4; ++j) {
+      std::vector<double> plus = theta, minus = theta;
+      plus[j] += kH;
+      minus[j] -= kH;
+      const double fd = (objective.Evaluate(plus, nullptr) - objective.Evaluate(minus, nullptr)) /
+                        (2.0 * kH);
+      EXPECT_NEAR(gradient[j], fd, 1e-7 + 1e-6 * std::abs(fd)) << "trial " << trial << " j " << j;
     }
   }
-  // The z1 histograms separate the classes: at 0.2 frontier is far more
-  // likely, at 0 non-frontier is.
-  const CrfModel::Histogram& h = m.likelihood[0];
-  EXPECT_GT(h.LogDensity(1, 0.22) - h.LogDensity(0, 0.22), 3.0);
-  EXPECT_LT(h.LogDensity(1, 0.01) - h.LogDensity(0, 0.01), -3.0);
-  // The weak z2 cue still points the right way.
-  EXPECT_GT(m.likelihood[1].LogDensity(1, 2.2), m.likelihood[1].LogDensity(0, 2.2));
-  // Lambdas are grid values.
-  const std::vector<double> grid = CrfFitOptions().lambda_grid;
-  for (double l : {m.lambda_transition, m.lambda_obs[0], m.lambda_obs[1]}) {
-    EXPECT_NE(std::find(grid.begin(), grid.end(), l), grid.end()) << l;
-  }
-  EXPECT_GT(m.lambda_obs[0], 0.0);
-  // The prior is close to the start distribution (400 first labels).
-  EXPECT_NEAR(m.prior[1], gen.p_frontier_start, 0.08);
-  // The reported log-likelihood is that of the fitted model.
-  double total = 0.0;
-  for (const TrainingSequence& s : train) {
-    total += SequenceLogLikelihood(m, s.observations, s.labels);
-  }
-  EXPECT_DOUBLE_EQ(report->train_log_likelihood, total);
 }
 
-TEST(FitCrf, HeldOutFilteringAccuracyIsHigh) {
+TEST(CrfObjective, ValueIsTheWeightedConditionalLogLikelihoodPerStepPlusL2) {
+  const std::vector<TrainingSequence> seqs = RandomSequences(13);
+  CrfFitOptions options;
+  options.features = {"floor_spread", "parallax"};
+  options.bins = 3;
+  options.class_weighting = false;
+  const Result<CrfFitReport> fit = FitCrf(seqs, options);
+  ASSERT_TRUE(fit.ok()) << Message(fit);
+  std::vector<double> weights;
+  for (size_t i = 0; i < seqs.size(); ++i) weights.push_back(1.0 + 0.5 * i);
+  const double l2 = 0.2;
+  const CrfObjective objective(fit->model, seqs, weights, l2);
+  const std::vector<double> theta = {std::log(0.7), std::log(1.3), std::log(0.2)};
+  CrfModel model = fit->model;
+  model.lambda_transition = 0.7;
+  model.features[0].lambda = 1.3;
+  model.features[1].lambda = 0.2;
+  double ll = 0.0, steps = 0.0;
+  for (size_t i = 0; i < seqs.size(); ++i) {
+    ll += weights[i] * SequenceLogLikelihood(model, seqs[i].observations, seqs[i].labels);
+    steps += weights[i] * seqs[i].labels.size();
+  }
+  const double expected = -ll / steps + 0.5 * l2 * (0.49 + 1.69 + 0.04);
+  EXPECT_NEAR(objective.Evaluate(theta, nullptr), expected, 1e-12);
+}
+
+// Labels a Markov chain that changes state with probability 0.1 per step;
+// floor_spread ~ N(+-1, 1) by the label, flow_spread ~ N(0, 1) whatever
+// the label (pure noise).
+std::vector<TrainingSequence> InformativeAndNoise(uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<TrainingSequence> out;
+  for (int i = 0; i < 400; ++i) {
+    TrainingSequence seq;
+    int s = i % 2;
+    for (int t = 0; t < 30; ++t) {
+      if (t > 0 && unit(rng) < 0.1) s = 1 - s;
+      Observation z;
+      z.valid = true;
+      z.floor_spread = (s ? 1.0 : -1.0) + noise(rng);
+      z.flow_spread = noise(rng);
+      seq.observations.push_back(z);
+      seq.labels.push_back(s);
+    }
+    out.push_back(seq);
+  }
+  return out;
+}
+
+TEST(FitCrf, KeepsAnInformativeFeatureAndDropsANoiseOne) {
+  // Few bins, so that the noise feature's histograms, counted on the same
+  // data, overfit little (that in-sample fit is all a noise lambda can buy).
+  CrfFitOptions options = TwoCues();
+  options.bins = 5;
+  const Result<CrfFitReport> r = FitCrf(InformativeAndNoise(21), options);
+  ASSERT_TRUE(r.ok()) << Message(r);
+  const CrfModel& m = r->model;
+  ASSERT_EQ(m.features.size(), 2u);
+  EXPECT_EQ(m.features[0].name, "floor_spread");
+  EXPECT_GT(m.features[0].lambda, 0.5) << r->Full();
+  EXPECT_LT(m.features[1].lambda, 0.05) << r->Full();
+  EXPECT_LT(m.features[1].lambda, 0.05 * m.features[0].lambda);
+  EXPECT_LT(r->final_objective, r->initial_objective);
+  EXPECT_GT(r->iterations, 0);
+  // Held out: most tracks right at their last step.
+  const TrackDecisions held_out = EvaluateDecisions(m, InformativeAndNoise(22), 0.5);
+  EXPECT_EQ(held_out.negatives() + held_out.positives(), 400);
+  EXPECT_GT(held_out.BalancedAccuracy(), 0.85) << held_out.Text();
+}
+
+TEST(FitCrf, HeldOutFilteringAccuracyOnAKnownGenerativeModel) {
   const Generator gen;
-  const Result<CrfFitReport> report = FitCrf(gen.DrawMany(2, 300, 50), CrfFitOptions());
-  ASSERT_TRUE(report.ok()) << Message(report);
-  const std::vector<TrainingSequence> test = gen.DrawMany(3, 1000, 30);
-  int correct_last = 0;
-  int correct_all = 0;
-  int steps = 0;
-  for (const TrainingSequence& s : test) {
-    const std::vector<double> p = FilterMarginals(report->model, s.observations);
-    correct_last += (p.back() > 0.5 ? 1 : 0) == s.labels.back();
+  const Result<CrfFitReport> r = FitCrf(gen.DrawMany(1, 200, 40), TwoCues());
+  ASSERT_TRUE(r.ok()) << Message(r);
+  const std::vector<TrainingSequence> test = gen.DrawMany(2, 100, 40);
+  int right = 0, total = 0;
+  for (const TrainingSequence& seq : test) {
+    const std::vector<double> p = FilterMarginals(r->model, seq.observations);
     for (size_t t = 0; t < p.size(); ++t) {
-      correct_all += (p[t] > 0.5 ? 1 : 0) == s.labels[t];
-      ++steps;
+      right += (p[t] >= 0.5) == (seq.labels[t] == 1);
+      ++total;
     }
   }
-  EXPECT_GT(correct_last / 1000.0, 0.95);
-  EXPECT_GT(correct_all / static_cast<double>(steps), 0.95);
-}
-
-TEST(FitCrf, LambdaSearchFindsAGridOptimum) {
-  const Generator gen;
-  const std::vector<TrainingSequence> train = gen.DrawMany(4, 100, 40);
-  CrfFitOptions options;
-  options.lambda_grid = {0.0, 0.5, 1.0, 1.5, 2.0, 2.5};
-  const Result<CrfFitReport> ascent = FitCrf(train, options);
-  options.exhaustive_search = true;
-  const Result<CrfFitReport> exhaustive = FitCrf(train, options);
-  ASSERT_TRUE(ascent.ok() && exhaustive.ok());
-  EXPECT_EQ(exhaustive->lambda_evaluations, 6 * 6 * 6);
-  EXPECT_LT(ascent->lambda_evaluations, 6 * 6 * 6);
-  EXPECT_GE(exhaustive->train_log_likelihood, ascent->train_log_likelihood - 1e-9);
-  // Concave objective: coordinate ascent lands within 0.1 % of the optimum.
-  EXPECT_NEAR(ascent->train_log_likelihood, exhaustive->train_log_likelihood,
-              1e-3 * std::abs(exhaustive->train_log_likelihood));
-  // The exhaustive optimum beats every other grid point (checked through
-  // the public SequenceLogLikelihood, independent of the search's cache).
-  for (double lp : options.lambda_grid) {
-    for (double l1 : options.lambda_grid) {
-      for (double l2 : {0.0, 2.5}) {
-        CrfModel m = exhaustive->model;
-        m.lambda_transition = lp;
-        m.lambda_obs = {l1, l2};
-        double total = 0.0;
-        for (const TrainingSequence& s : train) {
-          total += SequenceLogLikelihood(m, s.observations, s.labels);
-        }
-        EXPECT_LE(total, exhaustive->train_log_likelihood + 1e-9) << lp << " " << l1 << " " << l2;
-      }
-    }
-  }
-}
-
-TEST(FitCrf, BalancedTrackAccuracyObjectiveBeatsTheDegenerateAnswer) {
-  const Generator gen;
-  const std::vector<TrainingSequence> train = gen.DrawMany(6, 200, 30);
-  CrfFitOptions options;
-  options.lambda_grid = {0.0, 0.5, 1.0, 2.0};
-  options.exhaustive_search = true;
-  const Result<CrfFitReport> ml = FitCrf(train, options);
-  options.objective = CrfFitObjective::kBalancedTrackAccuracy;
-  const Result<CrfFitReport> balanced = FitCrf(train, options);
-  options.objective = CrfFitObjective::kClassWeightedLogLikelihood;
-  const Result<CrfFitReport> weighted = FitCrf(train, options);
-  ASSERT_TRUE(ml.ok() && balanced.ok() && weighted.ok());
-  // The decisions cover every track; the balanced objective is at least as
-  // good on its own metric as the ML fit, and far above the 0.5 of a
-  // constant answer.
-  const auto& d = balanced->train_decisions;
-  EXPECT_EQ(d[0][0] + d[0][1] + d[1][0] + d[1][1], 200);
-  EXPECT_GE(balanced->train_balanced_accuracy, ml->train_balanced_accuracy);
-  EXPECT_GT(balanced->train_balanced_accuracy, 0.9);
-  EXPECT_GT(balanced->model.lambda_obs[0], 0.0);
-  EXPECT_GT(weighted->model.lambda_obs[0], 0.0);
-  // The ML fit maximises the plain log-likelihood over the same grid.
-  EXPECT_GE(ml->train_log_likelihood, balanced->train_log_likelihood - 1e-9);
+  // z1 separates the states by 4 standard deviations: per-step accuracy
+  // well above 90 % (5 % of the steps carry no evidence).
+  EXPECT_GT(static_cast<double>(right) / total, 0.93) << r->Full();
+  // The transition matrix is counted: near the generator's.
+  EXPECT_NEAR(r->model.transition(0, 1), 0.05, 0.02);
+  EXPECT_NEAR(r->model.transition(1, 0), 0.10, 0.03);
 }
 
 TEST(FitCrf, IsDeterministicAndRoundTripsExactly) {
   TempDir dir;
   const Generator gen;
   const std::vector<TrainingSequence> train = gen.DrawMany(5, 80, 30);
-  const Result<CrfFitReport> a = FitCrf(train, CrfFitOptions());
-  const Result<CrfFitReport> b = FitCrf(train, CrfFitOptions());
+  const Result<CrfFitReport> a = FitCrf(train, TwoCues());
+  const Result<CrfFitReport> b = FitCrf(train, TwoCues());
   ASSERT_TRUE(a.ok() && b.ok());
   ASSERT_TRUE(SaveCrfModel(a->model, dir.File("a.yaml")).ok());
   ASSERT_TRUE(SaveCrfModel(b->model, dir.File("b.yaml")).ok());
@@ -238,7 +299,7 @@ TEST(FitCrf, IsDeterministicAndRoundTripsExactly) {
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   EXPECT_EQ(CrfModelToString(*loaded), *bytes_a);
   EXPECT_EQ(loaded->transition, a->model.transition);
-  EXPECT_EQ(loaded->likelihood[0].log_prob, a->model.likelihood[0].log_prob);
+  EXPECT_EQ(loaded->features[0].likelihood.log_prob, a->model.features[0].likelihood.log_prob);
   EXPECT_EQ(a->Full(), b->Full());
 }
 
@@ -247,22 +308,24 @@ TEST(FitCrf, CountsWithLaplaceSmoothing) {
   std::vector<TrainingSequence> train(2);
   Observation z;
   z.valid = true;
-  for (int label : {0, 0, 1}) {
-    z.floor_spread = label ? 0.3 : -0.3;
-    z.flow_spread = 7.0;  // beyond the last edge: the open last bin
+  z.flow_spread = 7.0;  // constant: one bin [6.5, 7.5]
+  const double z1[3] = {-0.5, -0.3, 0.3};
+  for (int t = 0; t < 3; ++t) {
+    z.floor_spread = z1[t];
     train[0].observations.push_back(z);
-    train[0].labels.push_back(label);
+    train[0].labels.push_back(t == 2 ? 1 : 0);
   }
-  for (int label : {1, 1}) {
-    z.floor_spread = 0.3;
+  for (double value : {0.5, 0.9}) {
+    z.floor_spread = value;
     train[1].observations.push_back(z);
-    train[1].labels.push_back(label);
+    train[1].labels.push_back(1);
   }
-  train[1].observations[1].valid = false;
-  CrfFitOptions options;
-  options.bin_edges_z1 = {-1.0, 0.0, 1.0};
-  options.bin_edges_z2 = {-5.0, 0.0, 5.0};
+  train[1].observations[1].valid = false;  // z1, z2 NaN: not counted
+  CrfFitOptions options = TwoCues();
+  options.bins = 2;
+  options.tail = 0.0;
   options.laplace = 1.0;
+  options.class_weighting = false;  // both tracks end frontier
   const Result<CrfFitReport> r = FitCrf(train, options);
   ASSERT_TRUE(r.ok()) << Message(r);
   // Transitions: 0->0 once, 0->1 once, 1->1 once.
@@ -270,44 +333,63 @@ TEST(FitCrf, CountsWithLaplaceSmoothing) {
   EXPECT_DOUBLE_EQ(r->model.transition(0, 1), 2.0 / 4.0);
   EXPECT_DOUBLE_EQ(r->model.transition(1, 0), 1.0 / 3.0);
   EXPECT_DOUBLE_EQ(r->model.transition(1, 1), 2.0 / 3.0);
-  // First labels 0 and 1.
-  EXPECT_DOUBLE_EQ(r->model.prior[0], 0.5);
-  // z1, frontier: 2 valid steps, both in bin 1: (0+1)/4, (2+1)/4 over width 1.
-  EXPECT_DOUBLE_EQ(r->model.likelihood[0].log_prob[1][0], std::log(0.25));
-  EXPECT_DOUBLE_EQ(r->model.likelihood[0].log_prob[1][1], std::log(0.75));
-  // z2, non-frontier: 2 steps in the open last bin: 3/4 over width 5.
-  EXPECT_DOUBLE_EQ(r->model.likelihood[1].log_prob[0][1], std::log(0.75 / 5.0));
+  EXPECT_DOUBLE_EQ(r->model.prior[0], 0.5);  // first labels 0 and 1
+  // z1 values -0.5 -0.3 0.3 0.5: quantiles 0, 1/2, 1 at -0.5, 0.3, 0.5.
+  const CrfModel::Histogram& h = r->model.features[0].likelihood;
+  EXPECT_EQ(h.edges, (std::vector<double>{-0.5, 0.3, 0.5}));
+  // Non-frontier: 2 steps in bin 0: (2+1)/4 over width 0.8, 1/4 over 0.2.
+  EXPECT_DOUBLE_EQ(h.log_prob[0][0], std::log(0.75 / 0.8));
+  EXPECT_DOUBLE_EQ(h.log_prob[0][1], std::log(0.25 / 0.2));
+  // Frontier: 0.3 and 0.5 in bin 1.
+  EXPECT_DOUBLE_EQ(h.log_prob[1][0], std::log(0.25 / 0.8));
+  EXPECT_DOUBLE_EQ(h.log_prob[1][1], std::log(0.75 / 0.2));
+  const CrfModel::Histogram& h2 = r->model.features[1].likelihood;
+  EXPECT_EQ(h2.edges, (std::vector<double>{6.5, 7.5}));
+  EXPECT_EQ(h2.log_prob[0][0], 0.0);
   EXPECT_EQ(r->steps_per_state[0], 2);
   EXPECT_EQ(r->steps_per_state[1], 3);
-  EXPECT_EQ(r->valid_steps_per_state[1], 2);
+  EXPECT_EQ(r->measured_steps[0][1], 2);
   EXPECT_EQ(r->transition_counts[0][1], 1);
-  EXPECT_EQ(r->bin_counts[1][0][1], 2);
+  EXPECT_EQ(r->bin_counts[0][1][1], 2);
+  EXPECT_EQ(r->class_weight[0], 1.0);
   // fit_prior = false keeps the paper's 0.5 / 0.5.
   options.fit_prior = false;
-  train[1].labels = {1, 1};
   train[0].labels = {1, 0, 1};
   const Result<CrfFitReport> r2 = FitCrf(train, options);
   ASSERT_TRUE(r2.ok());
   EXPECT_EQ(r2->model.prior[1], 0.5);
 }
 
+TEST(FitCrf, ClassWeightsBalanceTheTracksByLastLabel) {
+  const Generator gen;
+  const std::vector<TrainingSequence> train = gen.DrawMany(8, 60, 20);
+  const Result<CrfFitReport> r = FitCrf(train, TwoCues());
+  ASSERT_TRUE(r.ok()) << Message(r);
+  const int n0 = r->tracks_per_class[0], n1 = r->tracks_per_class[1];
+  EXPECT_EQ(n0 + n1, 60);
+  EXPECT_DOUBLE_EQ(r->class_weight[0] * n0, 30.0);
+  EXPECT_DOUBLE_EQ(r->class_weight[1] * n1, 30.0);
+}
+
 TEST(FitCrf, ReportsAreReadable) {
   const Generator gen;
-  const Result<CrfFitReport> r = FitCrf(gen.DrawMany(6, 20, 20), CrfFitOptions());
+  const Result<CrfFitReport> r = FitCrf(gen.DrawMany(6, 20, 20), TwoCues());
   ASSERT_TRUE(r.ok());
   const std::string brief = r->Brief();
   EXPECT_EQ(brief.rfind("CRF fit: 20 sequences, 400 steps (", 0), 0u) << brief;
   EXPECT_EQ(brief.find('\n'), std::string::npos);
+  EXPECT_NE(brief.find("lambda floor_spread "), std::string::npos) << brief;
   const std::string full = r->Full();
   for (const char* part : {"CRF fit report", "transition p(s_t | s_{t-1})", "lambda_transition",
-                           "likelihood floor_spread z1", "likelihood flow_spread z2",
-                           "[-inf, -0.45)", "[0.45, inf)", "train log-likelihood"}) {
+                           "lambda flow_spread", "likelihood floor_spread (measured at",
+                           "likelihood flow_spread", "[-inf, ", ", inf)", "solver iterations",
+                           "last-step decisions", "FP ", "train log-likelihood"}) {
     EXPECT_NE(full.find(part), std::string::npos) << part << "\n" << full;
   }
 }
 
 TEST(FitCrf, ErrorsWordForWord) {
-  const CrfFitOptions options;
+  const CrfFitOptions options = TwoCues();
   EXPECT_EQ(Message(FitCrf({}, options)),
             "CRF training: no training sequences (the model cannot be fitted from nothing)");
   TrainingSequence s;
@@ -319,6 +401,7 @@ TEST(FitCrf, ErrorsWordForWord) {
   EXPECT_EQ(Message(FitCrf({s}, options)),
             "CRF training: sequences[0].labels[2]: must be 0 (non-frontier) or 1 (frontier), "
             "got 2");
+  // One class only: nothing to tell it from.
   s.labels = {0, 0, 0};
   EXPECT_EQ(Message(FitCrf({s, s}, options)),
             "CRF training: the training set has no frontier steps (6 steps, all non-frontier): "
@@ -330,22 +413,81 @@ TEST(FitCrf, ErrorsWordForWord) {
   EXPECT_EQ(Message(FitCrf({TrainingSequence(), TrainingSequence()}, options)),
             "CRF training: the training set has no steps (2 sequences, all empty): the model "
             "cannot be fitted");
-  CrfFitOptions bad;
+  // Both step classes, but every track ends non-frontier.
+  s.labels = {1, 0, 0};
+  EXPECT_EQ(Message(FitCrf({s, s}, options)),
+            "CRF training: class weighting needs tracks of both classes by their last label (2 "
+            "tracks, all non-frontier)");
+  TrainingSequence t = s;
+  t.labels = {0, 1, 1};
+  for (Observation& z : s.observations) z.valid = true;
+  for (Observation& z : t.observations) z.valid = true;
+  CrfFitOptions geometric = options;
+  geometric.features = {"floor_spread", "parallax"};
+  EXPECT_EQ(Message(FitCrf({s, t}, geometric)),
+            "CRF training: feature parallax is never measured (NaN at every step): it cannot be "
+            "fitted");
+  CrfFitOptions bad = options;
   bad.laplace = -1.0;
-  s.labels = {0, 1, 0};
-  EXPECT_EQ(Message(FitCrf({s}, bad)), "CRF training: CrfFitOptions.laplace: must be > 0, got -1");
+  EXPECT_EQ(Message(FitCrf({s, t}, bad)),
+            "CRF training: CrfFitOptions.laplace: must be > 0, got -1");
+  EXPECT_TRUE(FitCrf({s, t}, options).ok());
 }
 
-TEST(FitCrf, AllInvalidObservationsGiveUniformLikelihoods) {
-  TrainingSequence s;
-  s.observations.resize(10);  // valid = false
-  s.labels = {0, 0, 0, 1, 1, 1, 1, 0, 0, 0};
-  const Result<CrfFitReport> r = FitCrf({s}, CrfFitOptions());
-  ASSERT_TRUE(r.ok()) << Message(r);
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(r->model.likelihood[k].log_prob[0], r->model.likelihood[k].log_prob[1]);
+TEST(RunSplit, Fnv1aAndTheValidationFraction) {
+  // Published FNV-1a 64-bit test vectors.
+  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(Fnv1a64("foobar"), 0x85944171f73967e8ull);
+  int quarter = 0, half = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const std::string name = "corridor_a" + std::to_string(i) + "_d2_s1";
+    EXPECT_FALSE(IsValidationRun(name, 0.0));
+    EXPECT_TRUE(IsValidationRun(name, 1.0));
+    const bool q = IsValidationRun(name, 0.25);
+    const bool h = IsValidationRun(name, 0.5);
+    EXPECT_TRUE(!q || h) << name;  // nested: a larger fraction only adds runs
+    quarter += q;
+    half += h;
   }
-  EXPECT_TRUE(std::isfinite(r->train_log_likelihood));
+  EXPECT_NEAR(quarter / 2000.0, 0.25, 0.04);
+  EXPECT_NEAR(half / 2000.0, 0.5, 0.04);
+}
+
+TEST(TrackDecisions, CountsAtTheLastStepAndAuc) {
+  CrfModel model = DefaultUntrainedModel();
+  model.prior = {0.3, 0.7};  // uninformative likelihoods: the prior decides
+  model.transition << 0.5, 0.5, 0.5, 0.5;
+  std::vector<TrainingSequence> seqs(3);
+  seqs[0].observations.resize(2);
+  seqs[0].labels = {1, 0};  // said frontier, truth non-frontier: FP
+  seqs[1].observations.resize(1);
+  seqs[1].labels = {1};  // right
+  seqs[2].observations.resize(3);
+  seqs[2].labels = {0, 0, 0};  // FP
+  const TrackDecisions d = EvaluateDecisions(model, seqs, 0.5);
+  EXPECT_EQ(d.false_positives(), 2);
+  EXPECT_EQ(d.negatives(), 2);
+  EXPECT_EQ(d.false_negatives(), 0);
+  EXPECT_EQ(d.positives(), 1);
+  EXPECT_EQ(d.Text(), "FP 2/2 (100.0 %), FN 0/1 (0.0 %)");
+  EXPECT_DOUBLE_EQ(d.BalancedAccuracy(), 0.5);
+  // AUC: floor_spread (cue 0) orders the steps perfectly; ties count half.
+  TrainingSequence a;
+  for (int t = 0; t < 4; ++t) {
+    Observation z;
+    z.valid = true;
+    z.floor_spread = t;
+    z.flow_spread = 1.0;
+    a.observations.push_back(z);
+    a.labels.push_back(t >= 2 ? 1 : 0);
+  }
+  long steps = 0;
+  EXPECT_DOUBLE_EQ(CueAuc({a}, 0, &steps), 1.0);
+  EXPECT_EQ(steps, 4);
+  EXPECT_DOUBLE_EQ(CueAuc({a}, 2, &steps), 0.5);  // flow_spread constant
+  EXPECT_DOUBLE_EQ(CueAuc({a}, 4, &steps), 0.5);  // parallax never measured
+  EXPECT_EQ(steps, 0);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -21,6 +22,7 @@
 #include "detector/crf.h"
 #include "detector/crf_model.h"
 #include "detector/crf_training.h"
+#include "detector/observations.h"
 #include "detector/overlay.h"
 #include "scoring/matching.h"
 #include "harness/harness.h"
@@ -317,6 +319,10 @@ Status TrainCommandOptions::Check() const {
   if (input.empty()) return Error{"train: a SUITE file or dataset folder is required"};
   if (out.empty()) return Error{"train: --out MODEL.yaml is required"};
   if (jobs < 1) return Error{"train: --jobs must be >= 1"};
+  if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
+    return Error{"train: --validation-fraction must be within [0, 1), got " +
+                 std::to_string(validation_fraction)};
+  }
   return Status::Ok();
 }
 
@@ -340,9 +346,29 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   if (!detector_options.ok()) return detector_options.error();
   const detector::CrfModel untrained = detector::DefaultUntrainedModel();
 
-  std::vector<detector::TrainingSequence> sequences;
+  // Deterministic split by run name (detector::IsValidationRun).
+  detector::CrfFitOptions fit_options;
+  if (!options.features.empty()) fit_options.features = options.features;
+  fit_options.decision_threshold = detector_options->frontier_threshold;
+  if (const Status status = fit_options.Check(); !status.ok()) {
+    return Error{"train: " + status.error().message};
+  }
+  int train_runs = 0, validation_runs = 0;
+  for (const std::string& run : runs) {
+    const bool validation = detector::IsValidationRun(fs::path(run).filename().string(),
+                                                      options.validation_fraction);
+    (validation ? validation_runs : train_runs) += 1;
+  }
+  if (train_runs == 0) {
+    return Error{"train: all " + std::to_string(runs.size()) + " runs fell into validation "
+                 "(--validation-fraction " + std::to_string(options.validation_fraction) +
+                 "): none left to train on"};
+  }
+  std::vector<detector::TrainingSequence> sequences, validation_sequences;
   Progress progress("train: observations", static_cast<long>(runs.size()), "frames");
   for (const std::string& run : runs) {
+    const bool validation = detector::IsValidationRun(fs::path(run).filename().string(),
+                                                      options.validation_fraction);
     auto reader = dataset::DatasetReader::Open(run);
     if (!reader.ok()) return reader.error();
     if (!reader->has_edges()) return Error{"train: " + run + " has no edges.jsonl (ground truth)"};
@@ -356,7 +382,7 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
         detector::TrainingSequence s;
         s.observations = h.observations;
         s.labels = truth.Labels(h.id, h.frames);
-        sequences.push_back(std::move(s));
+        (validation ? validation_sequences : sequences).push_back(std::move(s));
         truth.Forget(h.id);
       }
     };
@@ -384,103 +410,52 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   }
   progress.Finish();
 
-  // Per-step separability of the cues: AUC of frontier vs non-frontier over
-  // the valid steps (0.5 = no information; < 0.5 = informative with the
-  // opposite sign).
-  {
-    auto auc = [&](auto value) {
-      std::vector<std::pair<double, int>> v;
-      for (const detector::TrainingSequence& s : sequences) {
-        for (size_t t = 0; t < s.observations.size(); ++t) {
-          if (!s.observations[t].valid) continue;
-          const double x = value(s.observations[t]);
-          if (std::isfinite(x)) v.emplace_back(x, s.labels[t]);
-        }
-      }
-      std::sort(v.begin(), v.end());
-      double rank_sum = 0.0;
-      long pos = 0, neg = 0;
-      for (size_t i = 0; i < v.size();) {
-        size_t j = i;
-        while (j < v.size() && v[j].first == v[i].first) ++j;
-        const double rank = 0.5 * (i + 1 + j);  // mean 1-based rank of the ties
-        for (size_t k = i; k < j; ++k) {
-          if (v[k].second == 1) {
-            rank_sum += rank;
-            ++pos;
-          } else {
-            ++neg;
-          }
-        }
-        i = j;
-      }
-      if (pos == 0 || neg == 0) return 0.5;
-      return (rank_sum - 0.5 * pos * (pos + 1)) / (static_cast<double>(pos) * neg);
-    };
-    log << std::fixed << std::setprecision(3) << "train: cue AUC: z1 "
-        << auc([](const detector::Observation& z) { return z.floor_spread; }) << ", |z1| "
-        << auc([](const detector::Observation& z) { return std::abs(z.floor_spread); }) << ", z2 "
-        << auc([](const detector::Observation& z) { return z.flow_spread; }) << ", |z2| "
-        << auc([](const detector::Observation& z) { return std::abs(z.flow_spread); }) << "\n";
+  // Per-step separability of every cue on the training set (0.5 = no
+  // information; < 0.5 = informative with the opposite sign).
+  log << "train: " << train_runs << " training runs (" << sequences.size() << " tracks), "
+      << validation_runs << " validation runs (" << validation_sequences.size() << " tracks)\n";
+  log << "train: per-step AUC on the training set:";
+  const std::vector<detector::CueInfo>& cues = detector::ObservationCues();
+  for (size_t c = 0; c < cues.size(); ++c) {
+    long steps = 0;
+    const double auc = detector::CueAuc(sequences, static_cast<int>(c), &steps);
+    log << (c ? ", " : " ") << cues[c].name << " " << std::fixed << std::setprecision(3) << auc
+        << " (" << steps << " steps)";
   }
+  log << "\n";
 
-  // Histogram ranges from the data: symmetric, covering 98 % of the valid
-  // values of each cue (fixed edges wasted most bins on empty tails).
-  detector::CrfFitOptions fit_options;
-  std::vector<double> abs_z1, abs_z2;
-  for (const detector::TrainingSequence& s : sequences) {
-    for (const detector::Observation& z : s.observations) {
-      if (!z.valid) continue;
-      if (std::isfinite(z.floor_spread)) abs_z1.push_back(std::abs(z.floor_spread));
-      if (std::isfinite(z.flow_spread)) abs_z2.push_back(std::abs(z.flow_spread));
-    }
-  }
-  auto quantile = [](std::vector<double> v, double q, double fallback) {
-    if (v.empty()) return fallback;
-    const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
-    std::nth_element(v.begin(), v.begin() + k, v.end());
-    return v[k] > 0 ? v[k] : fallback;
-  };
-  fit_options.bin_edges_z1 =
-      detector::CrfFitOptions::SymmetricEdges(quantile(abs_z1, 0.98, 0.5), 20);
-  fit_options.bin_edges_z2 =
-      detector::CrfFitOptions::SymmetricEdges(quantile(abs_z2, 0.98, 5.0), 20);
-  // The lambdas on the paper's per-track decision, class-balanced: the plain
-  // conditional log-likelihood drove lambda_z1 = lambda_z2 = 0 (every track
-  // non-frontier: training FN 784/784) with the weak, autocorrelated cues.
-  fit_options.objective = detector::CrfFitObjective::kBalancedTrackAccuracy;
-  fit_options.exhaustive_search = true;
-  fit_options.decision_threshold = detector_options->frontier_threshold;
   auto report = detector::FitCrf(sequences, fit_options);
   if (!report.ok()) return report.error();
   detector::CrfModel model = report->model;
+  const double threshold = detector_options->frontier_threshold;
+  const detector::TrackDecisions train_decisions =
+      detector::EvaluateDecisions(model, sequences, threshold);
+  const detector::TrackDecisions validation_decisions =
+      detector::EvaluateDecisions(model, validation_sequences, threshold);
+  char fraction[32];
+  std::snprintf(fraction, sizeof(fraction), "%g", options.validation_fraction);
+  std::string features;
+  for (const detector::CrfModel::Feature& f : model.features) {
+    features += (features.empty() ? "" : ", ") + f.name;
+  }
   model.header_comment =
-      "MonoFrontier CRF model (monofrontier train): histograms, transitions and prior by\n"
-      "maximum likelihood; lambdas maximising the balanced per-track accuracy.\n"
+      "MonoFrontier CRF model (monofrontier train): histograms (quantile bins), transitions\n"
+      "and prior by counting; lambdas maximising the class-weighted conditional\n"
+      "log-likelihood (Ceres L-BFGS). Features: " + features + ".\n"
       "Regenerate with:\n  " + options.command_line + "\n" +
-      "Training runs: " + std::to_string(runs.size()) + ", tracks: " +
-      std::to_string(sequences.size()) + ".";
+      "Training runs: " + std::to_string(train_runs) + ", tracks: " +
+      std::to_string(sequences.size()) + "; validation runs: " +
+      std::to_string(validation_runs) + ", tracks: " +
+      std::to_string(validation_sequences.size()) + " (--validation-fraction " +
+      fraction + ").\n" +
+      "Per track, last step: training " + train_decisions.Text() + "; validation " +
+      validation_decisions.Text() + ".";
   MF_RETURN_IF_ERROR(detector::SaveCrfModel(model, options.out));
   log << report->Full() << "\n";
-
-  // Training-set FP/FN with the fitted model: the filtering decision at each
-  // track's last frame against its truth there.
-  int fp = 0, fn = 0, positives = 0, negatives = 0;
-  for (const detector::TrainingSequence& s : sequences) {
-    if (s.labels.empty()) continue;
-    const std::vector<double> p = detector::FilterMarginals(model, s.observations);
-    const bool said = p.back() >= detector_options->frontier_threshold;
-    if (s.labels.back() == 1) {
-      ++positives;
-      fn += !said;
-    } else {
-      ++negatives;
-      fp += said;
-    }
-  }
-  log << std::fixed << std::setprecision(1) << "train: training-set FP " << fp << "/" << negatives
-      << " (" << (negatives ? 100.0 * fp / negatives : 0.0) << " %), FN " << fn << "/"
-      << positives << " (" << (positives ? 100.0 * fn / positives : 0.0) << " %)\n";
+  // FP/FN per track: the filtering decision at each track's last frame
+  // against its truth there.
+  log << "train: training set   " << train_decisions.Text() << "\n";
+  log << "train: validation set " << validation_decisions.Text() << "\n";
   log << "wrote " << options.out << "\n";
   return Status::Ok();
 }

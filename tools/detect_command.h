@@ -43,6 +43,13 @@ struct TrainCommandOptions {
   int jobs = 1;
   int max_frames = 0;
   std::string flow = "dis";
+  // The model's features, ObservationCues() names (--features a,b,c);
+  // empty = every cue.
+  std::vector<std::string> features;
+  // Fraction of the runs held out for validation, [0, 1): a run goes to
+  // validation when its name's FNV-1a hash falls in the last fraction
+  // (detector::IsValidationRun). Default 0.25.
+  double validation_fraction = 0.25;
   std::string command_line;      // recorded in the model header
 
   Status Check() const;

@@ -207,6 +207,16 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--jobs", train_opts.jobs, "Parallel render workers")->capture_default_str();
   train_cmd->add_option("--max-frames", train_opts.max_frames, "Frames per run (0 = all)");
   train_cmd->add_option("--flow", train_opts.flow, "Optical flow method")->capture_default_str();
+  train_cmd
+      ->add_option("--features", train_opts.features,
+                   "The model's features, comma-separated cue names (default: every cue of the "
+                   "observation: floor_spread, abs_floor_spread, flow_spread, ...)")
+      ->delimiter(',');
+  train_cmd
+      ->add_option("--validation-fraction", train_opts.validation_fraction,
+                   "Fraction of the runs held out for validation, by FNV-1a hash of the run "
+                   "name; the fit and validation FP/FN are printed")
+      ->capture_default_str();
 
   // bench detect
   mf::tools::BenchDetectOptions bench_detect;
