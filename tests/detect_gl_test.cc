@@ -180,5 +180,32 @@ TEST(DetectCommandOptions, InputsMustBeExactlyOne) {
             "detect: --video and --images need --odometry FILE and --calibration FILE");
 }
 
+TEST(TrainCommandOptions, ValidationFractionAndFeaturesAreCheckedBeforeAnyWork) {
+  TrainCommandOptions o;
+  o.input = "does/not/exist.yaml";
+  o.out = "unused.yaml";
+  EXPECT_TRUE(o.Check().ok());
+  EXPECT_EQ(o.validation_fraction, 0.25);
+  o.validation_fraction = 1.0;
+  EXPECT_EQ(o.Check().error().message,
+            "train: --validation-fraction must be within [0, 1), got 1");
+  o.validation_fraction = -0.5;
+  EXPECT_EQ(o.Check().error().message,
+            "train: --validation-fraction must be within [0, 1), got -0.5");
+  o.validation_fraction = 0.0;
+  EXPECT_TRUE(o.Check().ok());
+  // An unknown cue fails before the suite would be rendered.
+  o.features = {"floor_spread", "floor_sprd"};
+  std::ostringstream log;
+  const Status status = RunTrain(o, log);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.error().message.rfind("train: --features[1]: unknown cue 'floor_sprd' (known: "
+                                         "floor_spread, ",
+                                         0),
+            0u)
+      << status.error().message;
+  EXPECT_EQ(log.str(), "");
+}
+
 }  // namespace
 }  // namespace monofrontier::tools

@@ -320,14 +320,24 @@ Status TrainCommandOptions::Check() const {
   if (out.empty()) return Error{"train: --out MODEL.yaml is required"};
   if (jobs < 1) return Error{"train: --jobs must be >= 1"};
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
-    return Error{"train: --validation-fraction must be within [0, 1), got " +
-                 std::to_string(validation_fraction)};
+    char value[32];
+    std::snprintf(value, sizeof(value), "%g", validation_fraction);
+    return Error{std::string("train: --validation-fraction must be within [0, 1), got ") + value};
   }
   return Status::Ok();
 }
 
 Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
+  // The fit's options first, so that a bad --features fails before rendering.
+  detector::CrfFitOptions fit_options;
+  if (!options.features.empty()) fit_options.features = options.features;
+  if (const Status status = fit_options.Check(); !status.ok()) {
+    std::string message = status.error().message;
+    const std::string field = "CrfFitOptions.features";
+    if (message.rfind(field, 0) == 0) message = "--features" + message.substr(field.size());
+    return Error{"train: " + message};
+  }
   std::string root = options.input;
   if (!fs::is_directory(options.input)) {
     DatasetCommandOptions d;
@@ -346,13 +356,8 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   if (!detector_options.ok()) return detector_options.error();
   const detector::CrfModel untrained = detector::DefaultUntrainedModel();
 
-  // Deterministic split by run name (detector::IsValidationRun).
-  detector::CrfFitOptions fit_options;
-  if (!options.features.empty()) fit_options.features = options.features;
   fit_options.decision_threshold = detector_options->frontier_threshold;
-  if (const Status status = fit_options.Check(); !status.ok()) {
-    return Error{"train: " + status.error().message};
-  }
+  // Deterministic split by run name (detector::IsValidationRun).
   int train_runs = 0, validation_runs = 0;
   for (const std::string& run : runs) {
     const bool validation = detector::IsValidationRun(fs::path(run).filename().string(),
@@ -360,9 +365,10 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
     (validation ? validation_runs : train_runs) += 1;
   }
   if (train_runs == 0) {
+    char fraction[32];
+    std::snprintf(fraction, sizeof(fraction), "%g", options.validation_fraction);
     return Error{"train: all " + std::to_string(runs.size()) + " runs fell into validation "
-                 "(--validation-fraction " + std::to_string(options.validation_fraction) +
-                 "): none left to train on"};
+                 "(--validation-fraction " + fraction + "): none left to train on"};
   }
   std::vector<detector::TrainingSequence> sequences, validation_sequences;
   Progress progress("train: observations", static_cast<long>(runs.size()), "frames");
