@@ -454,8 +454,12 @@ const std::map<std::string, MethodBuilder>& Builders() {
       {"crf_deepflow", Crf([](CrfSetup* s) { s->options.flow.method = Flow::kDeepFlow; })},
       {"crf_farneback", Crf([](CrfSetup* s) { s->options.flow.method = Flow::kFarneback; })},
       {"crf_dualtvl1", Crf([](CrfSetup* s) { s->options.flow.method = Flow::kDualTvl1; })},
-      {"crf_floor_only", Crf([](CrfSetup* s) { s->model.lambda_obs[1] = 0.0; })},
-      {"crf_flow_only", Crf([](CrfSetup* s) { s->model.lambda_obs[0] = 0.0; })},
+      {"crf_floor_only", Crf([](CrfSetup* s) {
+         if (const int k = s->model.FeatureIndex("flow_spread"); k >= 0) s->model.features[k].lambda = 0.0;
+       })},
+      {"crf_flow_only", Crf([](CrfSetup* s) {
+         if (const int k = s->model.FeatureIndex("floor_spread"); k >= 0) s->model.features[k].lambda = 0.0;
+       })},
       {"crf_oracle_floor", Crf([](CrfSetup* s) { s->stages.floor = true; })},
       {"crf_oracle_lines", Crf([](CrfSetup* s) { s->stages.lines = true; })},
       {"crf_oracle_flow", Crf([](CrfSetup* s) { s->stages.flow = true; })},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -20,6 +21,8 @@
 #include "dataset/dataset.h"
 #include "detector/crf.h"
 #include "detector/crf_model.h"
+#include "detector/crf_training.h"
+#include "detector/observations.h"
 #include "detector/overlay.h"
 #include "harness/harness.h"
 #include "tools/dataset_command.h"
@@ -328,11 +331,26 @@ Status TrainCommandOptions::Check() const {
   if (input.empty()) return Error{"train: a SUITE file or dataset folder is required"};
   if (out.empty()) return Error{"train: --out MODEL.yaml is required"};
   if (jobs < 1) return Error{"train: --jobs must be >= 1"};
+  if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
+    char value[32];
+    std::snprintf(value, sizeof(value), "%g", validation_fraction);
+    return Error{std::string("train: --validation-fraction must be within [0, 1), got ") + value};
+  }
   return Status::Ok();
 }
 
 Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
+  training::TrainingOptions train;
+  if (!options.features.empty()) train.fit.features = options.features;
+  train.validation_fraction = options.validation_fraction;
+  train.max_frames = options.max_frames;
+  auto detector_options = OptionsWithFlow(options.flow);
+  if (!detector_options.ok()) return detector_options.error();
+  train.detector = *detector_options;
+  // The fit's options first, so that a bad --features fails before rendering.
+  train.runs = {options.input};
+  MF_RETURN_IF_ERROR(train.Check());
   std::string root = options.input;
   if (!fs::is_directory(options.input)) {
     DatasetCommandOptions d;
@@ -345,30 +363,35 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
     if (!rendered.ok()) return rendered.error();
     root = options.data;
   }
-  training::TrainingOptions train;
   train.runs = RunDirsUnder(root);
   if (train.runs.empty()) return Error{"train: no dataset runs under " + root};
-  auto detector_options = OptionsWithFlow(options.flow);
-  if (!detector_options.ok()) return detector_options.error();
-  train.detector = *detector_options;
-  train.max_frames = options.max_frames;
   auto result = training::TrainCrf(train, log);
   if (!result.ok()) return result.error();
 
   detector::CrfModel model = result->report.model;
+  char fraction[32];
+  std::snprintf(fraction, sizeof(fraction), "%g", options.validation_fraction);
+  std::string features;
+  for (const detector::CrfModel::Feature& f : model.features) {
+    features += (features.empty() ? "" : ", ") + f.name;
+  }
   model.header_comment =
-      "MonoFrontier CRF model (monofrontier train): histograms, transitions and prior by\n"
-      "maximum likelihood; lambdas maximising the balanced per-track accuracy.\n"
+      "MonoFrontier CRF model (monofrontier train): histograms (quantile bins), transitions\n"
+      "and prior by counting; lambdas maximising the class-weighted conditional\n"
+      "log-likelihood (Ceres L-BFGS). Features: " + features + ".\n"
       "Regenerate with:\n  " + options.command_line + "\n" +
-      "Training runs: " + std::to_string(result->runs) + ", tracks: " +
-      std::to_string(result->tracks) + ".";
+      "Training runs: " + std::to_string(result->train_runs) + ", tracks: " +
+      std::to_string(result->train_tracks) + "; validation runs: " +
+      std::to_string(result->validation_runs) + ", tracks: " +
+      std::to_string(result->validation_tracks) + " (--validation-fraction " + fraction +
+      ").\n" + "Per track, last step: training " + result->train.Text() + "; validation " +
+      result->validation.Text() + ".";
   MF_RETURN_IF_ERROR(detector::SaveCrfModel(model, options.out));
   log << result->report.Full() << "\n";
-  const training::TrainingSetScore& t = result->training_set;
-  log << std::fixed << std::setprecision(1) << "train: training-set FP " << t.fp << "/"
-      << t.negatives << " (" << (t.negatives ? 100.0 * t.fp / t.negatives : 0.0) << " %), FN "
-      << t.fn << "/" << t.positives << " ("
-      << (t.positives ? 100.0 * t.fn / t.positives : 0.0) << " %)\n";
+  // FP/FN per track: the filtering decision at each track's last frame
+  // against its truth there.
+  log << "train: training set   " << result->train.Text() << "\n";
+  log << "train: validation set " << result->validation.Text() << "\n";
   log << "wrote " << options.out << "\n";
   return Status::Ok();
 }

@@ -1,34 +1,46 @@
 #include "training/training.h"
 
 #include <algorithm>
-#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <utility>
 
 #include "core/progress.h"
 #include "dataset/dataset.h"
-#include "detector/crf.h"
 #include "detector/crf_model.h"
+#include "detector/observations.h"
 #include "scoring/matching.h"
 
 namespace monofrontier::training {
 
 Status TrainingOptions::Check() const {
   if (runs.empty()) return Error{"train: no dataset runs to train on"};
-  return detector.Check();
+  MF_RETURN_IF_ERROR(detector.Check());
+  if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
+    return Error{"train: --validation-fraction must be within [0, 1), got " +
+                 std::to_string(validation_fraction)};
+  }
+  if (const Status status = fit.Check(); !status.ok()) {
+    std::string message = status.error().message;
+    const std::string field = "CrfFitOptions.features";
+    if (message.rfind(field, 0) == 0) message = "--features" + message.substr(field.size());
+    return Error{"train: " + message};
+  }
+  return Status::Ok();
 }
 
 Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
-    const TrainingOptions& options) {
-  MF_RETURN_IF_ERROR(options.Check());
+    const std::vector<std::string>& runs, const detector::DetectorOptions& detector_options,
+    int max_frames) {
   const detector::CrfModel untrained = detector::DefaultUntrainedModel();
   std::vector<detector::TrainingSequence> sequences;
-  Progress progress("train: observations", static_cast<long>(options.runs.size()), "frames");
-  for (const std::string& run : options.runs) {
+  Progress progress("train: observations", static_cast<long>(runs.size()), "frames");
+  for (const std::string& run : runs) {
     auto reader = dataset::DatasetReader::Open(run);
     if (!reader.ok()) return reader.error();
     if (!reader->has_edges()) return Error{"train: " + run + " has no edges.jsonl (ground truth)"};
-    auto detector = detector::Detector::Create(options.detector, untrained,
+    auto detector = detector::Detector::Create(detector_options, untrained,
                                                reader->calibration().camera,
                                                reader->calibration().mount);
     if (!detector.ok()) return detector.error();
@@ -42,9 +54,7 @@ Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
         truth.Forget(h.id);
       }
     };
-    const size_t n = options.max_frames > 0
-                         ? std::min<size_t>(reader->size(), options.max_frames)
-                         : reader->size();
+    const size_t n = max_frames > 0 ? std::min<size_t>(reader->size(), max_frames) : reader->size();
     for (size_t i = 0; i < n; ++i) {
       auto image = reader->ReadRgb(i);
       if (!image.ok()) return image.error();
@@ -69,109 +79,61 @@ Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
   return sequences;
 }
 
-double CueAuc(const std::vector<detector::TrainingSequence>& sequences,
-              double (*cue)(const detector::Observation&)) {
-  std::vector<std::pair<double, int>> v;
-  for (const detector::TrainingSequence& s : sequences) {
-    for (size_t t = 0; t < s.observations.size(); ++t) {
-      if (!s.observations[t].valid) continue;
-      const double x = cue(s.observations[t]);
-      if (std::isfinite(x)) v.emplace_back(x, s.labels[t]);
-    }
-  }
-  std::sort(v.begin(), v.end());
-  double rank_sum = 0.0;
-  long pos = 0, neg = 0;
-  for (size_t i = 0; i < v.size();) {
-    size_t j = i;
-    while (j < v.size() && v[j].first == v[i].first) ++j;
-    const double rank = 0.5 * (i + 1 + j);  // mean 1-based rank of the ties
-    for (size_t k = i; k < j; ++k) {
-      if (v[k].second == 1) {
-        rank_sum += rank;
-        ++pos;
-      } else {
-        ++neg;
-      }
-    }
-    i = j;
-  }
-  if (pos == 0 || neg == 0) return 0.5;
-  return (rank_sum - 0.5 * pos * (pos + 1)) / (static_cast<double>(pos) * neg);
-}
-
-detector::CrfFitOptions FitOptionsFor(const std::vector<detector::TrainingSequence>& sequences,
-                                      double decision_threshold) {
-  // Histogram ranges from the data: symmetric, covering 98 % of the valid
-  // values of each cue (fixed edges wasted most bins on empty tails).
-  detector::CrfFitOptions fit_options;
-  std::vector<double> abs_z1, abs_z2;
-  for (const detector::TrainingSequence& s : sequences) {
-    for (const detector::Observation& z : s.observations) {
-      if (!z.valid) continue;
-      if (std::isfinite(z.floor_spread)) abs_z1.push_back(std::abs(z.floor_spread));
-      if (std::isfinite(z.flow_spread)) abs_z2.push_back(std::abs(z.flow_spread));
-    }
-  }
-  auto quantile = [](std::vector<double> v, double q, double fallback) {
-    if (v.empty()) return fallback;
-    const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
-    std::nth_element(v.begin(), v.begin() + k, v.end());
-    return v[k] > 0 ? v[k] : fallback;
-  };
-  fit_options.bin_edges_z1 =
-      detector::CrfFitOptions::SymmetricEdges(quantile(abs_z1, 0.98, 0.5), 20);
-  fit_options.bin_edges_z2 =
-      detector::CrfFitOptions::SymmetricEdges(quantile(abs_z2, 0.98, 5.0), 20);
-  // The lambdas on the paper's per-track decision, class-balanced: the plain
-  // conditional log-likelihood drove lambda_z1 = lambda_z2 = 0 (every track
-  // non-frontier: training FN 784/784) with the weak, autocorrelated cues.
-  fit_options.objective = detector::CrfFitObjective::kBalancedTrackAccuracy;
-  fit_options.exhaustive_search = true;
-  fit_options.decision_threshold = decision_threshold;
-  return fit_options;
-}
-
-TrainingSetScore ScoreTrainingSet(const detector::CrfModel& model,
-                                  const std::vector<detector::TrainingSequence>& sequences,
-                                  double decision_threshold) {
-  TrainingSetScore score;
-  for (const detector::TrainingSequence& s : sequences) {
-    if (s.labels.empty()) continue;
-    const std::vector<double> p = detector::FilterMarginals(model, s.observations);
-    const bool said = p.back() >= decision_threshold;
-    if (s.labels.back() == 1) {
-      ++score.positives;
-      score.fn += !said;
-    } else {
-      ++score.negatives;
-      score.fp += said;
-    }
-  }
-  return score;
-}
-
 Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& log) {
-  auto sequences = CollectTrainingSequences(options);
-  if (!sequences.ok()) return sequences.error();
-  log << std::fixed << std::setprecision(3) << "train: cue AUC: z1 "
-      << CueAuc(*sequences, [](const detector::Observation& z) { return z.floor_spread; })
-      << ", |z1| "
-      << CueAuc(*sequences,
-                [](const detector::Observation& z) { return std::abs(z.floor_spread); })
-      << ", z2 "
-      << CueAuc(*sequences, [](const detector::Observation& z) { return z.flow_spread; })
-      << ", |z2| "
-      << CueAuc(*sequences, [](const detector::Observation& z) { return std::abs(z.flow_spread); })
-      << "\n";
-  const double threshold = options.detector.frontier_threshold;
-  auto report = detector::FitCrf(*sequences, FitOptionsFor(*sequences, threshold));
-  if (!report.ok()) return report.error();
+  MF_RETURN_IF_ERROR(options.Check());
+  // Deterministic split by run folder name.
+  std::vector<std::string> train_runs, validation_runs;
+  for (const std::string& run : options.runs) {
+    const std::string name = std::filesystem::path(run).filename().string();
+    (detector::IsValidationRun(name, options.validation_fraction) ? validation_runs : train_runs)
+        .push_back(run);
+  }
+  if (train_runs.empty()) {
+    char fraction[32];
+    std::snprintf(fraction, sizeof(fraction), "%g", options.validation_fraction);
+    return Error{"train: all " + std::to_string(options.runs.size()) +
+                 " runs fell into validation (--validation-fraction " + fraction +
+                 "): none left to train on"};
+  }
   TrainingResult result;
+  result.train_runs = static_cast<int>(train_runs.size());
+  result.validation_runs = static_cast<int>(validation_runs.size());
+  auto sequences = CollectTrainingSequences(train_runs, options.detector, options.max_frames);
+  if (!sequences.ok()) return sequences.error();
+  std::vector<detector::TrainingSequence> validation;
+  if (!validation_runs.empty()) {
+    auto v = CollectTrainingSequences(validation_runs, options.detector, options.max_frames);
+    if (!v.ok()) return v.error();
+    validation = std::move(v).value();
+  }
+  result.train_tracks = static_cast<int>(sequences->size());
+  result.validation_tracks = static_cast<int>(validation.size());
+  log << "train: " << result.train_runs << " training runs (" << result.train_tracks
+      << " tracks), " << result.validation_runs << " validation runs ("
+      << result.validation_tracks << " tracks)\n";
+
+  // Per-step separability of every cue on the training set (0.5 = no
+  // information; < 0.5 = informative with the opposite sign).
+  log << "train: per-step AUC on the training set:";
+  const std::vector<detector::CueInfo>& cues = detector::ObservationCues();
+  for (size_t c = 0; c < cues.size(); ++c) {
+    TrainingResult::Cue cue;
+    cue.name = cues[c].name;
+    cue.auc = detector::CueAuc(*sequences, static_cast<int>(c), &cue.steps);
+    log << (c ? ", " : " ") << cue.name << " " << std::fixed << std::setprecision(3) << cue.auc
+        << " (" << cue.steps << " steps)";
+    result.cue_auc.push_back(std::move(cue));
+  }
+  log << "\n";
+
+  detector::CrfFitOptions fit = options.fit;
+  fit.decision_threshold = options.detector.frontier_threshold;
+  auto report = detector::FitCrf(*sequences, fit);
+  if (!report.ok()) return report.error();
   result.report = std::move(report).value();
-  result.runs = static_cast<int>(options.runs.size());
-  result.tracks = static_cast<int>(sequences->size());
-  result.training_set = ScoreTrainingSet(result.report.model, *sequences, threshold);
+  const double threshold = options.detector.frontier_threshold;
+  result.train = detector::EvaluateDecisions(result.report.model, *sequences, threshold);
+  result.validation = detector::EvaluateDecisions(result.report.model, validation, threshold);
   return result;
 }
 

@@ -1,21 +1,19 @@
 #pragma once
 
-// Training the CRF model (detector/crf_training.h) on dataset runs with
-// ground truth: what `monofrontier train` runs once a suite is rendered.
-//  1. Data: stages 1-4 of the detector (untrained model) over every run;
-//     each ended track becomes a TrainingSequence whose per-step labels are
-//     the oracle edge labels carried to each frame (scoring::TrackTruth on
-//     the run's edges.jsonl).
-//  2. The cues' separability: AUC of frontier vs non-frontier per step.
-//  3. The fit options from the data: histogram ranges covering 98 % of the
-//     valid |z1| and |z2|, and the lambdas by exhaustive search on the
-//     class-balanced per-track accuracy (the paper's decision).
-//  4. detector::FitCrf, then the training-set FP/FN of the fitted model.
-// Lives beside the detector but apart from it: it reads the dataset layer
-// and the scoring's matching, which detector/ may not.
+// Training the CRF model from rendered dataset runs: what `monofrontier
+// train` runs (DESIGN §2.6, §6.4). Stages 1-4 of the detector run with
+// detector::DefaultUntrainedModel() on every run (images and odometry only);
+// each ended track is matched to the oracle's edges of edges.jsonl
+// (scoring::TrackTruth) for its per-step labels; the runs are split
+// deterministically by name into train and validation
+// (detector::IsValidationRun); detector::FitCrf fits on train only; both
+// sets' per-track decisions and every cue's per-step AUC on train are
+// reported. No simulation or GL code: the runs are read from disk
+// (tests/architecture_test.cc).
 
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -31,45 +29,41 @@ struct TrainingOptions {
   // threshold); stages 1-4 run with detector::DefaultUntrainedModel().
   detector::DetectorOptions detector;
   int max_frames = 0;  // > 0: the first N frames of each run; else all
+  // The fit (features, bins, L2, ...); its decision_threshold is replaced
+  // by the detector's frontier_threshold.
+  detector::CrfFitOptions fit;
+  // Fraction of the runs held out for validation, [0, 1): a run goes to
+  // validation when detector::IsValidationRun(folder name, fraction).
+  // Default 0.25.
+  double validation_fraction = 0.25;
 
-  // Ok, or "train: <what>".
+  // Ok, or "train: <what>" (the fit's own errors as "train: --features...").
   Status Check() const;
-};
-
-// Filtering decisions at each sequence's last step against its last label.
-struct TrainingSetScore {
-  int fp = 0, fn = 0, positives = 0, negatives = 0;
 };
 
 struct TrainingResult {
   detector::CrfFitReport report;  // report.model: the fitted model
-  int runs = 0;
-  int tracks = 0;                 // training sequences
-  TrainingSetScore training_set;
+  int train_runs = 0, validation_runs = 0;
+  int train_tracks = 0, validation_tracks = 0;
+  // Filtering decisions at each track's last step against its last label.
+  detector::TrackDecisions train, validation;
+  // Per-step AUC of every ObservationCues() cue on the training set, with
+  // the number of steps where it was measured.
+  struct Cue {
+    std::string name;
+    double auc = 0.5;
+    long steps = 0;
+  };
+  std::vector<Cue> cue_auc;
 };
 
-// Step 1. Progress on stderr. Errors name the run (and frame).
+// Stages 1-4 over `runs` with labels from their edges.jsonl: one sequence
+// per ended track. Errors name the run or frame.
 Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
-    const TrainingOptions& options);
+    const std::vector<std::string>& runs, const detector::DetectorOptions& detector,
+    int max_frames);
 
-// Step 2: the AUC of frontier vs non-frontier over the valid steps of
-// `cue(observation)` (non-finite values left out; ties share ranks): 0.5 =
-// no information, < 0.5 informative with the opposite sign; 0.5 when either
-// class has no step.
-double CueAuc(const std::vector<detector::TrainingSequence>& sequences,
-              double (*cue)(const detector::Observation&));
-
-// Step 3. `decision_threshold`: the detector's frontier threshold.
-detector::CrfFitOptions FitOptionsFor(const std::vector<detector::TrainingSequence>& sequences,
-                                      double decision_threshold);
-
-// The training-set FP/FN of `model` (step 4).
-TrainingSetScore ScoreTrainingSet(const detector::CrfModel& model,
-                                  const std::vector<detector::TrainingSequence>& sequences,
-                                  double decision_threshold);
-
-// Steps 1-4; writes the cue AUC line ("train: cue AUC: z1 ..., |z1| ...,
-// z2 ..., |z2| ...") to `log`.
+// The whole training; `log` gets the progress, the AUCs and the fit's report.
 Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& log);
 
 }  // namespace monofrontier::training
