@@ -34,17 +34,19 @@ struct CellBound {
   double MaxFn() const { return pos > 0 ? std::min(1.0, (fn + 1.0) / pos) : 1.0; }
 };
 
-// Measured 2026-12-12 with the shipped model at 15 frames/s (filtering
-// decisions): pooled FP 16/64, FN 26/37; always-frontier FP 64/64; random
-// labels FP 32/64, FN 14/37.
+// Measured 2026-12-17 with the shipped model (six named features, oracle
+// labels version 2) at 15 frames/s (filtering decisions):
+//   monofrontier suite scenarios/ci.yaml --out out/ci --methods crf,always_frontier,random_labels
+// pooled FP 7/75, FN 19/26; always-frontier FP 75/75; random labels FP
+// 40/75, FN 11/26.
 const CellBound kBounds[] = {
-    {"ci/corridor_a0_d2_s2000", 5, 8, 1, 1},
-    {"ci/corridor_a30_d2_s2000", 1, 4, 1, 1},
-    {"ci/door_a0_d2_s2000", 2, 18, 6, 9},
-    {"ci/door_a30_d2_s2000", 4, 8, 3, 5},
-    {"ci/desk_a0_d2_s2000", 1, 2, 4, 7},
-    {"ci/desk_a30_d2_s2000", 0, 1, 9, 12},
-    {"ci/door_closed_a15_d2_s2000", 3, 23, 2, 2},
+    {"ci/corridor_a0_d2_s2000", 0, 8, 1, 1},
+    {"ci/corridor_a30_d2_s2000", 0, 4, 1, 1},
+    {"ci/door_a0_d2_s2000", 3, 25, 1, 2},
+    {"ci/door_a30_d2_s2000", 2, 8, 4, 5},
+    {"ci/desk_a0_d2_s2000", 0, 2, 5, 7},
+    {"ci/desk_a30_d2_s2000", 1, 3, 7, 10},
+    {"ci/door_closed_a15_d2_s2000", 1, 25, 0, 0},
 };
 
 void PrintTo(const CellBound& b, std::ostream* os) { *os << b.run; }
@@ -109,7 +111,7 @@ std::string CellName(const ::testing::TestParamInfo<CellBound>& info) {
 INSTANTIATE_TEST_SUITE_P(Ci, CiScenario, ::testing::ValuesIn(kBounds), CellName);
 
 // Pooled over the whole ci suite, measured like the cells (see above).
-constexpr int kTotalFp = 16, kTotalNeg = 64, kTotalFn = 26, kTotalPos = 37;
+constexpr int kTotalFp = 7, kTotalNeg = 75, kTotalFn = 19, kTotalPos = 26;
 double MaxTotalFp() { return (kTotalFp + 2.0) / kTotalNeg; }
 double MaxTotalFn() { return (kTotalFn + 2.0) / kTotalPos; }
 
@@ -162,7 +164,7 @@ TEST(CiScenarioBounds, SuiteTotalsInsideAndChanceLabellersOutside) {
     if (method["name"] == "always_frontier") {
       EXPECT_GE(outside, breakable);
     } else {
-      // Random labels are right half the time; measured: outside in 3 of 7.
+      // Random labels are right half the time; measured: outside in 5 of 7.
       EXPECT_GE(outside, 2);
     }
   }

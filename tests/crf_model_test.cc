@@ -390,19 +390,22 @@ TEST(CrfModelLoad, Version1FilesAreRefusedWithWhatToDo) {
                    "train");
 }
 
-TEST(CrfModel, ShippedModelIsVersion2WithTheTwoConvertedFeatures) {
+TEST(CrfModel, ShippedModelIsVersion2WithItsTrainedFeatures) {
   const std::string path = std::string(MF_SOURCE_DIR) + "/detector/models/default.yaml";
   const Result<CrfModel> model = LoadCrfModel(path);
   ASSERT_TRUE(model.ok()) << Message(model);
-  ASSERT_EQ(model->features.size(), 2u);
-  EXPECT_EQ(model->features[0].name, "floor_spread");
-  EXPECT_EQ(model->features[0].lambda, 0.5);
-  EXPECT_EQ(model->features[1].name, "flow_spread");
-  EXPECT_EQ(model->features[1].lambda, 0.75);
-  EXPECT_EQ(model->lambda_transition, 3.0);
-  EXPECT_EQ(model->prior[0], 0.60595238095238091);
-  EXPECT_EQ(model->features[1].likelihood.log_prob[1].back(), -3.9532820401709947);
-  EXPECT_NE(model->header_comment.find("Converted by hand from version 1"), std::string::npos);
+  const std::vector<std::string> expected = {"floor_spread",      "flow_spread",  "parallax",
+                                             "parallax_contrast", "floor_beyond", "floor_side_max"};
+  ASSERT_EQ(model->features.size(), expected.size());
+  for (size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(model->features[k].name, expected[k]);
+    EXPECT_GT(model->features[k].lambda, 0.0) << expected[k];
+  }
+  // The header says how to make it again and what it scored.
+  EXPECT_NE(model->header_comment.find("monofrontier train out/train_data --out "
+                                       "detector/models/default.yaml --features "),
+            std::string::npos);
+  EXPECT_NE(model->header_comment.find("validation FP 69/663"), std::string::npos);
   // The file is in the writer's canonical layout.
   const Result<std::string> text = ReadFile(path);
   ASSERT_TRUE(text.ok());
