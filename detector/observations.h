@@ -108,9 +108,7 @@ struct ObservationOptions {
   // patch, pixels (positive = up the line, negative = below the end).
   // Default -6 (a little floor below the contact point is included).
   double patch_bottom_offset = -6.0;
-  // Side(s) entering z1. Default kLarger (measured on the train suite with
-  // floor_window_frames 20: training-set FP+FN 28.1 % + 40.7 % vs 25.7 % +
-  // 44.3 % for kBoth; ci suite 30.7 % + 48.0 % vs 32.0 % + 50.0 %): the
+  // Side(s) entering z1. Default kLarger (chosen on the train suite): the
   // disoccluded floor is on one side of the edge, averaging both halves it.
   PatchSides sides = PatchSides::kLarger;
   // Minimum fraction of the chosen patches that must be usable, (0, 1].
@@ -120,10 +118,9 @@ struct ObservationOptions {
   // the floor map of `floor_window_frames` frames ago (the track's line
   // then, the ground homography chained since) with the current one instead
   // of the previous frame's. 1 = the paper's per-frame difference. Default
-  // 20 (2/3 s at 30 fps). Per-step AUC of |z1| (frontier vs non-frontier,
-  // train suite): 0.557 at 1, 0.587 at 10, 0.602 at 20, 0.613 at 30; the
-  // per-track decisions were best at 20: training-set FP+FN 68.8 %, ci
-  // 78.7 %, vs 69.1 % / 88.0 % at 30 and 68.4 % / 82.0 % at 10.
+  // 20 (2/3 s at 30 fps, 4/3 s at 15), chosen on the train suite: at
+  // 30 fps the per-frame change is a fraction of a pixel of floor, below
+  // the floor map's noise. Measured figures live in README.md.
   int floor_window_frames = 20;
 
   // --- z2 flow strips (full-resolution pixels) ---
