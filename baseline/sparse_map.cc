@@ -73,49 +73,32 @@ struct SparseMap::Impl {
 };
 
 Status SparseMapOptions::Check() const {
-  const auto at_least = [](const char* name, int v, int lo) -> Status {
-    if (v < lo) {
-      return Error{std::string("sparse_map ") + name + ": must be >= " + std::to_string(lo) +
-                   ", got " + std::to_string(v)};
-    }
-    return Status::Ok();
+  OptionCheck check("sparse_map");
+  const auto positive = [&check](const char* name, double v) {
+    check.That(v > 0.0 && std::isfinite(v), name, "> 0", v);
   };
-  const auto positive = [](const char* name, double v) -> Status {
-    if (!(v > 0.0) || !std::isfinite(v)) {
-      return Error{std::string("sparse_map ") + name + ": must be > 0, got " + Number(v)};
-    }
-    return Status::Ok();
-  };
-  MF_RETURN_IF_ERROR(at_least("max_features", max_features, 1));
-  MF_RETURN_IF_ERROR(at_least("bucket_cols", bucket_cols, 1));
-  MF_RETURN_IF_ERROR(at_least("bucket_rows", bucket_rows, 1));
-  if (fast_threshold < 1 || fast_threshold > 255) {
-    return Error{"sparse_map fast_threshold: must be within 1..255, got " +
-                 std::to_string(fast_threshold)};
-  }
-  MF_RETURN_IF_ERROR(at_least("min_feature_distance_px", min_feature_distance_px, 1));
-  MF_RETURN_IF_ERROR(at_least("border_px", border_px, 0));
-  if (klt_window_px < 5 || klt_window_px % 2 == 0) {
-    return Error{"sparse_map klt_window_px: must be odd and >= 5, got " +
-                 std::to_string(klt_window_px)};
-  }
-  if (klt_levels < 0 || klt_levels > 6) {
-    return Error{"sparse_map klt_levels: must be within 0..6, got " + std::to_string(klt_levels)};
-  }
-  MF_RETURN_IF_ERROR(positive("klt_max_fb_error_px", klt_max_fb_error_px));
-  MF_RETURN_IF_ERROR(positive("min_parallax_deg", min_parallax_deg));
-  MF_RETURN_IF_ERROR(positive("max_reprojection_px", max_reprojection_px));
-  MF_RETURN_IF_ERROR(positive("min_depth_m", min_depth_m));
-  if (!(max_depth_m > min_depth_m) || !std::isfinite(max_depth_m)) {
-    return Error{"sparse_map max_depth_m: must be > min_depth_m (" + Number(min_depth_m) +
-                 "), got " + Number(max_depth_m)};
-  }
-  MF_RETURN_IF_ERROR(positive("observation_spacing_m", observation_spacing_m));
-  MF_RETURN_IF_ERROR(at_least("max_observations", max_observations, 2));
-  MF_RETURN_IF_ERROR(positive("keyframe_distance_m", keyframe_distance_m));
-  MF_RETURN_IF_ERROR(positive("keyframe_angle_deg", keyframe_angle_deg));
+  check.AtLeast("max_features", max_features, 1)
+      .AtLeast("bucket_cols", bucket_cols, 1)
+      .AtLeast("bucket_rows", bucket_rows, 1)
+      .InRange("fast_threshold", fast_threshold, 1, 255)
+      .AtLeast("min_feature_distance_px", min_feature_distance_px, 1)
+      .AtLeast("border_px", border_px, 0)
+      .That(klt_window_px >= 5 && klt_window_px % 2 == 1, "klt_window_px", "odd and >= 5",
+            klt_window_px)
+      .InRange("klt_levels", klt_levels, 0, 6);
+  positive("klt_max_fb_error_px", klt_max_fb_error_px);
+  positive("min_parallax_deg", min_parallax_deg);
+  positive("max_reprojection_px", max_reprojection_px);
+  positive("min_depth_m", min_depth_m);
+  check.That(max_depth_m > min_depth_m && std::isfinite(max_depth_m), "max_depth_m",
+             "> min_depth_m (" + FormatOptionValue(min_depth_m) + ")", max_depth_m);
+  positive("observation_spacing_m", observation_spacing_m);
+  check.AtLeast("max_observations", max_observations, 2);
+  positive("keyframe_distance_m", keyframe_distance_m);
+  positive("keyframe_angle_deg", keyframe_angle_deg);
+  MF_RETURN_IF_ERROR(check.status());
   Status grid_status = grid.Check();
-  if (!grid_status.ok()) return Error{"sparse_map " + grid_status.error().message};
+  if (!grid_status.ok()) return Error{"sparse_map." + grid_status.error().message};
   return Status::Ok();
 }
 
@@ -125,11 +108,10 @@ Result<std::unique_ptr<SparseMap>> SparseMap::Create(const SparseMapOptions& opt
   MF_RETURN_IF_ERROR(options.Check());
   MF_RETURN_IF_ERROR(intrinsics.Check());
   MF_RETURN_IF_ERROR(mount.Check());
-  auto grid = OccupancyGrid::Create(options.grid);
-  if (!grid.ok()) return grid.error();
+  MF_ASSIGN_OR_RETURN(auto grid, OccupancyGrid::Create(options.grid));
   std::unique_ptr<SparseMap> map(new SparseMap());
   map->options_ = options;
-  map->grid_ = std::make_unique<OccupancyGrid>(std::move(grid).value());
+  map->grid_ = std::make_unique<OccupancyGrid>(std::move(grid));
   map->impl_ = std::make_unique<Impl>();
   map->impl_->intrinsics = intrinsics;
   map->impl_->mount = mount;

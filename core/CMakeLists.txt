@@ -2,10 +2,13 @@ add_library(monofrontier_core
   camera.cc
   files.cc
   progress.cc
+  status.cc
+  text.cc
+  yaml_fields.cc
 )
 add_library(monofrontier::core ALIAS monofrontier_core)
 target_link_libraries(monofrontier_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE ${OpenCV_LIBS})
 target_compile_definitions(monofrontier_core PUBLIC
   MONOFRONTIER_VERSION="${PROJECT_VERSION}")

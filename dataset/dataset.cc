@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "core/files.h"
+#include "core/yaml_fields.h"
 
 namespace monofrontier::dataset {
 namespace fs = std::filesystem;
@@ -24,17 +24,13 @@ std::string Where(const std::string& path, const YAML::Mark& mark) {
   return path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
-// Reads a finite number at `node[key]` (if present) into *out.
-Status ReadNumber(const std::string& path, const YAML::Node& parent, const std::string& parent_name,
-                  const char* key, double* out) {
-  const YAML::Node node = parent[key];
-  if (!node) return Status::Ok();
-  double v = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-    return Error{Where(path, node.Mark()) + ": " + parent_name + key + ": must be a number"};
-  }
-  *out = v;
-  return Status::Ok();
+// Opens the map at `key` of `parent` (any keys: other tools' calibration
+// files may carry more); an absent or empty value opens as empty.
+Status OpenSection(const yaml_fields::Source& source, const yaml_fields::MapFields& parent,
+                   const std::string& key, yaml_fields::MapFields* out) {
+  constexpr size_t kMaxKeys = 1000;
+  const YAML::Node node = parent.Has(key) ? parent.Value(key) : YAML::Node();
+  return yaml_fields::MapFields::OpenNamed(source, node, parent.Path(key), kMaxKeys, out);
 }
 
 std::string FormatDouble(double v, int decimals) {
@@ -151,54 +147,58 @@ Result<Calibration> ReadCalibration(const std::string& path) {
     return Error{Where(path, e.mark) + ": YAML syntax error: " + e.msg};
   }
   if (!root.IsMap()) return Error{path + ":1:1: calibration: must be a map with 'camera'"};
+  const yaml_fields::Source source(path);
+  yaml_fields::MapFields top, camera, mount;
+  MF_RETURN_IF_ERROR(yaml_fields::MapFields::OpenNamed(source, root, "", 1000, &top));
+  if (!top.Has("camera") || top.Value("camera").IsNull()) return top.Missing("camera");
+  MF_RETURN_IF_ERROR(OpenSection(source, top, "camera", &camera));
   Calibration c;
-  const YAML::Node camera = root["camera"];
-  if (!camera || !camera.IsMap()) {
-    return Error{Where(path, root.Mark()) + ": camera: missing (required)"};
-  }
   double width = c.camera.width, height = c.camera.height;
-  MF_RETURN_IF_ERROR(ReadNumber(path, camera, "camera.", "width", &width));
-  MF_RETURN_IF_ERROR(ReadNumber(path, camera, "camera.", "height", &height));
-  MF_RETURN_IF_ERROR(ReadNumber(path, camera, "camera.", "fx", &c.camera.fx));
-  MF_RETURN_IF_ERROR(ReadNumber(path, camera, "camera.", "fy", &c.camera.fy));
-  MF_RETURN_IF_ERROR(ReadNumber(path, camera, "camera.", "cx", &c.camera.cx));
-  MF_RETURN_IF_ERROR(ReadNumber(path, camera, "camera.", "cy", &c.camera.cy));
+  MF_RETURN_IF_ERROR(camera.Number("width", &width));
+  MF_RETURN_IF_ERROR(camera.Number("height", &height));
+  MF_RETURN_IF_ERROR(camera.Number("fx", &c.camera.fx));
+  MF_RETURN_IF_ERROR(camera.Number("fy", &c.camera.fy));
+  MF_RETURN_IF_ERROR(camera.Number("cx", &c.camera.cx));
+  MF_RETURN_IF_ERROR(camera.Number("cy", &c.camera.cy));
   if (width != std::floor(width) || height != std::floor(height) || width < 1 || height < 1 ||
       width > 8192 || height > 8192) {
-    return Error{Where(path, camera.Mark()) +
+    return Error{yaml_fields::Position(source, camera.mark()) +
                  ": camera.width, camera.height: must be whole pixels in 1..8192"};
   }
   c.camera.width = static_cast<int>(width);
   c.camera.height = static_cast<int>(height);
-  if (const YAML::Node d = camera["distortion"]) {
-    std::vector<double> k;
+  if (camera.Has("distortion")) {
+    const YAML::Node& d = camera.Value("distortion");
+    const std::string field = camera.Path("distortion");
     if (!d.IsSequence() || d.size() != 5) {
-      return Error{Where(path, d.Mark()) +
-                   ": camera.distortion: must be a list of 5 numbers [k1, k2, p1, p2, k3]"};
+      return yaml_fields::MakeError(source, camera.MarkOf("distortion"), field,
+                                    "must be a list of 5 numbers [k1, k2, p1, p2, k3]");
     }
-    for (const YAML::Node& v : d) {
-      double x = 0.0;
-      if (!YAML::convert<double>::decode(v, x) || !std::isfinite(x)) {
-        return Error{Where(path, v.Mark()) + ": camera.distortion: must be numbers"};
-      }
-      k.push_back(x);
+    double k[5];
+    for (size_t i = 0; i < 5; ++i) {
+      MF_RETURN_IF_ERROR(
+          yaml_fields::ReadNumber(source, d[i], field + "[" + std::to_string(i) + "]", &k[i]));
     }
     c.camera.distortion = Distortion{k[0], k[1], k[2], k[3], k[4]};
   }
   const Status camera_ok = c.camera.Check();
-  if (!camera_ok.ok()) return Error{Where(path, camera.Mark()) + ": " + camera_ok.error().message};
-  if (const YAML::Node mount = root["mount"]) {
+  if (!camera_ok.ok()) {
+    return Error{yaml_fields::Position(source, camera.mark()) + ": " + camera_ok.error().message};
+  }
+  if (top.Has("mount")) {
+    MF_RETURN_IF_ERROR(OpenSection(source, top, "mount", &mount));
     double pitch_deg = 0.0;
-    MF_RETURN_IF_ERROR(ReadNumber(path, mount, "mount.", "height", &c.mount.height));
-    MF_RETURN_IF_ERROR(ReadNumber(path, mount, "mount.", "forward", &c.mount.forward));
-    MF_RETURN_IF_ERROR(ReadNumber(path, mount, "mount.", "pitch_deg", &pitch_deg));
-    MF_RETURN_IF_ERROR(ReadNumber(path, mount, "mount.", "robot_radius", &c.mount.robot_radius));
+    MF_RETURN_IF_ERROR(mount.Number("height", &c.mount.height));
+    MF_RETURN_IF_ERROR(mount.Number("forward", &c.mount.forward));
+    MF_RETURN_IF_ERROR(mount.Number("pitch_deg", &pitch_deg));
+    MF_RETURN_IF_ERROR(mount.Number("robot_radius", &c.mount.robot_radius));
     c.mount.pitch = pitch_deg * kDegToRad;
     const Status mount_ok = c.mount.Check();
-    if (!mount_ok.ok()) return Error{Where(path, mount.Mark()) + ": " + mount_ok.error().message};
+    if (!mount_ok.ok()) {
+      return Error{yaml_fields::Position(source, mount.mark()) + ": " + mount_ok.error().message};
+    }
   }
-  MF_RETURN_IF_ERROR(ReadNumber(path, root, "", "fps", &c.fps));
-  if (!(c.fps > 0.0)) return Error{Where(path, root["fps"].Mark()) + ": fps: must be > 0"};
+  MF_RETURN_IF_ERROR(top.Number("fps", &c.fps, yaml_fields::Bound::Positive()));
   return c;
 }
 
@@ -369,21 +369,18 @@ Result<DatasetReader> DatasetReader::Open(const std::string& dir, const ReaderOp
   r.options_ = options;
   const fs::path root(dir);
   if (!fs::is_directory(root)) return Error{"dataset " + dir + ": not a directory"};
-  auto calibration = ReadCalibration((root / "calibration.yaml").string());
-  if (!calibration.ok()) return calibration.error();
-  r.calibration_ = *calibration;
+  MF_ASSIGN_OR_RETURN(auto calibration, ReadCalibration((root / "calibration.yaml").string()));
+  r.calibration_ = calibration;
   std::vector<std::string> files;
   MF_RETURN_IF_ERROR(ReadFileList((root / "rgb.txt").string(), &r.timestamps_, &files));
   if (r.timestamps_.empty()) return Error{(root / "rgb.txt").string() + ": no frames"};
   for (const std::string& f : files) r.rgb_paths_.push_back((root / f).string());
   const fs::path odometry_path = root / options.odometry_file;
-  auto odometry = ReadTumTrajectory(odometry_path.string());
-  if (!odometry.ok()) return odometry.error();
-  r.odometry_ = *odometry;
+  MF_ASSIGN_OR_RETURN(auto odometry, ReadTumTrajectory(odometry_path.string()));
+  r.odometry_ = odometry;
   if (fs::exists(root / "groundtruth.txt")) {
-    auto truth = ReadTumTrajectory((root / "groundtruth.txt").string());
-    if (!truth.ok()) return truth.error();
-    r.truth_ = *truth;
+    MF_ASSIGN_OR_RETURN(auto truth, ReadTumTrajectory((root / "groundtruth.txt").string()));
+    r.truth_ = truth;
   }
   if (fs::exists(root / "edges.jsonl")) {
     std::ifstream in((root / "edges.jsonl").string());
@@ -429,10 +426,9 @@ Result<cv::Mat> DatasetReader::ReadRgb(size_t i) const {
 }
 
 Result<cv::Mat> DatasetReader::ReadDepth(size_t i) const {
-  auto d = ReadImage(SiblingImage(dir_, "depth", timestamps_.at(i)), cv::IMREAD_UNCHANGED,
-                     CV_16UC1, calibration_.camera);
-  if (!d.ok()) return d.error();
-  return DepthFromTum(*d);
+  MF_ASSIGN_OR_RETURN(auto d, ReadImage(SiblingImage(dir_, "depth", timestamps_.at(i)),
+                                        cv::IMREAD_UNCHANGED, CV_16UC1, calibration_.camera));
+  return DepthFromTum(d);
 }
 
 Result<cv::Mat> DatasetReader::ReadClass(size_t i) const {

@@ -14,8 +14,8 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 template <typename T>
-std::unique_ptr<T> Own(Result<T>&& r) {
-  return std::make_unique<T>(std::move(r).value());
+std::unique_ptr<T> Own(T value) {
+  return std::make_unique<T>(std::move(value));
 }
 
 }  // namespace
@@ -34,12 +34,9 @@ Status DetectorOptions::Check() const {
   MF_RETURN_IF_ERROR(tracker.Check());
   MF_RETURN_IF_ERROR(floor.Check());
   MF_RETURN_IF_ERROR(observations.Check());
-  if (!(frontier_threshold > 0.0 && frontier_threshold < 1.0)) {
-    return Error{"detector frontier_threshold: must be within (0, 1), got " +
-                 std::to_string(frontier_threshold)};
-  }
-  if (min_track_frames < 1) return Error{"detector min_track_frames: must be >= 1"};
-  return Status::Ok();
+  return OptionCheck("detector")
+      .In("frontier_threshold", frontier_threshold, 0, 1, OptionCheck::kOpen)
+      .AtLeast("min_track_frames", min_track_frames, 1);
 }
 
 Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& options,
@@ -55,19 +52,15 @@ Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& option
   d->model_ = model;
   d->intrinsics_ = intrinsics;
   d->mount_ = mount;
-  auto lines = VerticalLineDetector::Create(options.lines);
-  if (!lines.ok()) return lines.error();
+  MF_ASSIGN_OR_RETURN(auto lines, VerticalLineDetector::Create(options.lines));
   d->lines_ = Own(std::move(lines));
-  auto flow = FlowEstimator::Create(options.flow);
-  if (!flow.ok()) return flow.error();
+  MF_ASSIGN_OR_RETURN(auto flow, FlowEstimator::Create(options.flow));
   d->flow_ = Own(std::move(flow));
   d->tracker_ = std::make_unique<LineTracker>(options.tracker);
-  auto floor = FloorSegmenter::Create(options.floor, intrinsics, mount);
-  if (!floor.ok()) return floor.error();
+  MF_ASSIGN_OR_RETURN(auto floor, FloorSegmenter::Create(options.floor, intrinsics, mount));
   d->floor_ = Own(std::move(floor));
-  auto extractor = ObservationExtractor::Create(options.observations);
-  if (!extractor.ok()) return extractor.error();
-  d->observations_ = std::make_unique<ObservationSequence>(*extractor);
+  MF_ASSIGN_OR_RETURN(auto extractor, ObservationExtractor::Create(options.observations));
+  d->observations_ = std::make_unique<ObservationSequence>(extractor);
   return d;
 }
 

@@ -47,13 +47,6 @@ void Downsample(const cv::Mat& src, cv::Size size, cv::Mat* dst) {
   }
 }
 
-template <typename T>
-std::string Field(const char* name, const char* what, T got) {
-  std::ostringstream s;
-  s << "floor_segmentation." << name << ": must be " << what << ", got " << got;
-  return s.str();
-}
-
 int Find(std::vector<int>& parent, int i) {
   while (parent[i] != i) {
     parent[i] = parent[parent[i]];
@@ -65,66 +58,42 @@ int Find(std::vector<int>& parent, int i) {
 }  // namespace
 
 Status FloorSegmentationOptions::Check() const {
-  auto in_open01 = [](double v) { return v > 0.0 && v < 1.0; };
-  if (!(working_scale > 0.0 && working_scale <= 1.0))
-    return Error{Field("working_scale", "within (0, 1]", working_scale)};
-  if (max_seeds < 1) return Error{Field("max_seeds", ">= 1", max_seeds)};
-  if (!in_open01(seed_quality)) return Error{Field("seed_quality", "within (0, 1)", seed_quality)};
-  if (!(seed_min_distance >= 1.0))
-    return Error{Field("seed_min_distance", ">= 1 pixel", seed_min_distance)};
-  if (lk_window < 3 || lk_window % 2 == 0)
-    return Error{Field("lk_window", "an odd number >= 3", lk_window)};
-  if (lk_levels < 0 || lk_levels > 5) return Error{Field("lk_levels", "within 0..5", lk_levels)};
-  if (!(forward_backward_px > 0.0))
-    return Error{Field("forward_backward_px", "> 0 pixels", forward_backward_px)};
-  if (!(seed_residual_px > 0.0))
-    return Error{Field("seed_residual_px", "> 0 pixels", seed_residual_px)};
-  if (!(nonfloor_residual_px >= seed_residual_px))
-    return Error{Field("nonfloor_residual_px", ">= seed_residual_px", nonfloor_residual_px)};
-  if (!(min_parallax_px >= 0.0))
-    return Error{Field("min_parallax_px", ">= 0 pixels", min_parallax_px)};
-  if (!(seed_baseline >= 0.0))
-    return Error{Field("seed_baseline", ">= 0 metres", seed_baseline)};
-  if (seed_history < 1 || seed_history > 64)
-    return Error{Field("seed_history", "within 1..64", seed_history)};
-  if (!(horizon_margin_px >= 0.0))
-    return Error{Field("horizon_margin_px", ">= 0 pixels", horizon_margin_px)};
-  if (!(felzenszwalb_sigma >= 0.0 && felzenszwalb_sigma <= 10.0))
-    return Error{Field("felzenszwalb_sigma", "within [0, 10] pixels", felzenszwalb_sigma)};
-  if (!(felzenszwalb_k > 0.0)) return Error{Field("felzenszwalb_k", "> 0", felzenszwalb_k)};
-  if (felzenszwalb_min_size < 1)
-    return Error{Field("felzenszwalb_min_size", ">= 1 pixel", felzenszwalb_min_size)};
-  if (!(seed_hit_log_odds >= 0.0))
-    return Error{Field("seed_hit_log_odds", ">= 0", seed_hit_log_odds)};
-  if (!(seed_miss_log_odds >= 0.0))
-    return Error{Field("seed_miss_log_odds", ">= 0", seed_miss_log_odds)};
-  if (seed_radius < 0 || seed_radius > 10)
-    return Error{Field("seed_radius", "within 0..10 pixels", seed_radius)};
-  if (!(segment_support_log_odds >= 0.0))
-    return Error{Field("segment_support_log_odds", ">= 0", segment_support_log_odds)};
-  if (appearance_bins < 2 || appearance_bins > 32)
-    return Error{Field("appearance_bins", "within 2..32", appearance_bins)};
-  if (!(appearance_forgetting > 0.0 && appearance_forgetting <= 1.0))
-    return Error{Field("appearance_forgetting", "within (0, 1]", appearance_forgetting)};
-  if (!(appearance_log_odds >= 0.0))
-    return Error{Field("appearance_log_odds", ">= 0", appearance_log_odds)};
-  if (!(appearance_llr_scale > 0.0))
-    return Error{Field("appearance_llr_scale", "> 0", appearance_llr_scale)};
-  if (!(appearance_prior_samples > 0.0))
-    return Error{Field("appearance_prior_samples", "> 0", appearance_prior_samples)};
-  if (!(min_update_translation >= 0.0))
-    return Error{Field("min_update_translation", ">= 0 metres", min_update_translation)};
-  if (!(min_update_rotation >= 0.0))
-    return Error{Field("min_update_rotation", ">= 0 radians", min_update_rotation)};
-  if (!(retention > 0.0 && retention <= 1.0))
-    return Error{Field("retention", "within (0, 1]", retention)};
-  if (!(max_log_odds > 0.0 && std::isfinite(max_log_odds)))
-    return Error{Field("max_log_odds", "> 0 and finite", max_log_odds)};
-  if (!in_open01(prior_below_horizon))
-    return Error{Field("prior_below_horizon", "within (0, 1)", prior_below_horizon)};
-  if (!in_open01(prior_above_horizon))
-    return Error{Field("prior_above_horizon", "within (0, 1)", prior_above_horizon)};
-  return Status::Ok();
+  constexpr auto kOpen = OptionCheck::kOpen;
+  constexpr auto kOpenClosed = OptionCheck::kOpenClosed;
+  return OptionCheck("floor_segmentation")
+      .In("working_scale", working_scale, 0, 1, kOpenClosed)
+      .AtLeast("max_seeds", max_seeds, 1)
+      .In("seed_quality", seed_quality, 0, 1, kOpen)
+      .Ge("seed_min_distance", seed_min_distance, 1, "pixel")
+      .That(lk_window >= 3 && lk_window % 2 == 1, "lk_window", "an odd number >= 3", lk_window)
+      .InRange("lk_levels", lk_levels, 0, 5)
+      .Gt("forward_backward_px", forward_backward_px, 0, "pixels")
+      .Gt("seed_residual_px", seed_residual_px, 0, "pixels")
+      .That(nonfloor_residual_px >= seed_residual_px, "nonfloor_residual_px", ">= seed_residual_px",
+            nonfloor_residual_px)
+      .Ge("min_parallax_px", min_parallax_px, 0, "pixels")
+      .Ge("seed_baseline", seed_baseline, 0, "metres")
+      .InRange("seed_history", seed_history, 1, 64)
+      .Ge("horizon_margin_px", horizon_margin_px, 0, "pixels")
+      .In("felzenszwalb_sigma", felzenszwalb_sigma, 0, 10, OptionCheck::kClosed, "pixels")
+      .Gt("felzenszwalb_k", felzenszwalb_k, 0)
+      .AtLeast("felzenszwalb_min_size", felzenszwalb_min_size, 1, "pixel")
+      .Ge("seed_hit_log_odds", seed_hit_log_odds, 0)
+      .Ge("seed_miss_log_odds", seed_miss_log_odds, 0)
+      .InRange("seed_radius", seed_radius, 0, 10, "pixels")
+      .Ge("segment_support_log_odds", segment_support_log_odds, 0)
+      .InRange("appearance_bins", appearance_bins, 2, 32)
+      .In("appearance_forgetting", appearance_forgetting, 0, 1, kOpenClosed)
+      .Ge("appearance_log_odds", appearance_log_odds, 0)
+      .Gt("appearance_llr_scale", appearance_llr_scale, 0)
+      .Gt("appearance_prior_samples", appearance_prior_samples, 0)
+      .Ge("min_update_translation", min_update_translation, 0, "metres")
+      .Ge("min_update_rotation", min_update_rotation, 0, "radians")
+      .In("retention", retention, 0, 1, kOpenClosed)
+      .That(max_log_odds > 0.0 && std::isfinite(max_log_odds), "max_log_odds", "> 0 and finite",
+            max_log_odds)
+      .In("prior_below_horizon", prior_below_horizon, 0, 1, kOpen)
+      .In("prior_above_horizon", prior_above_horizon, 0, 1, kOpen);
 }
 
 FloorSegmenter::FloorSegmenter(const FloorSegmentationOptions& options,

@@ -12,13 +12,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-template <typename T>
-std::string Field(const char* name, const char* what, T got) {
-  std::ostringstream s;
-  s << "observations." << name << ": must be " << what << ", got " << got;
-  return s.str();
-}
-
 // Bilinear sample of a CV_32FC1 map; the point must be within the map's
 // pixel centres (callers clamp).
 float Bilinear(const cv::Mat& map, double x, double y) {
@@ -50,30 +43,21 @@ Eigen::Vector2d Median(std::vector<float>* xs, std::vector<float>* ys) {
 }  // namespace
 
 Status ObservationOptions::Check() const {
-  if (patches_per_side < 1 || patches_per_side > 16)
-    return Error{Field("patches_per_side", "within 1..16", patches_per_side)};
-  if (patch_size < 4 || patch_size > 256)
-    return Error{Field("patch_size", "within 4..256 pixels", patch_size)};
-  if (!(patch_gap >= 0.0 && std::isfinite(patch_gap)))
-    return Error{Field("patch_gap", ">= 0 pixels", patch_gap)};
-  if (!std::isfinite(patch_bottom_offset))
-    return Error{Field("patch_bottom_offset", "finite", patch_bottom_offset)};
-  if (!(min_usable_patch_fraction > 0.0 && min_usable_patch_fraction <= 1.0))
-    return Error{Field("min_usable_patch_fraction", "within (0, 1]", min_usable_patch_fraction)};
-  if (!(strip_gap >= 0.0 && std::isfinite(strip_gap)))
-    return Error{Field("strip_gap", ">= 0 pixels", strip_gap)};
-  if (!(strip_width >= 1.0 && std::isfinite(strip_width)))
-    return Error{Field("strip_width", ">= 1 pixel", strip_width)};
-  if (sample_step < 1 || sample_step > 8)
-    return Error{Field("sample_step", "within 1..8 pixels", sample_step)};
-  if (min_strip_pixels < 1) return Error{Field("min_strip_pixels", ">= 1", min_strip_pixels)};
-  if (floor_window_frames < 1 || floor_window_frames > 60)
-    return Error{Field("floor_window_frames", "within 1..60 frames", floor_window_frames)};
-  if (flow_window_frames < 1 || flow_window_frames > 60)
-    return Error{Field("flow_window_frames", "within 1..60 frames", flow_window_frames)};
-  if (!(min_ground_flow > 0.0 && std::isfinite(min_ground_flow)))
-    return Error{Field("min_ground_flow", "> 0 pixels/frame", min_ground_flow)};
-  return Status::Ok();
+  return OptionCheck("observations")
+      .InRange("patches_per_side", patches_per_side, 1, 16)
+      .InRange("patch_size", patch_size, 4, 256, "pixels")
+      .That(patch_gap >= 0.0 && std::isfinite(patch_gap), "patch_gap", ">= 0 pixels", patch_gap)
+      .Finite("patch_bottom_offset", patch_bottom_offset)
+      .In("min_usable_patch_fraction", min_usable_patch_fraction, 0, 1, OptionCheck::kOpenClosed)
+      .That(strip_gap >= 0.0 && std::isfinite(strip_gap), "strip_gap", ">= 0 pixels", strip_gap)
+      .That(strip_width >= 1.0 && std::isfinite(strip_width), "strip_width", ">= 1 pixel",
+            strip_width)
+      .InRange("sample_step", sample_step, 1, 8, "pixels")
+      .AtLeast("min_strip_pixels", min_strip_pixels, 1)
+      .InRange("floor_window_frames", floor_window_frames, 1, 60, "frames")
+      .InRange("flow_window_frames", flow_window_frames, 1, 60, "frames")
+      .That(min_ground_flow > 0.0 && std::isfinite(min_ground_flow), "min_ground_flow",
+            "> 0 pixels/frame", min_ground_flow);
 }
 
 Result<ObservationExtractor> ObservationExtractor::Create(const ObservationOptions& options) {

@@ -19,16 +19,6 @@ double MsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-Error FieldError(const std::string& field, const std::string& expected, double got) {
-  return Error{"tracker." + field + ": must be " + expected + ", got " + Num(got)};
-}
-
 // Angle between two segments' directions, degrees in [0, 90].
 double AngleBetweenDeg(const LineSegment& a, const LineSegment& b) {
   const Eigen::Vector2d da = a.bottom - a.top, db = b.bottom - b.top;
@@ -81,19 +71,15 @@ bool MidpointInside(const LineSegment& s, const cv::Size& image) {
 }  // namespace
 
 Status TrackerOptions::Check() const {
-  if (!(patch_half_width_px > 0)) return FieldError("patch_half_width_px", "> 0", patch_half_width_px);
-  if (!(patch_margin_px >= 0)) return FieldError("patch_margin_px", ">= 0", patch_margin_px);
-  if (!(max_match_px > 0)) return FieldError("max_match_px", "> 0", max_match_px);
-  if (!(max_angle_change_deg > 0 && max_angle_change_deg <= 90)) {
-    return FieldError("max_angle_change_deg", "in (0, 90]", max_angle_change_deg);
-  }
-  if (!(min_overlap_fraction >= 0 && min_overlap_fraction <= 1)) {
-    return FieldError("min_overlap_fraction", "in [0, 1]", min_overlap_fraction);
-  }
-  if (max_missed_frames < 0) return FieldError("max_missed_frames", ">= 0", max_missed_frames);
-  if (!(fragment_offset_px >= 0)) return FieldError("fragment_offset_px", ">= 0", fragment_offset_px);
-  if (!(fragment_gap_px >= 0)) return FieldError("fragment_gap_px", ">= 0", fragment_gap_px);
-  return Status::Ok();
+  return OptionCheck("tracker")
+      .Gt("patch_half_width_px", patch_half_width_px, 0)
+      .Ge("patch_margin_px", patch_margin_px, 0)
+      .Gt("max_match_px", max_match_px, 0)
+      .In("max_angle_change_deg", max_angle_change_deg, 0, 90, OptionCheck::kOpenClosed)
+      .In("min_overlap_fraction", min_overlap_fraction, 0, 1, OptionCheck::kClosed)
+      .AtLeast("max_missed_frames", max_missed_frames, 0)
+      .Ge("fragment_offset_px", fragment_offset_px, 0)
+      .Ge("fragment_gap_px", fragment_gap_px, 0);
 }
 
 cv::Rect PatchAroundLine(const LineSegment& line, double half_width_px, double margin_px,

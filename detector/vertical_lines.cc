@@ -16,16 +16,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-Error FieldError(const std::string& field, const std::string& expected, double got) {
-  return Error{"vertical_lines." + field + ": must be " + expected + ", got " + Num(got)};
-}
-
 // Union-find over segment indices.
 int Find(std::vector<int>& parent, int i) {
   while (parent[i] != i) {
@@ -41,25 +31,17 @@ Status VerticalLineOptions::Check() const {
   if (method != Method::kLsd && method != Method::kFld && method != Method::kEdLines) {
     return Error{"vertical_lines.method: unknown value " + std::to_string(static_cast<int>(method))};
   }
-  if (!(max_angle_deg > 0.0 && max_angle_deg <= 45.0)) {
-    return FieldError("max_angle_deg", "in (0, 45]", max_angle_deg);
-  }
-  if (!(min_length_px > 0.0)) return FieldError("min_length_px", "> 0", min_length_px);
-  if (!(min_fragment_px > 0.0)) return FieldError("min_fragment_px", "> 0", min_fragment_px);
-  if (!(merge_gap_px >= 0.0)) return FieldError("merge_gap_px", ">= 0", merge_gap_px);
-  if (!(merge_offset_px >= 0.0)) return FieldError("merge_offset_px", ">= 0", merge_offset_px);
-  if (!(floor_touch_px > 0.0)) return FieldError("floor_touch_px", "> 0", floor_touch_px);
-  if (!(floor_window_half_width_px >= 0.0)) {
-    return FieldError("floor_window_half_width_px", ">= 0", floor_window_half_width_px);
-  }
-  if (!(floor_min_prob >= 0.0 && floor_min_prob <= 1.0)) {
-    return FieldError("floor_min_prob", "in [0, 1]", floor_min_prob);
-  }
-  if (!(scale > 0.0 && scale <= 1.0)) return FieldError("scale", "in (0, 1]", scale);
-  if (!(vertical_scale > 0.0 && vertical_scale <= 1.0)) {
-    return FieldError("vertical_scale", "in (0, 1]", vertical_scale);
-  }
-  return Status::Ok();
+  return OptionCheck("vertical_lines")
+      .In("max_angle_deg", max_angle_deg, 0, 45, OptionCheck::kOpenClosed)
+      .Gt("min_length_px", min_length_px, 0)
+      .Gt("min_fragment_px", min_fragment_px, 0)
+      .Ge("merge_gap_px", merge_gap_px, 0)
+      .Ge("merge_offset_px", merge_offset_px, 0)
+      .Gt("floor_touch_px", floor_touch_px, 0)
+      .Ge("floor_window_half_width_px", floor_window_half_width_px, 0)
+      .In("floor_min_prob", floor_min_prob, 0, 1, OptionCheck::kClosed)
+      .In("scale", scale, 0, 1, OptionCheck::kOpenClosed)
+      .In("vertical_scale", vertical_scale, 0, 1, OptionCheck::kOpenClosed);
 }
 
 Result<VerticalLineOptions::Method> ParseVerticalLineMethod(const std::string& name) {

@@ -351,30 +351,29 @@ Status ParseShard(const std::string& text, int* index, int* count) {
 Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
   const auto t0 = std::chrono::steady_clock::now();
-  auto all_runs = scenarios::LoadScenarioOrSuite(options.input);
-  if (!all_runs.ok()) return all_runs.error();
+  MF_ASSIGN_OR_RETURN(auto all_runs, scenarios::LoadScenarioOrSuite(options.input));
   const std::string model_path = options.model.empty() ? DefaultModelPath() : options.model;
-  auto model = detector::LoadCrfModel(model_path);
-  if (!model.ok()) return model.error();
+  MF_ASSIGN_OR_RETURN(auto model, detector::LoadCrfModel(model_path));
 
   std::set<std::string> wanted(options.runs.begin(), options.runs.end());
   for (const std::string& name : wanted) {
-    const bool found = std::any_of(all_runs->begin(), all_runs->end(),
-                                   [&name](const scenarios::SuiteRun& r) { return r.name == name; });
+    const bool found =
+        std::any_of(all_runs.begin(), all_runs.end(),
+                    [&name](const scenarios::SuiteRun& r) { return r.name == name; });
     if (!found) {
       return Error{"--runs: " + options.input + " has no run named \"" + name + "\""};
     }
   }
   std::vector<const scenarios::SuiteRun*> runs;
-  for (size_t i = 0; i < all_runs->size(); ++i) {
+  for (size_t i = 0; i < all_runs.size(); ++i) {
     if (static_cast<int>(i % options.shard_count) != options.shard_index - 1) continue;
-    if (!wanted.empty() && !wanted.count((*all_runs)[i].name)) continue;
-    runs.push_back(&(*all_runs)[i]);
+    if (!wanted.empty() && !wanted.count(all_runs[i].name)) continue;
+    runs.push_back(&all_runs[i]);
   }
   // The suite's name: the part of the run names before the slash.
   std::string suite;
-  if (!all_runs->empty()) {
-    const std::string& first = all_runs->front().name;
+  if (!all_runs.empty()) {
+    const std::string& first = all_runs.front().name;
     const size_t slash = first.find('/');
     suite = slash == std::string::npos ? first : first.substr(0, slash);
   }
@@ -393,7 +392,7 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   log << suite << ": " << runs.size() << " runs";
   if (options.shard_count > 1) {
     log << " (shard " << options.shard_index << "/" << options.shard_count << " of "
-        << all_runs->size() << ")";
+        << all_runs.size() << ")";
   }
   log << ", methods";
   for (const std::string& m : options.methods) log << " " << m;
@@ -405,10 +404,9 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   std::vector<Worker> workers(static_cast<size_t>(std::max(1, options.jobs)));
   std::vector<scoring::RunRecord> records(runs.size());
   const Status status = ForEachParallel(
-      runs.size(), options.jobs,
-      [&](int w) { return workers[w].Init(options.gl); },
+      runs.size(), options.jobs, [&](int w) { return workers[w].Init(options.gl); },
       [&](int w, size_t i) -> Status {
-        auto record = workers[w].Run(*runs[i], options, *model, progress.get());
+        auto record = workers[w].Run(*runs[i], options, model, progress.get());
         if (!record.ok()) return Error{runs[i]->name + ": " + record.error().message};
         scoring::StripSeries(&*record);
         records[i] = std::move(record).value();
@@ -515,12 +513,10 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
       }
       owner[name] = input;
       const std::string run_json = (fs::path(input) / dir / "run.json").string();
-      auto run_text = ReadFile(run_json);
-      if (!run_text.ok()) return run_text.error();
-      json j = json::parse(*run_text, nullptr, false);
+      MF_ASSIGN_OR_RETURN(auto run_text, ReadFile(run_json));
+      json j = json::parse(run_text, nullptr, false);
       if (j.is_discarded()) return Error{run_json + ": not valid JSON"};
-      auto record = scoring::RunRecordFromJson(j, run_json);
-      if (!record.ok()) return record.error();
+      MF_ASSIGN_OR_RETURN(auto record, scoring::RunRecordFromJson(j, run_json));
       const fs::path from = fs::path(input) / dir;
       const fs::path to = fs::path(options.out) / dir;
       std::error_code ec;
@@ -532,13 +528,12 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
           const std::string file = entry.path().filename().string();
           // Only finished files (WriteFileAtomic's temporaries hold ".tmp.").
           if (!entry.is_regular_file(ec) || file.find(".tmp.") != std::string::npos) continue;
-          auto bytes = ReadFile(entry.path().string());
-          if (!bytes.ok()) return bytes.error();
-          MF_RETURN_IF_ERROR(WriteFileAtomic((to / file).string(), *bytes));
+          MF_ASSIGN_OR_RETURN(auto bytes, ReadFile(entry.path().string()));
+          MF_RETURN_IF_ERROR(WriteFileAtomic((to / file).string(), bytes));
         }
       }
-      scoring::StripSeries(&*record);
-      records.push_back(std::move(record).value());
+      scoring::StripSeries(&record);
+      records.push_back(std::move(record));
     }
   }
   if (shard_count > 1) {

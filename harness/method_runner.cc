@@ -189,10 +189,10 @@ class SparseMapRunner : public MethodRunner {
     grids.frontier_mask = map_->FrontierMask();
     grids.origin = map_->grid_spec().origin;
     grids.cell_m = map_->grid_spec().cell_m;
-    auto metrics = scoring::ComputeSparseMapMetrics(grids, oracle, robot_xy_, {});
-    if (!metrics.ok()) return metrics.error();
-    record.frontier_cells = metrics->frontier_cells;
-    record.frontier_cells_into_walls = metrics->into_walls;
+    MF_ASSIGN_OR_RETURN(auto metrics,
+                        scoring::ComputeSparseMapMetrics(grids, oracle, robot_xy_, {}));
+    record.frontier_cells = metrics.frontier_cells;
+    record.frontier_cells_into_walls = metrics.into_walls;
     record.map_points = map_->stats().map_points;
     // Where the map points lie (the paper: plain walls are not mapped).
     const cv::Mat& occupied = oracle.occupancy();
@@ -361,9 +361,9 @@ Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name
     // The robot's own height band and radius (the TurtleBot values by default).
     options.grid.band_max_m = scenario.robot_height;
     options.grid.inflation_radius_m = scenario.mount.robot_radius;
-    auto map = baseline::SparseMap::Create(options, scenario.camera, scenario.mount);
-    if (!map.ok()) return map.error();
-    return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map).value(), oracle));
+    MF_ASSIGN_OR_RETURN(auto map,
+                        baseline::SparseMap::Create(options, scenario.camera, scenario.mount));
+    return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map), oracle));
   }
 #endif
   return Error{"unknown method \"" + name + "\""};

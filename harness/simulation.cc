@@ -13,8 +13,7 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 Status SimulationOptions::Check() const {
-  if (max_frames < 0) return Error{"max_frames: must be >= 0, got " + std::to_string(max_frames)};
-  return Status::Ok();
+  return OptionCheck("").AtLeast("max_frames", max_frames, 0);
 }
 
 std::vector<dataset::EdgeRecord> EdgeRecords(const oracle::FrameTruth& truth) {
@@ -46,26 +45,23 @@ Result<std::unique_ptr<SimulatedRun>> SimulatedRun::Create(renderer::GlContext* 
                                                            const SimulationOptions& options) {
   MF_RETURN_IF_ERROR(options.Check());
   MF_RETURN_IF_ERROR(context->MakeCurrent());
-  auto resolved = scenarios::ResolveScenario(scenario);
-  if (!resolved.ok()) return resolved.error();
-  const scenarios::Scenario& s = resolved->scenario;
-  auto profile = renderer::SensorProfileByName(options.sensor_effects ? s.sensor : "ideal");
-  if (!profile.ok()) return profile.error();
-  auto oracle = oracle::Oracle::Create(resolved->world, s.camera, s.mount, OracleOptionsFor(s));
-  if (!oracle.ok()) return oracle.error();
-  renderer::SensorSimulator sensor(*profile, scenarios::DeriveSeed(s.seed, "sensor"));
+  MF_ASSIGN_OR_RETURN(auto resolved, scenarios::ResolveScenario(scenario));
+  const scenarios::Scenario& s = resolved.scenario;
+  MF_ASSIGN_OR_RETURN(auto profile,
+                      renderer::SensorProfileByName(options.sensor_effects ? s.sensor : "ideal"));
+  MF_ASSIGN_OR_RETURN(
+      auto oracle, oracle::Oracle::Create(resolved.world, s.camera, s.mount, OracleOptionsFor(s)));
+  renderer::SensorSimulator sensor(profile, scenarios::DeriveSeed(s.seed, "sensor"));
   scenarios::OdometryModel odometry(s.odometry, scenarios::DeriveSeed(s.seed, "odometry"));
-  std::unique_ptr<SimulatedRun> run(new SimulatedRun(std::move(resolved).value(),
-                                                     std::move(oracle).value(), std::move(sensor),
-                                                     std::move(odometry)));
-  auto mesh = worlds::BuildSceneMesh(run->resolved_.world);
-  if (!mesh.ok()) return mesh.error();
+  std::unique_ptr<SimulatedRun> run(new SimulatedRun(std::move(resolved), std::move(oracle),
+                                                     std::move(sensor), std::move(odometry)));
+  MF_ASSIGN_OR_RETURN(auto mesh, worlds::BuildSceneMesh(run->resolved_.world));
   renderer::RendererOptions ropts;
   ropts.camera = s.camera;
   ropts.seed = scenarios::DeriveSeed(s.seed, "textures");
-  auto renderer = renderer::SceneRenderer::Create(context, run->resolved_.world, *mesh, ropts);
-  if (!renderer.ok()) return renderer.error();
-  run->renderer_ = std::move(renderer).value();
+  MF_ASSIGN_OR_RETURN(auto renderer,
+                      renderer::SceneRenderer::Create(context, run->resolved_.world, mesh, ropts));
+  run->renderer_ = std::move(renderer);
   const size_t all = run->resolved_.poses.size();
   run->frames_ = static_cast<int>(options.max_frames > 0
                                       ? std::min<size_t>(all, options.max_frames)

@@ -69,28 +69,21 @@ bool SegmentHitsPolygon(const Vector2d& a, const Vector2d& b, const std::vector<
 }  // namespace
 
 Status OracleOptions::Check() const {
-  const auto positive = [](const char* name, double v) -> Status {
-    if (!(v > 0) || !std::isfinite(v)) {
-      return Error{std::string(name) + ": must be > 0 metres, got " + Number(v)};
-    }
-    return Status::Ok();
+  OptionCheck check("oracle");
+  const auto positive = [&check](const char* name, double v) {
+    check.That(v > 0 && std::isfinite(v), name, "> 0 metres", v);
   };
-  const auto non_negative = [](const char* name, double v) -> Status {
-    if (!(v >= 0) || !std::isfinite(v)) {
-      return Error{std::string(name) + ": must be >= 0 metres, got " + Number(v)};
-    }
-    return Status::Ok();
+  const auto non_negative = [&check](const char* name, double v) {
+    check.That(v >= 0 && std::isfinite(v), name, ">= 0 metres", v);
   };
-  MF_RETURN_IF_ERROR(positive("cell_m", cell_m));
-  MF_RETURN_IF_ERROR(positive("range_m", range_m));
-  MF_RETURN_IF_ERROR(non_negative("frontier_radius_m", frontier_radius_m));
-  MF_RETURN_IF_ERROR(non_negative("robot_radius_m", robot_radius_m));
-  MF_RETURN_IF_ERROR(positive("robot_height_m", robot_height_m));
-  if (!std::isfinite(min_edge_height_m)) {
-    return Error{"min_edge_height_m: must be finite (< 0: the camera height), got " +
-                 Number(min_edge_height_m)};
-  }
-  return Status::Ok();
+  positive("cell_m", cell_m);
+  positive("range_m", range_m);
+  non_negative("frontier_radius_m", frontier_radius_m);
+  non_negative("robot_radius_m", robot_radius_m);
+  positive("robot_height_m", robot_height_m);
+  check.That(std::isfinite(min_edge_height_m), "min_edge_height_m",
+             "finite (< 0: the camera height)", min_edge_height_m);
+  return check;
 }
 
 Result<Oracle> Oracle::Create(const worlds::World& world, const CameraIntrinsics& intrinsics,

@@ -45,14 +45,12 @@ Result<cv::Mat> RenderOracleImage(const worlds::World& world, const Oracle& orac
                                   const std::vector<Pose2>& trajectory_so_far,
                                   const FrameTruth& frame,
                                   const worlds::PlanImageOptions& options) {
-  auto layout_or = worlds::ComputePlanLayout(world, options);
-  if (!layout_or.ok()) return layout_or.error();
-  auto plan_or = worlds::RenderPlanImage(world, options);
-  if (!plan_or.ok()) return plan_or.error();
-  cv::Mat image = std::move(plan_or).value();
-  const worlds::PlanTransform& t = layout_or->transform;
+  MF_ASSIGN_OR_RETURN(auto layout_or, worlds::ComputePlanLayout(world, options));
+  MF_ASSIGN_OR_RETURN(auto plan_or, worlds::RenderPlanImage(world, options));
+  cv::Mat image = std::move(plan_or);
+  const worlds::PlanTransform& t = layout_or.transform;
   const double ppm = t.pixels_per_metre;
-  const int plan_cols = layout_or->cols - (options.draw_legend ? worlds::kPlanLegendWidthPx : 0);
+  const int plan_cols = layout_or.cols - (options.draw_legend ? worlds::kPlanLegendWidthPx : 0);
 
   // Cell tints, per pixel of the plan area.
   const cv::Mat& occupancy = oracle.occupancy();

@@ -131,20 +131,13 @@ Result<GLuint> CompileShader(const GlApi& gl, GLenum type, const char* source) {
 
 Status RendererOptions::Check() const {
   MF_RETURN_IF_ERROR(camera.Check());
-  std::ostringstream err;
-  if (texture_size < 4 || texture_size > 4096) {
-    err << "renderer texture_size: must be within 4..4096, got " << texture_size;
-  } else if (!(near_m > 0.0) || !(far_m > near_m)) {
-    err << "renderer clip planes: need 0 < near < far, got near " << near_m << ", far " << far_m;
-  } else if (!(light_cell_m >= 0.05)) {
-    err << "renderer light_cell_m: must be >= 0.05 m, got " << light_cell_m;
-  } else if (distortion_supersample < 1 || distortion_supersample > 4) {
-    err << "renderer distortion_supersample: must be within 1..4, got " << distortion_supersample;
-  } else if (!(max_virtual_scale >= 1.0)) {
-    err << "renderer max_virtual_scale: must be >= 1, got " << max_virtual_scale;
-  }
-  if (err.tellp() > 0) return Error{err.str()};
-  return Status::Ok();
+  return OptionCheck("renderer")
+      .InRange("texture_size", texture_size, 4, 4096)
+      .That(near_m > 0.0 && far_m > near_m, "near_m, far_m", "0 < near_m < far_m",
+            FormatOptionValue(near_m) + ", " + FormatOptionValue(far_m))
+      .Ge("light_cell_m", light_cell_m, 0.05, "m")
+      .InRange("distortion_supersample", distortion_supersample, 1, 4)
+      .Ge("max_virtual_scale", max_virtual_scale, 1);
 }
 
 struct SceneRenderer::Impl {
@@ -196,16 +189,14 @@ struct SceneRenderer::Impl {
   }
 
   Status BuildProgram() {
-    auto vs = CompileShader(*gl, GL_VERTEX_SHADER, kVertexShader);
-    if (!vs.ok()) return vs.error();
-    auto fs = CompileShader(*gl, GL_FRAGMENT_SHADER, kFragmentShader);
-    if (!fs.ok()) return fs.error();
+    MF_ASSIGN_OR_RETURN(auto vs, CompileShader(*gl, GL_VERTEX_SHADER, kVertexShader));
+    MF_ASSIGN_OR_RETURN(auto fs, CompileShader(*gl, GL_FRAGMENT_SHADER, kFragmentShader));
     program = gl->CreateProgram();
-    gl->AttachShader(program, *vs);
-    gl->AttachShader(program, *fs);
+    gl->AttachShader(program, vs);
+    gl->AttachShader(program, fs);
     gl->LinkProgram(program);
-    gl->DeleteShader(*vs);
-    gl->DeleteShader(*fs);
+    gl->DeleteShader(vs);
+    gl->DeleteShader(fs);
     GLint ok = 0;
     gl->GetProgramiv(program, GL_LINK_STATUS, &ok);
     if (!ok) {
@@ -260,15 +251,14 @@ struct SceneRenderer::Impl {
   }
 
   Result<GLuint> UploadTexture(const worlds::Material& material, uint64_t seed, int size) {
-    auto image = MakeMaterialTexture(material, seed, size);
-    if (!image.ok()) return image.error();
+    MF_ASSIGN_OR_RETURN(auto image, MakeMaterialTexture(material, seed, size));
     GLuint tex = 0;
     gl->GenTextures(1, &tex);
     textures.push_back(tex);
     gl->BindTexture(GL_TEXTURE_2D, tex);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image->cols, image->rows, 0, GL_RGB,
-                   GL_UNSIGNED_BYTE, image->data);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image.cols, image.rows, 0, GL_RGB, GL_UNSIGNED_BYTE,
+                   image.data);
     gl->GenerateMipmap(GL_TEXTURE_2D);
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -287,9 +277,8 @@ struct SceneRenderer::Impl {
       const worlds::Material& material = world.MaterialOrDefault(b.material);
       auto it = texture_of.find(b.material);
       if (it == texture_of.end()) {
-        auto tex = UploadTexture(material, options.seed, options.texture_size);
-        if (!tex.ok()) return tex.error();
-        it = texture_of.emplace(b.material, *tex).first;
+        MF_ASSIGN_OR_RETURN(auto tex, UploadTexture(material, options.seed, options.texture_size));
+        it = texture_of.emplace(b.material, tex).first;
       }
       g.texture = it->second;
       g.uv_scale = b.uv_in_metres ? static_cast<float>(1.0 / TextureRepeatMetres(material)) : 1.0f;

@@ -2,43 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include <opencv2/imgproc.hpp>
+#include "core/text.h"
 
 namespace monofrontier::renderer {
 namespace {
 
 constexpr int kMaxSubframes = 64;
 
-std::string Format(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-Error FieldError(const std::string& field, const std::string& what, double got) {
-  return Error{"sensor." + field + ": " + what + ", got " + Format(got)};
-}
-
-Status CheckNonNegative(const char* field, double v) {
-  if (!(v >= 0.0)) return FieldError(field, "must be >= 0", v);
-  if (!std::isfinite(v)) return FieldError(field, "must be finite", v);
-  return Status::Ok();
-}
-
-// Levenshtein distance, for "did you mean".
-int EditDistance(const std::string& a, const std::string& b) {
-  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = static_cast<int>(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
+// ">= 0" and then "finite": the two messages a non-negative field can get.
+OptionCheck& NonNegative(OptionCheck& check, const char* field, double v) {
+  return check.Ge(field, v, 0).Finite(field, v);
 }
 
 std::vector<SensorProfile> KnownProfiles() {
@@ -79,44 +55,33 @@ std::vector<SensorProfile> KnownProfiles() {
 }
 
 Error TimeWentBackwards(double t, double last_t) {
-  return Error{"sensor: frame time went backwards: " + Format(t) + " s after " + Format(last_t) +
-               " s"};
+  return Error{"sensor: frame time went backwards: " + FormatOptionValue(t) + " s after " +
+               FormatOptionValue(last_t) + " s"};
 }
 
 }  // namespace
 
 Status SensorProfile::Check() const {
-  MF_RETURN_IF_ERROR(CheckNonNegative("shot_noise", shot_noise));
-  MF_RETURN_IF_ERROR(CheckNonNegative("read_noise", read_noise));
-  MF_RETURN_IF_ERROR(CheckNonNegative("blur_sigma_px", blur_sigma_px));
-  if (!(exposure_target > 0.0 && exposure_target <= 255.0)) {
-    return FieldError("exposure_target", "must be within (0, 255] levels", exposure_target);
-  }
-  MF_RETURN_IF_ERROR(CheckNonNegative("exposure_time_constant_s", exposure_time_constant_s));
-  if (!(min_gain > 0.0) || !std::isfinite(min_gain)) {
-    return FieldError("min_gain", "must be > 0", min_gain);
-  }
-  if (!(max_gain >= min_gain) || !std::isfinite(max_gain)) {
-    return FieldError("max_gain", "must be >= min_gain (" + Format(min_gain) + ")", max_gain);
-  }
-  if (!(initial_gain >= min_gain && initial_gain <= max_gain)) {
-    return FieldError("initial_gain",
-                      "must be within [min_gain, max_gain] = [" + Format(min_gain) + ", " +
-                          Format(max_gain) + "]",
-                      initial_gain);
-  }
-  MF_RETURN_IF_ERROR(CheckNonNegative("exposure_s", exposure_s));
-  if (motion_blur_samples < 1 || motion_blur_samples > kMaxSubframes) {
-    return FieldError("motion_blur_samples", "must be within 1..64", motion_blur_samples);
-  }
-  if (motion_blur_samples > 1 && !(exposure_s > 0.0)) {
-    return FieldError("exposure_s", "must be > 0 when motion_blur_samples > 1", exposure_s);
-  }
-  MF_RETURN_IF_ERROR(CheckNonNegative("rolling_shutter_s", rolling_shutter_s));
-  if (rolling_shutter_bands < 2 || rolling_shutter_bands > kMaxSubframes) {
-    return FieldError("rolling_shutter_bands", "must be within 2..64", rolling_shutter_bands);
-  }
-  return Status::Ok();
+  OptionCheck check("sensor");
+  NonNegative(check, "shot_noise", shot_noise);
+  NonNegative(check, "read_noise", read_noise);
+  NonNegative(check, "blur_sigma_px", blur_sigma_px);
+  check.In("exposure_target", exposure_target, 0, 255, OptionCheck::kOpenClosed, "levels");
+  NonNegative(check, "exposure_time_constant_s", exposure_time_constant_s);
+  check.That(min_gain > 0.0 && std::isfinite(min_gain), "min_gain", "> 0", min_gain)
+      .That(max_gain >= min_gain && std::isfinite(max_gain), "max_gain",
+            ">= min_gain (" + FormatOptionValue(min_gain) + ")", max_gain)
+      .That(initial_gain >= min_gain && initial_gain <= max_gain, "initial_gain",
+            "in [min_gain, max_gain] = [" + FormatOptionValue(min_gain) + ", " +
+                FormatOptionValue(max_gain) + "]",
+            initial_gain);
+  NonNegative(check, "exposure_s", exposure_s);
+  check.InRange("motion_blur_samples", motion_blur_samples, 1, kMaxSubframes)
+      .That(motion_blur_samples <= 1 || exposure_s > 0.0, "exposure_s",
+            "> 0 when motion_blur_samples > 1", exposure_s);
+  NonNegative(check, "rolling_shutter_s", rolling_shutter_s);
+  check.InRange("rolling_shutter_bands", rolling_shutter_bands, 2, kMaxSubframes);
+  return check;
 }
 
 bool SensorProfile::IsIdentity() const {

@@ -180,18 +180,17 @@ std::string Base64Encode(const std::string& bytes) {
 }
 
 Result<std::string> ImageJpegDataUri(const std::string& path, int max_width_px, int jpeg_quality) {
-  Result<std::string> bytes = ReadFile(path);
-  if (!bytes.ok()) return bytes.error();
+  MF_ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
   cv::Mat image;
   try {
-    image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes->size()), CV_8UC1, bytes->data()),
+    image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data()),
                          cv::IMREAD_COLOR);
   } catch (const cv::Exception&) {
     image.release();
   }
   if (image.empty()) return Error{path + ": not a readable image"};
   const std::string prefix = "data:image/jpeg;base64,";
-  if (image.cols <= max_width_px && IsJpeg(*bytes)) return prefix + Base64Encode(*bytes);
+  if (image.cols <= max_width_px && IsJpeg(bytes)) return prefix + Base64Encode(bytes);
   if (image.cols > max_width_px) {
     const int height = std::max(1, static_cast<int>(std::lround(
                                        static_cast<double>(image.rows) * max_width_px / image.cols)));

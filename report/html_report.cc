@@ -356,11 +356,9 @@ Result<RunFile> LoadRun(const fs::path& path, size_t index, const std::string& r
     return Error{path.string() + ": no such file (listed as runs[" + std::to_string(index) +
                  "] in " + results_path + ")"};
   }
-  Result<std::string> text = ReadFile(path.string());
-  if (!text.ok()) return text.error();
-  Result<nlohmann::json> json = ParseJsonText(*text, path.string());
-  if (!json.ok()) return json.error();
-  Result<RunFile> run = ParseRun(*json);
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path.string()));
+  MF_ASSIGN_OR_RETURN(nlohmann::json json, ParseJsonText(text, path.string()));
+  Result<RunFile> run = ParseRun(json);
   if (!run.ok()) return Error{path.string() + ": " + run.error().message};
   return run;
 }
@@ -394,14 +392,13 @@ Status HtmlRuns(const ResultsFile& r, const fs::path& out, const ReportOptions& 
       continue;
     }
     const fs::path run_dir = out / entry.dir;
-    Result<RunFile> run = LoadRun(run_dir / "run.json", i, results_path);
-    if (!run.ok()) return run.error();
+    MF_ASSIGN_OR_RETURN(RunFile run, LoadRun(run_dir / "run.json", i, results_path));
     html << "<td><a href=\"#" << RunAnchor(i) << "\">" << HtmlEscape(entry.name) << "</a></td>"
          << Td(CellText(entry))
-         << Td(FormatOptional(run->frames ? run->frames : entry.frames), "num");
-    const auto tracked = std::find_if(run->methods.begin(), run->methods.end(),
+         << Td(FormatOptional(run.frames ? run.frames : entry.frames), "num");
+    const auto tracked = std::find_if(run.methods.begin(), run.methods.end(),
                                       [](const RunMethod& m) { return !m.tracks.empty(); });
-    if (tracked == run->methods.end()) {
+    if (tracked == run.methods.end()) {
       html << "<td colspan=\"4\">no tracks</td>";
     } else {
       const RunCounts f = CountTracks(*tracked, false), s = CountTracks(*tracked, true);
@@ -410,7 +407,7 @@ Status HtmlRuns(const ResultsFile& r, const fs::path& out, const ReportOptions& 
     }
     html << "</tr>";
     const bool images = i < static_cast<size_t>(options.max_runs_with_images);
-    RunSection(i, entry, *run, run_dir, images, options, sections);
+    RunSection(i, entry, run, run_dir, images, options, sections);
   }
   html << "</tbody></table>" << sections.str() << "</section>";
   return Status::Ok();

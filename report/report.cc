@@ -10,27 +10,12 @@ namespace monofrontier::report {
 namespace fs = std::filesystem;
 
 Status ReportOptions::Check() const {
-  if (max_runs_with_images < 0) {
-    return Error{"ReportOptions.max_runs_with_images: must be >= 0, got " +
-                 std::to_string(max_runs_with_images)};
-  }
-  if (max_image_width_px <= 0) {
-    return Error{"ReportOptions.max_image_width_px: must be > 0, got " +
-                 std::to_string(max_image_width_px)};
-  }
-  if (jpeg_quality < 1 || jpeg_quality > 100) {
-    return Error{"ReportOptions.jpeg_quality: must be in [1, 100], got " +
-                 std::to_string(jpeg_quality)};
-  }
-  if (!(target_fp_percent >= 0.0)) {
-    return Error{"ReportOptions.target_fp_percent: must be >= 0, got " +
-                 std::to_string(target_fp_percent)};
-  }
-  if (!(target_fn_percent >= 0.0)) {
-    return Error{"ReportOptions.target_fn_percent: must be >= 0, got " +
-                 std::to_string(target_fn_percent)};
-  }
-  return Status::Ok();
+  return OptionCheck("ReportOptions")
+      .AtLeast("max_runs_with_images", max_runs_with_images, 0)
+      .That(max_image_width_px > 0, "max_image_width_px", "> 0", max_image_width_px)
+      .That(jpeg_quality >= 1 && jpeg_quality <= 100, "jpeg_quality", "in [1, 100]", jpeg_quality)
+      .Ge("target_fp_percent", target_fp_percent, 0)
+      .Ge("target_fn_percent", target_fn_percent, 0);
 }
 
 Status WriteReports(const std::string& out_dir, const ReportOptions& options, std::ostream& log) {
@@ -41,22 +26,19 @@ Status WriteReports(const std::string& out_dir, const ReportOptions& options, st
   if (!fs::exists(results_path, ec)) {
     return Error{results_path + ": no such file (run `monofrontier suite` first)"};
   }
-  Result<std::string> text = ReadFile(results_path);
-  if (!text.ok()) return text.error();
-  Result<nlohmann::json> results = ParseJsonText(*text, results_path);
-  if (!results.ok()) return results.error();
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(results_path));
+  MF_ASSIGN_OR_RETURN(nlohmann::json results, ParseJsonText(text, results_path));
 
-  Result<std::string> markdown = RenderTableMarkdown(*results);
+  Result<std::string> markdown = RenderTableMarkdown(results);
   if (!markdown.ok()) return Error{results_path + ": " + markdown.error().message};
-  Result<std::string> html = RenderReportHtml(*results, out_dir, options);
-  if (!html.ok()) return html.error();
+  MF_ASSIGN_OR_RETURN(std::string html, RenderReportHtml(results, out_dir, options));
 
   const std::string md_path = (out / "table.md").string();
   const std::string html_path = (out / "report.html").string();
   MF_RETURN_IF_ERROR(WriteFileAtomic(md_path, *markdown));
   log << "wrote " << md_path << "\n";
-  MF_RETURN_IF_ERROR(WriteFileAtomic(html_path, *html));
-  log << "wrote " << html_path << " (" << (html->size() + 1023) / 1024 << " KiB)\n";
+  MF_RETURN_IF_ERROR(WriteFileAtomic(html_path, html));
+  log << "wrote " << html_path << " (" << (html.size() + 1023) / 1024 << " KiB)\n";
   return Status::Ok();
 }
 

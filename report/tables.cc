@@ -134,9 +134,8 @@ std::string TotalText(const std::string& label, const Proportion& p) {
 }  // namespace
 
 Result<std::string> RenderTableMarkdown(const nlohmann::json& results) {
-  Result<ResultsFile> parsed = ParseResults(results);
-  if (!parsed.ok()) return parsed.error();
-  const ResultsFile& r = *parsed;
+  MF_ASSIGN_OR_RETURN(ResultsFile parsed, ParseResults(results));
+  const ResultsFile& r = parsed;
   std::ostringstream md;
   md << "# " << MdCell(ResultsTitle(r)) << "\n\n"
      << "- version: " << (r.version.empty() ? kDash : MdCell(r.version)) << "\n"

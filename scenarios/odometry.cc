@@ -40,23 +40,17 @@ class NormalSampler {
 }  // namespace
 
 Status OdometryNoise::Check() const {
-  const std::pair<const char*, double> fields[] = {
-      {"distance_sigma_per_m", distance_sigma_per_m},
-      {"rotation_sigma_per_rad", rotation_sigma_per_rad},
-      {"rotation_sigma_per_m", rotation_sigma_per_m},
-      {"scale_bias_walk", scale_bias_walk},
-      {"yaw_bias_walk", yaw_bias_walk},
-  };
-  for (const auto& [name, value] : fields) {
-    if (!(value >= 0.0) || !std::isfinite(value)) {
-      std::ostringstream err;
-      err << "odometry." << name << ": must be >= 0";
-      if (std::isinf(value)) err << " and finite";
-      err << ", got " << value;
-      return Error{err.str()};
-    }
+  OptionCheck check("odometry");
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"distance_sigma_per_m", distance_sigma_per_m},
+        {"rotation_sigma_per_rad", rotation_sigma_per_rad},
+        {"rotation_sigma_per_m", rotation_sigma_per_m},
+        {"scale_bias_walk", scale_bias_walk},
+        {"yaw_bias_walk", yaw_bias_walk}}) {
+    check.That(value >= 0.0 && std::isfinite(value), name,
+               std::isinf(value) ? ">= 0 and finite" : ">= 0", value);
   }
-  return Status::Ok();
+  return check;
 }
 
 OdometryNoise OdometryNoise::Zero() {

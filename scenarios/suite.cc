@@ -390,11 +390,10 @@ class SuiteLoader {
     auto fail = [&](const std::string& message) {
       return MakeError(source_, mark, path, "in cell (" + cell_text + "): " + message);
     };
-    Result<std::string> text = BaseText(base, mark, path);
-    if (!text.ok()) return text.error();
+    MF_ASSIGN_OR_RETURN(std::string text, BaseText(base, mark, path));
     YAML::Node root;
     try {
-      root = YAML::Load(*text);
+      root = YAML::Load(text);
     } catch (const YAML::Exception& e) {
       Source base_source{base, {}};
       return fail(MakeError(base_source, e.mark, "", "YAML syntax error: " + e.msg).message);
@@ -456,35 +455,30 @@ Result<YAML::Node> ParseOne(const std::string& yaml, const std::string& path) {
 
 Result<std::vector<SuiteRun>> LoadSuiteFromString(const std::string& yaml,
                                                   const std::string& path) {
-  Result<YAML::Node> root = ParseOne(yaml, path);
-  if (!root.ok()) return root.error();
+  MF_ASSIGN_OR_RETURN(YAML::Node root, ParseOne(yaml, path));
   try {
-    return SuiteLoader(path).Load(*root);
+    return SuiteLoader(path).Load(root);
   } catch (const std::exception& e) {
     return Error{path + ": cannot read the suite: " + e.what()};
   }
 }
 
 Result<std::vector<SuiteRun>> LoadSuite(const std::string& path) {
-  Result<std::string> text = ReadFile(path);
-  if (!text.ok()) return text.error();
-  return LoadSuiteFromString(*text, path);
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  return LoadSuiteFromString(text, path);
 }
 
 Result<std::vector<SuiteRun>> LoadScenarioOrSuite(const std::string& path) {
-  Result<std::string> text = ReadFile(path);
-  if (!text.ok()) return text.error();
-  Result<YAML::Node> root = ParseOne(*text, path);
-  if (!root.ok()) return root.error();
-  const YAML::Node& document = *root;
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  MF_ASSIGN_OR_RETURN(YAML::Node root, ParseOne(text, path));
+  const YAML::Node& document = root;
   if (document.IsMap() && document["matrix"].IsDefined()) {
-    return LoadSuiteFromString(*text, path);
+    return LoadSuiteFromString(text, path);
   }
-  Result<Scenario> scenario = LoadScenarioFromString(*text, path);
-  if (!scenario.ok()) return scenario.error();
+  MF_ASSIGN_OR_RETURN(Scenario scenario, LoadScenarioFromString(text, path));
   SuiteRun run;
-  run.name = scenario->name;
-  run.scenario = std::move(scenario).value();
+  run.name = scenario.name;
+  run.scenario = std::move(scenario);
   return std::vector<SuiteRun>{std::move(run)};
 }
 

@@ -8,13 +8,9 @@
 namespace monofrontier::scoring {
 
 Status MatchOptions::Check() const {
-  if (!(max_horizontal_px > 0.0)) {
-    return Error{"match max_horizontal_px: must be > 0 pixels"};
-  }
-  if (!(min_overlap > 0.0 && min_overlap <= 1.0)) {
-    return Error{"match min_overlap: must be within (0, 1]"};
-  }
-  return Status::Ok();
+  return OptionCheck("match")
+      .Gt("max_horizontal_px", max_horizontal_px, 0, "pixels")
+      .In("min_overlap", min_overlap, 0, 1, OptionCheck::kOpenClosed);
 }
 
 namespace {

@@ -48,16 +48,11 @@ bool AnyCellNear(const cv::Mat& mask, uint8_t value, const oracle::Oracle& oracl
 }  // namespace
 
 Status SparseMapMetricsOptions::Check() const {
-  if (!std::isfinite(frontier_radius_m)) {
-    return Error{"sparse_map_metrics frontier_radius_m: must be finite (< 0: the oracle's)"};
-  }
-  if (!(occupied_tolerance_m >= 0.0) || !std::isfinite(occupied_tolerance_m)) {
-    std::ostringstream s;
-    s << "sparse_map_metrics occupied_tolerance_m: must be >= 0 metres, got "
-      << occupied_tolerance_m;
-    return Error{s.str()};
-  }
-  return Status::Ok();
+  return OptionCheck("sparse_map_metrics")
+      .That(std::isfinite(frontier_radius_m), "frontier_radius_m", "finite (< 0: the oracle's)",
+            frontier_radius_m)
+      .That(occupied_tolerance_m >= 0.0 && std::isfinite(occupied_tolerance_m),
+            "occupied_tolerance_m", ">= 0 metres", occupied_tolerance_m);
 }
 
 Result<SparseMapMetrics> ComputeSparseMapMetrics(const SparseMapGrids& baseline,

@@ -207,10 +207,10 @@ TEST(CrfModelLoad, FileErrors) {
             "cannot read " + missing + ": No such file or directory");
   EXPECT_EQ(Message(LoadCrfModel(dir.path())), "cannot read " + dir.path() + ": Is a directory");
   EXPECT_EQ(Message(LoadCrfModelFromString("", "m.yaml")),
-            "m.yaml: empty document (expected a CRF model map with format, version, prior, "
+            "m.yaml:1:1: empty document (expected a CRF model map with format, version, prior, "
             "transition, lambda_transition, lambda_obs, likelihood)");
   EXPECT_EQ(Message(LoadCrfModelFromString("# only a comment\n", "m.yaml")),
-            "m.yaml: empty document (expected a CRF model map with format, version, prior, "
+            "m.yaml:1:1: empty document (expected a CRF model map with format, version, prior, "
             "transition, lambda_transition, lambda_obs, likelihood)");
   EXPECT_EQ(Message(LoadCrfModelFromString("prior: [0.5, 0.5\n", "m.yaml")),
             "m.yaml:2:1: YAML syntax error: end of sequence flow not found");
@@ -236,11 +236,11 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
       {"version: 1", "version: 2",
        "m.yaml:5:10: version: unsupported version 2 (this build reads version 1)"},
       {"version: 1", "version: one", "m.yaml:5:10: version: must be a number, got 'one'"},
-      {"version: 1", "versoin: 1",
-       "m.yaml:5:1: versoin: unknown key (expected one of: format, version, prior, transition, "
+      {"version: 1", "versoin: 1", "m.yaml:5:1: versoin: unknown key (did you mean 'version'?)"},
+      {"version: 1", "colour: 1",
+       "m.yaml:5:1: colour: unknown key (expected one of: format, version, prior, transition, "
        "lambda_transition, lambda_obs, likelihood)"},
-      {"version: 1\n", "",
-       "m.yaml:4:1: version: missing (required)"},
+      {"version: 1\n", "", "m.yaml:4:1: version: missing (required)"},
       {"version: 1", "version: 1\nformat: x",
        "m.yaml:6:1: format: duplicate key (first at line 4)"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5]",
@@ -250,7 +250,7 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0, 1]",
        "m.yaml:7:9: prior[0]: must be in (0, 1], got 0"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, .nan]",
-       "m.yaml:7:14: prior[1]: must be a number, got '.nan'"},
+       "m.yaml:7:14: prior[1]: must be a finite number, got '.nan'"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, 1e999]",
        "m.yaml:7:14: prior[1]: must be a finite number, got '1e999'"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, 0.6]",
@@ -268,8 +268,7 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
        "m.yaml:14:13: lambda_obs: must be a list of 2 numbers [floor_spread, flow_spread], got "
        "a map"},
       {"  floor_spread:\n", "  floor_sprad:\n",
-       "m.yaml:18:3: likelihood.floor_sprad: unknown key (expected one of: floor_spread, "
-       "flow_spread)"},
+       "m.yaml:18:3: likelihood.floor_sprad: unknown key (did you mean 'floor_spread'?)"},
       {"    edges: [-0.29999999999999999, -0.10000000000000001, 0.10000000000000001, "
        "0.29999999999999999]",
        "    edges: [-0.29999999999999999, 0.10000000000000001, -0.10000000000000001, "

@@ -169,7 +169,7 @@ TEST(ReadCalibration, ErrorsNameLineAndField) {
   testing::TempDir tmp;
   WriteText(tmp.File("c.yaml"), "camera:\n  width: 640\n  fx: abc\n");
   EXPECT_EQ(ReadCalibration(tmp.File("c.yaml")).error().message,
-            tmp.File("c.yaml") + ":3:7: camera.fx: must be a number");
+            tmp.File("c.yaml") + ":3:7: camera.fx: must be a number, got 'abc'");
   WriteText(tmp.File("c.yaml"), "camera:\n  fx: -5\n");
   EXPECT_EQ(ReadCalibration(tmp.File("c.yaml")).error().message,
             tmp.File("c.yaml") + ":2:3: camera focal length: fx and fy must be > 0, got -5, 525");

@@ -312,7 +312,7 @@ TEST(FloorSegmentationOptions, CheckMessagesNameTheField) {
     return s.ok() ? std::string("ok") : s.error().message;
   };
   EXPECT_EQ(message([](auto& o) { o.working_scale = 0.0; }),
-            "floor_segmentation.working_scale: must be within (0, 1], got 0");
+            "floor_segmentation.working_scale: must be in (0, 1], got 0");
   EXPECT_EQ(message([](auto& o) { o.lk_window = 8; }),
             "floor_segmentation.lk_window: must be an odd number >= 3, got 8");
   EXPECT_EQ(message([](auto& o) { o.nonfloor_residual_px = 1.0; }),
@@ -320,9 +320,9 @@ TEST(FloorSegmentationOptions, CheckMessagesNameTheField) {
   EXPECT_EQ(message([](auto& o) { o.felzenszwalb_k = -5; }),
             "floor_segmentation.felzenszwalb_k: must be > 0, got -5");
   EXPECT_EQ(message([](auto& o) { o.retention = 1.5; }),
-            "floor_segmentation.retention: must be within (0, 1], got 1.5");
+            "floor_segmentation.retention: must be in (0, 1], got 1.5");
   EXPECT_EQ(message([](auto& o) { o.prior_below_horizon = 1.0; }),
-            "floor_segmentation.prior_below_horizon: must be within (0, 1), got 1");
+            "floor_segmentation.prior_below_horizon: must be in (0, 1), got 1");
   FloorSegmentationOptions bad;
   bad.max_log_odds = 0.0;
   auto seg = FloorSegmenter::Create(bad, CameraIntrinsics{}, CameraMount{});

@@ -70,10 +70,10 @@ TEST(TrackTruth, MostOftenMatchedEdgeAndLastLabel) {
 TEST(MatchOptions, CheckMessages) {
   MatchOptions o;
   o.max_horizontal_px = 0;
-  EXPECT_EQ(o.Check().error().message, "match max_horizontal_px: must be > 0 pixels");
+  EXPECT_EQ(o.Check().error().message, "match.max_horizontal_px: must be > 0 pixels, got 0");
   o = MatchOptions{};
   o.min_overlap = 1.5;
-  EXPECT_EQ(o.Check().error().message, "match min_overlap: must be within (0, 1]");
+  EXPECT_EQ(o.Check().error().message, "match.min_overlap: must be in (0, 1], got 1.5");
 }
 
 }  // namespace

@@ -290,21 +290,21 @@ TEST(ObservationOptions, CheckMessagesNameTheField) {
     return s.ok() ? std::string("ok") : s.error().message;
   };
   EXPECT_EQ(message([](auto& o) { o.patch_size = 2; }),
-            "observations.patch_size: must be within 4..256 pixels, got 2");
+            "observations.patch_size: must be in 4..256 pixels, got 2");
   EXPECT_EQ(message([](auto& o) { o.patches_per_side = 0; }),
-            "observations.patches_per_side: must be within 1..16, got 0");
+            "observations.patches_per_side: must be in 1..16, got 0");
   EXPECT_EQ(message([](auto& o) { o.strip_width = 0.5; }),
             "observations.strip_width: must be >= 1 pixel, got 0.5");
   EXPECT_EQ(message([](auto& o) { o.min_strip_pixels = 0; }),
             "observations.min_strip_pixels: must be >= 1, got 0");
   EXPECT_EQ(message([](auto& o) { o.min_usable_patch_fraction = 0.0; }),
-            "observations.min_usable_patch_fraction: must be within (0, 1], got 0");
+            "observations.min_usable_patch_fraction: must be in (0, 1], got 0");
   EXPECT_EQ(message([](auto& o) { o.min_ground_flow = -1; }),
             "observations.min_ground_flow: must be > 0 pixels/frame, got -1");
   EXPECT_EQ(message([](auto& o) { o.floor_window_frames = 0; }),
-            "observations.floor_window_frames: must be within 1..60 frames, got 0");
+            "observations.floor_window_frames: must be in 1..60 frames, got 0");
   EXPECT_EQ(message([](auto& o) { o.flow_window_frames = 61; }),
-            "observations.flow_window_frames: must be within 1..60 frames, got 61");
+            "observations.flow_window_frames: must be in 1..60 frames, got 61");
   ObservationOptions bad;
   bad.patch_gap = -1.0;
   const auto created = ObservationExtractor::Create(bad);

@@ -130,13 +130,14 @@ TEST(OracleOptions, CheckNamesTheField) {
   EXPECT_TRUE(OracleOptions{}.Check().ok());
   OracleOptions options;
   options.cell_m = 0;
-  EXPECT_EQ(options.Check().error().message, "cell_m: must be > 0 metres, got 0");
+  EXPECT_EQ(options.Check().error().message, "oracle.cell_m: must be > 0 metres, got 0");
   options = {};
   options.frontier_radius_m = -1;
-  EXPECT_EQ(options.Check().error().message, "frontier_radius_m: must be >= 0 metres, got -1");
+  EXPECT_EQ(options.Check().error().message,
+            "oracle.frontier_radius_m: must be >= 0 metres, got -1");
   options = {};
   options.robot_height_m = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(options.Check().error().message, "robot_height_m: must be > 0 metres, got nan");
+  EXPECT_EQ(options.Check().error().message, "oracle.robot_height_m: must be > 0 metres, got nan");
 }
 
 TEST(Oracle, CreateRejectsBadInput) {
@@ -145,7 +146,7 @@ TEST(Oracle, CreateRejectsBadInput) {
   options.range_m = -2;
   auto bad = Oracle::Create(world, CameraIntrinsics{}, CameraMount{}, options);
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.error().message, "range_m: must be > 0 metres, got -2");
+  EXPECT_EQ(bad.error().message, "oracle.range_m: must be > 0 metres, got -2");
   world.floor.polygon.clear();
   auto no_floor = Oracle::Create(world, CameraIntrinsics{}, CameraMount{});
   ASSERT_FALSE(no_floor.ok());

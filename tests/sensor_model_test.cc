@@ -89,9 +89,9 @@ TEST(SensorProfile, CheckMessagesNameTheField) {
   EXPECT_EQ(message([](SensorProfile* p) { p->blur_sigma_px = INFINITY; }),
             "sensor.blur_sigma_px: must be finite, got inf");
   EXPECT_EQ(message([](SensorProfile* p) { p->exposure_target = 0; }),
-            "sensor.exposure_target: must be within (0, 255] levels, got 0");
+            "sensor.exposure_target: must be in (0, 255] levels, got 0");
   EXPECT_EQ(message([](SensorProfile* p) { p->exposure_target = 300; }),
-            "sensor.exposure_target: must be within (0, 255] levels, got 300");
+            "sensor.exposure_target: must be in (0, 255] levels, got 300");
   EXPECT_EQ(message([](SensorProfile* p) { p->exposure_time_constant_s = -0.3; }),
             "sensor.exposure_time_constant_s: must be >= 0, got -0.3");
   EXPECT_EQ(message([](SensorProfile* p) { p->min_gain = 0; }),
@@ -99,19 +99,19 @@ TEST(SensorProfile, CheckMessagesNameTheField) {
   EXPECT_EQ(message([](SensorProfile* p) { p->max_gain = 0.1; }),
             "sensor.max_gain: must be >= min_gain (0.25), got 0.1");
   EXPECT_EQ(message([](SensorProfile* p) { p->initial_gain = 10; }),
-            "sensor.initial_gain: must be within [min_gain, max_gain] = [0.25, 8], got 10");
+            "sensor.initial_gain: must be in [min_gain, max_gain] = [0.25, 8], got 10");
   EXPECT_EQ(message([](SensorProfile* p) { p->exposure_s = -0.01; }),
             "sensor.exposure_s: must be >= 0, got -0.01");
   EXPECT_EQ(message([](SensorProfile* p) { p->motion_blur_samples = 0; }),
-            "sensor.motion_blur_samples: must be within 1..64, got 0");
+            "sensor.motion_blur_samples: must be in 1..64, got 0");
   EXPECT_EQ(message([](SensorProfile* p) { p->motion_blur_samples = 65; }),
-            "sensor.motion_blur_samples: must be within 1..64, got 65");
+            "sensor.motion_blur_samples: must be in 1..64, got 65");
   EXPECT_EQ(message([](SensorProfile* p) { p->motion_blur_samples = 4; }),
             "sensor.exposure_s: must be > 0 when motion_blur_samples > 1, got 0");
   EXPECT_EQ(message([](SensorProfile* p) { p->rolling_shutter_s = -1; }),
             "sensor.rolling_shutter_s: must be >= 0, got -1");
   EXPECT_EQ(message([](SensorProfile* p) { p->rolling_shutter_bands = 1; }),
-            "sensor.rolling_shutter_bands: must be within 2..64, got 1");
+            "sensor.rolling_shutter_bands: must be in 2..64, got 1");
 }
 
 TEST(SensorSimulator, CaptureChecksTheProfileFirst) {

@@ -402,22 +402,22 @@ TEST(SparseMap, ProcessErrorsWordForWord) {
 TEST(SparseMap, OptionErrorsWordForWord) {
   SparseMapOptions o;
   o.max_features = 0;
-  EXPECT_EQ(o.Check().error().message, "sparse_map max_features: must be >= 1, got 0");
+  EXPECT_EQ(o.Check().error().message, "sparse_map.max_features: must be >= 1, got 0");
   o = SparseMapOptions();
   o.klt_window_px = 20;
-  EXPECT_EQ(o.Check().error().message, "sparse_map klt_window_px: must be odd and >= 5, got 20");
+  EXPECT_EQ(o.Check().error().message, "sparse_map.klt_window_px: must be odd and >= 5, got 20");
   o = SparseMapOptions();
   o.max_depth_m = 0.1;
   EXPECT_EQ(o.Check().error().message,
-            "sparse_map max_depth_m: must be > min_depth_m (0.2), got 0.1");
+            "sparse_map.max_depth_m: must be > min_depth_m (0.2), got 0.1");
   o = SparseMapOptions();
   o.min_parallax_deg = 0;
-  EXPECT_EQ(o.Check().error().message, "sparse_map min_parallax_deg: must be > 0, got 0");
+  EXPECT_EQ(o.Check().error().message, "sparse_map.min_parallax_deg: must be > 0, got 0");
   o = SparseMapOptions();
   o.grid.grid.cell_m = -1;
-  EXPECT_EQ(o.Check().error().message, "sparse_map grid.cell_m: must be > 0 metres, got -1");
+  EXPECT_EQ(o.Check().error().message, "sparse_map.grid.cell_m: must be > 0 metres, got -1");
   EXPECT_EQ(SparseMap::Create(o, CameraIntrinsics{}, CameraMount{}).error().message,
-            "sparse_map grid.cell_m: must be > 0 metres, got -1");
+            "sparse_map.grid.cell_m: must be > 0 metres, got -1");
   CameraIntrinsics k;
   k.width = 0;
   EXPECT_EQ(SparseMap::Create(SparseMapOptions{}, k, CameraMount{}).error().message,
@@ -565,7 +565,7 @@ TEST_F(SparseMapMetricsTest, LayoutMismatchAndRobotOffTheFloorAreErrors) {
   scoring::SparseMapMetricsOptions bad;
   bad.occupied_tolerance_m = -1;
   EXPECT_EQ(scoring::ComputeSparseMapMetrics(grids_, *oracle_, robot_, {}, bad).error().message,
-            "sparse_map_metrics occupied_tolerance_m: must be >= 0 metres, got -1");
+            "sparse_map_metrics.occupied_tolerance_m: must be >= 0 metres, got -1");
 }
 
 }  // namespace

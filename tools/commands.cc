@@ -105,9 +105,8 @@ Status WritePlan(const worlds::World& world, double pixels_per_metre, const std:
                  std::ostream& log) {
   worlds::PlanImageOptions plan;
   plan.pixels_per_metre = pixels_per_metre;
-  auto image = worlds::RenderPlanImage(world, plan);
-  if (!image.ok()) return image.error();
-  MF_RETURN_IF_ERROR(WriteImageAtomic(path, *image));
+  MF_ASSIGN_OR_RETURN(auto image, worlds::RenderPlanImage(world, plan));
+  MF_RETURN_IF_ERROR(WriteImageAtomic(path, image));
   log << "wrote " << path << "\n";
   return Status::Ok();
 }
@@ -120,16 +119,14 @@ struct LiveRenderer {
 Result<LiveRenderer> MakeRenderer(const worlds::World& world, renderer::GlBackend gl,
                                   const renderer::RendererOptions& options,
                                   worlds::SceneMesh* mesh_out = nullptr) {
-  auto mesh = worlds::BuildSceneMesh(world);
-  if (!mesh.ok()) return mesh.error();
-  auto context = renderer::TryCreateGlContext(gl);
-  if (!context.ok()) return context.error();
+  MF_ASSIGN_OR_RETURN(auto mesh, worlds::BuildSceneMesh(world));
+  MF_ASSIGN_OR_RETURN(auto context, renderer::TryCreateGlContext(gl));
   LiveRenderer live;
-  live.context = std::move(context).value();
-  auto r = renderer::SceneRenderer::Create(live.context.get(), world, *mesh, options);
-  if (!r.ok()) return r.error();
-  live.renderer = std::move(r).value();
-  if (mesh_out != nullptr) *mesh_out = std::move(mesh).value();
+  live.context = std::move(context);
+  MF_ASSIGN_OR_RETURN(auto r,
+                      renderer::SceneRenderer::Create(live.context.get(), world, mesh, options));
+  live.renderer = std::move(r);
+  if (mesh_out != nullptr) *mesh_out = std::move(mesh);
   return live;
 }
 
@@ -183,15 +180,12 @@ Result<Pose2> ParsePose(const std::string& text) {
     return Error{"--pose: expected X,Y,YAW_DEG (metres, metres, degrees), got '" + text + "'"};
   }
   Pose2 pose;
-  auto x = ParseNumber(parts[0], "--pose X");
-  if (!x.ok()) return x.error();
-  auto y = ParseNumber(parts[1], "--pose Y");
-  if (!y.ok()) return y.error();
-  auto yaw = ParseNumber(parts[2], "--pose YAW_DEG");
-  if (!yaw.ok()) return yaw.error();
-  pose.x = *x;
-  pose.y = *y;
-  pose.yaw = *yaw * kDegToRad;
+  MF_ASSIGN_OR_RETURN(auto x, ParseNumber(parts[0], "--pose X"));
+  MF_ASSIGN_OR_RETURN(auto y, ParseNumber(parts[1], "--pose Y"));
+  MF_ASSIGN_OR_RETURN(auto yaw, ParseNumber(parts[2], "--pose YAW_DEG"));
+  pose.x = x;
+  pose.y = y;
+  pose.yaw = yaw * kDegToRad;
   return pose;
 }
 
@@ -205,18 +199,17 @@ Result<std::vector<double>> ParseNumberList(const std::string& text, size_t coun
   if (parts.size() != count) return Error{flag + ": expected " + shape + ", got '" + text + "'"};
   std::vector<double> values;
   for (const std::string& p : parts) {
-    auto v = ParseNumber(p, flag);
-    if (!v.ok()) return v.error();
-    values.push_back(*v);
+    MF_ASSIGN_OR_RETURN(auto v, ParseNumber(p, flag));
+    values.push_back(v);
   }
   return values;
 }
 }  // namespace
 
 Status ParseIntrinsics(const std::string& text, CameraIntrinsics* camera) {
-  auto v = ParseNumberList(text, 6, "--intrinsics", "FX,FY,CX,CY,WIDTH,HEIGHT (pixels)");
-  if (!v.ok()) return v.error();
-  const std::vector<double>& x = *v;
+  MF_ASSIGN_OR_RETURN(
+      auto v, ParseNumberList(text, 6, "--intrinsics", "FX,FY,CX,CY,WIDTH,HEIGHT (pixels)"));
+  const std::vector<double>& x = v;
   if (x[4] != std::floor(x[4]) || x[5] != std::floor(x[5])) {
     return Error{"--intrinsics: WIDTH and HEIGHT must be whole pixels, got '" + text + "'"};
   }
@@ -230,9 +223,9 @@ Status ParseIntrinsics(const std::string& text, CameraIntrinsics* camera) {
 }
 
 Result<Distortion> ParseDistortion(const std::string& text) {
-  auto v = ParseNumberList(text, 5, "--distortion", "K1,K2,P1,P2,K3 (OpenCV order)");
-  if (!v.ok()) return v.error();
-  return Distortion{(*v)[0], (*v)[1], (*v)[2], (*v)[3], (*v)[4]};
+  MF_ASSIGN_OR_RETURN(auto v,
+                      ParseNumberList(text, 5, "--distortion", "K1,K2,P1,P2,K3 (OpenCV order)"));
+  return Distortion{v[0], v[1], v[2], v[3], v[4]};
 }
 
 Result<std::pair<std::string, double>> ParseParameterOverride(const std::string& text) {
@@ -240,9 +233,8 @@ Result<std::pair<std::string, double>> ParseParameterOverride(const std::string&
   if (eq == std::string::npos || eq == 0) {
     return Error{"--set: expected NAME=VALUE, got '" + text + "'"};
   }
-  auto value = ParseNumber(text.substr(eq + 1), "--set " + text.substr(0, eq));
-  if (!value.ok()) return value.error();
-  return std::make_pair(text.substr(0, eq), *value);
+  MF_ASSIGN_OR_RETURN(auto value, ParseNumber(text.substr(eq + 1), "--set " + text.substr(0, eq)));
+  return std::make_pair(text.substr(0, eq), value);
 }
 
 Status RenderCommandOptions::Check() const {
@@ -257,20 +249,18 @@ Status RenderCommandOptions::Check() const {
 
 Status RunRender(const RenderCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  auto world = Load(options.world_path, options.parameters);
-  if (!world.ok()) return world.error();
-  if (options.topdown) return WritePlan(*world, options.pixels_per_metre, options.out, log);
+  MF_ASSIGN_OR_RETURN(auto world, Load(options.world_path, options.parameters));
+  if (options.topdown) return WritePlan(world, options.pixels_per_metre, options.out, log);
 
   renderer::RendererOptions ropts;
   ropts.camera = options.camera;
   ropts.seed = options.seed;
   worlds::SceneMesh mesh;
-  auto live = MakeRenderer(*world, options.gl, ropts, &mesh);
-  if (!live.ok()) return live.error();
-  const Pose2 pose = options.pose.value_or(world->start);
+  MF_ASSIGN_OR_RETURN(auto live, MakeRenderer(world, options.gl, ropts, &mesh));
+  const Pose2 pose = options.pose.value_or(world.start);
   const Eigen::Isometry3d world_from_camera = WorldFromCamera(pose, options.mount);
   renderer::RenderBuffers buffers;
-  MF_RETURN_IF_ERROR(live->renderer->Render(world_from_camera, &buffers));
+  MF_RETURN_IF_ERROR(live.renderer->Render(world_from_camera, &buffers));
 
   const fs::path dir(options.out);
   const std::vector<std::pair<std::string, cv::Mat>> images = {
@@ -302,22 +292,20 @@ Status BenchRenderOptions::Check() const {
 
 Result<BenchRenderResult> RunBenchRender(const BenchRenderOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  auto world = Load(options.world_path, {});
-  if (!world.ok()) return world.error();
+  MF_ASSIGN_OR_RETURN(auto world, Load(options.world_path, {}));
   renderer::RendererOptions ropts;
   ropts.seed = options.seed;
-  auto live = MakeRenderer(*world, options.gl, ropts);
-  if (!live.ok()) return live.error();
+  MF_ASSIGN_OR_RETURN(auto live, MakeRenderer(world, options.gl, ropts));
   const CameraMount mount;
   renderer::RenderBuffers buffers;
   // One warm-up frame (shader compilation, first allocation).
-  MF_RETURN_IF_ERROR(live->renderer->Render(WorldFromCamera(world->start, mount), &buffers));
+  MF_RETURN_IF_ERROR(live.renderer->Render(WorldFromCamera(world.start, mount), &buffers));
   const auto t0 = std::chrono::steady_clock::now();
   const int step = std::max(1, options.frames / 10);
   for (int i = 0; i < options.frames; ++i) {
-    Pose2 pose = world->start;
+    Pose2 pose = world.start;
     pose.yaw += 15.0 * kDegToRad * std::sin(2.0 * M_PI * i / 120.0);
-    MF_RETURN_IF_ERROR(live->renderer->Render(WorldFromCamera(pose, mount), &buffers));
+    MF_RETURN_IF_ERROR(live.renderer->Render(WorldFromCamera(pose, mount), &buffers));
     if ((i + 1) % step == 0 || i + 1 == options.frames) {
       log << "bench render: " << (i + 1) << "/" << options.frames << " frames\n" << std::flush;
     }
@@ -326,7 +314,7 @@ Result<BenchRenderResult> RunBenchRender(const BenchRenderOptions& options, std:
   result.frames = options.frames;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.frames_per_s = options.frames / result.seconds;
-  log << "world=" << world->name << " gl=" << renderer::GlBackendName(options.gl)
+  log << "world=" << world.name << " gl=" << renderer::GlBackendName(options.gl)
       << " size=" << ropts.camera.width << "x" << ropts.camera.height
       << " buffers=rgb,depth,class,instance\n";
   log << "frames_per_s=" << std::fixed << std::setprecision(1) << result.frames_per_s << "\n";
@@ -341,11 +329,9 @@ Status ExportCommandOptions::Check() const {
 
 Status RunExport(const ExportCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  auto world = Load(options.world_path, options.parameters);
-  if (!world.ok()) return world.error();
-  auto mesh = worlds::BuildSceneMesh(*world);
-  if (!mesh.ok()) return mesh.error();
-  MF_RETURN_IF_ERROR(worlds::ExportSceneMesh(*world, *mesh, options.out));
+  MF_ASSIGN_OR_RETURN(auto world, Load(options.world_path, options.parameters));
+  MF_ASSIGN_OR_RETURN(auto mesh, worlds::BuildSceneMesh(world));
+  MF_RETURN_IF_ERROR(worlds::ExportSceneMesh(world, mesh, options.out));
   log << "wrote " << options.out << "\n";
   return Status::Ok();
 }
@@ -431,16 +417,14 @@ Status RunDemo(const DemoOptions& options, std::ostream& log) {
   d.out = (fs::path(options.out) / "dataset").string();
   d.gl = options.gl;
   d.max_frames = options.scenario_frames;
-  auto rendered = RunDataset(d, log);
-  if (!rendered.ok()) return rendered.error();
+  MF_RETURN_IF_ERROR(RunDataset(d, log));
   auto runs = fs::directory_iterator(d.out);
   for (const auto& run : runs) {
     if (!run.is_directory() || !dataset::IsCompleteRun(run.path().string())) continue;
     DetectCommandOptions detect;
     detect.dataset = run.path().string();
     detect.out = (fs::path(options.out) / "detect" / run.path().filename()).string();
-    auto summary = RunDetect(detect, log);
-    if (!summary.ok()) return summary.error();
+    MF_RETURN_IF_ERROR(RunDetect(detect, log));
   }
   return Status::Ok();
 }

@@ -29,9 +29,8 @@ namespace {
 class Worker {
  public:
   Status Init(renderer::GlBackend gl) {
-    auto ctx = renderer::TryCreateGlContext(gl);
-    if (!ctx.ok()) return ctx.error();
-    context_ = std::move(ctx).value();
+    MF_ASSIGN_OR_RETURN(auto ctx, renderer::TryCreateGlContext(gl));
+    context_ = std::move(ctx);
     return Status::Ok();
   }
 
@@ -41,34 +40,32 @@ class Worker {
     harness::SimulationOptions sim_options;
     sim_options.sensor_effects = options.sensor_effects;
     sim_options.max_frames = options.max_frames;
-    auto sim = harness::SimulatedRun::Create(context_.get(), run.scenario, sim_options);
-    if (!sim.ok()) return sim.error();
-    const scenarios::Scenario& s = (*sim)->resolved().scenario;
+    MF_ASSIGN_OR_RETURN(auto sim,
+                        harness::SimulatedRun::Create(context_.get(), run.scenario, sim_options));
+    const scenarios::Scenario& s = sim->resolved().scenario;
     dataset::Calibration calibration;
     calibration.camera = s.camera;
     calibration.mount = s.mount;
     calibration.fps = s.fps;
     const std::string run_dir = (fs::path(options.out) / run.name).string();
-    auto writer = dataset::DatasetWriter::Begin(run_dir, calibration);
-    if (!writer.ok()) return writer.error();
+    MF_ASSIGN_OR_RETURN(auto writer, dataset::DatasetWriter::Begin(run_dir, calibration));
     harness::SimulatedFrame frame;
     while (true) {
-      auto more = (*sim)->Next(&frame);
-      if (!more.ok()) return more.error();
-      if (!*more) break;
+      MF_ASSIGN_OR_RETURN(auto more, sim->Next(&frame));
+      if (!more) break;
       const renderer::RenderBuffers& b = *frame.buffers;
       dataset::FrameImages images{b.rgb, b.depth, b.class_mask, b.instance};
-      MF_RETURN_IF_ERROR((*writer)->AddFrame(frame.t, images, frame.world_from_camera_truth,
-                                             frame.world_from_camera_odometry,
-                                             harness::EdgeRecords(*frame.truth)));
+      MF_RETURN_IF_ERROR(writer->AddFrame(frame.t, images, frame.world_from_camera_truth,
+                                          frame.world_from_camera_odometry,
+                                          harness::EdgeRecords(*frame.truth)));
       progress->Advance(0, 1);
     }
-    auto topdown = oracle::RenderOracleImage((*sim)->world(), (*sim)->oracle(), (*sim)->driven(),
-                                             (*sim)->last_truth(), worlds::PlanImageOptions{});
-    if (!topdown.ok()) return topdown.error();
-    MF_RETURN_IF_ERROR((*writer)->Finish(
-        scenarios::ResolvedScenarioYaml((*sim)->resolved(), MONOFRONTIER_VERSION), *topdown));
-    return (*sim)->frames();
+    MF_ASSIGN_OR_RETURN(auto topdown,
+                        oracle::RenderOracleImage(sim->world(), sim->oracle(), sim->driven(),
+                                                  sim->last_truth(), worlds::PlanImageOptions{}));
+    MF_RETURN_IF_ERROR(writer->Finish(
+        scenarios::ResolvedScenarioYaml(sim->resolved(), MONOFRONTIER_VERSION), topdown));
+    return sim->frames();
   }
 
  private:
@@ -89,14 +86,13 @@ Status DatasetCommandOptions::Check() const {
 
 Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  auto runs = scenarios::LoadScenarioOrSuite(options.input);
-  if (!runs.ok()) return runs.error();
+  MF_ASSIGN_OR_RETURN(auto runs, scenarios::LoadScenarioOrSuite(options.input));
   MF_RETURN_IF_ERROR(MakeDirs(options.out));
 
   DatasetCommandResult result;
   std::vector<const scenarios::SuiteRun*> todo;
   int changed = 0;
-  for (const scenarios::SuiteRun& run : *runs) {
+  for (const scenarios::SuiteRun& run : runs) {
     const std::string dir = (fs::path(options.out) / run.name).string();
     if (options.resume && dataset::IsCompleteRun(dir)) {
       // A complete run is reused only if it was made from the same resolved
@@ -113,7 +109,7 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
     }
     todo.push_back(&run);
   }
-  log << "dataset: " << runs->size() << " runs, " << result.skipped << " already complete, "
+  log << "dataset: " << runs.size() << " runs, " << result.skipped << " already complete, "
       << todo.size() << " to write into " << options.out;
   if (changed > 0) log << " (" << changed << " complete but from a changed scenario)";
   log << "\n";
@@ -151,29 +147,26 @@ Status OracleCommandOptions::Check() const {
 
 Status RunOracle(const OracleCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  auto scenario = scenarios::LoadScenario(options.scenario);
-  if (!scenario.ok()) return scenario.error();
-  auto resolved = scenarios::ResolveScenario(*scenario);
-  if (!resolved.ok()) return resolved.error();
-  const int last = static_cast<int>(resolved->poses.size()) - 1;
+  MF_ASSIGN_OR_RETURN(auto scenario, scenarios::LoadScenario(options.scenario));
+  MF_ASSIGN_OR_RETURN(auto resolved, scenarios::ResolveScenario(scenario));
+  const int last = static_cast<int>(resolved.poses.size()) - 1;
   const int frame = options.frame < 0 ? last : options.frame;
   if (frame > last) {
     return Error{"oracle: --frame " + std::to_string(frame) + " is past the last frame (" +
                  std::to_string(last) + ") of " + options.scenario};
   }
-  auto oracle = oracle::Oracle::Create(resolved->world, scenario->camera, scenario->mount,
-                                       harness::OracleOptionsFor(*scenario));
-  if (!oracle.ok()) return oracle.error();
+  MF_ASSIGN_OR_RETURN(auto oracle,
+                      oracle::Oracle::Create(resolved.world, scenario.camera, scenario.mount,
+                                             harness::OracleOptionsFor(scenario)));
   std::vector<Pose2> driven;
   oracle::FrameTruth truth;
   for (int i = 0; i <= frame; ++i) {
-    truth = oracle->Observe(resolved->poses[i].pose);
-    driven.push_back(resolved->poses[i].pose);
+    truth = oracle.Observe(resolved.poses[i].pose);
+    driven.push_back(resolved.poses[i].pose);
   }
-  auto image = oracle::RenderOracleImage(resolved->world, *oracle, driven, truth,
-                                         worlds::PlanImageOptions{});
-  if (!image.ok()) return image.error();
-  MF_RETURN_IF_ERROR(WriteImageAtomic(options.out, *image));
+  MF_ASSIGN_OR_RETURN(auto image, oracle::RenderOracleImage(resolved.world, oracle, driven, truth,
+                                                            worlds::PlanImageOptions{}));
+  MF_RETURN_IF_ERROR(WriteImageAtomic(options.out, image));
   int frontier = 0;
   for (const auto& e : truth.visible_edges) frontier += e.frontier ? 1 : 0;
   log << "oracle: frame " << frame << " of " << last << ": " << truth.visible_edges.size()

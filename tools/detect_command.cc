@@ -63,12 +63,10 @@ class StreamSource final : public FrameSource {
  public:
   static Result<std::unique_ptr<StreamSource>> Open(const DetectCommandOptions& o) {
     std::unique_ptr<StreamSource> s(new StreamSource());
-    auto calibration = dataset::ReadCalibration(o.calibration);
-    if (!calibration.ok()) return calibration.error();
-    s->calibration = *calibration;
-    auto poses = dataset::ReadTumTrajectory(o.odometry);
-    if (!poses.ok()) return poses.error();
-    s->poses_ = *poses;
+    MF_ASSIGN_OR_RETURN(auto calibration, dataset::ReadCalibration(o.calibration));
+    s->calibration = calibration;
+    MF_ASSIGN_OR_RETURN(auto poses, dataset::ReadTumTrajectory(o.odometry));
+    s->poses_ = poses;
     s->max_gap_ = o.max_odometry_gap_s;
     const double fps = o.fps > 0 ? o.fps : s->calibration.fps;
     if (!o.video.empty()) {
@@ -149,20 +147,17 @@ Result<std::unique_ptr<FrameSource>> OpenSource(const DetectCommandOptions& o) {
     dataset::ReaderOptions ro;
     if (!o.odometry.empty()) ro.odometry_file = o.odometry;
     ro.max_odometry_gap_s = o.max_odometry_gap_s;
-    auto reader = dataset::DatasetReader::Open(o.dataset, ro);
-    if (!reader.ok()) return reader.error();
-    return std::unique_ptr<FrameSource>(new DatasetSource(std::move(reader).value()));
+    MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(o.dataset, ro));
+    return std::unique_ptr<FrameSource>(new DatasetSource(std::move(reader)));
   }
-  auto s = StreamSource::Open(o);
-  if (!s.ok()) return s.error();
-  return std::unique_ptr<FrameSource>(std::move(s).value());
+  MF_ASSIGN_OR_RETURN(auto s, StreamSource::Open(o));
+  return std::unique_ptr<FrameSource>(std::move(s));
 }
 
 Result<detector::DetectorOptions> OptionsWithFlow(const std::string& flow) {
   detector::DetectorOptions options;
-  auto method = detector::ParseFlowMethod(flow);
-  if (!method.ok()) return method.error();
-  options.flow.method = *method;
+  MF_ASSIGN_OR_RETURN(auto method, detector::ParseFlowMethod(flow));
+  options.flow.method = method;
   MF_RETURN_IF_ERROR(options.Check());
   return options;
 }
@@ -224,16 +219,13 @@ Status DetectCommandOptions::Check() const {
 
 Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  auto detector_options = OptionsWithFlow(options.flow);
-  if (!detector_options.ok()) return detector_options.error();
-  auto model = LoadModel(options.model);
-  if (!model.ok()) return model.error();
-  auto source = OpenSource(options);
-  if (!source.ok()) return source.error();
-  FrameSource& frames = **source;
-  auto detector = detector::Detector::Create(*detector_options, *model,
-                                             frames.calibration.camera, frames.calibration.mount);
-  if (!detector.ok()) return detector.error();
+  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
+  MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
+  MF_ASSIGN_OR_RETURN(auto source, OpenSource(options));
+  FrameSource& frames = *source;
+  MF_ASSIGN_OR_RETURN(auto detector,
+                      detector::Detector::Create(detector_options, model, frames.calibration.camera,
+                                                 frames.calibration.mount));
   MF_RETURN_IF_ERROR(MakeDirs(options.out));
   if (options.overlays) MF_RETURN_IF_ERROR(MakeDirs((fs::path(options.out) / "overlay").string()));
 
@@ -248,19 +240,17 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
   auto record_ended = [&](const std::vector<detector::TrackHistory>& ended) {
     for (const detector::TrackHistory& h : ended) {
       ++summary.tracks;
-      summary.frontier_tracks += (!h.p_filtered.empty() && h.p_filtered.back() >=
-                                  detector_options->frontier_threshold);
+      summary.frontier_tracks +=
+          (!h.p_filtered.empty() && h.p_filtered.back() >= detector_options.frontier_threshold);
       nlohmann::json j{{"track", h.id}, {"frames", h.frames}, {"p_filtered", h.p_filtered},
                        {"p_smoothed", h.p_smoothed}};
       jsonl += j.dump() + "\n";
     }
   };
   for (size_t i = 0; i < n; ++i) {
-    auto image = frames.Image(i);
-    if (!image.ok()) return image.error();
-    auto pose = frames.Pose(i);
-    if (!pose.ok()) return pose.error();
-    auto result = (*detector)->Process(*image, *pose, frames.timestamp(i));
+    MF_ASSIGN_OR_RETURN(auto image, frames.Image(i));
+    MF_ASSIGN_OR_RETURN(auto pose, frames.Pose(i));
+    auto result = detector->Process(image, pose, frames.timestamp(i));
     if (!result.ok()) return Error{frames.Name(i) + ": " + result.error().message};
     totals.push_back(result->times.total);
     for (const detector::TrackState& t : result->tracks) {
@@ -277,7 +267,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
     }
     record_ended(result->ended);
     if (options.overlays) {
-      cv::Mat overlay = image->clone();
+      cv::Mat overlay = image.clone();
       detector::DrawTracks(&overlay, result->tracks);
       MF_RETURN_IF_ERROR(WriteImageAtomic(
           (fs::path(options.out) / "overlay" / (dataset::TimestampName(frames.timestamp(i)) + ".png"))
@@ -292,7 +282,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
     ++summary.frames;
     progress.Advance(1, 1);
   }
-  record_ended((*detector)->Finish());
+  record_ended(detector->Finish());
   progress.Finish();
   MF_RETURN_IF_ERROR(WriteFileAtomic((fs::path(options.out) / "tracks.jsonl").string(), jsonl));
   if (video.isOpened()) {
@@ -494,38 +484,31 @@ Status BenchDetectOptions::Check() const {
 
 Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  auto reader = dataset::DatasetReader::Open(options.dataset);
-  if (!reader.ok()) return reader.error();
-  auto detector_options = OptionsWithFlow(options.flow);
-  if (!detector_options.ok()) return detector_options.error();
-  auto model = LoadModel(options.model);
-  if (!model.ok()) return model.error();
-  const size_t n = options.frames > 0 ? std::min<size_t>(reader->size(), options.frames)
-                                      : reader->size();
+  MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(options.dataset));
+  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
+  MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
+  const size_t n =
+      options.frames > 0 ? std::min<size_t>(reader.size(), options.frames) : reader.size();
   cv::setNumThreads(1);  // one thread, as DESIGN §7 measures
   // Decode everything first: the benchmark times the detector, not PNG.
   std::vector<cv::Mat> images;
   std::vector<Eigen::Isometry3d> poses;
   for (size_t i = 0; i < n; ++i) {
-    auto image = reader->ReadRgb(i);
-    if (!image.ok()) return image.error();
-    auto pose = reader->Odometry(i);
-    if (!pose.ok()) return pose.error();
-    images.push_back(*image);
-    poses.push_back(*pose);
+    MF_ASSIGN_OR_RETURN(auto image, reader.ReadRgb(i));
+    MF_ASSIGN_OR_RETURN(auto pose, reader.Odometry(i));
+    images.push_back(image);
+    poses.push_back(pose);
   }
-  auto detector = detector::Detector::Create(*detector_options, *model,
-                                             reader->calibration().camera,
-                                             reader->calibration().mount);
-  if (!detector.ok()) return detector.error();
+  MF_ASSIGN_OR_RETURN(auto detector, detector::Detector::Create(detector_options, model,
+                                                                reader.calibration().camera,
+                                                                reader.calibration().mount));
   std::vector<double> lines, floor, tracking, observations, crf, total;
-  const double period = reader->timestamp(n - 1) - reader->timestamp(0) + 1.0;
+  const double period = reader.timestamp(n - 1) - reader.timestamp(0) + 1.0;
   double rss_at_1000 = 0.0;
   for (size_t k = 0; k < n * static_cast<size_t>(options.repeat); ++k) {
     const size_t i = k % n;
-    const double t = reader->timestamp(i) + period * static_cast<double>(k / n);
-    auto result = (*detector)->Process(images[i], poses[i], t);
-    if (!result.ok()) return result.error();
+    const double t = reader.timestamp(i) + period * static_cast<double>(k / n);
+    MF_ASSIGN_OR_RETURN(auto result, detector->Process(images[i], poses[i], t));
     if ((k + 1) % 1000 == 0) {
       const double rss = ResidentMegabytes();
       if (k + 1 == 1000) rss_at_1000 = rss;
@@ -533,23 +516,23 @@ Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& l
           << std::setprecision(1) << rss << " MB\n";
     }
     if (k == 0) continue;  // warm-up: allocations, first-frame births
-    lines.push_back(result->times.lines);
-    floor.push_back(result->times.floor);
-    tracking.push_back(result->times.tracking);
-    observations.push_back(result->times.observations);
-    crf.push_back(result->times.crf);
-    total.push_back(result->times.total);
+    lines.push_back(result.times.lines);
+    floor.push_back(result.times.floor);
+    tracking.push_back(result.times.tracking);
+    observations.push_back(result.times.observations);
+    crf.push_back(result.times.crf);
+    total.push_back(result.times.total);
   }
-  (*detector)->Finish();
+  detector->Finish();
   if (rss_at_1000 > 0.0) {
     log << std::fixed << std::setprecision(1) << "bench detect: resident memory " << rss_at_1000
         << " MB after 1000 frames, " << ResidentMegabytes() << " MB at the end\n";
   }
   log << std::fixed << std::setprecision(3) << "bench detect: " << total.size() << " frames, "
-      << reader->calibration().camera.width << "x" << reader->calibration().camera.height
+      << reader.calibration().camera.width << "x" << reader.calibration().camera.height
       << ", flow=" << options.flow << ", one thread; median ms: lines " << Median(lines)
-      << ", floor " << Median(floor) << ", tracking+flow " << Median(tracking)
-      << ", observations " << Median(observations) << ", crf " << Median(crf) << "\n";
+      << ", floor " << Median(floor) << ", tracking+flow " << Median(tracking) << ", observations "
+      << Median(observations) << ", crf " << Median(crf) << "\n";
   const double ms = Median(total);
   log << "ms_per_frame=" << std::setprecision(3) << ms << "\n";
   return ms;

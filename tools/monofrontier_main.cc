@@ -33,9 +33,8 @@ void AddParameterFlag(CLI::App* cmd, std::vector<std::string>* sets) {
 mf::Result<std::map<std::string, double>> ParseSets(const std::vector<std::string>& sets) {
   std::map<std::string, double> out;
   for (const std::string& s : sets) {
-    auto kv = mf::tools::ParseParameterOverride(s);
-    if (!kv.ok()) return kv.error();
-    out[kv->first] = kv->second;
+    MF_ASSIGN_OR_RETURN(auto kv, mf::tools::ParseParameterOverride(s));
+    out[kv.first] = kv.second;
   }
   return out;
 }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/status.h"
+#include "core/text.h"
 
 namespace monofrontier::worlds {
 
@@ -40,13 +41,8 @@ Result<double> EvaluateExpression(const std::string& text,
 // True if `text` is a valid name for a variable: [A-Za-z_][A-Za-z0-9_]*.
 bool IsIdentifier(const std::string& text);
 
-// Levenshtein edit distance (insert, delete, substitute; cost 1 each).
-int EditDistance(const std::string& a, const std::string& b);
-
-// The candidate `word` was most likely meant as: the one with the smallest
-// edit distance if that is <= 2, else the first candidate that `word` is a
-// prefix of (or that is a prefix of `word`), else "". Ties go to the earlier
-// candidate. `word` itself is never suggested.
-std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates);
+// Edit distance and did-you-mean hints (core/text.h).
+using ::monofrontier::DidYouMean;
+using ::monofrontier::EditDistance;
 
 }  // namespace monofrontier::worlds

@@ -163,9 +163,8 @@ Result<PlanLayout> ComputePlanLayout(const World& world, const PlanImageOptions&
 }
 
 Result<cv::Mat> RenderPlanImage(const World& world, const PlanImageOptions& options) {
-  auto layout_or = ComputePlanLayout(world, options);
-  if (!layout_or.ok()) return layout_or.error();
-  const PlanLayout& layout = *layout_or;
+  MF_ASSIGN_OR_RETURN(auto layout_or, ComputePlanLayout(world, options));
+  const PlanLayout& layout = layout_or;
   const PlanTransform& t = layout.transform;
   const double ppm = options.pixels_per_metre;
 
@@ -173,10 +172,9 @@ Result<cv::Mat> RenderPlanImage(const World& world, const PlanImageOptions& opti
   std::vector<PlanBox> prop_boxes;
   for (size_t i = 0; i < world.props.size(); ++i) {
     const Prop& prop = world.props[i];
-    auto parts = LoadPropParts(prop, static_cast<int>(i));
-    if (!parts.ok()) return parts.error();
+    MF_ASSIGN_OR_RETURN(auto parts, LoadPropParts(prop, static_cast<int>(i)));
     Eigen::Vector3d lo, hi;
-    PropPartsBounds(*parts, &lo, &hi);
+    PropPartsBounds(parts, &lo, &hi);
     PlanBox box;
     box.origin = prop.position.head<2>();
     box.x_axis = {std::cos(prop.yaw), std::sin(prop.yaw)};

@@ -356,13 +356,12 @@ class Builder {
 
   Status Prop(int index) {
     const worlds::Prop& prop = world_.props[index];
-    auto parts = LoadPropParts(prop, index);
-    if (!parts.ok()) return parts.error();
+    MF_ASSIGN_OR_RETURN(auto parts, LoadPropParts(prop, index));
     const uint16_t instance =
         NewInstance(ClassId::kProp, "props[" + std::to_string(index) + "]");
     const double c = std::cos(prop.yaw), sn = std::sin(prop.yaw);
     MeshBatch* batch = nullptr;
-    for (const PropPart& part : *parts) {
+    for (const PropPart& part : parts) {
       const bool own_uvs = !part.uvs.empty();
       const Eigen::Vector3f color =
           prop.material.empty() ? part.color : Eigen::Vector3f(1.0f, 1.0f, 1.0f);

@@ -419,89 +419,94 @@ class Loader {
     return Status::Ok();
   }
 
-  Status ReadDoors() {
-    if (!root_.Has("doors")) return Status::Ok();
-    const YAML::Node& list = root_.Value("doors");
-    MF_RETURN_IF_ERROR(yaml_fields::CheckList(source_, list, "doors", kMaxItems));
+  // Reads every item of the optional root list `key` as a map of `allowed`
+  // keys: read(path, fields) with path "<key>[i]".
+  template <typename ReadItem>
+  Status ReadList(const char* key, const std::vector<std::string>& allowed, ReadItem read) {
+    if (!root_.Has(key)) return Status::Ok();
+    const YAML::Node& list = root_.Value(key);
+    MF_RETURN_IF_ERROR(yaml_fields::CheckList(source_, list, key, kMaxItems));
     for (size_t i = 0; i < list.size(); ++i) {
-      const std::string path = Indexed("doors", i);
+      const std::string path = Indexed(key, i);
       MapFields fields;
-      MF_RETURN_IF_ERROR(MapFields::Open(
-          source_, list[i], path,
-          {"name", "wall", "segment", "offset", "width", "height", "open_deg", "hinge", "swing",
-           "leaf_thickness", "frame_width", "material", "frame_material"},
-          &fields));
-      Door door;
-      door.name = path;
-      MF_RETURN_IF_ERROR(fields.String("name", &door.name));
-      MF_RETURN_IF_ERROR(ReadPlacement(fields, &door.at));
-      MF_RETURN_IF_ERROR(fields.Number("height", &door.height, Bound::Positive()));
-      MF_RETURN_IF_ERROR(fields.Degrees("open_deg", &door.open, Bound::Closed(0.0, 180.0)));
-      int hinge = 0;
-      MF_RETURN_IF_ERROR(fields.Enum("hinge", {"start", "end"}, &hinge));
-      door.hinge = static_cast<Door::Hinge>(hinge);
-      int swing = 0;
-      MF_RETURN_IF_ERROR(fields.Enum("swing", {"left", "right"}, &swing));
-      door.swing = static_cast<Door::Swing>(swing);
-      MF_RETURN_IF_ERROR(fields.Number("leaf_thickness", &door.leaf_thickness, Bound::Positive()));
-      MF_RETURN_IF_ERROR(fields.Number("frame_width", &door.frame_width, Bound::NonNegative()));
-      MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &door.material));
-      MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "frame_material", &door.frame_material));
-      MF_RETURN_IF_ERROR(CheckOpening(fields, path, door.at, door.frame_width));
-      const Wall& wall = world_.walls[door.at.wall];
-      const double top = door.height + door.frame_width;
-      if (top > wall.height + kFitTolerance) {
-        return MakeError(source_, fields.MarkOf("height"), fields.Path("height"),
-                         "door top " + FormatMetres(top) + " m (height + frame_width) exceeds " +
-                             Indexed("walls", door.at.wall) + " height " +
-                             FormatMetres(wall.height) + " m");
-      }
-      world_.doors.push_back(door);
+      MF_RETURN_IF_ERROR(MapFields::Open(source_, list[i], path, allowed, &fields));
+      MF_RETURN_IF_ERROR(read(path, fields));
     }
     return Status::Ok();
   }
 
+  // An opening's top (`sum` names its terms) must fit under its wall.
+  Status CheckTopFits(const MapFields& fields, const std::string& what, const std::string& sum,
+                      double top, int wall_index) const {
+    const Wall& wall = world_.walls[wall_index];
+    if (top <= wall.height + kFitTolerance) return Status::Ok();
+    return MakeError(source_, fields.MarkOf("height"), fields.Path("height"),
+                     what + " top " + FormatMetres(top) + " m (" + sum + ") exceeds " +
+                         Indexed("walls", wall_index) + " height " + FormatMetres(wall.height) +
+                         " m");
+  }
+
+  Status ReadDoors() {
+    return ReadList(
+        "doors",
+        {"name", "wall", "segment", "offset", "width", "height", "open_deg", "hinge", "swing",
+         "leaf_thickness", "frame_width", "material", "frame_material"},
+        [this](const std::string& path, const MapFields& fields) -> Status {
+          Door door;
+          door.name = path;
+          MF_RETURN_IF_ERROR(fields.String("name", &door.name));
+          MF_RETURN_IF_ERROR(ReadPlacement(fields, &door.at));
+          MF_RETURN_IF_ERROR(fields.Number("height", &door.height, Bound::Positive()));
+          MF_RETURN_IF_ERROR(fields.Degrees("open_deg", &door.open, Bound::Closed(0.0, 180.0)));
+          int hinge = 0;
+          MF_RETURN_IF_ERROR(fields.Enum("hinge", {"start", "end"}, &hinge));
+          door.hinge = static_cast<Door::Hinge>(hinge);
+          int swing = 0;
+          MF_RETURN_IF_ERROR(fields.Enum("swing", {"left", "right"}, &swing));
+          door.swing = static_cast<Door::Swing>(swing);
+          MF_RETURN_IF_ERROR(
+              fields.Number("leaf_thickness", &door.leaf_thickness, Bound::Positive()));
+          MF_RETURN_IF_ERROR(fields.Number("frame_width", &door.frame_width, Bound::NonNegative()));
+          MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &door.material));
+          MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "frame_material", &door.frame_material));
+          MF_RETURN_IF_ERROR(CheckOpening(fields, path, door.at, door.frame_width));
+          MF_RETURN_IF_ERROR(CheckTopFits(fields, "door", "height + frame_width",
+                                          door.height + door.frame_width, door.at.wall));
+          world_.doors.push_back(door);
+          return Status::Ok();
+        });
+  }
+
   Status ReadWindows() {
-    if (!root_.Has("windows")) return Status::Ok();
-    const YAML::Node& list = root_.Value("windows");
-    MF_RETURN_IF_ERROR(yaml_fields::CheckList(source_, list, "windows", kMaxItems));
-    for (size_t i = 0; i < list.size(); ++i) {
-      const std::string path = Indexed("windows", i);
-      MapFields fields;
-      MF_RETURN_IF_ERROR(MapFields::Open(
-          source_, list[i], path,
-          {"name", "wall", "segment", "offset", "width", "sill", "height", "frame_width",
-           "backdrop_distance", "material", "frame_material"},
-          &fields));
-      Window window;
-      window.name = path;
-      MF_RETURN_IF_ERROR(fields.String("name", &window.name));
-      MF_RETURN_IF_ERROR(ReadPlacement(fields, &window.at));
-      MF_RETURN_IF_ERROR(fields.Number("sill", &window.sill, Bound::NonNegative()));
-      MF_RETURN_IF_ERROR(fields.Number("height", &window.height, Bound::Positive()));
-      MF_RETURN_IF_ERROR(fields.Number("frame_width", &window.frame_width, Bound::NonNegative()));
-      MF_RETURN_IF_ERROR(
-          fields.Number("backdrop_distance", &window.backdrop_distance, Bound::Positive()));
-      MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &window.material));
-      MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "frame_material", &window.frame_material));
-      if (window.sill < window.frame_width) {
-        return MakeError(source_, fields.MarkOf("sill"), fields.Path("sill"),
-                         "must be >= frame_width (" + FormatNumber(window.frame_width) +
-                             "), got " + FormatNumber(window.sill));
-      }
-      MF_RETURN_IF_ERROR(CheckOpening(fields, path, window.at, window.frame_width));
-      const Wall& wall = world_.walls[window.at.wall];
-      const double top = window.sill + window.height + window.frame_width;
-      if (top > wall.height + kFitTolerance) {
-        return MakeError(source_, fields.MarkOf("height"), fields.Path("height"),
-                         "window top " + FormatMetres(top) +
-                             " m (sill + height + frame_width) exceeds " +
-                             Indexed("walls", window.at.wall) + " height " +
-                             FormatMetres(wall.height) + " m");
-      }
-      world_.windows.push_back(window);
-    }
-    return Status::Ok();
+    return ReadList(
+        "windows",
+        {"name", "wall", "segment", "offset", "width", "sill", "height", "frame_width",
+         "backdrop_distance", "material", "frame_material"},
+        [this](const std::string& path, const MapFields& fields) -> Status {
+          Window window;
+          window.name = path;
+          MF_RETURN_IF_ERROR(fields.String("name", &window.name));
+          MF_RETURN_IF_ERROR(ReadPlacement(fields, &window.at));
+          MF_RETURN_IF_ERROR(fields.Number("sill", &window.sill, Bound::NonNegative()));
+          MF_RETURN_IF_ERROR(fields.Number("height", &window.height, Bound::Positive()));
+          MF_RETURN_IF_ERROR(
+              fields.Number("frame_width", &window.frame_width, Bound::NonNegative()));
+          MF_RETURN_IF_ERROR(
+              fields.Number("backdrop_distance", &window.backdrop_distance, Bound::Positive()));
+          MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &window.material));
+          MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "frame_material", &window.frame_material));
+          if (window.sill < window.frame_width) {
+            return MakeError(source_, fields.MarkOf("sill"), fields.Path("sill"),
+                             "must be >= frame_width (" + FormatNumber(window.frame_width) +
+                                 "), got " + FormatNumber(window.sill));
+          }
+          MF_RETURN_IF_ERROR(CheckOpening(fields, path, window.at, window.frame_width));
+          MF_RETURN_IF_ERROR(CheckTopFits(fields, "window", "sill + height + frame_width",
+                                          window.sill + window.height + window.frame_width,
+                                          window.at.wall));
+          world_.windows.push_back(window);
+          return Status::Ok();
+        });
   }
 
   // ---- desks and props ---------------------------------------------------
@@ -759,34 +764,13 @@ class Loader {
 
 Result<World> LoadWorldFromString(const std::string& yaml, const std::string& path,
                                   const WorldLoadOptions& options) {
-  if (yaml.size() > kMaxFileBytes) {
-    return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
-                 std::to_string(kMaxFileBytes) + ")"};
-  }
-  std::vector<YAML::Node> documents;
+  MF_ASSIGN_OR_RETURN(const YAML::Node root,
+                      yaml_fields::ParseSingleDocument(
+                          yaml, path, kMaxFileBytes,
+                          "empty document (expected a map with at least 'name' and 'start')",
+                          "more than one YAML document (a world file holds exactly one)"));
   try {
-    documents = YAML::LoadAll(yaml);
-  } catch (const YAML::DeepRecursion& e) {
-    // yaml-cpp's own message for this is "bad file".
-    Source source{path, {}};
-    return MakeError(source, e.mark, "", "YAML syntax error: nested too deeply");
-  } catch (const YAML::Exception& e) {
-    Source source{path, {}};
-    return MakeError(source, e.mark, "", "YAML syntax error: " + e.msg);
-  } catch (const std::exception& e) {
-    return Error{path + ": YAML syntax error: " + e.what()};
-  }
-  Source source{path, {}};
-  if (documents.empty() || documents[0].IsNull()) {
-    return MakeError(source, YAML::Mark(), "",
-                     "empty document (expected a map with at least 'name' and 'start')");
-  }
-  if (documents.size() > 1) {
-    return MakeError(source, documents[1].Mark(), "",
-                     "more than one YAML document (a world file holds exactly one)");
-  }
-  try {
-    return Loader(path, options).Load(documents[0]);
+    return Loader(path, options).Load(root);
   } catch (const std::exception& e) {
     // The readers never convert through throwing yaml-cpp calls; this is a
     // last line of defence so a malformed file can never crash the caller.

@@ -1,14 +1,17 @@
-#include "worlds/yaml_fields.h"
+#include "core/yaml_fields.h"
 
+#include <yaml-cpp/depthguard.h>
+
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-#include "worlds/expression.h"
+#include "core/text.h"
 
-namespace monofrontier::worlds::yaml_fields {
+namespace monofrontier::yaml_fields {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -92,25 +95,29 @@ std::string QuoteText(const std::string& text) {
 
 std::string Describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Scalar: return QuoteText(node.Scalar());
-    case YAML::NodeType::Undefined: break;
+    case YAML::NodeType::Null:
+      return "null";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Scalar:
+      return QuoteText(node.Scalar());
+    case YAML::NodeType::Undefined:
+      break;
   }
   return "nothing";
 }
 
 std::string Position(const Source& source, const YAML::Mark& mark) {
   if (mark.is_null() || mark.line < 0 || mark.column < 0) return source.path;
-  return source.path + ":" + std::to_string(mark.line + 1) + ":" +
-         std::to_string(mark.column + 1);
+  return source.path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
 Result<YAML::Node> ParseSingleDocument(const std::string& yaml, const std::string& path,
                                        size_t max_bytes, const std::string& empty_message,
                                        const std::string& multiple_message) {
-  const Source source{path, {}};
+  const Source source(path);
   if (yaml.size() > max_bytes) {
     return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
                  std::to_string(max_bytes) + ")"};
@@ -118,6 +125,9 @@ Result<YAML::Node> ParseSingleDocument(const std::string& yaml, const std::strin
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(yaml);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own message for this is "bad file".
+    return MakeError(source, e.mark, "", "YAML syntax error: nested too deeply");
   } catch (const YAML::Exception& e) {
     return MakeError(source, e.mark, "", "YAML syntax error: " + e.msg);
   } catch (const std::exception& e) {
@@ -166,8 +176,10 @@ Status ReadNumber(const Source& source, const YAML::Node& node, const std::strin
       return MakeError(source, node.Mark(), field,
                        "must be a finite number, got " + QuoteText(text));
     }
+  } else if (source.evaluate == nullptr) {
+    return MakeError(source, node.Mark(), field, "must be a number, got " + QuoteText(text));
   } else {
-    Result<double> result = EvaluateExpression(text, source.variables);
+    Result<double> result = source.evaluate(text, source.variables);
     if (!result.ok()) {
       const std::string& message = result.error().message;
       const bool suggested = message.rfind("unknown parameter", 0) == 0 &&
@@ -179,9 +191,9 @@ Status ReadNumber(const Source& source, const YAML::Node& node, const std::strin
     }
     value = *result;
     if (!std::isfinite(value)) {
-      return MakeError(source, node.Mark(), field,
-                       "must be a finite number, got " + FormatNumber(value) + " from " +
-                           QuoteText(text));
+      return MakeError(
+          source, node.Mark(), field,
+          "must be a finite number, got " + FormatNumber(value) + " from " + QuoteText(text));
     }
   }
   const std::string violation = BoundViolation(value, bound);
@@ -210,8 +222,7 @@ Status ReadInteger(const Source& source, const YAML::Node& node, const std::stri
   double value = 0.0;
   MF_RETURN_IF_ERROR(ReadNumber(source, node, field, &value));
   if (value != std::floor(value)) {
-    return MakeError(source, node.Mark(), field,
-                     "must be an integer, got " + FormatNumber(value));
+    return MakeError(source, node.Mark(), field, "must be an integer, got " + FormatNumber(value));
   }
   if (std::abs(value) > 1e9) {
     return MakeError(source, node.Mark(), field,
@@ -221,8 +232,7 @@ Status ReadInteger(const Source& source, const YAML::Node& node, const std::stri
   return Status::Ok();
 }
 
-Status ReadBool(const Source& source, const YAML::Node& node, const std::string& field,
-                bool* out) {
+Status ReadBool(const Source& source, const YAML::Node& node, const std::string& field, bool* out) {
   if (node.IsScalar()) {
     const std::string& text = node.Scalar();
     if (text == "true" || text == "True" || text == "TRUE") {
@@ -312,8 +322,10 @@ Status OpenMap(const Source& source, const YAML::Node& node, const std::string& 
   if (node.IsNull()) return Status::Ok();
   if (!node.IsMap()) {
     if (path.empty()) {
-      return MakeError(source, node.Mark(), "",
-                       "the document must be a map of world keys, got " + Describe(node));
+      const std::string what = source.document_keys.empty() ? "the document must be a map"
+                                                            : "the document must be a map of " +
+                                                                  source.document_keys + " keys";
+      return MakeError(source, node.Mark(), "", what + ", got " + Describe(node));
     }
     return MakeError(source, node.Mark(), path, "must be a map, got " + Describe(node));
   }
@@ -368,21 +380,20 @@ Status MapFields::Open(const Source& source, const YAML::Node& node, const std::
   fields.source_ = &source;
   fields.path_ = path;
   fields.mark_ = node.IsNull() && !mark_if_null.is_null() ? mark_if_null : node.Mark();
-  MF_RETURN_IF_ERROR(OpenMap(source, node, path, &allowed, std::numeric_limits<size_t>::max(),
-                             &fields.entries_));
+  MF_RETURN_IF_ERROR(
+      OpenMap(source, node, path, &allowed, std::numeric_limits<size_t>::max(), &fields.entries_));
   for (size_t i = 0; i < fields.entries_.size(); ++i) fields.index_[fields.entries_[i].key] = i;
   *out = std::move(fields);
   return Status::Ok();
 }
 
-Status MapFields::OpenNamed(const Source& source, const YAML::Node& node,
-                            const std::string& path, size_t max_entries, MapFields* out) {
+Status MapFields::OpenNamed(const Source& source, const YAML::Node& node, const std::string& path,
+                            size_t max_entries, MapFields* out) {
   MapFields fields;
   fields.source_ = &source;
   fields.path_ = path;
   fields.mark_ = node.Mark();
-  MF_RETURN_IF_ERROR(
-      OpenMap(source, node, path, nullptr, max_entries, &fields.entries_));
+  MF_RETURN_IF_ERROR(OpenMap(source, node, path, nullptr, max_entries, &fields.entries_));
   for (size_t i = 0; i < fields.entries_.size(); ++i) fields.index_[fields.entries_[i].key] = i;
   *out = std::move(fields);
   return Status::Ok();
@@ -471,4 +482,4 @@ Status MapFields::Vec3(const std::string& key, const std::string& form, Eigen::V
   return Relocate(key, ReadVec3(*source_, Value(key), Path(key), form, out, bound));
 }
 
-}  // namespace monofrontier::worlds::yaml_fields
+}  // namespace monofrontier::yaml_fields

@@ -1,0 +1,46 @@
+#include "core/text.h"
+
+#include <algorithm>
+
+namespace monofrontier {
+
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    int diagonal = row[0];
+    row[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  if (word.empty() || word.size() > 256) return "";
+  std::string best;
+  int best_distance = 3;
+  for (const std::string& candidate : candidates) {
+    if (candidate == word || candidate.size() > 256) continue;
+    const int distance = EditDistance(word, candidate);
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = candidate;
+    }
+  }
+  if (!best.empty()) return best;
+  for (const std::string& candidate : candidates) {
+    if (candidate == word) continue;
+    const bool word_is_prefix = candidate.compare(0, word.size(), word) == 0;
+    const bool candidate_is_prefix = word.compare(0, candidate.size(), candidate) == 0;
+    if ((word_is_prefix && word.size() >= 2) || (candidate_is_prefix && candidate.size() >= 2)) {
+      return candidate;
+    }
+  }
+  return "";
+}
+
+}  // namespace monofrontier

@@ -1,0 +1,19 @@
+#pragma once
+
+// Hints for misspelt names in messages ("did you mean 'width'?").
+
+#include <string>
+#include <vector>
+
+namespace monofrontier {
+
+// Levenshtein edit distance (insert, delete, substitute; cost 1 each).
+int EditDistance(const std::string& a, const std::string& b);
+
+// The candidate `word` was most likely meant as: the one with the smallest
+// edit distance if that is <= 2, else the first candidate that `word` is a
+// prefix of (or that is a prefix of `word`), else "". Ties go to the earlier
+// candidate. `word` itself is never suggested.
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace monofrontier
