@@ -1,10 +1,13 @@
 #pragma once
 
-// Typed, validated views of the harness outputs the report reads (contract:
-// harness output format, issue 5): OUT/results.json and OUT/<run dir>/run.json.
-// Extra fields are ignored; optional fields that are absent or null become
-// nullopt (shown as "–"). Errors name the field path and what was expected,
-// e.g. "methods[0].cells[2].fp: expected a number"; callers prefix the file.
+// The report's views of the harness outputs: OUT/results.json and
+// OUT/<run dir>/run.json, read through the one definition of each format
+// (scoring/run_score.h) and shaped for the tables and the HTML report.
+// results.json's optional fields that are absent or null become nullopt
+// (shown as "–"); run.json is read as the harness writes it. Extra fields
+// are ignored. Errors name the field path and what was expected, e.g.
+// "methods[0].cells[2].fp: expected an integer, got 1.5"; callers prefix the
+// file.
 
 #include <cstdint>
 #include <optional>
@@ -104,9 +107,7 @@ struct ResultsFile {
   std::optional<SparseMapFigures> sparse_map;
 };
 
-// Parses results.json. Required: methods[i].name, methods[i].cells (array),
-// cells[j].{frontier_type, angle_deg, distance_m, tracks_pos, tracks_neg, fp,
-// fn}, the same counts in totals when totals is present, runs[i].name.
+// Parses results.json (what is required: scoring::Results).
 Result<ResultsFile> ParseResults(const nlohmann::json& results);
 
 struct TrackRecord {
@@ -162,9 +163,8 @@ struct RunFile {
   std::vector<RunMethod> methods;
 };
 
-// Parses run.json. Required: methods[i].name, tracks[k].{id, truth},
-// edges[k].{edge_id, truth}, overlays[k].file; per-step arrays as long as
-// `frames`.
+// Parses run.json (scoring::RunRecord); per-step arrays must be empty or as
+// long as `frames`.
 Result<RunFile> ParseRun(const nlohmann::json& run);
 
 // Parses JSON text; the error names `path` and the position, e.g.

@@ -2,16 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <tuple>
+
+#include "scoring/json_fields.h"
 
 namespace monofrontier::scoring {
 namespace {
 
+using json_fields::Fields;
+using json_fields::OrNull;
 using nlohmann::json;
-
-json OptionalJson(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-json OptionalJson(const std::optional<int>& v) { return v ? json(*v) : json(nullptr); }
 
 std::optional<double> Median(std::vector<double> v) {
   if (v.empty()) return std::nullopt;
@@ -24,93 +26,29 @@ std::optional<double> Median(std::vector<double> v) {
 // value is still deterministic.
 double Round9(double x) { return std::round(x * 1e9) / 1e9; }
 
-// Field readers that say where and what (`run.json: methods[0].tracks[3].id:
-// expected an integer`).
-class Reader {
- public:
-  explicit Reader(std::string where) : where_(std::move(where)) {}
-  std::optional<Error> error;
+// Per-frame probabilities: rounded to 1e-9 when written; null (NaN) allowed.
+json SeriesJson(const std::vector<double>& p) {
+  json out = json::array();
+  for (double v : p) out.push_back(Round9(v));
+  return out;
+}
 
-  const json* Field(const json& object, const std::string& path, const char* key) {
-    if (error) return nullptr;
-    if (!object.is_object()) {
-      Fail(path, "expected an object");
-      return nullptr;
-    }
-    const auto it = object.find(key);
-    if (it == object.end()) {
-      Fail(Join(path, key), "missing");
-      return nullptr;
-    }
-    return &*it;
-  }
-  double Number(const json& o, const std::string& path, const char* key) {
-    const json* v = Field(o, path, key);
-    if (!v) return 0;
-    if (!v->is_number()) return Fail(Join(path, key), "expected a number"), 0;
-    return v->get<double>();
-  }
-  long long Integer(const json& o, const std::string& path, const char* key) {
-    const json* v = Field(o, path, key);
-    if (!v) return 0;
-    if (!v->is_number_integer()) return Fail(Join(path, key), "expected an integer"), 0;
-    return v->get<long long>();
-  }
-  bool Bool(const json& o, const std::string& path, const char* key) {
-    const json* v = Field(o, path, key);
-    if (!v) return false;
-    if (!v->is_boolean()) return Fail(Join(path, key), "expected true or false"), false;
-    return v->get<bool>();
-  }
-  std::string String(const json& o, const std::string& path, const char* key) {
-    const json* v = Field(o, path, key);
-    if (!v) return "";
-    if (!v->is_string()) return Fail(Join(path, key), "expected a string"), "";
-    return v->get<std::string>();
-  }
-  template <typename T>
-  std::optional<T> Optional(const json& o, const std::string& path, const char* key) {
-    const json* v = Field(o, path, key);
-    if (!v || v->is_null()) return std::nullopt;
-    if (!v->is_number()) return Fail(Join(path, key), "expected a number or null"), std::nullopt;
-    return v->get<T>();
-  }
-  template <typename T>
-  std::vector<T> Array(const json& o, const std::string& path, const char* key) {
-    std::vector<T> out;
-    const json* v = Field(o, path, key);
-    if (!v) return out;
-    if (!v->is_array()) return Fail(Join(path, key), "expected an array"), out;
-    for (size_t i = 0; i < v->size(); ++i) {
-      const json& e = (*v)[i];
-      if (!e.is_number()) {
-        Fail(Join(path, key) + "[" + std::to_string(i) + "]", "expected a number");
-        return out;
-      }
-      out.push_back(e.get<T>());
-    }
-    return out;
-  }
-  const json& List(const json& o, const std::string& path, const char* key) {
-    static const json kEmpty = json::array();
-    const json* v = Field(o, path, key);
-    if (!v) return kEmpty;
-    if (!v->is_array()) return Fail(Join(path, key), "expected an array"), kEmpty;
-    return *v;
-  }
-  void Fail(const std::string& path, const std::string& what) {
-    if (!error) error = Error{where_ + ": " + path + ": " + what};
-  }
-  static std::string Join(const std::string& path, const char* key) {
-    return path.empty() ? key : path + "." + key;
-  }
+void ReadSeries(const Fields& f, const char* key, std::vector<double>* out) {
+  std::vector<std::optional<double>> values;
+  f.Required(key, &values);
+  out->clear();
+  for (const auto& v : values) out->push_back(v.value_or(std::numeric_limits<double>::quiet_NaN()));
+}
 
- private:
-  std::string where_;
-};
+json FrameCountsJson(const TrackRecord::FrameCounts& c) {
+  return json::array({c.pos, c.neg, c.fp, c.fn});
+}
 
-std::string Index(const std::string& path, const char* key, size_t i) {
-  return Reader::Join(path, key) + "[" + std::to_string(i) + "]";
+void ReadFrameCounts(const Fields& f, const char* key, TrackRecord::FrameCounts* out) {
+  std::vector<int> v;
+  f.Required(key, &v);
+  if (v.size() != 4) Fields::Fail(key, "expected 4 counts");
+  *out = {v[0], v[1], v[2], v[3]};
 }
 
 // Counts summed over runs of one cell (or all runs).
@@ -171,47 +109,76 @@ void AddRun(const MethodRecord& m, bool smoothing, Counts* c) {
   c->floor_u += m.floor_union;
 }
 
-json CountsJson(const Counts& c, bool edge_method) {
+CellCounts ToCellCounts(const Counts& c, bool edge_method) {
   auto rate = [](long k, long n) { return n > 0 ? Round9(static_cast<double>(k) / n) : 0.0; };
   const auto fp_ci = WilsonInterval(c.fp, c.tracks_neg);
   const auto fn_ci = WilsonInterval(c.fn, c.tracks_pos);
-  json j;
-  j["runs"] = c.runs;
-  j["tracks_pos"] = c.tracks_pos;
-  j["tracks_neg"] = c.tracks_neg;
-  j["fp"] = c.fp;
-  j["fn"] = c.fn;
-  j["fp_rate"] = rate(c.fp, c.tracks_neg);
-  j["fn_rate"] = rate(c.fn, c.tracks_pos);
-  j["fp_ci95"] = {Round9(fp_ci.first), Round9(fp_ci.second)};
-  j["fn_ci95"] = {Round9(fn_ci.first), Round9(fn_ci.second)};
-  const auto lf = Median(c.latency_frames);
-  const auto lm = Median(c.latency_m);
-  j["latency_frames_median"] = lf ? json(Round9(*lf)) : json(nullptr);
-  j["latency_m_median"] = lm ? json(Round9(*lm)) : json(nullptr);
+  auto round = [](const std::optional<double>& v) {
+    return v ? std::optional<double>(Round9(*v)) : std::nullopt;
+  };
+  CellCounts out;
+  out.edge_method = edge_method;
+  out.runs = c.runs;
+  out.tracks_pos = c.tracks_pos;
+  out.tracks_neg = c.tracks_neg;
+  out.fp = c.fp;
+  out.fn = c.fn;
+  out.fp_rate = rate(c.fp, c.tracks_neg);
+  out.fn_rate = rate(c.fn, c.tracks_pos);
+  out.fp_ci95 = std::vector<double>{Round9(fp_ci.first), Round9(fp_ci.second)};
+  out.fn_ci95 = std::vector<double>{Round9(fn_ci.first), Round9(fn_ci.second)};
+  out.latency_frames_median = round(Median(c.latency_frames));
+  out.latency_m_median = round(Median(c.latency_m));
   if (edge_method) {
-    j["frontier_cells"] = c.frontier_cells;
-    j["frontier_cells_into_walls"] = c.into_walls;
-    j["into_walls_rate"] = rate(c.into_walls, c.frontier_cells);
-    j["true_frontier_edges"] = c.true_frontier_edges;
-    j["missed_unseen_floor"] = c.missed_unseen;
-    j["map_points"] = c.map_points;
-    j["map_points_walls"] = c.map_points_walls;
-    j["map_points_floor"] = c.map_points_floor;
-    return j;
+    out.frontier_cells = c.frontier_cells;
+    out.frontier_cells_into_walls = c.into_walls;
+    out.into_walls_rate = rate(c.into_walls, c.frontier_cells);
+    out.true_frontier_edges = c.true_frontier_edges;
+    out.missed_unseen_floor = c.missed_unseen;
+    out.map_points = c.map_points;
+    out.map_points_walls = c.map_points_walls;
+    out.map_points_floor = c.map_points_floor;
+    return out;
   }
-  j["frames_pos"] = c.frames_pos;
-  j["frames_neg"] = c.frames_neg;
-  j["frame_fp"] = c.frame_fp;
-  j["frame_fn"] = c.frame_fn;
-  j["frame_fp_rate"] = rate(c.frame_fp, c.frames_neg);
-  j["frame_fn_rate"] = rate(c.frame_fn, c.frames_pos);
-  j["lines_visible"] = c.lines_visible;
-  j["lines_matched"] = c.lines_matched;
-  j["line_recall"] = c.lines_visible > 0 ? json(rate(c.lines_matched, c.lines_visible))
-                                         : json(nullptr);
-  j["floor_iou"] = c.floor_u > 0 ? json(Round9(c.floor_i / c.floor_u)) : json(nullptr);
-  return j;
+  out.frames_pos = c.frames_pos;
+  out.frames_neg = c.frames_neg;
+  out.frame_fp = c.frame_fp;
+  out.frame_fn = c.frame_fn;
+  out.frame_fp_rate = rate(c.frame_fp, c.frames_neg);
+  out.frame_fn_rate = rate(c.frame_fn, c.frames_pos);
+  out.lines_visible = c.lines_visible;
+  out.lines_matched = c.lines_matched;
+  if (c.lines_visible > 0) out.line_recall = rate(c.lines_matched, c.lines_visible);
+  if (c.floor_u > 0) out.floor_iou = Round9(c.floor_i / c.floor_u);
+  return out;
+}
+
+// Writes `value` at `key` when present.
+template <typename T>
+void Put(json& j, const char* key, const std::optional<T>& value) {
+  if (value) j[key] = *value;
+}
+
+// `count` out of `total`: both >= 0 and count <= total.
+void CheckCount(long long count, const char* count_key, long long total, const char* total_key) {
+  if (total < 0) Fields::Fail(total_key, "must be >= 0, got " + std::to_string(total));
+  if (count < 0) Fields::Fail(count_key, "must be >= 0, got " + std::to_string(count));
+  if (count > total) {
+    Fields::Fail(count_key, "must be <= " + std::string(total_key) + " = " + std::to_string(total) +
+                                ", got " + std::to_string(count));
+  }
+}
+
+// Reads the object at `key` with read(fields), prefixing errors with `key`.
+template <typename ReadObject>
+void ReadObjectAt(const Fields& f, const json& j, const char* key, ReadObject read) {
+  if (!f.Has(key)) return;
+  try {
+    read(Fields(j.at(key)));
+  } catch (json_fields::FieldError& e) {
+    e.path = json_fields::Join(key, e.path);
+    throw;
+  }
 }
 
 int TypeRank(const std::string& label) {
@@ -292,8 +259,137 @@ TrackRecord ScoreTrack(const detector::TrackHistory& history, const TrackTruth& 
   return r;
 }
 
-nlohmann::json RunRecordToJson(const RunRecord& run) {
-  json j;
+std::optional<double> MethodRecord::FloorIou() const {
+  if (!(floor_union > 0)) return std::nullopt;
+  return Round9(floor_intersection / floor_union);
+}
+
+void to_json(json& j, const TrackRecord& t) {
+  j = json::object();
+  j["id"] = t.id;
+  j["first_frame"] = t.first_frame;
+  j["last_frame"] = t.last_frame;
+  j["edge_id"] = t.edge_id;
+  j["edge_kind"] = t.edge_kind;
+  j["truth"] = t.truth;
+  j["filtering"] = t.filtering;
+  j["smoothing"] = t.smoothing;
+  j["latency_frames"] = OrNull(t.latency_frames);
+  j["latency_m"] = OrNull(t.latency_m);
+  j["frames"] = t.frames;
+  j["p_filtered"] = SeriesJson(t.p_filtered);
+  j["p_smoothed"] = SeriesJson(t.p_smoothed);
+  j["truth_at"] = t.truth_at;
+  j["labels"] = t.labels;
+  j["frame_counts"] = {{"filtering", FrameCountsJson(t.frames_filtering)},
+                       {"smoothing", FrameCountsJson(t.frames_smoothing)}};
+}
+
+void from_json(const json& j, TrackRecord& t) {
+  const Fields f(j);
+  f.Required("id", &t.id);
+  f.Required("first_frame", &t.first_frame);
+  f.Required("last_frame", &t.last_frame);
+  f.Required("edge_id", &t.edge_id);
+  f.Required("edge_kind", &t.edge_kind);
+  f.Required("truth", &t.truth);
+  f.Required("filtering", &t.filtering);
+  f.Required("smoothing", &t.smoothing);
+  f.Optional("latency_frames", &t.latency_frames);
+  f.Optional("latency_m", &t.latency_m);
+  f.Required("frames", &t.frames);
+  ReadSeries(f, "p_filtered", &t.p_filtered);
+  ReadSeries(f, "p_smoothed", &t.p_smoothed);
+  f.Required("truth_at", &t.truth_at);
+  f.Required("labels", &t.labels);
+  if (!f.Has("frame_counts")) Fields::Fail("frame_counts", "missing (required)");
+  ReadObjectAt(f, j, "frame_counts", [&t](const Fields& counts) {
+    ReadFrameCounts(counts, "filtering", &t.frames_filtering);
+    ReadFrameCounts(counts, "smoothing", &t.frames_smoothing);
+  });
+}
+
+void to_json(json& j, const EdgeDecision& e) {
+  j = {{"edge_id", e.edge_id},
+       {"edge_kind", e.edge_kind},
+       {"truth", e.truth},
+       {"decision", e.decision},
+       {"last_frame", e.last_frame}};
+}
+
+void from_json(const json& j, EdgeDecision& e) {
+  const Fields f(j);
+  f.Required("edge_id", &e.edge_id);
+  f.Required("edge_kind", &e.edge_kind);
+  f.Required("truth", &e.truth);
+  f.Required("decision", &e.decision);
+  f.Required("last_frame", &e.last_frame);
+}
+
+void to_json(json& j, const MethodRecord& m) {
+  j = json::object();
+  j["name"] = m.name;
+  j["ms_per_frame"] = Round9(m.ms_per_frame);
+  if (m.edge_method()) {
+    j["edges"] = m.edges.empty() ? json::array() : json(m.edges);
+    j["frontier_cells"] = m.frontier_cells;
+    j["frontier_cells_into_walls"] = m.frontier_cells_into_walls;
+    j["true_frontier_edges"] = m.true_frontier_edges;
+    j["missed_unseen_floor"] = m.missed_unseen_floor;
+    j["map_points"] = m.map_points;
+    j["map_points_walls"] = m.map_points_walls;
+    j["map_points_floor"] = m.map_points_floor;
+  } else {
+    j["tracks"] = m.tracks.empty() ? json::array() : json(m.tracks);
+    j["lines_visible"] = m.lines_visible;
+    j["lines_matched"] = m.lines_matched;
+    j["floor_intersection"] = m.floor_intersection;
+    j["floor_union"] = m.floor_union;
+    j["floor_iou"] = OrNull(m.FloorIou());
+  }
+}
+
+void from_json(const json& j, MethodRecord& m) {
+  const Fields f(j);
+  f.Required("name", &m.name);
+  f.Required("ms_per_frame", &m.ms_per_frame);
+  if (m.edge_method()) {
+    f.Required("edges", &m.edges);
+    f.Required("frontier_cells", &m.frontier_cells);
+    f.Required("frontier_cells_into_walls", &m.frontier_cells_into_walls);
+    f.Required("true_frontier_edges", &m.true_frontier_edges);
+    f.Required("missed_unseen_floor", &m.missed_unseen_floor);
+    f.Required("map_points", &m.map_points);
+    f.Required("map_points_walls", &m.map_points_walls);
+    f.Required("map_points_floor", &m.map_points_floor);
+  } else {
+    f.Required("tracks", &m.tracks);
+    f.Required("lines_visible", &m.lines_visible);
+    f.Required("lines_matched", &m.lines_matched);
+    f.Required("floor_intersection", &m.floor_intersection);
+    f.Required("floor_union", &m.floor_union);
+  }
+}
+
+void to_json(json& j, const RunTiming& t) {
+  j = {{"render_ms_per_frame", Round9(t.render_ms_per_frame)},
+       {"oracle_ms_per_frame", Round9(t.oracle_ms_per_frame)},
+       {"detect_ms_per_frame", Round9(t.detect_ms_per_frame)},
+       {"baseline_ms_per_frame", Round9(t.baseline_ms_per_frame)},
+       {"wall_s", Round9(t.wall_s)}};
+}
+
+void from_json(const json& j, RunTiming& t) {
+  const Fields f(j);
+  f.Required("render_ms_per_frame", &t.render_ms_per_frame);
+  f.Required("oracle_ms_per_frame", &t.oracle_ms_per_frame);
+  f.Required("detect_ms_per_frame", &t.detect_ms_per_frame);
+  f.Required("baseline_ms_per_frame", &t.baseline_ms_per_frame);
+  f.Required("wall_s", &t.wall_s);
+}
+
+void to_json(json& j, const RunRecord& run) {
+  j = json::object();
   j["name"] = run.name;
   j["frontier_type"] = run.frontier_type;
   j["angle_deg"] = run.angle_deg;
@@ -302,175 +398,60 @@ nlohmann::json RunRecordToJson(const RunRecord& run) {
   j["frames"] = run.frames;
   j["fps"] = run.fps;
   j["world"] = run.world;
-  j["timing"] = {{"render_ms_per_frame", Round9(run.timing.render_ms_per_frame)},
-                 {"oracle_ms_per_frame", Round9(run.timing.oracle_ms_per_frame)},
-                 {"detect_ms_per_frame", Round9(run.timing.detect_ms_per_frame)},
-                 {"baseline_ms_per_frame", Round9(run.timing.baseline_ms_per_frame)},
-                 {"wall_s", Round9(run.timing.wall_s)}};
+  j["timing"] = run.timing;
   j["topdown"] = run.topdown;
   if (!run.sparse_map_image.empty()) j["sparse_map_image"] = run.sparse_map_image;
   j["overlays"] = json::array();
   for (const auto& [frame, file] : run.overlays) {
     j["overlays"].push_back({{"frame", frame}, {"file", file}});
   }
-  j["methods"] = json::array();
-  for (const MethodRecord& m : run.methods) {
-    json jm;
-    jm["name"] = m.name;
-    jm["ms_per_frame"] = Round9(m.ms_per_frame);
-    if (m.edge_method()) {
-      jm["edges"] = json::array();
-      for (const EdgeDecision& e : m.edges) {
-        jm["edges"].push_back({{"edge_id", e.edge_id},
-                               {"edge_kind", e.edge_kind},
-                               {"truth", e.truth},
-                               {"decision", e.decision},
-                               {"last_frame", e.last_frame}});
-      }
-      jm["frontier_cells"] = m.frontier_cells;
-      jm["frontier_cells_into_walls"] = m.frontier_cells_into_walls;
-      jm["true_frontier_edges"] = m.true_frontier_edges;
-      jm["missed_unseen_floor"] = m.missed_unseen_floor;
-      jm["map_points"] = m.map_points;
-      jm["map_points_walls"] = m.map_points_walls;
-      jm["map_points_floor"] = m.map_points_floor;
-    } else {
-      jm["tracks"] = json::array();
-      for (const TrackRecord& t : m.tracks) {
-        json jt;
-        jt["id"] = t.id;
-        jt["first_frame"] = t.first_frame;
-        jt["last_frame"] = t.last_frame;
-        jt["edge_id"] = t.edge_id;
-        jt["edge_kind"] = t.edge_kind;
-        jt["truth"] = t.truth;
-        jt["filtering"] = t.filtering;
-        jt["smoothing"] = t.smoothing;
-        jt["latency_frames"] = OptionalJson(t.latency_frames);
-        jt["latency_m"] = OptionalJson(t.latency_m);
-        jt["frames"] = t.frames;
-        json pf = json::array(), ps = json::array();
-        for (double p : t.p_filtered) pf.push_back(Round9(p));
-        for (double p : t.p_smoothed) ps.push_back(Round9(p));
-        jt["p_filtered"] = pf;
-        jt["p_smoothed"] = ps;
-        jt["truth_at"] = t.truth_at;
-        jt["labels"] = t.labels;
-        auto counts = [](const TrackRecord::FrameCounts& c) {
-          return json::array({c.pos, c.neg, c.fp, c.fn});
-        };
-        jt["frame_counts"] = {{"filtering", counts(t.frames_filtering)},
-                              {"smoothing", counts(t.frames_smoothing)}};
-        jm["tracks"].push_back(std::move(jt));
-      }
-      jm["lines_visible"] = m.lines_visible;
-      jm["lines_matched"] = m.lines_matched;
-      jm["floor_intersection"] = m.floor_intersection;
-      jm["floor_union"] = m.floor_union;
-      jm["floor_iou"] =
-          m.floor_union > 0 ? json(Round9(m.floor_intersection / m.floor_union)) : json(nullptr);
-    }
-    j["methods"].push_back(std::move(jm));
-  }
-  return j;
+  j["methods"] = run.methods.empty() ? json::array() : json(run.methods);
 }
 
-Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& where) {
-  Reader r(where);
-  RunRecord run;
-  run.name = r.String(j, "", "name");
-  run.frontier_type = r.String(j, "", "frontier_type");
-  run.angle_deg = r.Number(j, "", "angle_deg");
-  run.distance_m = r.Number(j, "", "distance_m");
-  run.seed = r.Integer(j, "", "seed");
-  run.frames = static_cast<int>(r.Integer(j, "", "frames"));
-  run.fps = r.Number(j, "", "fps");
-  run.world = r.String(j, "", "world");
-  if (const json* t = r.Field(j, "", "timing")) {
-    run.timing.render_ms_per_frame = r.Number(*t, "timing", "render_ms_per_frame");
-    run.timing.oracle_ms_per_frame = r.Number(*t, "timing", "oracle_ms_per_frame");
-    run.timing.detect_ms_per_frame = r.Number(*t, "timing", "detect_ms_per_frame");
-    run.timing.baseline_ms_per_frame = r.Number(*t, "timing", "baseline_ms_per_frame");
-    run.timing.wall_s = r.Number(*t, "timing", "wall_s");
-  }
-  run.topdown = r.String(j, "", "topdown");
-  if (j.is_object() && j.contains("sparse_map_image")) {
-    run.sparse_map_image = r.String(j, "", "sparse_map_image");
-  }
-  const json& overlays = r.List(j, "", "overlays");
+namespace {
+
+// "overlays": [{"frame": 4, "file": "overlay_0004.jpg"}, ...]
+void ReadOverlays(const Fields& f, std::vector<std::pair<int, std::string>>* out) {
+  std::vector<json> overlays;
+  f.Required("overlays", &overlays);
+  out->clear();
   for (size_t i = 0; i < overlays.size(); ++i) {
-    const std::string p = Index("", "overlays", i);
-    run.overlays.emplace_back(static_cast<int>(r.Integer(overlays[i], p, "frame")),
-                              r.String(overlays[i], p, "file"));
-  }
-  const json& methods = r.List(j, "", "methods");
-  for (size_t i = 0; i < methods.size() && !r.error; ++i) {
-    const std::string p = Index("", "methods", i);
-    MethodRecord m;
-    m.name = r.String(methods[i], p, "name");
-    m.ms_per_frame = r.Number(methods[i], p, "ms_per_frame");
-    if (m.edge_method()) {
-      const json& edges = r.List(methods[i], p, "edges");
-      for (size_t k = 0; k < edges.size() && !r.error; ++k) {
-        const std::string pe = Index(p, "edges", k);
-        EdgeDecision e;
-        e.edge_id = static_cast<int>(r.Integer(edges[k], pe, "edge_id"));
-        e.edge_kind = r.String(edges[k], pe, "edge_kind");
-        e.truth = r.Bool(edges[k], pe, "truth");
-        e.decision = r.Bool(edges[k], pe, "decision");
-        e.last_frame = static_cast<int>(r.Integer(edges[k], pe, "last_frame"));
-        m.edges.push_back(e);
-      }
-      m.frontier_cells = r.Integer(methods[i], p, "frontier_cells");
-      m.frontier_cells_into_walls = r.Integer(methods[i], p, "frontier_cells_into_walls");
-      m.true_frontier_edges = r.Integer(methods[i], p, "true_frontier_edges");
-      m.missed_unseen_floor = r.Integer(methods[i], p, "missed_unseen_floor");
-      m.map_points = r.Integer(methods[i], p, "map_points");
-      m.map_points_walls = r.Integer(methods[i], p, "map_points_walls");
-      m.map_points_floor = r.Integer(methods[i], p, "map_points_floor");
-    } else {
-      const json& tracks = r.List(methods[i], p, "tracks");
-      for (size_t k = 0; k < tracks.size() && !r.error; ++k) {
-        const std::string pt = Index(p, "tracks", k);
-        const json& jt = tracks[k];
-        TrackRecord t;
-        t.id = static_cast<int>(r.Integer(jt, pt, "id"));
-        t.first_frame = static_cast<int>(r.Integer(jt, pt, "first_frame"));
-        t.last_frame = static_cast<int>(r.Integer(jt, pt, "last_frame"));
-        t.edge_id = static_cast<int>(r.Integer(jt, pt, "edge_id"));
-        t.edge_kind = r.String(jt, pt, "edge_kind");
-        t.truth = r.Bool(jt, pt, "truth");
-        t.filtering = r.Bool(jt, pt, "filtering");
-        t.smoothing = r.Bool(jt, pt, "smoothing");
-        t.latency_frames = r.Optional<int>(jt, pt, "latency_frames");
-        t.latency_m = r.Optional<double>(jt, pt, "latency_m");
-        t.frames = r.Array<int>(jt, pt, "frames");
-        t.p_filtered = r.Array<double>(jt, pt, "p_filtered");
-        t.p_smoothed = r.Array<double>(jt, pt, "p_smoothed");
-        t.truth_at = r.Array<int>(jt, pt, "truth_at");
-        t.labels = r.Array<int>(jt, pt, "labels");
-        if (const json* fc = r.Field(jt, pt, "frame_counts")) {
-          const std::string pc = Reader::Join(pt, "frame_counts");
-          for (auto [key, out] : {std::pair<const char*, TrackRecord::FrameCounts*>{
-                                      "filtering", &t.frames_filtering},
-                                  {"smoothing", &t.frames_smoothing}}) {
-            const std::vector<int> v = r.Array<int>(*fc, pc, key);
-            if (!r.error && v.size() != 4) r.Fail(Reader::Join(pc, key), "expected 4 counts");
-            if (r.error) break;
-            *out = {v[0], v[1], v[2], v[3]};
-          }
-        }
-        m.tracks.push_back(std::move(t));
-      }
-      m.lines_visible = r.Integer(methods[i], p, "lines_visible");
-      m.lines_matched = r.Integer(methods[i], p, "lines_matched");
-      m.floor_intersection = r.Number(methods[i], p, "floor_intersection");
-      m.floor_union = r.Number(methods[i], p, "floor_union");
+    try {
+      const Fields o(overlays[i]);
+      std::pair<int, std::string> overlay;
+      o.Required("frame", &overlay.first);
+      o.Required("file", &overlay.second);
+      out->push_back(std::move(overlay));
+    } catch (json_fields::FieldError& e) {
+      e.path = json_fields::Join("overlays[" + std::to_string(i) + "]", e.path);
+      throw;
     }
-    run.methods.push_back(std::move(m));
   }
-  if (r.error) return *r.error;
-  return run;
+}
+
+}  // namespace
+
+void from_json(const json& j, RunRecord& run) {
+  const Fields f(j);
+  f.Required("name", &run.name);
+  f.Required("frontier_type", &run.frontier_type);
+  f.Required("angle_deg", &run.angle_deg);
+  f.Required("distance_m", &run.distance_m);
+  f.Required("seed", &run.seed);
+  f.Required("frames", &run.frames);
+  f.Required("fps", &run.fps);
+  ReadOverlays(f, &run.overlays);
+  f.Required("world", &run.world);
+  f.Required("timing", &run.timing);
+  f.Required("topdown", &run.topdown);
+  f.Optional("sparse_map_image", &run.sparse_map_image);
+  f.Required("methods", &run.methods);
+}
+
+nlohmann::json RunRecordToJson(const RunRecord& run) { return run; }
+
+Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& where) {
+  return json_fields::Parse<RunRecord>(j, where);
 }
 
 void StripSeries(RunRecord* run) {
@@ -485,26 +466,242 @@ void StripSeries(RunRecord* run) {
   }
 }
 
+void to_json(json& j, const CellCounts& c) {
+  j = json::object();
+  Put(j, "runs", c.runs);
+  j["tracks_pos"] = c.tracks_pos;
+  j["tracks_neg"] = c.tracks_neg;
+  j["fp"] = c.fp;
+  j["fn"] = c.fn;
+  Put(j, "fp_rate", c.fp_rate);
+  Put(j, "fn_rate", c.fn_rate);
+  Put(j, "fp_ci95", c.fp_ci95);
+  Put(j, "fn_ci95", c.fn_ci95);
+  j["latency_frames_median"] = OrNull(c.latency_frames_median);
+  j["latency_m_median"] = OrNull(c.latency_m_median);
+  if (c.edge_method) {
+    Put(j, "frontier_cells", c.frontier_cells);
+    Put(j, "frontier_cells_into_walls", c.frontier_cells_into_walls);
+    Put(j, "into_walls_rate", c.into_walls_rate);
+    Put(j, "true_frontier_edges", c.true_frontier_edges);
+    Put(j, "missed_unseen_floor", c.missed_unseen_floor);
+    Put(j, "map_points", c.map_points);
+    Put(j, "map_points_walls", c.map_points_walls);
+    Put(j, "map_points_floor", c.map_points_floor);
+    return;
+  }
+  Put(j, "frames_pos", c.frames_pos);
+  Put(j, "frames_neg", c.frames_neg);
+  Put(j, "frame_fp", c.frame_fp);
+  Put(j, "frame_fn", c.frame_fn);
+  Put(j, "frame_fp_rate", c.frame_fp_rate);
+  Put(j, "frame_fn_rate", c.frame_fn_rate);
+  Put(j, "lines_visible", c.lines_visible);
+  Put(j, "lines_matched", c.lines_matched);
+  j["line_recall"] = OrNull(c.line_recall);
+  j["floor_iou"] = OrNull(c.floor_iou);
+}
+
+void from_json(const json& j, CellCounts& c) {
+  const Fields f(j);
+  f.Optional("runs", &c.runs);
+  f.Required("fp", &c.fp);
+  f.Required("tracks_neg", &c.tracks_neg);
+  CheckCount(c.fp, "fp", c.tracks_neg, "tracks_neg");
+  f.Required("fn", &c.fn);
+  f.Required("tracks_pos", &c.tracks_pos);
+  CheckCount(c.fn, "fn", c.tracks_pos, "tracks_pos");
+  f.Optional("fp_rate", &c.fp_rate);
+  f.Optional("fn_rate", &c.fn_rate);
+  f.Optional("fp_ci95", &c.fp_ci95);
+  if (c.fp_ci95 && c.fp_ci95->size() != 2) Fields::Fail("fp_ci95", "expected [low, high]");
+  f.Optional("fn_ci95", &c.fn_ci95);
+  if (c.fn_ci95 && c.fn_ci95->size() != 2) Fields::Fail("fn_ci95", "expected [low, high]");
+  f.Optional("latency_frames_median", &c.latency_frames_median);
+  f.Optional("latency_m_median", &c.latency_m_median);
+  f.Optional("frame_fp", &c.frame_fp);
+  f.Optional("frames_neg", &c.frames_neg);
+  if (c.frame_fp && c.frames_neg) CheckCount(*c.frame_fp, "frame_fp", *c.frames_neg, "frames_neg");
+  f.Optional("frame_fn", &c.frame_fn);
+  f.Optional("frames_pos", &c.frames_pos);
+  if (c.frame_fn && c.frames_pos) CheckCount(*c.frame_fn, "frame_fn", *c.frames_pos, "frames_pos");
+  f.Optional("frame_fp_rate", &c.frame_fp_rate);
+  f.Optional("frame_fn_rate", &c.frame_fn_rate);
+  f.Optional("lines_visible", &c.lines_visible);
+  f.Optional("lines_matched", &c.lines_matched);
+  f.Optional("line_recall", &c.line_recall);
+  f.Optional("floor_iou", &c.floor_iou);
+  f.Optional("frontier_cells", &c.frontier_cells);
+  f.Optional("frontier_cells_into_walls", &c.frontier_cells_into_walls);
+  f.Optional("into_walls_rate", &c.into_walls_rate);
+  f.Optional("true_frontier_edges", &c.true_frontier_edges);
+  f.Optional("missed_unseen_floor", &c.missed_unseen_floor);
+  f.Optional("map_points", &c.map_points);
+  f.Optional("map_points_walls", &c.map_points_walls);
+  f.Optional("map_points_floor", &c.map_points_floor);
+  c.edge_method = c.frontier_cells.has_value();
+}
+
+void to_json(json& j, const ResultsCell& c) {
+  j = c.counts;
+  j["frontier_type"] = c.frontier_type;
+  j["angle_deg"] = c.angle_deg;
+  j["distance_m"] = c.distance_m;
+}
+
+void from_json(const json& j, ResultsCell& c) {
+  const Fields f(j);
+  f.Required("frontier_type", &c.frontier_type);
+  f.Required("angle_deg", &c.angle_deg);
+  f.Required("distance_m", &c.distance_m);
+  from_json(j, c.counts);
+}
+
+void to_json(json& j, const ResultsMethod& m) {
+  j = json::object();
+  j["name"] = m.name;
+  j["mode"] = m.mode;
+  j["cells"] = m.cells.empty() ? json::array() : json(m.cells);
+  Put(j, "totals", m.totals);
+  Put(j, "ms_per_frame", m.ms_per_frame);
+}
+
+void from_json(const json& j, ResultsMethod& m) {
+  const Fields f(j);
+  f.Required("name", &m.name);
+  f.Optional("mode", &m.mode);
+  f.Required("cells", &m.cells);
+  f.Optional("totals", &m.totals);
+  f.Optional("ms_per_frame", &m.ms_per_frame);
+}
+
+void to_json(json& j, const ResultsRun& r) {
+  j = {{"name", r.name}, {"dir", r.dir}, {"frontier_type", r.frontier_type}};
+  Put(j, "angle_deg", r.angle_deg);
+  Put(j, "distance_m", r.distance_m);
+  Put(j, "seed", r.seed);
+  Put(j, "frames", r.frames);
+}
+
+void from_json(const json& j, ResultsRun& r) {
+  const Fields f(j);
+  f.Required("name", &r.name);
+  f.Optional("dir", &r.dir);
+  f.Optional("frontier_type", &r.frontier_type);
+  f.Optional("angle_deg", &r.angle_deg);
+  f.Optional("distance_m", &r.distance_m);
+  f.Optional("seed", &r.seed);
+  f.Optional("frames", &r.frames);
+}
+
+void to_json(json& j, const ResultsTiming& t) {
+  j = json::object();
+  Put(j, "frames", t.frames);
+  Put(j, "render_ms_per_frame", t.render_ms_per_frame);
+  Put(j, "oracle_ms_per_frame", t.oracle_ms_per_frame);
+  Put(j, "detect_ms_per_frame", t.detect_ms_per_frame);
+  Put(j, "baseline_ms_per_frame", t.baseline_ms_per_frame);
+  Put(j, "wall_s", t.wall_s);
+}
+
+void from_json(const json& j, ResultsTiming& t) {
+  const Fields f(j);
+  f.Optional("frames", &t.frames);
+  f.Optional("render_ms_per_frame", &t.render_ms_per_frame);
+  f.Optional("oracle_ms_per_frame", &t.oracle_ms_per_frame);
+  f.Optional("detect_ms_per_frame", &t.detect_ms_per_frame);
+  f.Optional("baseline_ms_per_frame", &t.baseline_ms_per_frame);
+  f.Optional("wall_s", &t.wall_s);
+}
+
+void to_json(json& j, const SparseMapTotals& s) {
+  j = json::object();
+  Put(j, "frontier_cells", s.frontier_cells);
+  Put(j, "frontier_cells_into_walls", s.frontier_cells_into_walls);
+  Put(j, "into_walls_rate", s.into_walls_rate);
+  Put(j, "true_frontier_edges", s.true_frontier_edges);
+  Put(j, "missed_unseen_floor", s.missed_unseen_floor);
+  Put(j, "map_points", s.map_points);
+  Put(j, "map_points_walls", s.map_points_walls);
+  Put(j, "map_points_floor", s.map_points_floor);
+}
+
+void from_json(const json& j, SparseMapTotals& s) {
+  const Fields f(j);
+  f.Optional("frontier_cells", &s.frontier_cells);
+  f.Optional("frontier_cells_into_walls", &s.frontier_cells_into_walls);
+  f.Optional("into_walls_rate", &s.into_walls_rate);
+  f.Optional("true_frontier_edges", &s.true_frontier_edges);
+  f.Optional("missed_unseen_floor", &s.missed_unseen_floor);
+  f.Optional("map_points", &s.map_points);
+  f.Optional("map_points_walls", &s.map_points_walls);
+  f.Optional("map_points_floor", &s.map_points_floor);
+}
+
+void to_json(json& j, const Results& r) {
+  j = json::object();
+  j["suite"] = r.suite;
+  j["version"] = r.version;
+  j["model"] = r.model;
+  if (r.shard_index || r.shard_count) {
+    json shard = json::object();
+    Put(shard, "index", r.shard_index);
+    Put(shard, "count", r.shard_count);
+    j["shard"] = shard;
+  }
+  Put(j, "methods_requested", r.methods_requested);
+  Put(j, "max_frames", r.max_frames);
+  Put(j, "opencv_threads", r.opencv_threads);
+  j["runs"] = r.runs.empty() ? json::array() : json(r.runs);
+  j["methods"] = r.methods.empty() ? json::array() : json(r.methods);
+  Put(j, "sparse_map", r.sparse_map);
+  Put(j, "timing", r.timing);
+}
+
+void from_json(const json& j, Results& r) {
+  const Fields f(j);
+  f.Optional("suite", &r.suite);
+  f.Optional("version", &r.version);
+  f.Optional("model", &r.model);
+  ReadObjectAt(f, j, "shard", [&r](const Fields& shard) {
+    shard.Optional("index", &r.shard_index);
+    shard.Optional("count", &r.shard_count);
+  });
+  f.Optional("methods_requested", &r.methods_requested);
+  f.Optional("max_frames", &r.max_frames);
+  f.Optional("opencv_threads", &r.opencv_threads);
+  f.Optional("runs", &r.runs);
+  f.Optional("methods", &r.methods);
+  f.Optional("sparse_map", &r.sparse_map);
+  f.Optional("timing", &r.timing);
+}
+
+Result<Results> ResultsFromJson(const nlohmann::json& j) {
+  return json_fields::Parse<Results>(j, "");
+}
+
 nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& meta) {
   std::sort(runs.begin(), runs.end(),
             [](const RunRecord& a, const RunRecord& b) { return a.name < b.name; });
-  json j;
-  j["suite"] = meta.suite;
-  j["version"] = meta.version;
-  j["model"] = meta.model;
-  j["shard"] = {{"index", meta.shard_index}, {"count", meta.shard_count}};
-  j["methods_requested"] = meta.methods;
-  j["max_frames"] = meta.max_frames;
-  j["opencv_threads"] = meta.opencv_threads;
-  j["runs"] = json::array();
+  Results results;
+  results.suite = meta.suite;
+  results.version = meta.version;
+  results.model = meta.model;
+  results.shard_index = meta.shard_index;
+  results.shard_count = meta.shard_count;
+  results.methods_requested = meta.methods;
+  results.max_frames = meta.max_frames;
+  results.opencv_threads = meta.opencv_threads;
   for (const RunRecord& r : runs) {
-    j["runs"].push_back({{"name", r.name},
-                         {"dir", RunDirName(r.name)},
-                         {"frontier_type", r.frontier_type},
-                         {"angle_deg", r.angle_deg},
-                         {"distance_m", r.distance_m},
-                         {"seed", r.seed},
-                         {"frames", r.frames}});
+    ResultsRun entry;
+    entry.name = r.name;
+    entry.dir = RunDirName(r.name);
+    entry.frontier_type = r.frontier_type;
+    entry.angle_deg = r.angle_deg;
+    entry.distance_m = r.distance_m;
+    entry.seed = r.seed;
+    entry.frames = r.frames;
+    results.runs.push_back(std::move(entry));
   }
   // Methods in the order of the first run's records.
   std::vector<std::string> method_names;
@@ -516,7 +713,6 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
     }
   }
   using CellKey = std::tuple<int, std::string, double, double>;
-  j["methods"] = json::array();
   for (const std::string& name : method_names) {
     const bool edge_method = name == "sparse_map";
     const std::vector<std::pair<std::string, bool>> modes =
@@ -535,19 +731,14 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
           AddRun(m, smoothing, &totals);
         }
       }
-      json jm;
-      jm["name"] = name;
-      jm["mode"] = mode;
-      jm["cells"] = json::array();
+      ResultsMethod method;
+      method.name = name;
+      method.mode = mode;
       for (const auto& [key, counts] : cells) {
-        json c;
-        c["frontier_type"] = std::get<1>(key);
-        c["angle_deg"] = std::get<2>(key);
-        c["distance_m"] = std::get<3>(key);
-        c.update(CountsJson(counts, edge_method));
-        jm["cells"].push_back(std::move(c));
+        method.cells.push_back({std::get<1>(key), std::get<2>(key), std::get<3>(key),
+                                ToCellCounts(counts, edge_method)});
       }
-      jm["totals"] = CountsJson(totals, edge_method);
+      method.totals = ToCellCounts(totals, edge_method);
       // Time inside the method, frame-weighted over the runs (wall clock).
       double ms = 0;
       long frames = 0;
@@ -558,19 +749,21 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
           frames += r.frames;
         }
       }
-      jm["ms_per_frame"] = frames > 0 ? Round9(ms / frames) : 0.0;
-      j["methods"].push_back(std::move(jm));
+      method.ms_per_frame = frames > 0 ? Round9(ms / frames) : 0.0;
+      results.methods.push_back(std::move(method));
     }
     if (edge_method) {
-      const json& t = j["methods"].back()["totals"];
-      j["sparse_map"] = {{"frontier_cells", t["frontier_cells"]},
-                         {"frontier_cells_into_walls", t["frontier_cells_into_walls"]},
-                         {"into_walls_rate", t["into_walls_rate"]},
-                         {"true_frontier_edges", t["true_frontier_edges"]},
-                         {"missed_unseen_floor", t["missed_unseen_floor"]},
-                         {"map_points", t["map_points"]},
-                         {"map_points_walls", t["map_points_walls"]},
-                         {"map_points_floor", t["map_points_floor"]}};
+      const CellCounts& t = *results.methods.back().totals;
+      SparseMapTotals sparse;
+      sparse.frontier_cells = t.frontier_cells;
+      sparse.frontier_cells_into_walls = t.frontier_cells_into_walls;
+      sparse.into_walls_rate = t.into_walls_rate;
+      sparse.true_frontier_edges = t.true_frontier_edges;
+      sparse.missed_unseen_floor = t.missed_unseen_floor;
+      sparse.map_points = t.map_points;
+      sparse.map_points_walls = t.map_points_walls;
+      sparse.map_points_floor = t.map_points_floor;
+      results.sparse_map = sparse;
     }
   }
   RunTiming sum;
@@ -583,13 +776,15 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
     sum.baseline_ms_per_frame += r.timing.baseline_ms_per_frame * r.frames;
   }
   auto per_frame = [frames](double total) { return frames > 0 ? Round9(total / frames) : 0.0; };
-  j["timing"] = {{"frames", frames},
-                 {"render_ms_per_frame", per_frame(sum.render_ms_per_frame)},
-                 {"oracle_ms_per_frame", per_frame(sum.oracle_ms_per_frame)},
-                 {"detect_ms_per_frame", per_frame(sum.detect_ms_per_frame)},
-                 {"baseline_ms_per_frame", per_frame(sum.baseline_ms_per_frame)},
-                 {"wall_s", Round9(meta.wall_s)}};
-  return j;
+  ResultsTiming timing;
+  timing.frames = frames;
+  timing.render_ms_per_frame = per_frame(sum.render_ms_per_frame);
+  timing.oracle_ms_per_frame = per_frame(sum.oracle_ms_per_frame);
+  timing.detect_ms_per_frame = per_frame(sum.detect_ms_per_frame);
+  timing.baseline_ms_per_frame = per_frame(sum.baseline_ms_per_frame);
+  timing.wall_s = Round9(meta.wall_s);
+  results.timing = timing;
+  return results;
 }
 
 }  // namespace monofrontier::scoring

@@ -85,6 +85,9 @@ struct MethodRecord {
   long map_points_floor = 0;  // within 5 cm of the floor plane
   double ms_per_frame = 0.0;        // time inside the method (wall clock)
   bool edge_method() const { return name == "sparse_map"; }
+  // floor_intersection / floor_union rounded to 1e-9 as run.json holds it;
+  // nullopt when the union is empty.
+  std::optional<double> FloorIou() const;
 };
 
 struct RunTiming {
@@ -111,12 +114,121 @@ struct RunRecord {
 TrackRecord ScoreTrack(const detector::TrackHistory& history, const TrackTruth& truth,
                        const std::vector<double>& path_m, double threshold);
 
+// run.json is defined once, by these to_json/from_json pairs: the harness
+// writes it, the merge and the report read it. Every field is required
+// except sparse_map_image and the latencies (null when absent); the
+// probabilities may be null (NaN). Numbers are rounded to 1e-9 where written.
+void to_json(nlohmann::json& j, const TrackRecord& t);
+void from_json(const nlohmann::json& j, TrackRecord& t);
+void to_json(nlohmann::json& j, const EdgeDecision& e);
+void from_json(const nlohmann::json& j, EdgeDecision& e);
+void to_json(nlohmann::json& j, const MethodRecord& m);
+void from_json(const nlohmann::json& j, MethodRecord& m);
+void to_json(nlohmann::json& j, const RunTiming& t);
+void from_json(const nlohmann::json& j, RunTiming& t);
+void to_json(nlohmann::json& j, const RunRecord& run);
+void from_json(const nlohmann::json& j, RunRecord& run);
+
 nlohmann::json RunRecordToJson(const RunRecord& run);
 // Drops the per-frame series of every track (frames, probabilities, labels),
 // keeping what AggregateResults needs: memory flat in the number of runs.
 void StripSeries(RunRecord* run);
-// `where` names the file for errors ("out/runs/x/run.json").
+// `where` names the file for errors ("out/runs/x/run.json: methods[0].name:
+// missing (required)"); empty: the message starts with the field.
 Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& where);
+
+// results.json is defined once, by the structs and to_json/from_json pairs
+// below: AggregateResults writes it and the report reads it. Readers need
+// only methods[i].name and .cells, each cell's frontier_type, angle_deg,
+// distance_m, tracks_pos, tracks_neg, fp and fn (the same counts in totals),
+// and runs[i].name; whatever else is absent (or null) is nullopt. Counts must
+// lie in [0, their denominator]. Extra fields are ignored.
+struct CellCounts {
+  std::optional<long long> runs;
+  long long tracks_pos = 0, tracks_neg = 0, fp = 0, fn = 0;
+  std::optional<double> fp_rate, fn_rate;
+  std::optional<std::vector<double>> fp_ci95, fn_ci95;            // [low, high]
+  std::optional<double> latency_frames_median, latency_m_median;  // written as null if none
+  // Track methods.
+  std::optional<long long> frames_pos, frames_neg, frame_fp, frame_fn;
+  std::optional<double> frame_fp_rate, frame_fn_rate;
+  std::optional<long long> lines_visible, lines_matched;
+  std::optional<double> line_recall, floor_iou;  // written as null if none
+  // Edge methods (sparse_map).
+  std::optional<long long> frontier_cells, frontier_cells_into_walls;
+  std::optional<double> into_walls_rate;
+  std::optional<long long> true_frontier_edges, missed_unseen_floor, map_points, map_points_walls,
+      map_points_floor;
+  // Which of the two groups the cell has (not a field: read as "has
+  // frontier_cells").
+  bool edge_method = false;
+};
+
+struct ResultsCell {
+  std::string frontier_type;
+  double angle_deg = 0, distance_m = 0;
+  CellCounts counts;  // flattened into the cell's object
+};
+
+struct ResultsMethod {
+  std::string name;
+  std::string mode;  // "filtering", "smoothing", "map"; "" when absent
+  std::vector<ResultsCell> cells;
+  std::optional<CellCounts> totals;
+  std::optional<double> ms_per_frame;
+};
+
+struct ResultsRun {
+  std::string name;
+  std::string dir;            // "" when absent (readers use RunDirName)
+  std::string frontier_type;  // "" when absent
+  std::optional<double> angle_deg, distance_m;
+  std::optional<long long> seed, frames;
+};
+
+struct ResultsTiming {
+  std::optional<long long> frames;
+  std::optional<double> render_ms_per_frame, oracle_ms_per_frame, detect_ms_per_frame,
+      baseline_ms_per_frame, wall_s;
+};
+
+// The sparse map's totals, repeated at the top level.
+struct SparseMapTotals {
+  std::optional<long long> frontier_cells, frontier_cells_into_walls;
+  std::optional<double> into_walls_rate;
+  std::optional<long long> true_frontier_edges, missed_unseen_floor, map_points, map_points_walls,
+      map_points_floor;
+};
+
+struct Results {
+  std::string suite, version, model;                  // "" when absent
+  std::optional<long long> shard_index, shard_count;  // "shard": {"index", "count"}
+  std::optional<std::vector<std::string>> methods_requested;
+  std::optional<long long> max_frames, opencv_threads;
+  std::vector<ResultsRun> runs;
+  std::vector<ResultsMethod> methods;
+  std::optional<SparseMapTotals> sparse_map;
+  std::optional<ResultsTiming> timing;
+};
+
+void to_json(nlohmann::json& j, const CellCounts& c);
+void from_json(const nlohmann::json& j, CellCounts& c);
+void to_json(nlohmann::json& j, const ResultsCell& c);
+void from_json(const nlohmann::json& j, ResultsCell& c);
+void to_json(nlohmann::json& j, const ResultsMethod& m);
+void from_json(const nlohmann::json& j, ResultsMethod& m);
+void to_json(nlohmann::json& j, const ResultsRun& r);
+void from_json(const nlohmann::json& j, ResultsRun& r);
+void to_json(nlohmann::json& j, const ResultsTiming& t);
+void from_json(const nlohmann::json& j, ResultsTiming& t);
+void to_json(nlohmann::json& j, const SparseMapTotals& s);
+void from_json(const nlohmann::json& j, SparseMapTotals& s);
+void to_json(nlohmann::json& j, const Results& r);
+void from_json(const nlohmann::json& j, Results& r);
+
+// Reads results.json; errors start with the field ("methods[0].cells[2].fp:
+// expected an integer, got "2"), or are "expected a JSON object".
+Result<Results> ResultsFromJson(const nlohmann::json& j);
 
 struct ResultsMeta {
   std::string suite, version, model;

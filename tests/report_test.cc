@@ -442,12 +442,13 @@ TEST(ReportErrors, MalformedField) {
   std::ostringstream log;
   const Status status = WriteReports(out, ReportOptions(), log);
   ASSERT_FALSE(status.ok());
-  EXPECT_EQ(status.error().message, out + "/results.json: methods[0].cells[2].fp: expected a number");
+  EXPECT_EQ(status.error().message,
+            out + "/results.json: methods[0].cells[2].fp: expected an integer, got \"2\"");
   EXPECT_FALSE(fs::exists(out + "/table.md"));
   EXPECT_FALSE(fs::exists(out + "/report.html"));
 
   EXPECT_EQ(RenderTableMarkdown(results).error().message,
-            "methods[0].cells[2].fp: expected a number");
+            "methods[0].cells[2].fp: expected an integer, got \"2\"");
   results = FixtureResults();
   results["methods"][1]["cells"][0].erase("tracks_neg");
   EXPECT_EQ(RenderTableMarkdown(results).error().message,

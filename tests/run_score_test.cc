@@ -243,18 +243,44 @@ TEST(RunRecordJson, ErrorsNameTheFileAndTheField) {
   auto r = RunRecordFromJson(j, "out/runs/a/b/run.json");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message,
-            "out/runs/a/b/run.json: methods[0].tracks[0].id: expected an integer");
+            "out/runs/a/b/run.json: methods[0].tracks[0].id: expected an integer, got \"three\"");
   j = RunRecordToJson(MakeRun("a/b", "door", 0, {{true, true}}));
   j.erase("frames");
   r = RunRecordFromJson(j, "run.json");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message, "run.json: frames: missing");
+  EXPECT_EQ(r.error().message, "run.json: frames: missing (required)");
   j = RunRecordToJson(MakeRun("a/b", "door", 0, {{true, true}}));
   j["methods"][0]["tracks"][0]["frame_counts"]["smoothing"] = {1, 2};
   r = RunRecordFromJson(j, "run.json");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message,
             "run.json: methods[0].tracks[0].frame_counts.smoothing: expected 4 counts");
+}
+
+// results.json has one definition: what AggregateResults writes reads back
+// (ResultsFromJson, the report's reader) and writes again to the same JSON.
+TEST(ResultsJson, RoundTripIsExact) {
+  RunRecord sparse = MakeRun("paper/desk_a0_d3_s2", "desk", 0, {{true, false}});
+  MethodRecord m;
+  m.name = "sparse_map";
+  m.edges = {{3, "desk_edge", true, false, 40}};
+  m.frontier_cells = 10;
+  m.frontier_cells_into_walls = 2;
+  sparse.methods.push_back(m);
+  const std::vector<RunRecord> runs = {
+      MakeRun("paper/door_a10_d2_s1", "door", 10, {{true, true}, {false, true}}), sparse};
+  ResultsMeta meta;
+  meta.suite = "paper";
+  meta.methods = {"crf", "sparse_map"};
+  const json written = AggregateResults(runs, meta);
+  const Result<Results> read = ResultsFromJson(written);
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_EQ(json(*read).dump(), written.dump());
+  EXPECT_EQ(ResultsFromJson(json::array()).error().message, "expected a JSON object");
+  json bad = written;
+  bad["methods"][0]["cells"][0]["fp"] = 99;
+  EXPECT_EQ(ResultsFromJson(bad).error().message,
+            "methods[0].cells[0].fp: must be <= tracks_neg = 1, got 99");
 }
 
 TEST(AggregateResults, CellsInPaperOrderWithRatesAndIntervals) {
