@@ -106,17 +106,7 @@ ResultsFile View(const scoring::Results& in) {
   return r;
 }
 
-// "<field>: <n> values but frames has <m>" for a per-step series of the
-// wrong length (empty is allowed).
-Status CheckLength(const std::string& path, const char* key, size_t size, size_t frames) {
-  if (size != 0 && size != frames) {
-    return Error{path + "." + key + ": " + std::to_string(size) + " values but frames has " +
-                 std::to_string(frames)};
-  }
-  return Status::Ok();
-}
-
-Result<RunFile> View(const scoring::RunRecord& in) {
+RunFile View(const scoring::RunRecord& in) {
   RunFile r;
   r.name = in.name;
   r.world = in.world;
@@ -125,18 +115,10 @@ Result<RunFile> View(const scoring::RunRecord& in) {
   r.topdown = in.topdown;
   r.sparse_map_image = in.sparse_map_image;
   for (const auto& [frame, file] : in.overlays) r.overlays.push_back({frame, file});
-  for (size_t i = 0; i < in.methods.size(); ++i) {
-    const scoring::MethodRecord& method = in.methods[i];
+  for (const scoring::MethodRecord& method : in.methods) {
     RunMethod m;
     m.name = method.name;
-    for (size_t k = 0; k < method.tracks.size(); ++k) {
-      const scoring::TrackRecord& track = method.tracks[k];
-      const std::string path =
-          "methods[" + std::to_string(i) + "].tracks[" + std::to_string(k) + "]";
-      const size_t frames = track.frames.size();
-      MF_RETURN_IF_ERROR(CheckLength(path, "p_filtered", track.p_filtered.size(), frames));
-      MF_RETURN_IF_ERROR(CheckLength(path, "p_smoothed", track.p_smoothed.size(), frames));
-      MF_RETURN_IF_ERROR(CheckLength(path, "truth_at", track.truth_at.size(), frames));
+    for (const scoring::TrackRecord& track : method.tracks) {
       TrackRecord t;
       t.id = track.id;
       t.first_frame = track.first_frame;

@@ -301,6 +301,15 @@ void from_json(const json& j, TrackRecord& t) {
   ReadSeries(f, "p_filtered", &t.p_filtered);
   ReadSeries(f, "p_smoothed", &t.p_smoothed);
   f.Required("truth_at", &t.truth_at);
+  // Per-step series are as long as frames (empty once stripped).
+  for (const auto& [key, size] : {std::pair<const char*, size_t>{"p_filtered", t.p_filtered.size()},
+                                  {"p_smoothed", t.p_smoothed.size()},
+                                  {"truth_at", t.truth_at.size()}}) {
+    if (size != 0 && size != t.frames.size()) {
+      Fields::Fail(
+          key, std::to_string(size) + " values but frames has " + std::to_string(t.frames.size()));
+    }
+  }
   f.Required("labels", &t.labels);
   if (!f.Has("frame_counts")) Fields::Fail("frame_counts", "missing (required)");
   ReadObjectAt(f, j, "frame_counts", [&t](const Fields& counts) {
@@ -466,6 +475,55 @@ void StripSeries(RunRecord* run) {
   }
 }
 
+namespace {
+
+// Field lists written once for both directions: to_json puts each present
+// field, from_json reads each as optional.
+template <typename Counts, typename Visit>
+void VisitTrackCounts(Counts& c, Visit visit) {
+  visit("frames_pos", c.frames_pos);
+  visit("frames_neg", c.frames_neg);
+  visit("frame_fp", c.frame_fp);
+  visit("frame_fn", c.frame_fn);
+  visit("frame_fp_rate", c.frame_fp_rate);
+  visit("frame_fn_rate", c.frame_fn_rate);
+  visit("lines_visible", c.lines_visible);
+  visit("lines_matched", c.lines_matched);
+}
+
+// CellCounts (edge methods) and SparseMapTotals share these fields.
+template <typename Counts, typename Visit>
+void VisitEdgeCounts(Counts& c, Visit visit) {
+  visit("frontier_cells", c.frontier_cells);
+  visit("frontier_cells_into_walls", c.frontier_cells_into_walls);
+  visit("into_walls_rate", c.into_walls_rate);
+  visit("true_frontier_edges", c.true_frontier_edges);
+  visit("missed_unseen_floor", c.missed_unseen_floor);
+  visit("map_points", c.map_points);
+  visit("map_points_walls", c.map_points_walls);
+  visit("map_points_floor", c.map_points_floor);
+}
+
+template <typename Timing, typename Visit>
+void VisitTiming(Timing& t, Visit visit) {
+  visit("frames", t.frames);
+  visit("render_ms_per_frame", t.render_ms_per_frame);
+  visit("oracle_ms_per_frame", t.oracle_ms_per_frame);
+  visit("detect_ms_per_frame", t.detect_ms_per_frame);
+  visit("baseline_ms_per_frame", t.baseline_ms_per_frame);
+  visit("wall_s", t.wall_s);
+}
+
+// Visitors for the two directions.
+auto Putter(json& j) {
+  return [&j](const char* key, const auto& value) { Put(j, key, value); };
+}
+auto OptionalReader(const Fields& f) {
+  return [&f](const char* key, auto& value) { f.Optional(key, &value); };
+}
+
+}  // namespace
+
 void to_json(json& j, const CellCounts& c) {
   j = json::object();
   Put(j, "runs", c.runs);
@@ -480,24 +538,10 @@ void to_json(json& j, const CellCounts& c) {
   j["latency_frames_median"] = OrNull(c.latency_frames_median);
   j["latency_m_median"] = OrNull(c.latency_m_median);
   if (c.edge_method) {
-    Put(j, "frontier_cells", c.frontier_cells);
-    Put(j, "frontier_cells_into_walls", c.frontier_cells_into_walls);
-    Put(j, "into_walls_rate", c.into_walls_rate);
-    Put(j, "true_frontier_edges", c.true_frontier_edges);
-    Put(j, "missed_unseen_floor", c.missed_unseen_floor);
-    Put(j, "map_points", c.map_points);
-    Put(j, "map_points_walls", c.map_points_walls);
-    Put(j, "map_points_floor", c.map_points_floor);
+    VisitEdgeCounts(c, Putter(j));
     return;
   }
-  Put(j, "frames_pos", c.frames_pos);
-  Put(j, "frames_neg", c.frames_neg);
-  Put(j, "frame_fp", c.frame_fp);
-  Put(j, "frame_fn", c.frame_fn);
-  Put(j, "frame_fp_rate", c.frame_fp_rate);
-  Put(j, "frame_fn_rate", c.frame_fn_rate);
-  Put(j, "lines_visible", c.lines_visible);
-  Put(j, "lines_matched", c.lines_matched);
+  VisitTrackCounts(c, Putter(j));
   j["line_recall"] = OrNull(c.line_recall);
   j["floor_iou"] = OrNull(c.floor_iou);
 }
@@ -519,26 +563,12 @@ void from_json(const json& j, CellCounts& c) {
   if (c.fn_ci95 && c.fn_ci95->size() != 2) Fields::Fail("fn_ci95", "expected [low, high]");
   f.Optional("latency_frames_median", &c.latency_frames_median);
   f.Optional("latency_m_median", &c.latency_m_median);
-  f.Optional("frame_fp", &c.frame_fp);
-  f.Optional("frames_neg", &c.frames_neg);
+  VisitTrackCounts(c, OptionalReader(f));
   if (c.frame_fp && c.frames_neg) CheckCount(*c.frame_fp, "frame_fp", *c.frames_neg, "frames_neg");
-  f.Optional("frame_fn", &c.frame_fn);
-  f.Optional("frames_pos", &c.frames_pos);
   if (c.frame_fn && c.frames_pos) CheckCount(*c.frame_fn, "frame_fn", *c.frames_pos, "frames_pos");
-  f.Optional("frame_fp_rate", &c.frame_fp_rate);
-  f.Optional("frame_fn_rate", &c.frame_fn_rate);
-  f.Optional("lines_visible", &c.lines_visible);
-  f.Optional("lines_matched", &c.lines_matched);
   f.Optional("line_recall", &c.line_recall);
   f.Optional("floor_iou", &c.floor_iou);
-  f.Optional("frontier_cells", &c.frontier_cells);
-  f.Optional("frontier_cells_into_walls", &c.frontier_cells_into_walls);
-  f.Optional("into_walls_rate", &c.into_walls_rate);
-  f.Optional("true_frontier_edges", &c.true_frontier_edges);
-  f.Optional("missed_unseen_floor", &c.missed_unseen_floor);
-  f.Optional("map_points", &c.map_points);
-  f.Optional("map_points_walls", &c.map_points_walls);
-  f.Optional("map_points_floor", &c.map_points_floor);
+  VisitEdgeCounts(c, OptionalReader(f));
   c.edge_method = c.frontier_cells.has_value();
 }
 
@@ -596,46 +626,22 @@ void from_json(const json& j, ResultsRun& r) {
 
 void to_json(json& j, const ResultsTiming& t) {
   j = json::object();
-  Put(j, "frames", t.frames);
-  Put(j, "render_ms_per_frame", t.render_ms_per_frame);
-  Put(j, "oracle_ms_per_frame", t.oracle_ms_per_frame);
-  Put(j, "detect_ms_per_frame", t.detect_ms_per_frame);
-  Put(j, "baseline_ms_per_frame", t.baseline_ms_per_frame);
-  Put(j, "wall_s", t.wall_s);
+  VisitTiming(t, Putter(j));
 }
 
 void from_json(const json& j, ResultsTiming& t) {
   const Fields f(j);
-  f.Optional("frames", &t.frames);
-  f.Optional("render_ms_per_frame", &t.render_ms_per_frame);
-  f.Optional("oracle_ms_per_frame", &t.oracle_ms_per_frame);
-  f.Optional("detect_ms_per_frame", &t.detect_ms_per_frame);
-  f.Optional("baseline_ms_per_frame", &t.baseline_ms_per_frame);
-  f.Optional("wall_s", &t.wall_s);
+  VisitTiming(t, OptionalReader(f));
 }
 
 void to_json(json& j, const SparseMapTotals& s) {
   j = json::object();
-  Put(j, "frontier_cells", s.frontier_cells);
-  Put(j, "frontier_cells_into_walls", s.frontier_cells_into_walls);
-  Put(j, "into_walls_rate", s.into_walls_rate);
-  Put(j, "true_frontier_edges", s.true_frontier_edges);
-  Put(j, "missed_unseen_floor", s.missed_unseen_floor);
-  Put(j, "map_points", s.map_points);
-  Put(j, "map_points_walls", s.map_points_walls);
-  Put(j, "map_points_floor", s.map_points_floor);
+  VisitEdgeCounts(s, Putter(j));
 }
 
 void from_json(const json& j, SparseMapTotals& s) {
   const Fields f(j);
-  f.Optional("frontier_cells", &s.frontier_cells);
-  f.Optional("frontier_cells_into_walls", &s.frontier_cells_into_walls);
-  f.Optional("into_walls_rate", &s.into_walls_rate);
-  f.Optional("true_frontier_edges", &s.true_frontier_edges);
-  f.Optional("missed_unseen_floor", &s.missed_unseen_floor);
-  f.Optional("map_points", &s.map_points);
-  f.Optional("map_points_walls", &s.map_points_walls);
-  f.Optional("map_points_floor", &s.map_points_floor);
+  VisitEdgeCounts(s, OptionalReader(f));
 }
 
 void to_json(json& j, const Results& r) {
@@ -754,15 +760,12 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
     }
     if (edge_method) {
       const CellCounts& t = *results.methods.back().totals;
-      SparseMapTotals sparse;
-      sparse.frontier_cells = t.frontier_cells;
-      sparse.frontier_cells_into_walls = t.frontier_cells_into_walls;
-      sparse.into_walls_rate = t.into_walls_rate;
-      sparse.true_frontier_edges = t.true_frontier_edges;
-      sparse.missed_unseen_floor = t.missed_unseen_floor;
-      sparse.map_points = t.map_points;
-      sparse.map_points_walls = t.map_points_walls;
-      sparse.map_points_floor = t.map_points_floor;
+      SparseMapTotals sparse;  // the totals' fields of the same names
+      VisitEdgeCounts(sparse, [&t](const char* key, auto& value) {
+        VisitEdgeCounts(t, [&](const char* from, const auto& v) {
+          if (std::string(from) == key) value = v;
+        });
+      });
       results.sparse_map = sparse;
     }
   }

@@ -117,7 +117,8 @@ TrackRecord ScoreTrack(const detector::TrackHistory& history, const TrackTruth& 
 // run.json is defined once, by these to_json/from_json pairs: the harness
 // writes it, the merge and the report read it. Every field is required
 // except sparse_map_image and the latencies (null when absent); the
-// probabilities may be null (NaN). Numbers are rounded to 1e-9 where written.
+// probabilities may be null (NaN); per-step series are empty or as long as
+// `frames`. Numbers are rounded to 1e-9 where written.
 void to_json(nlohmann::json& j, const TrackRecord& t);
 void from_json(const nlohmann::json& j, TrackRecord& t);
 void to_json(nlohmann::json& j, const EdgeDecision& e);
