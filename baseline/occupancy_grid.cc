@@ -43,10 +43,7 @@ Status GridSpec::Check() const {
 
 Status OccupancyGridOptions::Check() const {
   MF_RETURN_IF_ERROR(grid.Check());
-  const auto finite = [](const char* name, double v) -> Status {
-    if (!std::isfinite(v)) return Error{std::string(name) + ": must be finite, got " + Number(v)};
-    return Status::Ok();
-  };
+  OptionCheck check("");
   for (const auto& [name, v] : {std::pair<const char*, double>{"band_min_m", band_min_m},
                                 {"band_max_m", band_max_m},
                                 {"max_range_m", max_range_m},
@@ -58,36 +55,23 @@ Status OccupancyGridOptions::Check() const {
                                 {"free_threshold", free_threshold},
                                 {"inflation_radius_m", inflation_radius_m},
                                 {"min_frontier_size_m", min_frontier_size_m}}) {
-    MF_RETURN_IF_ERROR(finite(name, v));
+    check.Finite(name, v);
   }
-  if (band_min_m < 0.0) return Error{"band_min_m: must be >= 0 metres, got " + Number(band_min_m)};
-  if (!(band_max_m > band_min_m)) {
-    return Error{"band_max_m: must be > band_min_m (" + Number(band_min_m) + "), got " +
-                 Number(band_max_m)};
-  }
-  if (!(max_range_m > 0.0))
-    return Error{"max_range_m: must be > 0 metres, got " + Number(max_range_m)};
-  if (!(log_odds_hit > 0.0)) return Error{"log_odds_hit: must be > 0, got " + Number(log_odds_hit)};
-  if (!(log_odds_miss < 0.0)) {
-    return Error{"log_odds_miss: must be < 0, got " + Number(log_odds_miss)};
-  }
-  if (!(log_odds_min < 0.0)) return Error{"log_odds_min: must be < 0, got " + Number(log_odds_min)};
-  if (!(log_odds_max > 0.0)) return Error{"log_odds_max: must be > 0, got " + Number(log_odds_max)};
-  if (!(occupied_threshold > 0.0 && occupied_threshold <= log_odds_max)) {
-    return Error{"occupied_threshold: must be in (0, log_odds_max = " + Number(log_odds_max) +
-                 "], got " + Number(occupied_threshold)};
-  }
-  if (!(free_threshold < 0.0 && free_threshold >= log_odds_min)) {
-    return Error{"free_threshold: must be in [log_odds_min = " + Number(log_odds_min) +
-                 ", 0), got " + Number(free_threshold)};
-  }
-  if (inflation_radius_m < 0.0) {
-    return Error{"inflation_radius_m: must be >= 0 metres, got " + Number(inflation_radius_m)};
-  }
-  if (min_frontier_size_m < 0.0) {
-    return Error{"min_frontier_size_m: must be >= 0 metres, got " + Number(min_frontier_size_m)};
-  }
-  return Status::Ok();
+  const std::string min = FormatOptionValue(log_odds_min), max = FormatOptionValue(log_odds_max);
+  return check.Ge("band_min_m", band_min_m, 0, "metres")
+      .That(band_max_m > band_min_m, "band_max_m",
+            "> band_min_m (" + FormatOptionValue(band_min_m) + ")", band_max_m)
+      .Gt("max_range_m", max_range_m, 0, "metres")
+      .Gt("log_odds_hit", log_odds_hit, 0)
+      .That(log_odds_miss < 0.0, "log_odds_miss", "< 0", log_odds_miss)
+      .That(log_odds_min < 0.0, "log_odds_min", "< 0", log_odds_min)
+      .Gt("log_odds_max", log_odds_max, 0)
+      .That(occupied_threshold > 0.0 && occupied_threshold <= log_odds_max, "occupied_threshold",
+            "in (0, log_odds_max = " + max + "]", occupied_threshold)
+      .That(free_threshold < 0.0 && free_threshold >= log_odds_min, "free_threshold",
+            "in [log_odds_min = " + min + ", 0)", free_threshold)
+      .Ge("inflation_radius_m", inflation_radius_m, 0, "metres")
+      .Ge("min_frontier_size_m", min_frontier_size_m, 0, "metres");
 }
 
 Result<OccupancyGrid> OccupancyGrid::Create(const OccupancyGridOptions& options) {

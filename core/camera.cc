@@ -74,16 +74,10 @@ Eigen::Vector2d CameraIntrinsics::Project(const Eigen::Vector3d& p) const {
 }
 
 Status CameraMount::Check() const {
-  std::ostringstream err;
-  if (!(height > 0.0) || !std::isfinite(height)) {
-    err << "mount.height: must be > 0 metres, got " << height;
-  } else if (!(std::abs(pitch) < M_PI / 2)) {
-    err << "mount.pitch: must be within (-90, 90) degrees, got " << pitch * 180.0 / M_PI;
-  } else if (!(robot_radius > 0.0)) {
-    err << "mount.robot_radius: must be > 0 metres, got " << robot_radius;
-  }
-  if (err.tellp() > 0) return Error{err.str()};
-  return Status::Ok();
+  return OptionCheck("mount")
+      .That(height > 0.0 && std::isfinite(height), "height", "> 0 metres", height)
+      .That(std::abs(pitch) < M_PI / 2, "pitch", "in (-90, 90) degrees", pitch * 180.0 / M_PI)
+      .Gt("robot_radius", robot_radius, 0, "metres");
 }
 
 Eigen::Isometry3d CameraMount::BaseFromCamera() const {

@@ -331,12 +331,12 @@ TEST(CameraMount, CheckMessages) {
   m = CameraMount();
   m.pitch = -M_PI / 2;
   ASSERT_FALSE(m.Check().ok());
-  EXPECT_EQ(m.Check().error().message, "mount.pitch: must be within (-90, 90) degrees, got -90");
+  EXPECT_EQ(m.Check().error().message, "mount.pitch: must be in (-90, 90) degrees, got -90");
 
   m = CameraMount();
   m.pitch = std::numeric_limits<double>::quiet_NaN();
   ASSERT_FALSE(m.Check().ok());
-  EXPECT_EQ(m.Check().error().message, "mount.pitch: must be within (-90, 90) degrees, got nan");
+  EXPECT_EQ(m.Check().error().message, "mount.pitch: must be in (-90, 90) degrees, got nan");
 
   m = CameraMount();
   m.robot_radius = -0.1;

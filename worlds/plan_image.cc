@@ -115,11 +115,10 @@ void DrawPose(Painter* painter, const Pose2& pose, double length, const cv::Scal
 }  // namespace
 
 Status PlanImageOptions::Check() const {
-  if (!(pixels_per_metre > 0) || !std::isfinite(pixels_per_metre)) {
-    return Error{"pixels_per_metre: must be > 0, got " + Number(pixels_per_metre)};
-  }
-  if (margin_px < 0) return Error{"margin_px: must be >= 0, got " + std::to_string(margin_px)};
-  return Status::Ok();
+  return OptionCheck("")
+      .That(pixels_per_metre > 0 && std::isfinite(pixels_per_metre), "pixels_per_metre", "> 0",
+            pixels_per_metre)
+      .AtLeast("margin_px", margin_px, 0);
 }
 
 Result<PlanLayout> ComputePlanLayout(const World& world, const PlanImageOptions& options) {
