@@ -106,6 +106,9 @@ struct MethodRecord {
   std::vector<CueHistogram> cues;   // track methods: per-step cue values by label
   // Scored on the oracle's edges (`edges`) rather than per track.
   bool edge_method() const { return IsMapMethod(name); }
+  // floor_intersection / floor_union rounded to 1e-9 as run.json holds it;
+  // nullopt when the union is empty.
+  std::optional<double> FloorIou() const;
 };
 
 struct RunTiming {
@@ -132,12 +135,157 @@ struct RunRecord {
 TrackRecord ScoreTrack(const detector::TrackHistory& history, const TrackTruth& truth,
                        const std::vector<double>& path_m, double threshold);
 
+// run.json is defined once, by these to_json/from_json pairs: the harness
+// writes it, the merge and the report read it. Every field is required
+// except sparse_map_image and the latencies (null when absent); the
+// probabilities may be null (NaN); per-step series are empty or as long as
+// `frames`. Numbers are rounded to 1e-9 where written. Optional when read
+// (files written before they existed): a track's truth_alt (default: truth)
+// and matched_frames (default 0), a track method's cues (default none).
+// Edge kinds are written by name (EdgeKindName; "" for an unmatched track).
+void to_json(nlohmann::json& j, const CueHistogram& c);
+void from_json(const nlohmann::json& j, CueHistogram& c);
+void to_json(nlohmann::json& j, const TrackRecord& t);
+void from_json(const nlohmann::json& j, TrackRecord& t);
+void to_json(nlohmann::json& j, const EdgeDecision& e);
+void from_json(const nlohmann::json& j, EdgeDecision& e);
+void to_json(nlohmann::json& j, const MethodRecord& m);
+void from_json(const nlohmann::json& j, MethodRecord& m);
+void to_json(nlohmann::json& j, const RunTiming& t);
+void from_json(const nlohmann::json& j, RunTiming& t);
+void to_json(nlohmann::json& j, const RunRecord& run);
+void from_json(const nlohmann::json& j, RunRecord& run);
+
 nlohmann::json RunRecordToJson(const RunRecord& run);
 // Drops the per-frame series of every track (frames, probabilities, labels),
 // keeping what AggregateResults needs: memory flat in the number of runs.
 void StripSeries(RunRecord* run);
-// `where` names the file for errors ("out/runs/x/run.json").
+// `where` names the file for errors ("out/runs/x/run.json: methods[0].name:
+// missing (required)"); empty: the message starts with the field.
 Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& where);
+
+// results.json is defined once, by the structs and to_json/from_json pairs
+// below: AggregateResults writes it and the report reads it. Readers need
+// only methods[i].name and .cells, each cell's frontier_type, angle_deg,
+// distance_m, tracks_pos, tracks_neg, fp and fn (the same counts in totals),
+// and runs[i].name; whatever else is absent (or null) is nullopt. Counts must
+// lie in [0, their denominator]. Extra fields are ignored.
+// Track methods' counts under the oracle's other label version, and how
+// many track labels it changes ("alt_labels").
+struct AltLabels {
+  long long tracks_pos = 0, tracks_neg = 0, fp = 0, fn = 0;
+  double fp_rate = 0, fn_rate = 0;
+  long long labels_differ = 0;
+};
+
+struct CellCounts {
+  std::optional<long long> runs;
+  long long tracks_pos = 0, tracks_neg = 0, fp = 0, fn = 0;
+  std::optional<double> fp_rate, fn_rate;
+  std::optional<std::vector<double>> fp_ci95, fn_ci95;            // [low, high]
+  std::optional<double> latency_frames_median, latency_m_median;  // written as null if none
+  // Track methods.
+  std::optional<long long> frames_pos, frames_neg, frame_fp, frame_fn;
+  std::optional<double> frame_fp_rate, frame_fn_rate;
+  std::optional<long long> lines_visible, lines_matched;
+  std::optional<double> line_recall, floor_iou;  // written as null if none
+  std::optional<double> track_purity;            // written as null if none
+  std::optional<AltLabels> alt_labels;           // under the oracle's other label version
+  // Edge methods (sparse_map).
+  std::optional<long long> frontier_cells, frontier_cells_into_walls;
+  std::optional<double> into_walls_rate;
+  std::optional<long long> true_frontier_edges, missed_unseen_floor, map_points, map_points_walls,
+      map_points_floor;
+  // Which of the two groups the cell has (not a field: read as "has
+  // frontier_cells").
+  bool edge_method = false;
+};
+
+struct ResultsCell {
+  std::string frontier_type;
+  double angle_deg = 0, distance_m = 0;
+  CellCounts counts;  // flattened into the cell's object
+};
+
+// One cue's per-step AUC pooled over the runs ("cue_auc": {name: {auc, steps}}).
+struct CueAuc {
+  double auc = 0.5;
+  long long steps = 0;
+};
+
+struct ResultsMethod {
+  std::string name;
+  std::string mode;  // "filtering", "smoothing", "map"; "" when absent
+  std::vector<ResultsCell> cells;
+  std::optional<CellCounts> totals;
+  std::optional<std::map<std::string, CueAuc>> cue_auc;  // track methods
+  std::optional<double> ms_per_frame;
+};
+
+struct ResultsRun {
+  std::string name;
+  std::string dir;            // "" when absent (readers use RunDirName)
+  std::string frontier_type;  // "" when absent
+  std::optional<double> angle_deg, distance_m;
+  std::optional<long long> seed, frames;
+};
+
+struct ResultsTiming {
+  std::optional<long long> frames;
+  std::optional<double> render_ms_per_frame, oracle_ms_per_frame, detect_ms_per_frame,
+      baseline_ms_per_frame, wall_s;
+};
+
+// The sparse map's totals, repeated at the top level.
+struct SparseMapTotals {
+  std::optional<long long> frontier_cells, frontier_cells_into_walls;
+  std::optional<double> into_walls_rate;
+  std::optional<long long> true_frontier_edges, missed_unseen_floor, map_points, map_points_walls,
+      map_points_floor;
+};
+
+// "oracle_labels": the label version the tracks' truth uses and the other one
+// (truth_alt, alt_labels).
+struct OracleLabels {
+  long long version = 2, alt_version = 1;
+};
+
+struct Results {
+  std::string suite, version, model;                  // "" when absent
+  std::optional<long long> shard_index, shard_count;  // "shard": {"index", "count"}
+  std::optional<std::vector<std::string>> methods_requested;
+  std::optional<long long> max_frames, opencv_threads;
+  std::optional<OracleLabels> oracle_labels;
+  std::vector<ResultsRun> runs;
+  std::vector<ResultsMethod> methods;
+  std::optional<SparseMapTotals> sparse_map;
+  std::optional<ResultsTiming> timing;
+};
+
+void to_json(nlohmann::json& j, const AltLabels& a);
+void from_json(const nlohmann::json& j, AltLabels& a);
+void to_json(nlohmann::json& j, const CueAuc& c);
+void from_json(const nlohmann::json& j, CueAuc& c);
+void to_json(nlohmann::json& j, const OracleLabels& o);
+void from_json(const nlohmann::json& j, OracleLabels& o);
+void to_json(nlohmann::json& j, const CellCounts& c);
+void from_json(const nlohmann::json& j, CellCounts& c);
+void to_json(nlohmann::json& j, const ResultsCell& c);
+void from_json(const nlohmann::json& j, ResultsCell& c);
+void to_json(nlohmann::json& j, const ResultsMethod& m);
+void from_json(const nlohmann::json& j, ResultsMethod& m);
+void to_json(nlohmann::json& j, const ResultsRun& r);
+void from_json(const nlohmann::json& j, ResultsRun& r);
+void to_json(nlohmann::json& j, const ResultsTiming& t);
+void from_json(const nlohmann::json& j, ResultsTiming& t);
+void to_json(nlohmann::json& j, const SparseMapTotals& s);
+void from_json(const nlohmann::json& j, SparseMapTotals& s);
+void to_json(nlohmann::json& j, const Results& r);
+void from_json(const nlohmann::json& j, Results& r);
+
+// Reads results.json; errors start with the field ("methods[0].cells[2].fp:
+// expected an integer, got "2"), or are "expected a JSON object".
+Result<Results> ResultsFromJson(const nlohmann::json& j);
 
 struct ResultsMeta {
   std::string suite, version, model;

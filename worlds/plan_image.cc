@@ -117,11 +117,10 @@ void DrawPose(Painter* painter, const Pose2& pose, double length, const cv::Scal
 }  // namespace
 
 Status PlanImageOptions::Check() const {
-  if (!(pixels_per_metre > 0) || !std::isfinite(pixels_per_metre)) {
-    return Error{"pixels_per_metre: must be > 0, got " + Number(pixels_per_metre)};
-  }
-  if (margin_px < 0) return Error{"margin_px: must be >= 0, got " + std::to_string(margin_px)};
-  return Status::Ok();
+  return OptionCheck("")
+      .That(pixels_per_metre > 0 && std::isfinite(pixels_per_metre), "pixels_per_metre", "> 0",
+            pixels_per_metre)
+      .AtLeast("margin_px", margin_px, 0);
 }
 
 Result<PlanLayout> ComputePlanLayout(const World& world, const PlanImageOptions& options) {
@@ -165,9 +164,8 @@ Result<PlanLayout> ComputePlanLayout(const World& world, const PlanImageOptions&
 }
 
 Result<cv::Mat> RenderPlanImage(const World& world, const PlanImageOptions& options) {
-  auto layout_or = ComputePlanLayout(world, options);
-  if (!layout_or.ok()) return layout_or.error();
-  const PlanLayout& layout = *layout_or;
+  MF_ASSIGN_OR_RETURN(auto layout_or, ComputePlanLayout(world, options));
+  const PlanLayout& layout = layout_or;
   const PlanTransform& t = layout.transform;
   const double ppm = options.pixels_per_metre;
 
@@ -175,10 +173,9 @@ Result<cv::Mat> RenderPlanImage(const World& world, const PlanImageOptions& opti
   std::vector<PlanBox> prop_boxes;
   for (size_t i = 0; i < world.props.size(); ++i) {
     const Prop& prop = world.props[i];
-    auto parts = LoadPropParts(prop, static_cast<int>(i));
-    if (!parts.ok()) return parts.error();
+    MF_ASSIGN_OR_RETURN(auto parts, LoadPropParts(prop, static_cast<int>(i)));
     Eigen::Vector3d lo, hi;
-    PropPartsBounds(*parts, &lo, &hi);
+    PropPartsBounds(parts, &lo, &hi);
     PlanBox box;
     box.origin = prop.position.head<2>();
     box.x_axis = {std::cos(prop.yaw), std::sin(prop.yaw)};
