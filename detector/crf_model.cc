@@ -1,20 +1,22 @@
 #include "detector/crf_model.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
 
-#include <yaml-cpp/depthguard.h>
-#include <yaml-cpp/yaml.h>
-
 #include "core/files.h"
+#include "core/yaml_fields.h"
 #include "detector/observations.h"
 
 namespace monofrontier::detector {
 namespace {
+
+using yaml_fields::Describe;
+using yaml_fields::MapFields;
 
 constexpr const char* kFormat = "monofrontier-crf-model";
 constexpr int kVersion = 2;
@@ -102,189 +104,55 @@ std::string KnownCue(const std::string& name) {
   return "unknown cue " + QuoteName(name) + " (known: " + known + ")";
 }
 
-// ---- A small self-contained YAML reader (same message style as worlds/) -----
+// ---- Reading the file (core/yaml_fields.h) ------------------------------------
 
-std::string Quote(const std::string& text) {
-  constexpr size_t kMaxShown = 40;
-  std::string shown;
-  for (size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      shown += static_cast<char>(c);
-    } else {
-      char buffer[8];
-      std::snprintf(buffer, sizeof(buffer), "\\x%02X", c);
-      shown += buffer;
-    }
+// A list of numbers; `expected` < 0 accepts any length up to kMaxBins + 1,
+// otherwise `shape_message` is the error for a wrong shape.
+Status ReadNumbers(const yaml_fields::Source& source, const YAML::Node& node,
+                   const YAML::Mark& mark, const std::string& field, int expected,
+                   const std::string& shape_message, std::vector<double>* out) {
+  if (!node.IsSequence()) {
+    return yaml_fields::MakeError(source, mark, field, shape_message + ", got " + Describe(node));
   }
-  if (text.size() > kMaxShown) shown += "...";
-  return "'" + shown + "'";
+  if ((expected >= 0 && node.size() != static_cast<size_t>(expected)) ||
+      node.size() > kMaxBins + 1) {
+    return yaml_fields::MakeError(source, mark, field,
+                                  shape_message + ", got " + std::to_string(node.size()) +
+                                      (node.size() == 1 ? " item" : " items"));
+  }
+  out->assign(node.size(), 0.0);
+  for (size_t i = 0; i < node.size(); ++i) {
+    MF_RETURN_IF_ERROR(yaml_fields::ReadNumber(source, node[i],
+                                               field + "[" + std::to_string(i) + "]", &(*out)[i]));
+  }
+  return Status::Ok();
 }
 
-std::string Describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Scalar: return Quote(node.Scalar());
-    case YAML::NodeType::Undefined: break;
+// Opens the map at `node` with exactly the keys `keys`, all required.
+Status OpenMap(const yaml_fields::Source& source, const YAML::Node& node, const std::string& path,
+               const YAML::Mark& mark, const std::vector<std::string>& keys, MapFields* out) {
+  if (!node.IsMap() && !path.empty()) {
+    return yaml_fields::MakeError(source, mark, path, "must be a map, got " + Describe(node));
   }
-  return "nothing";
+  MF_RETURN_IF_ERROR(MapFields::Open(source, node, path, keys, out, mark));
+  for (const std::string& key : keys) {
+    if (!out->Has(key)) return out->Missing(key);
+  }
+  return Status::Ok();
 }
-
-bool ParseNumber(const std::string& text, double* out) {
-  if (text.empty()) return false;
-  size_t start = 0;
-  bool negative = false;
-  if (text[0] == '+' || text[0] == '-') {
-    negative = text[0] == '-';
-    start = 1;
-  }
-  if (start >= text.size()) return false;
-  const char first = text[start];
-  if (!((first >= '0' && first <= '9') || first == '.')) return false;  // no "inf", "nan"
-  double value = 0.0;
-  const char* begin = text.data() + start;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (ptr != end) return false;
-  if (ec == std::errc::result_out_of_range) {
-    value = HUGE_VAL;  // reported as not finite
-  } else if (ec != std::errc()) {
-    return false;
-  }
-  *out = negative ? -value : value;
-  return true;
-}
-
-class Reader {
- public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-
-  std::string Position(const YAML::Mark& mark) const {
-    if (mark.is_null() || mark.line < 0 || mark.column < 0) return path_;
-    return path_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-  }
-
-  Error Make(const YAML::Mark& mark, const std::string& field, const std::string& message) const {
-    std::string text = Position(mark) + ": ";
-    if (!field.empty()) text += field + ": ";
-    return Error{text + message};
-  }
-
-  // The keys of one map, checked for type, duplicates and unknown keys.
-  struct Map {
-    struct Entry {
-      YAML::Node key;
-      YAML::Node value;
-    };
-    std::string path;
-    YAML::Mark mark;
-    std::map<std::string, Entry> entries;
-
-    std::string Field(const std::string& key) const {
-      return path.empty() ? key : path + "." + key;
-    }
-    // Where to report an error about `key`'s value: the key itself when the
-    // value is empty (yaml-cpp marks an empty value at the following token).
-    YAML::Mark MarkOf(const std::string& key) const {
-      const Entry& entry = entries.at(key);
-      if (entry.value.IsNull() || entry.value.Mark().is_null()) return entry.key.Mark();
-      return entry.value.Mark();
-    }
-  };
-
-  Status OpenMap(const YAML::Node& node, const std::string& path, const YAML::Mark& mark,
-                 const std::vector<std::string>& keys, Map* out) const {
-    out->path = path;
-    out->mark = mark;
-    if (!node.IsMap()) {
-      if (path.empty()) {
-        return Make(mark, "", "the document must be a map of CRF model keys, got " +
-                                  Describe(node));
-      }
-      return Make(mark, path, "must be a map, got " + Describe(node));
-    }
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node key = it->first;  // a copy: `it->` yields a temporary
-      if (!key.IsScalar()) {
-        return Make(key.Mark(), path, "keys must be plain strings, got " + Describe(key));
-      }
-      const std::string& name = key.Scalar();
-      const std::string field = out->Field(name);
-      const auto seen = out->entries.find(name);
-      if (seen != out->entries.end()) {
-        return Make(key.Mark(), field,
-                    "duplicate key (first at line " +
-                        std::to_string(seen->second.key.Mark().line + 1) + ")");
-      }
-      if (std::find(keys.begin(), keys.end(), name) == keys.end()) {
-        std::string list;
-        for (size_t i = 0; i < keys.size(); ++i) list += (i ? ", " : "") + keys[i];
-        return Make(key.Mark(), field, "unknown key (expected one of: " + list + ")");
-      }
-      out->entries[name] = Map::Entry{key, YAML::Node(it->second)};
-    }
-    for (const std::string& key : keys) {
-      if (out->entries.count(key) == 0) return Make(mark, out->Field(key), "missing (required)");
-    }
-    return Status::Ok();
-  }
-
-  Status Number(const YAML::Node& node, const YAML::Mark& mark, const std::string& field,
-                double* out) const {
-    double value = 0.0;
-    if (!node.IsScalar() || !ParseNumber(node.Scalar(), &value)) {
-      return Make(mark, field, "must be a number, got " + Describe(node));
-    }
-    if (!std::isfinite(value)) {
-      return Make(mark, field, "must be a finite number, got " + Quote(node.Scalar()));
-    }
-    *out = value;
-    return Status::Ok();
-  }
-
-  // A list of numbers; `expected` < 0 accepts any length up to kMaxBins + 1,
-  // otherwise `shape_message` is the error for a wrong shape.
-  Status Numbers(const YAML::Node& node, const YAML::Mark& mark, const std::string& field,
-                 int expected, const std::string& shape_message,
-                 std::vector<double>* out) const {
-    if (!node.IsSequence()) {
-      return Make(mark, field, shape_message + ", got " + Describe(node));
-    }
-    if ((expected >= 0 && node.size() != static_cast<size_t>(expected)) ||
-        node.size() > kMaxBins + 1) {
-      return Make(mark, field,
-                  shape_message + ", got " + std::to_string(node.size()) +
-                      (node.size() == 1 ? " item" : " items"));
-    }
-    out->assign(node.size(), 0.0);
-    for (size_t i = 0; i < node.size(); ++i) {
-      const YAML::Node& item = node[i];
-      MF_RETURN_IF_ERROR(Number(item, item.Mark().is_null() ? mark : item.Mark(),
-                                field + "[" + std::to_string(i) + "]", &(*out)[i]));
-    }
-    return Status::Ok();
-  }
-
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 // ---- The loader ---------------------------------------------------------------
 
 class Loader {
  public:
-  explicit Loader(const std::string& path) : r_(path) {}
+  explicit Loader(const std::string& path) : source_(path, {}, nullptr, "CRF model") {}
 
   Result<CrfModel> Load(const YAML::Node& root, std::string header) {
     MF_RETURN_IF_ERROR(RefuseVersion1(root));
     CrfModel model;
     model.header_comment = std::move(header);
-    Reader::Map top;
-    MF_RETURN_IF_ERROR(r_.OpenMap(root, "", root.Mark(),
+    MapFields top;
+    MF_RETURN_IF_ERROR(OpenMap(source_, root, "", root.Mark(),
                                   {"format", "version", "prior", "transition",
                                    "lambda_transition", "features"},
                                   &top));
@@ -296,15 +164,11 @@ class Loader {
     // Every constraint was checked above with its position; this is a last
     // line of defence that the two sets of checks agree.
     const Status status = model.Check();
-    if (!status.ok()) return Error{r_.path() + ": " + status.error().message};
+    if (!status.ok()) return Error{source_.path + ": " + status.error().message};
     return model;
   }
 
  private:
-  const YAML::Node& Value(const Reader::Map& map, const std::string& key) const {
-    return map.entries.at(key).value;
-  }
-
   // A version 1 file would fail on its keys (lambda_obs, likelihood) before
   // its version is read: look at the version first and say what to do.
   Status RefuseVersion1(const YAML::Node& root) const {
@@ -314,8 +178,9 @@ class Loader {
       const YAML::Node value = it->second;
       if (!key.IsScalar() || key.Scalar() != "version" || !value.IsScalar()) continue;
       double version = 0.0;
-      if (ParseNumber(value.Scalar(), &version) && version == 1.0) {
-        return r_.Make(value.Mark().is_null() ? key.Mark() : value.Mark(), "version",
+      if (yaml_fields::ReadPlainNumber(source_, value, "version", &version).ok() &&
+          version == 1.0) {
+        return yaml_fields::MakeError(source_, value.Mark().is_null() ? key.Mark() : value.Mark(), "version",
                        "version 1 model files (two fixed cues) are no longer read; this build "
                        "reads version 2 (named features): retrain with monofrontier train");
       }
@@ -323,17 +188,16 @@ class Loader {
     return Status::Ok();
   }
 
-  Status ReadHeaderKeys(const Reader::Map& top) const {
-    const YAML::Node& format = Value(top, "format");
+  Status ReadHeaderKeys(const MapFields& top) const {
+    const YAML::Node& format = top.Value("format");
     if (!format.IsScalar() || format.Scalar() != kFormat) {
-      return r_.Make(top.MarkOf("format"), "format",
+      return yaml_fields::MakeError(source_, top.MarkOf("format"), "format",
                      std::string("must be '") + kFormat + "', got " + Describe(format));
     }
     double version = 0.0;
-    MF_RETURN_IF_ERROR(r_.Number(Value(top, "version"), top.MarkOf("version"), "version",
-                                 &version));
+    MF_RETURN_IF_ERROR(top.Number("version", &version));
     if (version != kVersion) {
-      return r_.Make(top.MarkOf("version"), "version",
+      return yaml_fields::MakeError(source_, top.MarkOf("version"), "version",
                      "unsupported version " + Fmt(version) + " (this build reads version " +
                          std::to_string(kVersion) + ")");
     }
@@ -345,33 +209,33 @@ class Loader {
             const std::string& field, const std::string& violation) const {
     if (violation.empty()) return Status::Ok();
     const YAML::Mark mark = list[index].Mark().is_null() ? list_mark : list[index].Mark();
-    return r_.Make(mark, field, violation);
+    return yaml_fields::MakeError(source_, mark, field, violation);
   }
 
-  Status ReadPrior(const Reader::Map& top, CrfModel* model) const {
-    const YAML::Node& node = Value(top, "prior");
+  Status ReadPrior(const MapFields& top, CrfModel* model) const {
+    const YAML::Node& node = top.Value("prior");
     const YAML::Mark mark = top.MarkOf("prior");
     std::vector<double> prior;
-    MF_RETURN_IF_ERROR(r_.Numbers(node, mark, "prior", 2,
+    MF_RETURN_IF_ERROR(ReadNumbers(source_, node, mark, "prior", 2,
                                   "must be a list of 2 numbers [non_frontier, frontier]", &prior));
     for (size_t s = 0; s < 2; ++s) {
       MF_RETURN_IF_ERROR(
           At(node, mark, s, "prior[" + std::to_string(s) + "]", PositiveProbability(prior[s])));
     }
     const std::string sum = SumsToOne(prior[0] + prior[1]);
-    if (!sum.empty()) return r_.Make(mark, "prior", sum);
+    if (!sum.empty()) return yaml_fields::MakeError(source_, mark, "prior", sum);
     model->prior = {prior[0], prior[1]};
     return Status::Ok();
   }
 
-  Status ReadTransition(const Reader::Map& top, CrfModel* model) const {
-    const YAML::Node& node = Value(top, "transition");
+  Status ReadTransition(const MapFields& top, CrfModel* model) const {
+    const YAML::Node& node = top.Value("transition");
     const YAML::Mark mark = top.MarkOf("transition");
     const std::string shape =
         "must be a list of 2 rows [p(non_frontier|s), p(frontier|s)], one per previous state s";
-    if (!node.IsSequence()) return r_.Make(mark, "transition", shape + ", got " + Describe(node));
+    if (!node.IsSequence()) return yaml_fields::MakeError(source_, mark, "transition", shape + ", got " + Describe(node));
     if (node.size() != 2) {
-      return r_.Make(mark, "transition", shape + ", got " + std::to_string(node.size()) +
+      return yaml_fields::MakeError(source_, mark, "transition", shape + ", got " + std::to_string(node.size()) +
                                              (node.size() == 1 ? " row" : " rows"));
     }
     for (size_t from = 0; from < 2; ++from) {
@@ -379,7 +243,7 @@ class Loader {
       const YAML::Node& row = node[from];
       const YAML::Mark row_mark = row.Mark().is_null() ? mark : row.Mark();
       std::vector<double> values;
-      MF_RETURN_IF_ERROR(r_.Numbers(row, row_mark, field, 2,
+      MF_RETURN_IF_ERROR(ReadNumbers(source_, row, row_mark, field, 2,
                                     "must be a list of 2 numbers [p(non_frontier|" +
                                         std::string(kStateNames[from]) + "), p(frontier|" +
                                         kStateNames[from] + ")]",
@@ -390,29 +254,28 @@ class Loader {
         model->transition(from, to) = values[to];
       }
       const std::string sum = SumsToOne(values[0] + values[1]);
-      if (!sum.empty()) return r_.Make(row_mark, field, sum);
+      if (!sum.empty()) return yaml_fields::MakeError(source_, row_mark, field, sum);
     }
     return Status::Ok();
   }
 
-  Status ReadLambdaTransition(const Reader::Map& top, CrfModel* model) const {
-    MF_RETURN_IF_ERROR(r_.Number(Value(top, "lambda_transition"), top.MarkOf("lambda_transition"),
-                                 "lambda_transition", &model->lambda_transition));
+  Status ReadLambdaTransition(const MapFields& top, CrfModel* model) const {
+    MF_RETURN_IF_ERROR(top.Number("lambda_transition", &model->lambda_transition));
     const std::string violation = Lambda(model->lambda_transition);
     if (!violation.empty()) {
-      return r_.Make(top.MarkOf("lambda_transition"), "lambda_transition", violation);
+      return yaml_fields::MakeError(source_, top.MarkOf("lambda_transition"), "lambda_transition", violation);
     }
     return Status::Ok();
   }
 
-  Status ReadFeatures(const Reader::Map& top, CrfModel* model) const {
-    const YAML::Node& node = Value(top, "features");
+  Status ReadFeatures(const MapFields& top, CrfModel* model) const {
+    const YAML::Node& node = top.Value("features");
     const YAML::Mark mark = top.MarkOf("features");
     const std::string shape = "must be a non-empty list of features {name, lambda, edges, log_density}";
-    if (!node.IsSequence()) return r_.Make(mark, "features", shape + ", got " + Describe(node));
-    if (node.size() == 0) return r_.Make(mark, "features", shape + ", got 0 items");
+    if (!node.IsSequence()) return yaml_fields::MakeError(source_, mark, "features", shape + ", got " + Describe(node));
+    if (node.size() == 0) return yaml_fields::MakeError(source_, mark, "features", shape + ", got 0 items");
     if (node.size() > kMaxBins) {
-      return r_.Make(mark, "features", shape + ", got " + std::to_string(node.size()) + " items");
+      return yaml_fields::MakeError(source_, mark, "features", shape + ", got " + std::to_string(node.size()) + " items");
     }
     std::map<std::string, int> first_line;  // name -> 1-based line of its first use
     model->features.resize(node.size());
@@ -421,30 +284,29 @@ class Loader {
       const YAML::Mark item_mark = item.Mark().is_null() ? mark : item.Mark();
       const std::string path = FeaturePath(k);
       CrfModel::Feature& feature = model->features[k];
-      Reader::Map map;
-      MF_RETURN_IF_ERROR(r_.OpenMap(item, path, item_mark,
+      MapFields map;
+      MF_RETURN_IF_ERROR(OpenMap(source_, item, path, item_mark,
                                     {"name", "lambda", "edges", "log_density"}, &map));
-      const YAML::Node& name = Value(map, "name");
+      const YAML::Node& name = map.Value("name");
       const YAML::Mark name_mark = map.MarkOf("name");
       if (!name.IsScalar() || name.Scalar().empty()) {
-        return r_.Make(name_mark, map.Field("name"),
+        return yaml_fields::MakeError(source_, name_mark, map.Path("name"),
                        "must be a cue name, got " + Describe(name));
       }
       feature.name = name.Scalar();
       if (const std::string v = KnownCue(feature.name); !v.empty()) {
-        return r_.Make(name_mark, map.Field("name"), v);
+        return yaml_fields::MakeError(source_, name_mark, map.Path("name"), v);
       }
       const auto seen = first_line.find(feature.name);
       if (seen != first_line.end()) {
-        return r_.Make(name_mark, map.Field("name"),
+        return yaml_fields::MakeError(source_, name_mark, map.Path("name"),
                        "duplicate feature " + QuoteName(feature.name) + " (first at line " +
                            std::to_string(seen->second) + ")");
       }
       first_line[feature.name] = name_mark.line + 1;
-      MF_RETURN_IF_ERROR(r_.Number(Value(map, "lambda"), map.MarkOf("lambda"),
-                                   map.Field("lambda"), &feature.lambda));
+      MF_RETURN_IF_ERROR(map.Number("lambda", &feature.lambda));
       if (const std::string v = Lambda(feature.lambda); !v.empty()) {
-        return r_.Make(map.MarkOf("lambda"), map.Field("lambda"), v);
+        return yaml_fields::MakeError(source_, map.MarkOf("lambda"), map.Path("lambda"), v);
       }
       MF_RETURN_IF_ERROR(ReadHistogram(map, &feature.likelihood));
     }
@@ -452,15 +314,15 @@ class Loader {
   }
 
   // The edges and log_density of the feature map `map`.
-  Status ReadHistogram(const Reader::Map& map, CrfModel::Histogram* out) const {
-    const std::string edges_field = map.Field("edges");
-    const YAML::Node& edges_node = Value(map, "edges");
+  Status ReadHistogram(const MapFields& map, CrfModel::Histogram* out) const {
+    const std::string edges_field = map.Path("edges");
+    const YAML::Node& edges_node = map.Value("edges");
     const YAML::Mark edges_mark = map.MarkOf("edges");
-    MF_RETURN_IF_ERROR(r_.Numbers(edges_node, edges_mark, edges_field, -1,
+    MF_RETURN_IF_ERROR(ReadNumbers(source_, edges_node, edges_mark, edges_field, -1,
                                   "must be a list of at least 2 increasing numbers (1 bin)",
                                   &out->edges));
     if (out->edges.size() < 2) {
-      return r_.Make(edges_mark, edges_field,
+      return yaml_fields::MakeError(source_, edges_mark, edges_field,
                      "must be a list of at least 2 increasing numbers (1 bin), got " +
                          std::to_string(out->edges.size()) +
                          (out->edges.size() == 1 ? " item" : " items"));
@@ -471,25 +333,25 @@ class Loader {
     }
     const int bins = out->bins();
 
-    Reader::Map density;
-    MF_RETURN_IF_ERROR(r_.OpenMap(Value(map, "log_density"), map.Field("log_density"),
+    MapFields density;
+    MF_RETURN_IF_ERROR(OpenMap(source_, map.Value("log_density"), map.Path("log_density"),
                                   map.MarkOf("log_density"), {kStateNames[0], kStateNames[1]},
                                   &density));
     for (int s = 0; s < kCrfStates; ++s) {
-      const std::string field = density.Field(kStateNames[s]);
-      const YAML::Node& node = Value(density, kStateNames[s]);
+      const std::string field = density.Path(kStateNames[s]);
+      const YAML::Node& node = density.Value(kStateNames[s]);
       const YAML::Mark mark = density.MarkOf(kStateNames[s]);
-      MF_RETURN_IF_ERROR(r_.Numbers(
+      MF_RETURN_IF_ERROR(ReadNumbers(source_, 
           node, mark, field, bins,
           "must be a list of " + std::to_string(bins) + " numbers (one per bin)",
           &out->log_prob[s]));
       const std::string violation = Normalised(Integral(out->edges, out->log_prob[s]));
-      if (!violation.empty()) return r_.Make(mark, field, violation);
+      if (!violation.empty()) return yaml_fields::MakeError(source_, mark, field, violation);
     }
     return Status::Ok();
   }
 
-  Reader r_;
+  yaml_fields::Source source_;
 };
 
 // The leading "#" lines of the file, without "#" and one following space.
@@ -622,31 +484,15 @@ Status CrfModel::Check() const {
 }
 
 Result<CrfModel> LoadCrfModelFromString(const std::string& yaml, const std::string& path) {
-  if (yaml.size() > kMaxFileBytes) {
-    return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
-                 std::to_string(kMaxFileBytes) + ")"};
-  }
-  Reader reader(path);
-  std::vector<YAML::Node> documents;
+  MF_ASSIGN_OR_RETURN(
+      const YAML::Node root,
+      yaml_fields::ParseSingleDocument(
+          yaml, path, kMaxFileBytes,
+          "empty document (expected a CRF model map with format, version, prior, transition, "
+          "lambda_transition, features)",
+          "more than one YAML document (a model file holds exactly one)"));
   try {
-    documents = YAML::LoadAll(yaml);
-  } catch (const YAML::DeepRecursion& e) {
-    return reader.Make(e.mark, "", "YAML syntax error: nested too deeply");
-  } catch (const YAML::Exception& e) {
-    return reader.Make(e.mark, "", "YAML syntax error: " + e.msg);
-  } catch (const std::exception& e) {
-    return Error{path + ": YAML syntax error: " + e.what()};
-  }
-  if (documents.empty() || documents[0].IsNull()) {
-    return Error{path + ": empty document (expected a CRF model map with format, version, prior, "
-                        "transition, lambda_transition, features)"};
-  }
-  if (documents.size() > 1) {
-    return reader.Make(documents[1].Mark(), "",
-                       "more than one YAML document (a model file holds exactly one)");
-  }
-  try {
-    return Loader(path).Load(documents[0], ReadHeader(yaml));
+    return Loader(path).Load(root, ReadHeader(yaml));
   } catch (const std::exception& e) {
     // The reader never converts through throwing yaml-cpp calls; this is a
     // last line of defence so that a malformed file can never crash.

@@ -244,10 +244,10 @@ TEST(CrfModelLoad, FileErrors) {
             "cannot read " + missing + ": No such file or directory");
   EXPECT_EQ(Message(LoadCrfModel(dir.path())), "cannot read " + dir.path() + ": Is a directory");
   EXPECT_EQ(Message(LoadCrfModelFromString("", "m.yaml")),
-            "m.yaml: empty document (expected a CRF model map with format, version, prior, "
+            "m.yaml:1:1: empty document (expected a CRF model map with format, version, prior, "
             "transition, lambda_transition, features)");
   EXPECT_EQ(Message(LoadCrfModelFromString("# only a comment\n", "m.yaml")),
-            "m.yaml: empty document (expected a CRF model map with format, version, prior, "
+            "m.yaml:1:1: empty document (expected a CRF model map with format, version, prior, "
             "transition, lambda_transition, features)");
   EXPECT_EQ(Message(LoadCrfModelFromString("prior: [0.5, 0.5\n", "m.yaml")),
             "m.yaml:2:1: YAML syntax error: end of sequence flow not found");
@@ -276,8 +276,9 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
       {"version: 2", "version: 3",
        "m.yaml:5:10: version: unsupported version 3 (this build reads version 2)"},
       {"version: 2", "version: one", "m.yaml:5:10: version: must be a number, got 'one'"},
-      {"version: 2", "versoin: 2",
-       "m.yaml:5:1: versoin: unknown key (expected one of: format, version, prior, transition, "
+      {"version: 2", "versoin: 2", "m.yaml:5:1: versoin: unknown key (did you mean 'version'?)"},
+      {"version: 2", "colour: 2",
+       "m.yaml:5:1: colour: unknown key (expected one of: format, version, prior, transition, "
        "lambda_transition, features)"},
       {"version: 2\n", "", "m.yaml:4:1: version: missing (required)"},
       {"version: 2", "version: 2\nformat: x",
@@ -289,7 +290,7 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0, 1]",
        "m.yaml:29:9: prior[0]: must be in (0, 1], got 0"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, .nan]",
-       "m.yaml:29:14: prior[1]: must be a number, got '.nan'"},
+       "m.yaml:29:14: prior[1]: must be a finite number, got '.nan'"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, 1e999]",
        "m.yaml:29:14: prior[1]: must be a finite number, got '1e999'"},
       {"prior: [0.33333333333333331, 0.66666666666666663]", "prior: [0.5, 0.6]",
@@ -311,7 +312,9 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
       {"  - name: floor_spread", "  - name: [floor_spread]",
        "m.yaml:16:11: features[0].name: must be a cue name, got a list"},
       {"  - name: floor_spread\n", "  - nam: floor_spread\n",
-       "m.yaml:16:5: features[0].nam: unknown key (expected one of: name, lambda, edges, "
+       "m.yaml:16:5: features[0].nam: unknown key (did you mean 'name'?)"},
+      {"  - name: floor_spread\n", "  - colour: floor_spread\n",
+       "m.yaml:16:5: features[0].colour: unknown key (expected one of: name, lambda, edges, "
        "log_density)"},
       {"    lambda: 0.10000000000000001\n", "",
        "m.yaml:16:5: features[0].lambda: missing (required)"},
@@ -334,7 +337,10 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
        "m.yaml:20:22: features[0].log_density.non_frontier[0]: must be a number, got "
        "'0x1.2527629684953681'"},
       {"      non_frontier: [", "      non_frntier: [",
-       "m.yaml:20:7: features[0].log_density.non_frntier: unknown key (expected one of: "
+       "m.yaml:20:7: features[0].log_density.non_frntier: unknown key (did you mean "
+       "'non_frontier'?)"},
+      {"      non_frontier: [", "      colour: [",
+       "m.yaml:20:7: features[0].log_density.colour: unknown key (expected one of: "
        "non_frontier, frontier)"},
   };
   for (const Case& c : cases) {
