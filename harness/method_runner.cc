@@ -271,10 +271,10 @@ class SparseMapRunner : public MethodRunner {
     grids.frontier_mask = map_->FrontierMask();
     grids.origin = map_->grid_spec().origin;
     grids.cell_m = map_->grid_spec().cell_m;
-    auto metrics = scoring::ComputeSparseMapMetrics(grids, oracle, robot_xy_, {});
-    if (!metrics.ok()) return metrics.error();
-    record.frontier_cells = metrics->frontier_cells;
-    record.frontier_cells_into_walls = metrics->into_walls;
+    MF_ASSIGN_OR_RETURN(auto metrics,
+                        scoring::ComputeSparseMapMetrics(grids, oracle, robot_xy_, {}));
+    record.frontier_cells = metrics.frontier_cells;
+    record.frontier_cells_into_walls = metrics.into_walls;
     record.map_points = map_->stats().map_points;
     // Where the map points lie (the paper: plain walls are not mapped).
     const cv::Mat& occupied = oracle.occupancy();
@@ -419,11 +419,11 @@ MethodBuilder Crf(void (*change)(CrfSetup*)) {
     CrfSetup setup{detector::DetectorOptions{}, c.model};
     change(&setup);
     setup.options.floor.oracle_mode = setup.stages.floor;
-    auto detector = detector::Detector::Create(setup.options, setup.model, c.scenario.camera,
-                                               c.scenario.mount);
-    if (!detector.ok()) return detector.error();
+    MF_ASSIGN_OR_RETURN(auto detector,
+                        detector::Detector::Create(setup.options, setup.model, c.scenario.camera,
+                                                   c.scenario.mount));
     return std::unique_ptr<MethodRunner>(
-        new CrfRunner(name, std::move(detector).value(), setup.stages, setup.labels,
+        new CrfRunner(name, std::move(detector), setup.stages, setup.labels,
                       scenarios::DeriveSeed(c.scenario.seed, "random_labels"), c.oracle));
   };
 }
@@ -441,9 +441,9 @@ Result<std::unique_ptr<MethodRunner>> BuildSparseMap(const std::string&, const M
   // The robot's own height band and radius (the TurtleBot values by default).
   options.grid.band_max_m = scenario.robot_height;
   options.grid.inflation_radius_m = scenario.mount.robot_radius;
-  auto map = baseline::SparseMap::Create(options, scenario.camera, scenario.mount);
-  if (!map.ok()) return map.error();
-  return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map).value(), oracle));
+  MF_ASSIGN_OR_RETURN(auto map,
+                      baseline::SparseMap::Create(options, scenario.camera, scenario.mount));
+  return std::unique_ptr<MethodRunner>(new SparseMapRunner(std::move(map), oracle));
 }
 
 // The construction of every scoring::Methods() row.

@@ -343,7 +343,7 @@ TEST(ReportHtml, RunListCountsAndDecisions) {
             std::string::npos);
   EXPECT_NE(html->find("track 3 · edge 12 (wall_end) · truth frontier"), std::string::npos);
   // The sparse-map baseline's edge decisions in the door run.
-  EXPECT_NE(html->find("<td class=\"num\">2</td><td>door_leaf</td><td>frontier</td><td "
+  EXPECT_NE(html->find("<td class=\"num\">2</td><td>door_leaf_edge</td><td>frontier</td><td "
                        "class=\"bad\">non-frontier ✗</td>"),
             std::string::npos);
 }
@@ -442,12 +442,13 @@ TEST(ReportErrors, MalformedField) {
   std::ostringstream log;
   const Status status = WriteReports(out, ReportOptions(), log);
   ASSERT_FALSE(status.ok());
-  EXPECT_EQ(status.error().message, out + "/results.json: methods[0].cells[2].fp: expected a number");
+  EXPECT_EQ(status.error().message,
+            out + "/results.json: methods[0].cells[2].fp: expected an integer, got \"2\"");
   EXPECT_FALSE(fs::exists(out + "/table.md"));
   EXPECT_FALSE(fs::exists(out + "/report.html"));
 
   EXPECT_EQ(RenderTableMarkdown(results).error().message,
-            "methods[0].cells[2].fp: expected a number");
+            "methods[0].cells[2].fp: expected an integer, got \"2\"");
   results = FixtureResults();
   results["methods"][1]["cells"][0].erase("tracks_neg");
   EXPECT_EQ(RenderTableMarkdown(results).error().message,
