@@ -61,9 +61,8 @@ nlohmann::json EdgeJson(const EdgeRecord& e) {
 // Lines of a "timestamp path" list (rgb.txt, depth.txt), comments skipped.
 Status ReadFileList(const std::string& path, std::vector<double>* timestamps,
                     std::vector<std::string>* files) {
-  auto text = ReadFile(path);  // the error gives the system's reason
-  if (!text.ok()) return text.error();
-  std::istringstream in(*text);
+  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path));  // the error gives the system's reason
+  std::istringstream in(text);
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
@@ -139,11 +138,10 @@ std::string CalibrationYaml(const Calibration& c) {
 }
 
 Result<Calibration> ReadCalibration(const std::string& path) {
-  auto text = ReadFile(path);  // the error gives the system's reason
-  if (!text.ok()) return text.error();
+  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path));  // the error gives the system's reason
   YAML::Node root;
   try {
-    root = YAML::Load(*text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     return Error{Where(path, e.mark) + ": YAML syntax error: " + e.msg};
   }
@@ -210,9 +208,8 @@ std::string TumTrajectoryText(const std::vector<StampedPose>& poses) {
 }
 
 Result<std::vector<StampedPose>> ReadTumTrajectory(const std::string& path) {
-  auto text = ReadFile(path);  // the error gives the system's reason
-  if (!text.ok()) return text.error();
-  std::istringstream in(*text);
+  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path));  // the error gives the system's reason
+  std::istringstream in(text);
   std::vector<StampedPose> poses;
   std::string line;
   int number = 0;

@@ -501,9 +501,8 @@ Result<CrfModel> LoadCrfModelFromString(const std::string& yaml, const std::stri
 }
 
 Result<CrfModel> LoadCrfModel(const std::string& path) {
-  Result<std::string> text = ReadFile(path);
-  if (!text.ok()) return text.error();
-  return LoadCrfModelFromString(*text, path);
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  return LoadCrfModelFromString(text, path);
 }
 
 std::string CrfModelToString(const CrfModel& model) {

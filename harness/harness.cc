@@ -71,9 +71,8 @@ std::string OverlayName(int frame) {
 class Worker {
  public:
   Status Init(renderer::GlBackend gl) {
-    auto ctx = renderer::TryCreateGlContext(gl);
-    if (!ctx.ok()) return ctx.error();
-    context_ = std::move(ctx).value();
+    MF_ASSIGN_OR_RETURN(auto ctx, renderer::TryCreateGlContext(gl));
+    context_ = std::move(ctx);
     return Status::Ok();
   }
 
@@ -83,19 +82,17 @@ class Worker {
     SimulationOptions sim_options;
     sim_options.max_frames = options.max_frames;
     sim_options.label_version = options.label_version;
-    auto sim = SimulatedRun::Create(context_.get(), run.scenario, sim_options);
-    if (!sim.ok()) return sim.error();
-    const scenarios::Scenario& s = (*sim)->resolved().scenario;
+    MF_ASSIGN_OR_RETURN(auto sim, SimulatedRun::Create(context_.get(), run.scenario, sim_options));
+    const scenarios::Scenario& s = sim->resolved().scenario;
 
     scoring::RunRecord record;
     record.name = run.name;
     CellOf(run, &record);
-    record.world = (*sim)->world().name;
+    record.world = sim->world().name;
     std::vector<std::unique_ptr<MethodRunner>> runners;
     for (const std::string& name : options.methods) {
-      auto runner = CreateMethodRunner(name, model, s, (*sim)->oracle());
-      if (!runner.ok()) return runner.error();
-      runners.push_back(std::move(runner).value());
+      MF_ASSIGN_OR_RETURN(auto runner, CreateMethodRunner(name, model, s, sim->oracle()));
+      runners.push_back(std::move(runner));
     }
     // Overlays show the first detector method's tracks.
     MethodRunner* overlay_source = nullptr;
@@ -105,15 +102,14 @@ class Worker {
         break;
       }
     }
-    const std::vector<int> overlay_frames = OverlayFrames((*sim)->frames(), options.overlays);
+    const std::vector<int> overlay_frames = OverlayFrames(sim->frames(), options.overlays);
     const std::string dir = (fs::path(options.out) / scoring::RunDirName(run.name)).string();
 
     double render_ms = 0, oracle_ms = 0;
     SimulatedFrame frame;
     while (true) {
-      auto more = (*sim)->Next(&frame);
-      if (!more.ok()) return more.error();
-      if (!*more) break;
+      MF_ASSIGN_OR_RETURN(auto more, sim->Next(&frame));
+      if (!more) break;
       render_ms += frame.render_ms;
       oracle_ms += frame.oracle_ms;
       const std::vector<dataset::EdgeRecord> edges = EdgeRecords(*frame.truth);
@@ -133,12 +129,12 @@ class Worker {
       }
       progress->Advance(0, 1);
     }
-    record.frames = (*sim)->frames();
+    record.frames = sim->frames();
     double detect_ms = 0, baseline_ms = 0;
     for (auto& r : runners) {
-      auto m = r->Finish((*sim)->oracle());
+      auto m = r->Finish(sim->oracle());
       if (!m.ok()) return Error{r->name() + ": " + m.error().message};
-      m->ms_per_frame = r->total_ms() / std::max(1, (*sim)->frames());
+      m->ms_per_frame = r->total_ms() / std::max(1, sim->frames());
       // The timing block reports the shipped detector (crf) and the baseline;
       // per-method times are in each method's record.
       if (m->edge_method()) {
@@ -149,19 +145,18 @@ class Worker {
       record.methods.push_back(std::move(m).value());
     }
     for (auto& r : runners) {
-      auto picture = r->Picture((*sim)->world(), (*sim)->oracle(), (*sim)->driven());
+      auto picture = r->Picture(sim->world(), sim->oracle(), sim->driven());
       if (!picture) continue;
       if (!picture->ok()) return picture->error();
       cv::Mat image = **picture;
-      MF_RETURN_IF_ERROR(report::DrawTrackDecisions(record, (*sim)->world(), (*sim)->oracle(), &image));
+      MF_RETURN_IF_ERROR(report::DrawTrackDecisions(record, sim->world(), sim->oracle(), &image));
       record.sparse_map_image = r->name() + ".png";
       MF_RETURN_IF_ERROR(WriteImageAtomic((fs::path(dir) / record.sparse_map_image).string(), image));
     }
-    auto topdown = oracle::RenderOracleImage((*sim)->world(), (*sim)->oracle(), (*sim)->driven(),
-                                             (*sim)->last_truth(), worlds::PlanImageOptions{});
-    if (!topdown.ok()) return topdown.error();
+    MF_ASSIGN_OR_RETURN(auto topdown, oracle::RenderOracleImage(sim->world(), sim->oracle(), sim->driven(),
+                                             sim->last_truth(), worlds::PlanImageOptions{}));
     record.topdown = "topdown.png";
-    MF_RETURN_IF_ERROR(WriteImageAtomic((fs::path(dir) / record.topdown).string(), *topdown));
+    MF_RETURN_IF_ERROR(WriteImageAtomic((fs::path(dir) / record.topdown).string(), topdown));
 
     const double n = std::max(1, record.frames);
     record.timing.render_ms_per_frame = render_ms / n;
@@ -340,7 +335,7 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
         return Status::Ok();
       });
   progress->Finish();
-  if (!status.ok()) return status.error();
+  MF_RETURN_IF_ERROR(status);
 
   HarnessSummary summary;
   summary.runs = static_cast<int>(records.size());

@@ -47,8 +47,7 @@ Status DrawTrackDecisions(const scoring::RunRecord& record, const worlds::World&
     }
   }
   if (crf == nullptr) return Status::Ok();
-  auto layout = worlds::ComputePlanLayout(world, worlds::PlanImageOptions{});
-  if (!layout.ok()) return layout.error();
+  MF_ASSIGN_OR_RETURN(auto layout, worlds::ComputePlanLayout(world, worlds::PlanImageOptions{}));
   std::map<int, Eigen::Vector2d> bases;
   for (const worlds::VerticalEdge& e : oracle.candidate_edges()) bases[e.id] = e.base;
   // The last track on each edge decides (tracks are sorted by id = birth).
@@ -59,7 +58,7 @@ Status DrawTrackDecisions(const scoring::RunRecord& record, const worlds::World&
   for (const auto& [edge, track] : by_edge) {
     const auto it = bases.find(edge);
     if (it == bases.end()) continue;
-    const Eigen::Vector2d p = layout->transform.PixelFromWorld(it->second);
+    const Eigen::Vector2d p = layout.transform.PixelFromWorld(it->second);
     const cv::Point c(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
     const cv::Scalar fill = track->filtering ? cv::Scalar(40, 200, 40) : cv::Scalar(30, 80, 140);
     cv::circle(*image, c, 7, fill, cv::FILLED, cv::LINE_AA);

@@ -65,18 +65,18 @@ Result<Scenario> LoadScenarioFromNode(const YAML::Node& root, const std::string&
 }
 
 Result<Scenario> LoadScenarioFromString(const std::string& yaml, const std::string& path) {
-  Result<YAML::Node> root = worlds::yaml_fields::ParseSingleDocument(
-      yaml, path, kMaxFileBytes,
-      "empty document (expected a map with at least 'name', 'world' and 'trajectory')",
-      "more than one YAML document (a scenario file holds exactly one)");
-  if (!root.ok()) return root.error();
-  return LoadScenarioFromNode(*root, path);
+  MF_ASSIGN_OR_RETURN(
+      YAML::Node root,
+      worlds::yaml_fields::ParseSingleDocument(
+          yaml, path, kMaxFileBytes,
+          "empty document (expected a map with at least 'name', 'world' and 'trajectory')",
+          "more than one YAML document (a scenario file holds exactly one)"));
+  return LoadScenarioFromNode(root, path);
 }
 
 Result<Scenario> LoadScenario(const std::string& path) {
-  Result<std::string> text = ReadFile(path);
-  if (!text.ok()) return text.error();
-  return LoadScenarioFromString(*text, path);
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  return LoadScenarioFromString(text, path);
 }
 
 uint64_t DeriveSeed(uint64_t seed, const std::string& stream) {

@@ -182,9 +182,8 @@ Status BuildApproach(const Scenario& s, const worlds::World& world,
   const ApproachSpec& a = s.trajectory.approach;
   const std::vector<worlds::VerticalEdge> edges =
       worlds::CandidateVerticalEdges(world, s.mount.height);
-  Result<worlds::VerticalEdge> target = SelectTarget(s, world, edges);
-  if (!target.ok()) return target.error();
-  const worlds::VerticalEdge& edge = *target;
+  MF_ASSIGN_OR_RETURN(auto target, SelectTarget(s, world, edges));
+  const worlds::VerticalEdge& edge = target;
   std::vector<ApproachFace> faces = ApproachFaces(world, edge);
   if (faces.empty()) {
     return Error{s.Where("trajectory.approach.target") + "trajectory.approach.target: " +

@@ -128,7 +128,7 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
         return Status::Ok();
       });
   progress.Finish();
-  if (!status.ok()) return status.error();
+  MF_RETURN_IF_ERROR(status);
   result.runs = static_cast<int>(todo.size());
   result.frames = frames;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -335,9 +335,8 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   if (!options.features.empty()) train.fit.features = options.features;
   train.validation_fraction = options.validation_fraction;
   train.max_frames = options.max_frames;
-  auto detector_options = OptionsWithFlow(options.flow);
-  if (!detector_options.ok()) return detector_options.error();
-  train.detector = *detector_options;
+  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
+  train.detector = detector_options;
   // The fit's options first, so that a bad --features fails before rendering.
   train.runs = {options.input};
   MF_RETURN_IF_ERROR(train.Check());
@@ -349,16 +348,14 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
     d.jobs = options.jobs;
     d.resume = true;
     d.max_frames = options.max_frames;
-    auto rendered = RunDataset(d, log);
-    if (!rendered.ok()) return rendered.error();
+    MF_RETURN_IF_ERROR(RunDataset(d, log));
     root = options.data;
   }
   train.runs = RunDirsUnder(root);
   if (train.runs.empty()) return Error{"train: no dataset runs under " + root};
-  auto result = training::TrainCrf(train, log);
-  if (!result.ok()) return result.error();
+  MF_ASSIGN_OR_RETURN(auto result, training::TrainCrf(train, log));
 
-  detector::CrfModel model = result->report.model;
+  detector::CrfModel model = result.report.model;
   char fraction[32];
   std::snprintf(fraction, sizeof(fraction), "%g", options.validation_fraction);
   std::string features;
@@ -370,18 +367,18 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
       "and prior by counting; lambdas maximising the class-weighted conditional\n"
       "log-likelihood (Ceres L-BFGS). Features: " + features + ".\n"
       "Regenerate with:\n  " + options.command_line + "\n" +
-      "Training runs: " + std::to_string(result->train_runs) + ", tracks: " +
-      std::to_string(result->train_tracks) + "; validation runs: " +
-      std::to_string(result->validation_runs) + ", tracks: " +
-      std::to_string(result->validation_tracks) + " (--validation-fraction " + fraction +
-      ").\n" + "Per track, last step: training " + result->train.Text() + "; validation " +
-      result->validation.Text() + ".";
+      "Training runs: " + std::to_string(result.train_runs) + ", tracks: " +
+      std::to_string(result.train_tracks) + "; validation runs: " +
+      std::to_string(result.validation_runs) + ", tracks: " +
+      std::to_string(result.validation_tracks) + " (--validation-fraction " + fraction +
+      ").\n" + "Per track, last step: training " + result.train.Text() + "; validation " +
+      result.validation.Text() + ".";
   MF_RETURN_IF_ERROR(detector::SaveCrfModel(model, options.out));
-  log << result->report.Full() << "\n";
+  log << result.report.Full() << "\n";
   // FP/FN per track: the filtering decision at each track's last frame
   // against its truth there.
-  log << "train: training set   " << result->train.Text() << "\n";
-  log << "train: validation set " << result->validation.Text() << "\n";
+  log << "train: training set   " << result.train.Text() << "\n";
+  log << "train: validation set " << result.validation.Text() << "\n";
   log << "wrote " << options.out << "\n";
   return Status::Ok();
 }

@@ -37,13 +37,11 @@ Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
   std::vector<detector::TrainingSequence> sequences;
   Progress progress("train: observations", static_cast<long>(runs.size()), "frames");
   for (const std::string& run : runs) {
-    auto reader = dataset::DatasetReader::Open(run);
-    if (!reader.ok()) return reader.error();
-    if (!reader->has_edges()) return Error{"train: " + run + " has no edges.jsonl (ground truth)"};
-    auto detector = detector::Detector::Create(detector_options, untrained,
-                                               reader->calibration().camera,
-                                               reader->calibration().mount);
-    if (!detector.ok()) return detector.error();
+    MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(run));
+    if (!reader.has_edges()) return Error{"train: " + run + " has no edges.jsonl (ground truth)"};
+    MF_ASSIGN_OR_RETURN(auto detector, detector::Detector::Create(detector_options, untrained,
+                                               reader.calibration().camera,
+                                               reader.calibration().mount));
     scoring::TrackTruth truth(scoring::MatchOptions{});
     auto collect = [&](const std::vector<detector::TrackHistory>& ended) {
       for (const detector::TrackHistory& h : ended) {
@@ -54,25 +52,23 @@ Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
         truth.Forget(h.id);
       }
     };
-    const size_t n = max_frames > 0 ? std::min<size_t>(reader->size(), max_frames) : reader->size();
+    const size_t n = max_frames > 0 ? std::min<size_t>(reader.size(), max_frames) : reader.size();
     for (size_t i = 0; i < n; ++i) {
-      auto image = reader->ReadRgb(i);
-      if (!image.ok()) return image.error();
-      auto pose = reader->Odometry(i);
-      if (!pose.ok()) return pose.error();
-      auto result = (*detector)->Process(*image, *pose, reader->timestamp(i));
-      if (!result.ok()) return Error{reader->rgb_path(i) + ": " + result.error().message};
+      MF_ASSIGN_OR_RETURN(auto image, reader.ReadRgb(i));
+      MF_ASSIGN_OR_RETURN(auto pose, reader.Odometry(i));
+      auto result = detector->Process(image, pose, reader.timestamp(i));
+      if (!result.ok()) return Error{reader.rgb_path(i) + ": " + result.error().message};
       std::vector<int> ids;
       std::vector<detector::LineSegment> lines;
       for (const detector::TrackState& t : result->tracks) {
         ids.push_back(t.id);
         lines.push_back(t.line);
       }
-      truth.AddFrame(static_cast<int>(i), ids, lines, reader->Edges(i));
+      truth.AddFrame(static_cast<int>(i), ids, lines, reader.Edges(i));
       collect(result->ended);
       progress.Advance(0, 1);
     }
-    collect((*detector)->Finish());
+    collect(detector->Finish());
     progress.Advance(1, 0);
   }
   progress.Finish();
@@ -98,15 +94,13 @@ Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& lo
   TrainingResult result;
   result.train_runs = static_cast<int>(train_runs.size());
   result.validation_runs = static_cast<int>(validation_runs.size());
-  auto sequences = CollectTrainingSequences(train_runs, options.detector, options.max_frames);
-  if (!sequences.ok()) return sequences.error();
+  MF_ASSIGN_OR_RETURN(auto sequences, CollectTrainingSequences(train_runs, options.detector, options.max_frames));
   std::vector<detector::TrainingSequence> validation;
   if (!validation_runs.empty()) {
-    auto v = CollectTrainingSequences(validation_runs, options.detector, options.max_frames);
-    if (!v.ok()) return v.error();
-    validation = std::move(v).value();
+    MF_ASSIGN_OR_RETURN(auto v, CollectTrainingSequences(validation_runs, options.detector, options.max_frames));
+    validation = std::move(v);
   }
-  result.train_tracks = static_cast<int>(sequences->size());
+  result.train_tracks = static_cast<int>(sequences.size());
   result.validation_tracks = static_cast<int>(validation.size());
   log << "train: " << result.train_runs << " training runs (" << result.train_tracks
       << " tracks), " << result.validation_runs << " validation runs ("
@@ -119,7 +113,7 @@ Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& lo
   for (size_t c = 0; c < cues.size(); ++c) {
     TrainingResult::Cue cue;
     cue.name = cues[c].name;
-    cue.auc = detector::CueAuc(*sequences, static_cast<int>(c), &cue.steps);
+    cue.auc = detector::CueAuc(sequences, static_cast<int>(c), &cue.steps);
     log << (c ? ", " : " ") << cue.name << " " << std::fixed << std::setprecision(3) << cue.auc
         << " (" << cue.steps << " steps)";
     result.cue_auc.push_back(std::move(cue));
@@ -128,11 +122,10 @@ Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& lo
 
   detector::CrfFitOptions fit = options.fit;
   fit.decision_threshold = options.detector.frontier_threshold;
-  auto report = detector::FitCrf(*sequences, fit);
-  if (!report.ok()) return report.error();
-  result.report = std::move(report).value();
+  MF_ASSIGN_OR_RETURN(auto report, detector::FitCrf(sequences, fit));
+  result.report = std::move(report);
   const double threshold = options.detector.frontier_threshold;
-  result.train = detector::EvaluateDecisions(result.report.model, *sequences, threshold);
+  result.train = detector::EvaluateDecisions(result.report.model, sequences, threshold);
   result.validation = detector::EvaluateDecisions(result.report.model, validation, threshold);
   return result;
 }
