@@ -183,10 +183,8 @@ Status LineTracker::PatchFlows(const cv::Mat& prev_gray, const cv::Mat& gray,
   return Status::Ok();
 }
 
-Status LineTracker::UpdateWithIds(int frame, const cv::Mat& prev_gray, const cv::Mat& gray,
-                                  const std::vector<std::pair<int, LineSegment>>& lines,
-                                  FlowEstimator* flow) {
-  const auto start = Clock::now();
+Status LineTracker::CheckInputs(const cv::Mat& prev_gray, const cv::Mat& gray,
+                                const FlowEstimator* flow) const {
   MF_RETURN_IF_ERROR(options_.Check());
   if (gray.empty() || gray.type() != CV_8UC1) {
     return Error{"tracker: the image must be non-empty CV_8UC1, got " +
@@ -199,6 +197,14 @@ Status LineTracker::UpdateWithIds(int frame, const cv::Mat& prev_gray, const cv:
   if (have_prev && !tracks_.empty() && flow == nullptr) {
     return Error{"tracker: a flow estimator is needed when there is a previous image"};
   }
+  return Status::Ok();
+}
+
+Status LineTracker::UpdateWithIds(int frame, const cv::Mat& prev_gray, const cv::Mat& gray,
+                                  const std::vector<std::pair<int, LineSegment>>& lines,
+                                  FlowEstimator* flow) {
+  const auto start = Clock::now();
+  MF_RETURN_IF_ERROR(CheckInputs(prev_gray, gray, flow));
   std::map<int, const LineSegment*> given;
   for (const auto& [id, line] : lines) {
     if (id < 1) return Error{"tracker: line ids must be >= 1, got " + std::to_string(id)};
@@ -252,18 +258,7 @@ Status LineTracker::UpdateWithIds(int frame, const cv::Mat& prev_gray, const cv:
 Status LineTracker::Update(int frame, const cv::Mat& prev_gray, const cv::Mat& gray,
                            const std::vector<LineSegment>& detections, FlowEstimator* flow) {
   const auto start = Clock::now();
-  MF_RETURN_IF_ERROR(options_.Check());
-  if (gray.empty() || gray.type() != CV_8UC1) {
-    return Error{"tracker: the image must be non-empty CV_8UC1, got " +
-                 (gray.empty() ? std::string("an empty image") : cv::typeToString(gray.type()))};
-  }
-  const bool have_prev = !prev_gray.empty();
-  if (have_prev && (prev_gray.type() != CV_8UC1 || prev_gray.size() != gray.size())) {
-    return Error{"tracker: the previous image must be CV_8UC1 of the current image's size"};
-  }
-  if (have_prev && !tracks_.empty() && flow == nullptr) {
-    return Error{"tracker: a flow estimator is needed when there is a previous image"};
-  }
+  MF_RETURN_IF_ERROR(CheckInputs(prev_gray, gray, flow));
   const TrackerOptions& o = options_;
   const cv::Size size = gray.size();
   dead_.clear();

@@ -122,6 +122,10 @@ class LineTracker {
   const TrackerOptions& options() const { return options_; }
 
  private:
+  // The checks both updates start with: options, image types and sizes,
+  // a flow estimator when there is a previous image and tracks to move.
+  Status CheckInputs(const cv::Mat& prev_gray, const cv::Mat& gray,
+                     const FlowEstimator* flow) const;
   // Step 1 of both updates: the patch around each track's line, the dense
   // flow inside it (grouped into shared rois) and its median motion.
   Status PatchFlows(const cv::Mat& prev_gray, const cv::Mat& gray, FlowEstimator* flow,

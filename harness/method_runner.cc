@@ -416,7 +416,7 @@ struct CrfSetup {
 MethodBuilder Crf(void (*change)(CrfSetup*)) {
   return [change](const std::string& name,
                   const MethodContext& c) -> Result<std::unique_ptr<MethodRunner>> {
-    CrfSetup setup{detector::DetectorOptions{}, c.model};
+    CrfSetup setup{detector::DetectorOptions{}, c.model, OracleStages{}, CrfRunner::Labels::kCrf};
     change(&setup);
     setup.options.floor.oracle_mode = setup.stages.floor;
     MF_ASSIGN_OR_RETURN(auto detector,

@@ -494,8 +494,11 @@ TEST(LineTracker, UpdateWithIdsContinuesBirthsAndEnds) {
     ASSERT_TRUE(tracker.UpdateWithIds(k, prev, gray, lines, &flow).ok());
     std::vector<int> ids;
     for (const Track& t : tracker.tracks()) ids.push_back(t.id);
-    if (k < 2) EXPECT_EQ(ids, (std::vector<int>{3, 7})) << "frame " << k;
-    if (k >= 2) EXPECT_EQ(ids, (std::vector<int>{7, 9})) << "frame " << k;
+    if (k < 2) {
+      EXPECT_EQ(ids, (std::vector<int>{3, 7})) << "frame " << k;
+    } else {
+      EXPECT_EQ(ids, (std::vector<int>{7, 9})) << "frame " << k;
+    }
     const Track* seven = FindTrack(tracker, 7);
     ASSERT_NE(seven, nullptr);
     EXPECT_EQ(seven->first_frame, 0);
@@ -508,7 +511,9 @@ TEST(LineTracker, UpdateWithIdsContinuesBirthsAndEnds) {
     }
     const std::vector<Track> dead = tracker.TakeDead();
     EXPECT_EQ(dead.size(), k == 2 ? 1u : 0u) << "frame " << k;
-    if (k == 2) EXPECT_EQ(dead[0].id, 3);
+    if (k == 2) {
+      EXPECT_EQ(dead[0].id, 3);
+    }
     prev = gray;
   }
   // Ids must be >= 1 and unique.
