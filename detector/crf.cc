@@ -63,7 +63,7 @@ double FrontierProbability(const std::array<double, 2>& log_p) {
 
 std::array<double, 2> MeasurementLogPotential(const CrfModel& model,
                                               const std::vector<int>& cue_index,
-                                              const std::vector<double>& cues) {
+                                              const CueVector& cues) {
   MF_CHECK(cue_index.size() == model.features.size());
   std::array<double, 2> out{0.0, 0.0};
   for (size_t k = 0; k < model.features.size(); ++k) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "detector/crf_model.h"
+#include "detector/observations.h"
 #include "detector/types.h"
 
 namespace monofrontier::detector {
@@ -23,7 +24,7 @@ namespace monofrontier::detector {
 // model, not per step).
 std::array<double, 2> MeasurementLogPotential(const CrfModel& model,
                                               const std::vector<int>& cue_index,
-                                              const std::vector<double>& cues);
+                                              const CueVector& cues);
 // The same for one observation, resolving the feature names on every call
 // (tests and tools; the filter and the chain functions below resolve once).
 std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z);

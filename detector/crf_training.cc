@@ -253,7 +253,7 @@ CrfObjective::CrfObjective(const CrfModel& model, const std::vector<TrainingSequ
     out.weight = weights[i];
     out.phi.assign(seq.labels.size() * K * 2, 0.0);
     for (size_t t = 0; t < seq.labels.size(); ++t) {
-      const std::vector<double> cues = CueValues(seq.observations[t]);
+      const CueVector cues = CueValues(seq.observations[t]);
       for (size_t k = 0; k < K; ++k) {
         const double x = cues[cue_index[k]];
         if (std::isnan(x)) continue;
@@ -418,7 +418,7 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
   std::vector<std::vector<double>> values(K);
   for (const TrainingSequence& seq : sequences) {
     for (const Observation& z : seq.observations) {
-      const std::vector<double> cues = CueValues(z);
+      const CueVector cues = CueValues(z);
       for (size_t k = 0; k < K; ++k) {
         if (std::isfinite(cues[cue_index[k]])) values[k].push_back(cues[cue_index[k]]);
       }
@@ -446,7 +446,7 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
       const int s = seq.labels[t];
       if (t == 0) ++first_labels[s];
       if (t > 0) ++report.transition_counts[seq.labels[t - 1]][s];
-      const std::vector<double> cues = CueValues(seq.observations[t]);
+      const CueVector cues = CueValues(seq.observations[t]);
       for (size_t k = 0; k < K; ++k) {
         const double x = cues[cue_index[k]];
         if (std::isnan(x)) continue;  // no evidence, as in inference

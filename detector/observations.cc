@@ -53,10 +53,11 @@ const std::vector<CueInfo>& ObservationCues() {
       {"floor_beyond", 0.0, 1.0},
       {"floor_side_max", 0.0, 1.0},
   };
+  MF_CHECK(kCues.size() == static_cast<size_t>(kCueCount));
   return kCues;
 }
 
-std::vector<double> CueValues(const Observation& z) {
+CueVector CueValues(const Observation& z) {
   const double z1 = z.valid ? z.floor_spread : kNaN, z2 = z.valid ? z.flow_spread : kNaN;
   return {z1,          std::abs(z1),          z2,
           std::abs(z2), z.parallax,           z.parallax_contrast,

@@ -178,10 +178,13 @@ struct CueInfo {
   const char* name;
   double lo, hi;
 };
+inline constexpr int kCueCount = 8;  // ObservationCues().size()
 const std::vector<CueInfo>& ObservationCues();
-// The values of ObservationCues() for `z`, in that order (NaN when `z` is
-// not valid).
-std::vector<double> CueValues(const Observation& z);
+// The values of ObservationCues() for `z`, in that order (NaN when not
+// measured). A fixed-size array: the CRF evaluates it at every step of
+// every track, so it must not allocate.
+using CueVector = std::array<double, kCueCount>;
+CueVector CueValues(const Observation& z);
 
 // Stateless: the caller keeps each track's previous line and discontinuity
 // (or uses ObservationSequence below).

@@ -197,7 +197,7 @@ class CrfRunner : public MethodRunner {
         }
       }
       for (size_t k = 0; k < h.observations.size() && k < r.labels.size(); ++k) {
-        const std::vector<double> values = detector::CueValues(h.observations[k]);
+        const detector::CueVector values = detector::CueValues(h.observations[k]);
         for (size_t c = 0; c < values.size(); ++c) record_.cues[c].Add(values[c], r.labels[k] != 0);
       }
       if (r.edge_id >= 0) {

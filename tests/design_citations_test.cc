@@ -203,7 +203,7 @@ TEST(DesignCitations, RejectsAMadeUpSection) {
   EXPECT_EQ(IssueReferences("// The harness (" + issue + " 5).\n" + issue + "s 5 and 6", "h.cc"),
             (std::vector<std::string>{"h.cc:1: '" + issue + " 5" + say,
                                       "h.cc:2: '" + issue + "s 5" + say}));
-  EXPECT_TRUE(IssueReferences("the " + issue + " asks; tissue 5", "h.cc").empty());
+  EXPECT_TRUE(IssueReferences("the " + issue + " asks; t" + issue + " 5", "h.cc").empty());
 }
 
 TEST(DesignDocument, SectionsAreNumberedInOrder) {

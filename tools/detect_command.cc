@@ -222,7 +222,7 @@ Status DetectCommandOptions::Check() const {
 // Every named cue of the observation (null when not measured).
 static nlohmann::json CuesJson(const detector::Observation& z) {
   nlohmann::json j = nlohmann::json::object();
-  const std::vector<double> values = detector::CueValues(z);
+  const detector::CueVector values = detector::CueValues(z);
   const std::vector<detector::CueInfo>& cues = detector::ObservationCues();
   for (size_t k = 0; k < cues.size(); ++k) {
     j[cues[k].name] = std::isfinite(values[k]) ? nlohmann::json(values[k]) : nlohmann::json(nullptr);
