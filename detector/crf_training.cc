@@ -490,8 +490,18 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
 
   // 3. The lambdas: the class-weighted conditional log-likelihood by L-BFGS.
   std::vector<double> weights(sequences.size(), 1.0);
+  double mean_length = 0.0;
+  int nonempty = 0;
+  for (const TrainingSequence& s : sequences) {
+    if (s.labels.empty()) continue;
+    mean_length += static_cast<double>(s.labels.size());
+    ++nonempty;
+  }
+  if (nonempty > 0) mean_length /= nonempty;
   for (size_t i = 0; i < sequences.size(); ++i) {
-    if (!sequences[i].labels.empty()) weights[i] = report.class_weight[sequences[i].labels.back()];
+    if (sequences[i].labels.empty()) continue;
+    weights[i] = report.class_weight[sequences[i].labels.back()];
+    if (options.track_weighting) weights[i] *= mean_length / sequences[i].labels.size();
   }
   const CrfObjective objective(model, sequences, weights, options.l2_weight);
   std::vector<double> theta(objective.parameters(), 0.0);

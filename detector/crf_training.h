@@ -83,6 +83,12 @@ struct CrfFitOptions {
   // Weight each sequence so that frontier and non-frontier tracks (by their
   // last label) weigh the same in total (see the file comment). Default true.
   bool class_weighting = true;
+  // Weight each sequence by (mean length) / (its length) as well, so that
+  // every track weighs the same whatever its length, as in the per-track
+  // rates the tables report (DESIGN §5.3); without it a 200-step track
+  // weighs twenty 10-step ones, and the fit serves the long tracks.
+  // Default false.
+  bool track_weighting = false;
   // Fit the prior from the first labels (default) or keep 0.5/0.5.
   bool fit_prior = true;
   // Decision threshold on P(frontier) for the reported decisions, (0, 1).

@@ -52,6 +52,10 @@ Status FlowOptions::Check() const {
     return Error{"flow.dis_refinement_iterations: must be >= -1 (-1: the preset's), got " +
                  std::to_string(dis_refinement_iterations)};
   }
+  if (dis_finest_scale < -1 || dis_finest_scale > 4) {
+    return Error{"flow.dis_finest_scale: must be within -1..4 (-1: the preset's), got " +
+                 std::to_string(dis_finest_scale)};
+  }
   if (margin_px < 0) {
     return Error{"flow.margin_px: must be >= 0, got " + std::to_string(margin_px)};
   }
@@ -172,9 +176,12 @@ Status FlowEstimator::Compute(const cv::Mat& prev_gray, const cv::Mat& gray, con
     if (o.dis_refinement_iterations >= 0) {
       dis->setVariationalRefinementIterations(o.dis_refinement_iterations);
     }
+    const int finest = o.dis_finest_scale >= 0 ? o.dis_finest_scale : dis->getFinestScale();
+    dis->setFinestScale(finest);
     const cv::Size half((a.cols + 1) / 2, (a.rows + 1) / 2);
-    if (o.dis_half_resolution && std::max(half.width, half.height) >= kMinCropSide) {
-      dis->setFinestScale(std::max(0, dis->getFinestScale() - 1));
+    if (o.dis_half_resolution && finest >= 1 &&
+        std::max(half.width, half.height) >= kMinCropSide) {
+      dis->setFinestScale(finest - 1);
       cv::Mat a_half, b_half, flow_half;
       cv::resize(a, a_half, half, 0, 0, cv::INTER_AREA);
       cv::resize(b, b_half, half, 0, 0, cv::INTER_AREA);

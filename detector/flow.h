@@ -28,6 +28,12 @@ struct FlowOptions {
   // DIS variational refinement iterations at each scale; -1 = the preset's
   // (0 for ultrafast, 5 for fast and medium). Default -1. >= -1.
   int dis_refinement_iterations = -1;
+  // Finest pyramid level DIS estimates at (0 = the crop's full resolution,
+  // its patches 8 px), counted on the full-resolution crop; -1 = the
+  // preset's (2 for ultrafast: 8-px patches on a quarter-resolution image,
+  // 32 px at full resolution, which smooths the flow of the background
+  // 10-22 px beside an edge into the edge's own). Default -1. -1..4.
+  int dis_finest_scale = 0;
   // Run DIS on 2× area-downsampled crops with its finest pyramid level one
   // lower (so the same effective resolution as the preset) and upsample the
   // flow back; default true. Measured on a textured patch with a dark bar

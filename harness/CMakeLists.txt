@@ -7,7 +7,7 @@ add_library(monofrontier::harness ALIAS monofrontier_harness)
 target_link_libraries(monofrontier_harness
   PUBLIC monofrontier::core monofrontier::worlds monofrontier::renderer monofrontier::scenarios
          monofrontier::oracle monofrontier::dataset monofrontier::detector monofrontier::scoring
-         monofrontier::report monofrontier::baseline nlohmann_json::nlohmann_json
+         monofrontier::report monofrontier::baseline monofrontier::training nlohmann_json::nlohmann_json
   PRIVATE ${OpenCV_LIBS})
 target_compile_definitions(monofrontier_harness PRIVATE
   MONOFRONTIER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

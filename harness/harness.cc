@@ -24,6 +24,7 @@
 #include "report/run_pictures.h"
 #include "scenarios/suite.h"
 #include "scoring/run_score.h"
+#include "training/sequences_file.h"
 #include "worlds/plan_image.h"
 #include "report/report.h"
 
@@ -77,7 +78,9 @@ class Worker {
   }
 
   Result<scoring::RunRecord> Run(const scenarios::SuiteRun& run, const HarnessOptions& options,
-                                 const detector::CrfModel& model, Progress* progress) {
+                                 const detector::CrfModel& model,
+                                 const std::map<std::string, detector::CrfModel>& method_models,
+                                 Progress* progress) {
     const auto t0 = std::chrono::steady_clock::now();
     SimulationOptions sim_options;
     sim_options.max_frames = options.max_frames;
@@ -91,7 +94,10 @@ class Worker {
     record.world = sim->world().name;
     std::vector<std::unique_ptr<MethodRunner>> runners;
     for (const std::string& name : options.methods) {
-      MF_ASSIGN_OR_RETURN(auto runner, CreateMethodRunner(name, model, s, sim->oracle()));
+      const auto own = method_models.find(name);
+      MF_ASSIGN_OR_RETURN(auto runner,
+                          CreateMethodRunner(name, own != method_models.end() ? own->second : model,
+                                             s, sim->oracle()));
       runners.push_back(std::move(runner));
     }
     // Overlays show the first detector method's tracks.
@@ -143,6 +149,13 @@ class Worker {
         detect_ms = r->total_ms();
       }
       record.methods.push_back(std::move(m).value());
+      if (!options.sequences_out.empty() && r->Sequences()) {
+        const std::string stem = run.name.substr(run.name.find('/') + 1);
+        const std::string file =
+            (fs::path(options.sequences_out) / r->name() / (stem + ".jsonl")).string();
+        MF_RETURN_IF_ERROR(
+            WriteFileAtomic(file, training::FormatSequences(*r->Sequences(), *r->SequenceIds())));
+      }
     }
     for (auto& r : runners) {
       auto picture = r->Picture(sim->world(), sim->oracle(), sim->driven());
@@ -246,6 +259,16 @@ Status HarnessOptions::Check() const {
   if (overlays < 0 || overlays > 10) {
     return Error{"--overlays: must be within 0..10, got " + std::to_string(overlays)};
   }
+  for (const auto& [name, path] : method_models) {
+    if (!seen.count(name)) {
+      return Error{"--method-model: \"" + name + "\" is not one of --methods"};
+    }
+    const scoring::MethodInfo* info = scoring::FindMethod(name);
+    if (info == nullptr || info->kind != scoring::MethodKind::kTrack) {
+      return Error{"--method-model: \"" + name + "\" is not a track method with a CRF model"};
+    }
+    if (path.empty()) return Error{"--method-model: " + name + ": the model file is empty"};
+  }
   return Status::Ok();
 }
 
@@ -275,6 +298,11 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   MF_ASSIGN_OR_RETURN(auto all_runs, scenarios::LoadScenarioOrSuite(options.input));
   const std::string model_path = options.model.empty() ? DefaultModelPath() : options.model;
   MF_ASSIGN_OR_RETURN(auto model, detector::LoadCrfModel(model_path));
+  std::map<std::string, detector::CrfModel> method_models;
+  for (const auto& [name, path] : options.method_models) {
+    MF_ASSIGN_OR_RETURN(auto own, detector::LoadCrfModel(path));
+    method_models.emplace(name, std::move(own));
+  }
 
   std::set<std::string> wanted(options.runs.begin(), options.runs.end());
   for (const std::string& name : wanted) {
@@ -327,7 +355,7 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   const Status status = ForEachParallel(
       runs.size(), options.jobs, [&](int w) { return workers[w].Init(options.gl); },
       [&](int w, size_t i) -> Status {
-        auto record = workers[w].Run(*runs[i], options, model, progress.get());
+        auto record = workers[w].Run(*runs[i], options, model, method_models, progress.get());
         if (!record.ok()) return Error{runs[i]->name + ": " + record.error().message};
         scoring::StripSeries(&*record);
         records[i] = std::move(record).value();
@@ -345,6 +373,7 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   meta.suite = suite;
   meta.version = MONOFRONTIER_VERSION;
   meta.model = options.model.empty() ? "detector/models/default.yaml" : options.model;
+  meta.method_models = options.method_models;
   meta.shard_index = options.shard_index;
   meta.shard_count = options.shard_count;
   meta.methods = options.methods;

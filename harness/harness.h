@@ -19,6 +19,7 @@
 // The detector is fed the rendered images and the noisy odometry only.
 
 #include <ostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,16 @@ struct HarnessOptions {
   int max_frames = 0;                     // > 0: stop each run after N frames
   int label_version = 2;                  // oracle labels (DESIGN §4): 2 occlusion frontiers, 1 the old rule
   std::string model;                      // CRF model YAML; "" = the shipped model
+  // Per-method models (--method-model NAME=FILE): a crf method listed here
+  // uses its own model instead of `model`, e.g. a ladder rung fitted on
+  // what that rung observes (DESIGN §5.7). Each name must be in `methods`.
+  std::map<std::string, std::string> method_models;
+  // When non-empty, every track method writes what its tracks observed,
+  // with the label carried to each frame, as training sequences
+  // (training/sequences_file.h) to <sequences_out>/<method>/<run>.jsonl,
+  // <run> the run's name after the suite's: the input of `monofrontier
+  // train --sequences`.
+  std::string sequences_out;
   int overlays = 3;                       // overlay frames per run, 0..10; default 3
   bool reports = true;                    // write table.md and report.html
   bool progress = true;                   // progress bar on stderr

@@ -172,6 +172,8 @@ class CrfRunner : public MethodRunner {
   }
 
   const std::vector<detector::TrackState>* LastTracks() const override { return &last_tracks_; }
+  const std::vector<detector::TrainingSequence>* Sequences() const override { return &sequences_; }
+  const std::vector<int>* SequenceIds() const override { return &sequence_ids_; }
 
  private:
   void Collect(const std::vector<detector::TrackHistory>& ended) {
@@ -200,6 +202,13 @@ class CrfRunner : public MethodRunner {
         const detector::CueVector values = detector::CueValues(h.observations[k]);
         for (size_t c = 0; c < values.size(); ++c) record_.cues[c].Add(values[c], r.labels[k] != 0);
       }
+      detector::TrainingSequence seq;
+      seq.observations = h.observations;
+      seq.labels = r.labels;
+      seq.observations.resize(std::min(seq.observations.size(), seq.labels.size()));
+      seq.labels.resize(seq.observations.size());
+      sequences_.push_back(std::move(seq));
+      sequence_ids_.push_back(h.id);
       if (r.edge_id >= 0) {
         const auto it = kinds_.find(r.edge_id);
         if (it != kinds_.end()) r.edge_kind = it->second;
@@ -224,6 +233,8 @@ class CrfRunner : public MethodRunner {
   std::vector<double> path_m_;
   std::vector<detector::TrackState> last_tracks_;
   scoring::MethodRecord record_;
+  std::vector<detector::TrainingSequence> sequences_;
+  std::vector<int> sequence_ids_;
 };
 
 // The sparse-map baseline (the paper's Section 4), scored detector-free on the oracle's

@@ -14,6 +14,7 @@
 #include "core/status.h"
 #include "dataset/dataset.h"
 #include "detector/crf_model.h"
+#include "detector/crf_training.h"
 #include "detector/detector.h"
 #include "harness/simulation.h"
 #include "oracle/oracle.h"
@@ -40,6 +41,10 @@ class MethodRunner {
   virtual Result<scoring::MethodRecord> Finish(const oracle::Oracle& oracle) = 0;
   // The tracks alive after the last Frame() (track methods only).
   virtual const std::vector<detector::TrackState>* LastTracks() const { return nullptr; }
+  // What the method's ended tracks observed, with the label carried to each
+  // frame, and their ids (track methods only; complete after Finish()).
+  virtual const std::vector<detector::TrainingSequence>* Sequences() const { return nullptr; }
+  virtual const std::vector<int>* SequenceIds() const { return nullptr; }
   // A picture of the method's own map for the report (map methods only).
   virtual std::optional<Result<cv::Mat>> Picture(const worlds::World& world,
                                                  const oracle::Oracle& oracle,

@@ -801,6 +801,7 @@ void to_json(json& j, const Results& r) {
   j["suite"] = r.suite;
   j["version"] = r.version;
   j["model"] = r.model;
+  if (r.method_models) j["method_models"] = *r.method_models;
   if (r.shard_index || r.shard_count) {
     json shard = json::object();
     Put(shard, "index", r.shard_index);
@@ -822,6 +823,17 @@ void from_json(const json& j, Results& r) {
   f.Optional("suite", &r.suite);
   f.Optional("version", &r.version);
   f.Optional("model", &r.model);
+  if (f.Has("method_models")) {
+    const json& mm = j.at("method_models");
+    if (!mm.is_object()) Fields::Fail("method_models", "expected an object");
+    std::map<std::string, std::string> models;
+    for (const auto& [name, file] : mm.items()) {
+      std::string path;
+      json_fields::ReadAt(file, "method_models." + name, &path);
+      models[name] = path;
+    }
+    r.method_models = std::move(models);
+  }
   ReadObjectAt(f, j, "shard", [&r](const Fields& shard) {
     shard.Optional("index", &r.shard_index);
     shard.Optional("count", &r.shard_count);
@@ -847,6 +859,7 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
   results.suite = meta.suite;
   results.version = meta.version;
   results.model = meta.model;
+  if (!meta.method_models.empty()) results.method_models = meta.method_models;
   results.shard_index = meta.shard_index;
   results.shard_count = meta.shard_count;
   results.methods_requested = meta.methods;

@@ -252,6 +252,8 @@ struct OracleLabels {
 
 struct Results {
   std::string suite, version, model;                  // "" when absent
+  // "method_models": {"crf_oracle_all": "FILE", ...}, only when given.
+  std::optional<std::map<std::string, std::string>> method_models;
   std::optional<long long> shard_index, shard_count;  // "shard": {"index", "count"}
   std::optional<std::vector<std::string>> methods_requested;
   std::optional<long long> max_frames, opencv_threads;
@@ -289,6 +291,7 @@ Result<Results> ResultsFromJson(const nlohmann::json& j);
 
 struct ResultsMeta {
   std::string suite, version, model;
+  std::map<std::string, std::string> method_models;  // --method-model NAME=FILE
   std::vector<std::string> methods;  // as asked for (--methods)
   int max_frames = 0;
   int label_version = 2;  // the oracle's label version the tracks' truth uses

@@ -149,11 +149,48 @@ TEST(FlowOptions, CheckMessages) {
   EXPECT_EQ(o.Check().error().message,
             "flow.dis_refinement_iterations: must be >= -1 (-1: the preset's), got -2");
   o = FlowOptions{};
+  o.dis_finest_scale = 5;
+  EXPECT_EQ(o.Check().error().message,
+            "flow.dis_finest_scale: must be within -1..4 (-1: the preset's), got 5");
+  o = FlowOptions{};
   o.method = static_cast<FlowOptions::Method>(9);
   EXPECT_EQ(o.Check().error().message, "flow.method: unknown value 9");
   auto created = FlowEstimator::Create(o);
   ASSERT_FALSE(created.ok());
   EXPECT_EQ(created.error().message, "flow.method: unknown value 9");
+}
+
+// An occluding edge: a textured foreground left of x = 123 moves 3 px right,
+// the textured background right of it stays. At the default finest scale
+// (0: 8-px patches at full resolution) the flow 10-22 px beside the edge is
+// each side's own motion: what the parallax strips read (DESIGN §2.5).
+TEST(FlowEstimator, DefaultKeepsTheTwoSidesOfAnOccludingEdgeApart) {
+  cv::Mat prev(200, 240, CV_8UC1), next;
+  cv::RNG rng(7);
+  cv::Mat noise(50, 60, CV_8UC1);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::resize(noise, prev, prev.size(), 0, 0, cv::INTER_CUBIC);
+  next = prev.clone();
+  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 3, 0, 1, 0);
+  cv::Mat moved;
+  cv::warpAffine(prev, moved, m, prev.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+  moved(cv::Rect(0, 0, 123, 200)).copyTo(next(cv::Rect(0, 0, 123, 200)));
+  auto flow = FlowEstimator::Create(FlowOptions{});
+  ASSERT_TRUE(flow.ok());
+  EXPECT_EQ(flow->options().dis_finest_scale, 0);
+  cv::Mat f;
+  const cv::Rect roi(60, 40, 120, 120);
+  ASSERT_TRUE(flow->Compute(prev, next, roi, &f).ok());
+  const auto strip_median_x = [&](int x0, int x1) {
+    std::vector<float> xs;
+    for (int y = 10; y < f.rows - 10; ++y) {
+      for (int x = x0 - roi.x; x < x1 - roi.x; ++x) xs.push_back(f.at<cv::Vec2f>(y, x)[0]);
+    }
+    std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
+    return xs[xs.size() / 2];
+  };
+  EXPECT_NEAR(strip_median_x(98, 110), 3.0, 0.3);   // foreground, 13-25 px left
+  EXPECT_NEAR(strip_median_x(133, 145), 0.0, 0.3);  // background, 10-22 px right
 }
 
 TEST(FlowOptions, ParseMethod) {

@@ -10,6 +10,7 @@
 
 #include "core/files.h"
 #include "tests/test_util.h"
+#include "training/sequences_file.h"
 
 namespace monofrontier::harness {
 namespace {
@@ -142,6 +143,51 @@ TEST(HarnessGl, ResultsHoldTheCellsAndTheRunDetail) {
   EXPECT_EQ(track["frames"].size(), track["truth_at"].size());
   EXPECT_TRUE(fs::exists(dir.File("out/runs/ci/door_closed_a15_d2_s2000/topdown.png")));
   EXPECT_TRUE(fs::exists(dir.File("out/results.json")));
+}
+
+
+// --sequences-out writes one training sequence per scored track, labelled as
+// run.json labels it; --method-model gives one method its own model and is
+// recorded in results.json; a model that is not one of --methods is refused.
+TEST(HarnessGl, SequencesOutAndMethodModels) {
+  testing::TempDir dir;
+  std::ostringstream log;
+  HarnessOptions o = Small(dir.File("out"));
+  o.runs = {"ci/door_a0_d2_s2000"};
+  o.methods = {"crf", "crf_oracle_floor"};
+  o.sequences_out = dir.File("seq");
+  o.method_models = {{"crf_oracle_floor", testing::SourcePath("detector/models/default.yaml")}};
+  auto r = RunHarness(o, log);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->results["method_models"]["crf_oracle_floor"],
+            testing::SourcePath("detector/models/default.yaml"));
+  const json run = ReadJson(dir.File("out/runs/ci/door_a0_d2_s2000/run.json"));
+  for (int m = 0; m < 2; ++m) {
+    const json& method = run["methods"][m];
+    auto seq = training::ReadSequencesFile(
+        dir.File("seq/" + method["name"].get<std::string>() + "/door_a0_d2_s2000.jsonl"));
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    const json& tracks = method["tracks"];
+    ASSERT_EQ(seq->size(), tracks.size());
+    ASSERT_FALSE(tracks.empty());
+    // Ended tracks come in id order in run.json; every sequence's labels are
+    // its track's carried labels.
+    size_t matched = 0;
+    for (const detector::TrainingSequence& s : *seq) {
+      for (const json& t : tracks) {
+        if (t["labels"].get<std::vector<int>>() == s.labels) {
+          ++matched;
+          break;
+        }
+      }
+      EXPECT_EQ(s.observations.size(), s.labels.size());
+    }
+    EXPECT_EQ(matched, seq->size());
+  }
+  o.method_models = {{"crf_oracle_lines", testing::SourcePath("detector/models/default.yaml")}};
+  auto bad = RunHarness(o, log);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message, "--method-model: \"crf_oracle_lines\" is not one of --methods");
 }
 
 }  // namespace

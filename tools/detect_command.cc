@@ -334,14 +334,31 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   training::TrainingOptions train;
   if (!options.features.empty()) train.fit.features = options.features;
   train.validation_fraction = options.validation_fraction;
+  train.fit.track_weighting = options.track_weighting;
   train.max_frames = options.max_frames;
   MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
   train.detector = detector_options;
   // The fit's options first, so that a bad --features fails before rendering.
   train.runs = {options.input};
   MF_RETURN_IF_ERROR(train.Check());
+  if (options.sequences) {
+    train.runs.clear();
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(options.input, ec)) {
+      if (entry.is_regular_file() && entry.path().extension() == ".jsonl") {
+        train.sequence_files.push_back(entry.path().string());
+      }
+    }
+    if (ec) return Error{"train: cannot list " + options.input + ": " + ec.message()};
+    std::sort(train.sequence_files.begin(), train.sequence_files.end());
+    if (train.sequence_files.empty()) {
+      return Error{"train: no sequence files (*.jsonl) in " + options.input};
+    }
+  }
   std::string root = options.input;
-  if (!fs::is_directory(options.input)) {
+  if (options.sequences) {
+    // fitted below from the files
+  } else if (!fs::is_directory(options.input)) {
     DatasetCommandOptions d;
     d.input = options.input;
     d.out = options.data;
@@ -351,8 +368,10 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
     MF_RETURN_IF_ERROR(RunDataset(d, log));
     root = options.data;
   }
-  train.runs = RunDirsUnder(root);
-  if (train.runs.empty()) return Error{"train: no dataset runs under " + root};
+  if (!options.sequences) {
+    train.runs = RunDirsUnder(root);
+    if (train.runs.empty()) return Error{"train: no dataset runs under " + root};
+  }
   MF_ASSIGN_OR_RETURN(auto result, training::TrainCrf(train, log));
 
   detector::CrfModel model = result.report.model;

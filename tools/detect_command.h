@@ -50,6 +50,10 @@ struct TrainCommandOptions {
   // validation when its name's FNV-1a hash falls in the last fraction
   // (detector::IsValidationRun). Default 0.25.
   double validation_fraction = 0.25;
+  // `input` is a folder of sequence files (*.jsonl, training/sequences_file.h,
+  // one per run: `monofrontier suite --sequences-out`), fitted as they are.
+  bool sequences = false;
+  bool track_weighting = false;  // CrfFitOptions::track_weighting
   std::string command_line;      // recorded in the model header
 
   Status Check() const;

@@ -217,6 +217,12 @@ int main(int argc, char** argv) {
                    "Fraction of the runs held out for validation, by FNV-1a hash of the run "
                    "name; the fit and validation FP/FN are printed")
       ->capture_default_str();
+  train_cmd->add_flag("--sequences", train_opts.sequences,
+                      "input is a folder of sequence files (*.jsonl, one per run) written by "
+                      "`suite --sequences-out`: fit on what a ladder rung observed");
+  train_cmd->add_flag("--track-weighting", train_opts.track_weighting,
+                      "Every track weighs the same in the fit, whatever its length (as in the "
+                      "per-track rates)");
 
   // bench detect
   mf::tools::BenchDetectOptions bench_detect;
@@ -225,6 +231,7 @@ int main(int argc, char** argv) {
   std::string harness_gl = "osmesa", harness_methods = mf::scoring::kShippedMethod,
               harness_shard = "1/1",
               harness_runs;
+  std::vector<std::string> harness_method_models;
   bool harness_no_reports = false, harness_quiet = false;
   auto add_harness_flags = [&](CLI::App* cmd, bool suite) {
     cmd->add_option("input", harness_opts.input,
@@ -240,6 +247,12 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     cmd->add_option("--model", harness_opts.model,
                     "CRF model YAML (default: the shipped detector/models/default.yaml)");
+    cmd->add_option("--method-model", harness_method_models,
+                    "NAME=FILE: the crf method NAME uses the model FILE instead of --model "
+                    "(e.g. a ladder rung's own model, DESIGN §5.7); repeatable");
+    cmd->add_option("--sequences-out", harness_opts.sequences_out,
+                    "Write what every track method's tracks observed, labelled, to "
+                    "DIR/<method>/<run>.jsonl (input of `train --sequences`)");
     cmd->add_option("--max-frames", harness_opts.max_frames, "Stop each run after N frames (0 = all)")
         ->capture_default_str();
     cmd->add_option("--overlays", harness_opts.overlays, "Overlay frames saved per run (0..10)")
@@ -311,6 +324,17 @@ int main(int argc, char** argv) {
     harness_opts.gl = *mf::renderer::ParseGlBackend(harness_gl);
     harness_opts.methods = mf::tools::SplitList(harness_methods);
     harness_opts.runs = mf::tools::SplitList(harness_runs);
+    for (const std::string& item : harness_method_models) {
+      const size_t eq = item.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) {
+        return Fail(mf::Error{"--method-model: expected NAME=FILE, got \"" + item + "\""});
+      }
+      const std::string name = item.substr(0, eq);
+      if (harness_opts.method_models.count(name)) {
+        return Fail(mf::Error{"--method-model: \"" + name + "\" is given twice"});
+      }
+      harness_opts.method_models[name] = item.substr(eq + 1);
+    }
     harness_opts.reports = !harness_no_reports;
     harness_opts.progress = !harness_quiet;
     const mf::Status shard = mf::harness::ParseShard(harness_shard, &harness_opts.shard_index,

@@ -11,11 +11,12 @@
 #include "detector/crf_model.h"
 #include "detector/observations.h"
 #include "scoring/matching.h"
+#include "training/sequences_file.h"
 
 namespace monofrontier::training {
 
 Status TrainingOptions::Check() const {
-  if (runs.empty()) return Error{"train: no dataset runs to train on"};
+  if (runs.empty() && sequence_files.empty()) return Error{"train: no dataset runs to train on"};
   MF_RETURN_IF_ERROR(detector.Check());
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
     return Error{"train: --validation-fraction must be within [0, 1), got " +
@@ -79,25 +80,37 @@ Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& lo
   MF_RETURN_IF_ERROR(options.Check());
   // Deterministic split by run folder name.
   std::vector<std::string> train_runs, validation_runs;
-  for (const std::string& run : options.runs) {
-    const std::string name = std::filesystem::path(run).filename().string();
+  const bool from_files = !options.sequence_files.empty();
+  for (const std::string& run : from_files ? options.sequence_files : options.runs) {
+    const std::filesystem::path p(run);
+    const std::string name = from_files ? p.stem().string() : p.filename().string();
     (detector::IsValidationRun(name, options.validation_fraction) ? validation_runs : train_runs)
         .push_back(run);
   }
   if (train_runs.empty()) {
     char fraction[32];
     std::snprintf(fraction, sizeof(fraction), "%g", options.validation_fraction);
-    return Error{"train: all " + std::to_string(options.runs.size()) +
+    return Error{"train: all " + std::to_string(validation_runs.size()) +
                  " runs fell into validation (--validation-fraction " + fraction +
                  "): none left to train on"};
   }
   TrainingResult result;
   result.train_runs = static_cast<int>(train_runs.size());
   result.validation_runs = static_cast<int>(validation_runs.size());
-  MF_ASSIGN_OR_RETURN(auto sequences, CollectTrainingSequences(train_runs, options.detector, options.max_frames));
+  const auto collect = [&](const std::vector<std::string>& runs)
+      -> Result<std::vector<detector::TrainingSequence>> {
+    if (!from_files) return CollectTrainingSequences(runs, options.detector, options.max_frames);
+    std::vector<detector::TrainingSequence> all;
+    for (const std::string& file : runs) {
+      MF_ASSIGN_OR_RETURN(auto part, ReadSequencesFile(file));
+      for (auto& s : part) all.push_back(std::move(s));
+    }
+    return all;
+  };
+  MF_ASSIGN_OR_RETURN(auto sequences, collect(train_runs));
   std::vector<detector::TrainingSequence> validation;
   if (!validation_runs.empty()) {
-    MF_ASSIGN_OR_RETURN(auto v, CollectTrainingSequences(validation_runs, options.detector, options.max_frames));
+    MF_ASSIGN_OR_RETURN(auto v, collect(validation_runs));
     validation = std::move(v);
   }
   result.train_tracks = static_cast<int>(sequences.size());

@@ -25,6 +25,11 @@ namespace monofrontier::training {
 struct TrainingOptions {
   // Dataset run folders (rgb.txt, odometry, calibration.yaml, edges.jsonl).
   std::vector<std::string> runs;
+  // Or (when non-empty, instead of `runs`): sequence files of
+  // training/sequences_file.h, one per run, the run named by the file's
+  // stem: what a rung of the oracle ladder observed (`monofrontier suite
+  // --sequences-out`). The detector's stages are then not run.
+  std::vector<std::string> sequence_files;
   // The detector the model is trained for (its flow method, its decision
   // threshold); stages 1-4 run with detector::DefaultUntrainedModel().
   detector::DetectorOptions detector;

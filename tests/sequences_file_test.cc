@@ -1,0 +1,197 @@
+// Training sequences on disk (training/sequences_file.h): a round trip keeps
+// every value (NaN as null), the text is deterministic, and every malformed
+// line is refused with its file, line and field.
+
+#include "training/sequences_file.h"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/files.h"
+#include "detector/crf_model.h"
+#include "tests/test_util.h"
+#include "training/training.h"
+
+namespace monofrontier::training {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<detector::TrainingSequence> TwoTracks() {
+  detector::TrainingSequence a;
+  detector::Observation z;
+  a.observations.push_back(z);  // invalid, every geometric cue NaN
+  z.valid = true;
+  z.floor_spread = 0.25;
+  z.flow_spread = -1.5;
+  z.parallax = 0.75;
+  z.parallax_contrast = kNaN;
+  z.floor_beyond = 0.125;
+  z.floor_side_max = 1.0;
+  a.observations.push_back(z);
+  a.labels = {0, 1};
+  detector::TrainingSequence b;
+  b.observations.push_back(z);
+  b.labels = {1};
+  return {a, b};
+}
+
+TEST(SequencesFile, RoundTripKeepsEveryValue) {
+  const std::string text = FormatSequences(TwoTracks(), {7, 9});
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "{\"format\":\"monofrontier-sequence\",\"version\":1,\"track\":7,\"labels\":[0,1],"
+            "\"steps\":[[0.0,0.0,0,null,null,null,null],[0.25,-1.5,1,0.75,null,0.125,1.0]]}");
+  auto back = ParseSequences(text, "x.jsonl");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->size(), 2u);
+  const detector::TrainingSequence& a = (*back)[0];
+  ASSERT_EQ(a.observations.size(), 2u);
+  EXPECT_EQ(a.labels, (std::vector<int>{0, 1}));
+  EXPECT_FALSE(a.observations[0].valid);
+  EXPECT_TRUE(std::isnan(a.observations[0].parallax));
+  EXPECT_TRUE(a.observations[1].valid);
+  EXPECT_EQ(a.observations[1].floor_spread, 0.25);
+  EXPECT_EQ(a.observations[1].flow_spread, -1.5);
+  EXPECT_EQ(a.observations[1].parallax, 0.75);
+  EXPECT_TRUE(std::isnan(a.observations[1].parallax_contrast));
+  EXPECT_EQ(a.observations[1].floor_beyond, 0.125);
+  EXPECT_EQ(a.observations[1].floor_side_max, 1.0);
+  EXPECT_EQ((*back)[1].labels, (std::vector<int>{1}));
+  // Deterministic: formatting the parsed sequences gives the same bytes.
+  EXPECT_EQ(FormatSequences(*back, {7, 9}), text);
+}
+
+TEST(SequencesFile, MalformedLinesAreLocated) {
+  const std::string good = FormatSequences(TwoTracks(), {});
+  const auto error = [](const std::string& text) {
+    auto r = ParseSequences(text, "s.jsonl");
+    return r.ok() ? std::string("ok") : r.error().message;
+  };
+  EXPECT_EQ(error(good), "ok");
+  EXPECT_EQ(error(good + "{\"format\":\"monofrontier-sequence\",\"version\":2}\n"),
+            "s.jsonl:3: version: must be 1, got 2");
+  EXPECT_EQ(error("\n{\"format\":\"other\"}\n"), "s.jsonl:2: format: must be \"monofrontier-sequence\", got \"other\"");
+  EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0,2],\"steps\":[]}"),
+            "s.jsonl:1: labels[1]: must be 0 or 1, got 2");
+  EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0],"
+                  "\"steps\":[[0,0,0,null,null,null]]}"),
+            "s.jsonl:1: steps[0]: expected an array of 7 values");
+  EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0],"
+                  "\"steps\":[[0,\"a\",0,null,null,null,null]]}"),
+            "s.jsonl:1: steps[0][1]: expected a number or null");
+  EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0,1],"
+                  "\"steps\":[[0,0,0,null,null,null,null]]}"),
+            "s.jsonl:1: labels and steps differ in length (2 and 1)");
+  EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0],"
+                  "\"steps\":[[null,0,1,null,null,null,null]]}"),
+            "s.jsonl:1: steps[0]: a valid step needs both floor_spread and flow_spread");
+  EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0]}"),
+            "s.jsonl:1: steps: missing (required) or not an array");
+  EXPECT_EQ(error("{not json"), error("{not json"));  // stable
+  EXPECT_EQ(error("{not json").rfind("s.jsonl:1: not JSON: ", 0), 0u);
+}
+
+TEST(SequencesFile, ReadNamesTheMissingFile) {
+  auto r = ReadSequencesFile("/no/such/dir/x.jsonl");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("/no/such/dir/x.jsonl"), std::string::npos);
+}
+
+
+// Sequences whose z1 is informative (frontier steps 0.2, others 0, noise
+// 0.05) when `informative`, else independent of the state.
+std::vector<detector::TrainingSequence> Draw(uint32_t seed, int count, int length,
+                                             bool informative) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<detector::TrainingSequence> out;
+  for (int i = 0; i < count; ++i) {
+    detector::TrainingSequence s;
+    const int state = i % 2;
+    for (int t = 0; t < length; ++t) {
+      detector::Observation z;
+      z.valid = true;
+      z.floor_spread = (informative && state == 1 ? 0.2 : 0.0) + 0.05 * noise(rng);
+      z.flow_spread = noise(rng);
+      s.observations.push_back(z);
+      s.labels.push_back(state);
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+detector::CrfFitOptions TwoCues() {
+  detector::CrfFitOptions o;
+  o.features = {"floor_spread", "flow_spread"};
+  return o;
+}
+
+// train --sequences: the files are the runs (split by stem), and the fit is
+// exactly FitCrf on the training runs' sequences.
+TEST(TrainFromSequences, FitsTheTrainingFilesExactly) {
+  testing::TempDir dir;
+  std::vector<std::string> files;
+  std::vector<detector::TrainingSequence> train_set;
+  int train_files = 0;
+  for (int run = 0; run < 12; ++run) {
+    const std::string stem = "door_a" + std::to_string(run) + "_d2_s1";
+    const auto seqs = Draw(100 + run, 6, 20, true);
+    const std::string file = dir.File(stem + ".jsonl");
+    ASSERT_TRUE(WriteFileAtomic(file, FormatSequences(seqs, {})).ok());
+    files.push_back(file);
+    if (!detector::IsValidationRun(stem, 0.25)) {
+      ++train_files;
+      // What the file holds, as read back (nlohmann writes round-trip doubles).
+      auto back = ParseSequences(FormatSequences(seqs, {}), file);
+      ASSERT_TRUE(back.ok());
+      for (auto& s : *back) train_set.push_back(s);
+    }
+  }
+  ASSERT_GT(train_files, 0);
+  ASSERT_LT(train_files, 12);
+  TrainingOptions o;
+  o.sequence_files = files;
+  o.fit = TwoCues();
+  std::ostringstream log;
+  auto r = TrainCrf(o, log);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->train_runs, train_files);
+  EXPECT_EQ(r->validation_runs, 12 - train_files);
+  EXPECT_EQ(r->train_tracks, 6 * train_files);
+  detector::CrfFitOptions fit = TwoCues();
+  fit.decision_threshold = o.detector.frontier_threshold;
+  auto direct = detector::FitCrf(train_set, fit);
+  ASSERT_TRUE(direct.ok());
+  EXPECT_EQ(detector::CrfModelToString(r->report.model), detector::CrfModelToString(direct->model));
+  // A malformed file stops the training, naming it.
+  ASSERT_TRUE(WriteFileAtomic(files[0], "{}\n").ok());
+  auto bad = TrainCrf(o, log);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message.rfind(files[0] + ":1: format: missing (required)", 0), 0u)
+      << bad.error().message;
+}
+
+// Track weighting: when short tracks carry the evidence and a few long ones
+// are noise, weighing every track the same raises the informative cue's
+// lambda; without it the long tracks' steps dominate the fit.
+TEST(TrainFromSequences, TrackWeightingLetsShortTracksCount) {
+  std::vector<detector::TrainingSequence> data = Draw(1, 100, 5, true);
+  for (auto& s : Draw(2, 10, 200, false)) data.push_back(std::move(s));
+  detector::CrfFitOptions plain = TwoCues(), weighted = TwoCues();
+  weighted.track_weighting = true;
+  auto a = detector::FitCrf(data, plain);
+  auto b = detector::FitCrf(data, weighted);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_GT(b->model.features[0].lambda, 1.5 * a->model.features[0].lambda)
+      << a->Brief() << "\n" << b->Brief();
+}
+
+}  // namespace
+}  // namespace monofrontier::training
