@@ -32,11 +32,13 @@ struct FlowOptions {
   // its patches 8 px), counted on the full-resolution crop; -1 = the
   // preset's (2 for ultrafast: 8-px patches on a quarter-resolution image,
   // 32 px at full resolution, which smooths the flow of the background
-  // 10-22 px beside an edge into the edge's own). Default -1. -1..4.
+  // 10-22 px beside an edge into the edge's own: the parallax cue's per-step
+  // AUC was 0.47 on the training runs with it, 0.55 at level 1 and 0.72 at
+  // level 0). Default 0 (chosen on the train suite). -1..4.
   int dis_finest_scale = 0;
-  // Run DIS on 2× area-downsampled crops with its finest pyramid level one
-  // lower (so the same effective resolution as the preset) and upsample the
-  // flow back; default true. Measured on a textured patch with a dark bar
+  // When the finest level is >= 1: run DIS on 2× area-downsampled crops with
+  // its finest pyramid level one lower (the same effective resolution) and
+  // upsample the flow back; default true. Measured on a textured patch with a dark bar
   // moving 1.3 px/frame: median error <= 0.05 px against up to 0.24 px for
   // full-resolution ultrafast, at about its cost (the two resizes offset the
   // smaller pyramid) and half the cost of one refinement iteration.

@@ -151,11 +151,11 @@ struct ObservationOptions {
   // Frames summed into the parallax fraction, 1..60. Default 10.
   int parallax_window_frames = 10;
   // The parallax strips beside the line, pixels: gap from the line >= 0 and
-  // width >= 1. Defaults 10 and 12: dense flow (DIS works at half
-  // resolution with 8-px patches) is smoothed across an occluding edge, so
-  // the far side's own motion shows only a little away from it; the strips
-  // stay inside the tracker's patch (TrackerOptions::patch_half_width_px,
-  // 24 px).
+  // width >= 1. Defaults 10 and 12: dense flow is smoothed across an
+  // occluding edge (DIS's 8-px patches), so the far side's own motion shows
+  // only a little away from it (a 5-px gap, 14 wide, measured worse on the
+  // train suite); the strips stay inside the tracker's patch
+  // (TrackerOptions::patch_half_width_px, 24 px).
   double parallax_strip_gap = 10.0;
   double parallax_strip_width = 12.0;
   // Minimum Σ|f_∞ − f_e|² for a defined parallax fraction, pixels², > 0.
