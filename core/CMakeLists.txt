@@ -3,6 +3,7 @@ add_library(monofrontier_core
   edge_kind.cc
   files.cc
   parallel.cc
+  process.cc
   progress.cc
   status.cc
   text.cc

@@ -290,14 +290,18 @@ cv::Mat DepthFromTum(const cv::Mat& depth_tum) {
 }
 
 Result<std::unique_ptr<DatasetWriter>> DatasetWriter::Begin(const std::string& run_dir,
-                                                            const Calibration& calibration) {
+                                                            const Calibration& calibration,
+                                                            DatasetContent content) {
   std::unique_ptr<DatasetWriter> w(new DatasetWriter());
   w->run_dir_ = run_dir;
   w->partial_dir_ = run_dir + ".partial";
   w->calibration_ = calibration;
+  w->content_ = content;
   std::error_code ec;
   fs::remove_all(w->partial_dir_, ec);
+  const bool full = content == DatasetContent::kFull;
   for (const char* sub : {"rgb", "depth", "class", "instance"}) {
+    if (!full && std::string(sub) != "rgb") continue;
     MF_RETURN_IF_ERROR(MakeDirs((fs::path(w->partial_dir_) / sub).string()));
   }
   w->rgb_txt_ = "# color images\n# timestamp filename\n";
@@ -316,10 +320,15 @@ Status DatasetWriter::AddFrame(double timestamp, const FrameImages& images,
   const std::string name = TimestampName(timestamp) + ".png";
   const fs::path dir(partial_dir_);
   MF_RETURN_IF_ERROR(WriteImageAtomic((dir / "rgb" / name).string(), images.rgb));
+  rgb_txt_ += TimestampName(timestamp) + " rgb/" + name + "\n";
+  odometry_.push_back({timestamp, odometry});
+  if (content_ == DatasetContent::kRobot) {
+    truth_.push_back({timestamp, truth});  // counts the frames; never written
+    return Status::Ok();
+  }
   MF_RETURN_IF_ERROR(WriteImageAtomic((dir / "depth" / name).string(), DepthToTum(images.depth)));
   MF_RETURN_IF_ERROR(WriteImageAtomic((dir / "class" / name).string(), images.class_mask));
   MF_RETURN_IF_ERROR(WriteImageAtomic((dir / "instance" / name).string(), images.instance));
-  rgb_txt_ += TimestampName(timestamp) + " rgb/" + name + "\n";
   depth_txt_ += TimestampName(timestamp) + " depth/" + name + "\n";
   nlohmann::json line{{"frame", static_cast<int>(truth_.size())},
                       {"timestamp", std::stod(TimestampName(timestamp))}};
@@ -328,13 +337,19 @@ Status DatasetWriter::AddFrame(double timestamp, const FrameImages& images,
   line["edges"] = std::move(list);
   edges_jsonl_ += line.dump() + "\n";
   truth_.push_back({timestamp, truth});
-  odometry_.push_back({timestamp, odometry});
   return Status::Ok();
 }
 
 Status DatasetWriter::Finish(const std::string& scenario_yaml, const cv::Mat& topdown) {
   const fs::path dir(partial_dir_);
   MF_RETURN_IF_ERROR(WriteFileAtomic((dir / "rgb.txt").string(), rgb_txt_));
+  if (content_ == DatasetContent::kRobot) {
+    MF_RETURN_IF_ERROR(
+        WriteFileAtomic((dir / "odometry.txt").string(), TumTrajectoryText(odometry_)));
+    MF_RETURN_IF_ERROR(
+        WriteFileAtomic((dir / "calibration.yaml").string(), CalibrationYaml(calibration_)));
+    return MoveIntoPlace();
+  }
   MF_RETURN_IF_ERROR(WriteFileAtomic((dir / "depth.txt").string(), depth_txt_));
   MF_RETURN_IF_ERROR(WriteFileAtomic((dir / "groundtruth.txt").string(), TumTrajectoryText(truth_)));
   MF_RETURN_IF_ERROR(WriteFileAtomic((dir / "odometry.txt").string(), TumTrajectoryText(odometry_)));
@@ -343,6 +358,10 @@ Status DatasetWriter::Finish(const std::string& scenario_yaml, const cv::Mat& to
       WriteFileAtomic((dir / "calibration.yaml").string(), CalibrationYaml(calibration_)));
   if (!topdown.empty()) MF_RETURN_IF_ERROR(WriteImageAtomic((dir / "topdown.png").string(), topdown));
   MF_RETURN_IF_ERROR(WriteFileAtomic((dir / "scenario.yaml").string(), scenario_yaml));
+  return MoveIntoPlace();
+}
+
+Status DatasetWriter::MoveIntoPlace() {
   std::error_code ec;
   fs::remove_all(run_dir_, ec);  // an older complete run being regenerated
   fs::rename(partial_dir_, run_dir_, ec);

@@ -86,29 +86,39 @@ struct FrameImages {
 cv::Mat DepthToTum(const cv::Mat& depth_m);
 cv::Mat DepthFromTum(const cv::Mat& depth_tum);
 
+// What a DatasetWriter writes.
+enum class DatasetContent {
+  kFull,   // every file of the layout above
+  kRobot,  // only what a robot has: rgb/, rgb.txt, odometry.txt, calibration.yaml
+           // (no depth, class, instance, ground truth, edges, plan or scenario)
+};
+
 class DatasetWriter {
  public:
   // Starts a run in "<run_dir>.partial" (a stale partial is removed).
   static Result<std::unique_ptr<DatasetWriter>> Begin(const std::string& run_dir,
-                                                      const Calibration& calibration);
+                                                      const Calibration& calibration,
+                                                      DatasetContent content = DatasetContent::kFull);
   ~DatasetWriter();  // an unfinished run's partial directory is left for --resume to redo
 
   Status AddFrame(double timestamp, const FrameImages& images,
                   const Eigen::Isometry3d& world_from_camera_truth,
                   const Eigen::Isometry3d& world_from_camera_odometry,
                   const std::vector<EdgeRecord>& edges);
-  // Writes the text files, topdown.png and scenario.yaml, then renames the
-  // partial directory to run_dir.
+  // Writes the text files, topdown.png and scenario.yaml (kFull only), then
+  // renames the partial directory to run_dir.
   Status Finish(const std::string& scenario_yaml, const cv::Mat& topdown);
 
   int frames() const { return static_cast<int>(truth_.size()); }
 
  private:
   DatasetWriter() = default;
+  Status MoveIntoPlace();  // partial directory -> run_dir
   std::string run_dir_, partial_dir_;
   std::vector<StampedPose> truth_, odometry_;
   std::string rgb_txt_, depth_txt_, edges_jsonl_;
   Calibration calibration_;
+  DatasetContent content_ = DatasetContent::kFull;
 };
 
 // True when `run_dir` is a finished run (it exists: runs are renamed into

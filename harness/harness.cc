@@ -17,6 +17,7 @@
 #include "core/files.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/yaml_fields.h"
 #include "detector/detector.h"
 #include "harness/method_runner.h"
 #include "harness/simulation.h"
@@ -35,19 +36,6 @@ namespace {
 
 double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// The matrix cell of a run: frontier type (the cell's label), scripted
-// approach angle and distance.
-void CellOf(const scenarios::SuiteRun& run, scoring::RunRecord* record) {
-  const scenarios::Scenario& s = run.scenario;
-  record->frontier_type = CellLabel(run);
-  const bool approach = s.trajectory.kind == scenarios::TrajectorySpec::Kind::kApproach;
-  record->angle_deg = approach ? std::round(s.trajectory.approach.angle * 180.0 / M_PI * 1e6) / 1e6
-                               : 0.0;
-  record->distance_m = approach ? s.trajectory.approach.distance : 0.0;
-  record->seed = static_cast<long long>(s.seed);
-  record->fps = s.fps;
 }
 
 // Frames at which overlays are drawn: evenly spread, the last one included.
@@ -87,11 +75,21 @@ class Worker {
 
     scoring::RunRecord record;
     record.name = run.name;
-    CellOf(run, &record);
+    RunCell(run, &record);
     record.world = sim->world().name;
     std::vector<std::unique_ptr<MethodRunner>> runners;
     for (const std::string& name : options.methods) {
       MF_ASSIGN_OR_RETURN(auto runner, CreateMethodRunner(name, model, s, sim->oracle()));
+      runners.push_back(std::move(runner));
+    }
+    const std::string dir = (fs::path(options.out) / scoring::RunDirName(run.name)).string();
+    for (const ExternalMethod& external : options.externals) {
+      ExternalRunOptions e;
+      e.timeout_s = options.external_timeout_s;
+      e.keep = options.keep_external;
+      e.work_dir = (fs::path(options.out) / "external" / run.name / external.name).string();
+      e.results_dir = dir;
+      MF_ASSIGN_OR_RETURN(auto runner, CreateExternalRunner(external, e, s, sim->oracle()));
       runners.push_back(std::move(runner));
     }
     // Overlays show the first detector method's tracks.
@@ -103,7 +101,6 @@ class Worker {
       }
     }
     const std::vector<int> overlay_frames = OverlayFrames(sim->frames(), options.overlays);
-    const std::string dir = (fs::path(options.out) / scoring::RunDirName(run.name)).string();
 
     double render_ms = 0, oracle_ms = 0;
     SimulatedFrame frame;
@@ -216,6 +213,17 @@ std::string CellLabel(const scenarios::SuiteRun& run) {
   return label;
 }
 
+void RunCell(const scenarios::SuiteRun& run, scoring::RunRecord* record) {
+  const scenarios::Scenario& s = run.scenario;
+  record->frontier_type = CellLabel(run);
+  const bool approach = s.trajectory.kind == scenarios::TrajectorySpec::Kind::kApproach;
+  record->angle_deg = approach ? std::round(s.trajectory.approach.angle * 180.0 / M_PI * 1e6) / 1e6
+                               : 0.0;
+  record->distance_m = approach ? s.trajectory.approach.distance : 0.0;
+  record->seed = static_cast<long long>(s.seed);
+  record->fps = s.fps;
+}
+
 std::string DefaultModelPath() {
   return std::string(MONOFRONTIER_SOURCE_DIR) + "/detector/models/default.yaml";
 }
@@ -223,7 +231,9 @@ std::string DefaultModelPath() {
 Status HarnessOptions::Check() const {
   if (input.empty()) return Error{"a SCENARIO or SUITE file is required"};
   if (out.empty()) return Error{"--out DIR is required"};
-  if (methods.empty()) return Error{"--methods: at least one method is required"};
+  if (methods.empty() && externals.empty()) {
+    return Error{"--methods: at least one method is required"};
+  }
   std::set<std::string> seen;
   for (const std::string& m : methods) {
     if (scoring::FindMethod(m) == nullptr) {
@@ -231,6 +241,17 @@ Status HarnessOptions::Check() const {
                    ")"};
     }
     if (!seen.insert(m).second) return Error{"--methods: \"" + m + "\" is listed twice"};
+  }
+  for (const ExternalMethod& e : externals) {
+    if (scoring::FindMethod(e.name) != nullptr) {
+      return Error{"--external " + e.name + ": name is a built-in method's (choose another)"};
+    }
+    if (!seen.insert(e.name).second) {
+      return Error{"--external " + e.name + ": the name is used twice"};
+    }
+  }
+  if (!(external_timeout_s > 0)) {
+    return Error{"--external-timeout: must be > 0 s, got " + yaml_fields::FormatNumber(external_timeout_s)};
   }
   if (jobs < 1 || jobs > 64) {
     return Error{"--jobs: must be within 1..64, got " + std::to_string(jobs)};
@@ -317,6 +338,7 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   }
   log << ", methods";
   for (const std::string& m : options.methods) log << " " << m;
+  for (const ExternalMethod& e : options.externals) log << " " << e.name << " (external)";
   log << ", " << options.jobs << " job" << (options.jobs > 1 ? "s" : "") << " -> "
       << options.out << "\n";
 
@@ -335,6 +357,10 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
         return Status::Ok();
       });
   progress->Finish();
+  if (!options.keep_external && !options.externals.empty()) {
+    std::error_code ec;
+    fs::remove_all(fs::path(options.out) / "external", ec);
+  }
   MF_RETURN_IF_ERROR(status);
 
   HarnessSummary summary;
@@ -348,6 +374,7 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   meta.shard_index = options.shard_index;
   meta.shard_count = options.shard_count;
   meta.methods = options.methods;
+  for (const ExternalMethod& e : options.externals) meta.methods.push_back(e.name);
   meta.max_frames = options.max_frames;
   meta.label_version = options.label_version;
   meta.opencv_threads = 1;

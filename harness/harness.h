@@ -15,7 +15,9 @@
 // "timing" objects (wall-clock measurements).
 //
 // Methods (`methods`): the names of scoring::Methods() (scoring/methods.h),
-// which says what each is; harness/method_runner.cc builds them.
+// which says what each is; harness/method_runner.cc builds them. External
+// methods (`externals`) are programs run on an export of each run
+// (harness/external.h); a run they fail on is recorded, not fatal.
 // The detector is fed the rendered images and the noisy odometry only.
 
 #include <ostream>
@@ -25,9 +27,11 @@
 #include <nlohmann/json.hpp>
 
 #include "core/status.h"
+#include "harness/external.h"
 #include "renderer/gl_context.h"
 #include "scenarios/suite.h"
 #include "scoring/methods.h"
+#include "scoring/run_score.h"
 
 namespace monofrontier::harness {
 
@@ -46,6 +50,11 @@ struct HarnessOptions {
   int overlays = 3;                       // overlay frames per run, 0..10; default 3
   bool reports = true;                    // write table.md and report.html
   bool progress = true;                   // progress bar on stderr
+  // External methods (DESIGN §5.9, harness/external.h), scored after
+  // `methods`; names unique and unlike every built-in method's.
+  std::vector<ExternalMethod> externals;
+  double external_timeout_s = 600.0;      // per run and external method, seconds, > 0
+  bool keep_external = false;             // keep OUT/external/ (the exported datasets)
 
   Status Check() const;
 };
@@ -81,6 +90,10 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
 // " <axis>-<value>" for every other matrix axis except angle, distance and
 // seed, e.g. "door speed-0.5" in the stress suite.
 std::string CellLabel(const scenarios::SuiteRun& run);
+
+// The matrix cell of a run into `record`: frontier type (CellLabel),
+// scripted approach angle and distance (0 for other trajectories), seed, fps.
+void RunCell(const scenarios::SuiteRun& run, scoring::RunRecord* record);
 
 // The shipped model (source tree, injected by CMake).
 std::string DefaultModelPath();

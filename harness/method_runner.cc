@@ -15,6 +15,7 @@
 #include "scoring/sparse_map_metrics.h"
 #include "worlds/plan_image.h"
 #include "scoring/matching.h"
+#include "scoring/track_scorer.h"
 #include "scoring/methods.h"
 #include "worlds/world.h"
 
@@ -25,14 +26,13 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// DESIGN §5: 8 px at 640 wide, scaled with the image width.
-scoring::MatchOptions MatchOptionsFor(const detector::DetectorOptions&, const oracle::Oracle& oracle) {
-  scoring::MatchOptions m;
-  m.max_horizontal_px = 8.0 * oracle.intrinsics().width / 640.0;
-  return m;
-}
-
 }  // namespace
+
+std::map<int, EdgeKind> EdgeKinds(const oracle::Oracle& oracle) {
+  std::map<int, EdgeKind> kinds;
+  for (const worlds::VerticalEdge& e : oracle.candidate_edges()) kinds[e.id] = e.kind;
+  return kinds;
+}
 
 cv::Mat ExactFlow(const cv::Mat& prev_depth, const Eigen::Isometry3d& world_from_prev,
                   const Eigen::Isometry3d& world_from_cur, const CameraIntrinsics& k) {
@@ -85,10 +85,8 @@ class CrfRunner : public MethodRunner {
         intrinsics_(oracle.intrinsics()),
         labels_(labels),
         rng_(seed),
-        truth_(MatchOptionsFor(detector_->options(), oracle)) {
-    truth_options_ = MatchOptionsFor(detector_->options(), oracle);
-    for (const worlds::VerticalEdge& e : oracle.candidate_edges()) kinds_[e.id] = e.kind;
-  }
+        scorer_(scoring::MatchOptionsForWidth(oracle.intrinsics().width), EdgeKinds(oracle),
+                detector_->options().frontier_threshold) {}
 
   Status Frame(const SimulatedFrame& frame,
                const std::vector<dataset::EdgeRecord>& edges) override {
@@ -124,34 +122,17 @@ class CrfRunner : public MethodRunner {
     }
     total_ms_ += MsSince(t0);
     if (!result.ok()) return result.error();
-    path_m_.push_back(frame.path_m);
 
-    std::vector<int> ids;
-    std::vector<detector::LineSegment> lines, detected;
-    for (const detector::TrackState& t : result->tracks) {
-      ids.push_back(t.id);
-      lines.push_back(t.line);
-      if (t.detected) detected.push_back(t.line);
-    }
-    truth_.AddFrame(frame.index, ids, lines, edges);
-    // Line recall over the tall visible edges.
-    std::vector<dataset::EdgeRecord> tall;
-    for (const dataset::EdgeRecord& e : edges) {
-      if (std::abs(e.image_bottom.y() - e.image_top.y()) >= kRecallMinEdgeHeightPx) {
-        tall.push_back(e);
-      }
-    }
-    record_.lines_visible += static_cast<long>(tall.size());
-    const std::vector<int> match = scoring::MatchLines(detected, tall, truth_options_);
-    record_.lines_matched += std::count_if(match.begin(), match.end(), [](int m) { return m >= 0; });
+    std::vector<scoring::FrameTrack> tracks;
+    for (const detector::TrackState& t : result->tracks) tracks.push_back({t.id, t.line, t.detected});
+    scorer_.AddFrame(frame.index, tracks, edges, frame.path_m);
     // Floor IoU at the segmenter's resolution.
     const cv::Mat& p = detector_->FloorProbability();
     if (!p.empty()) {
       cv::Mat truth_small;
       cv::resize(floor_truth, truth_small, p.size(), 0, 0, cv::INTER_NEAREST);
       const cv::Mat mine = p >= 0.5;
-      record_.floor_intersection += cv::countNonZero(mine & truth_small);
-      record_.floor_union += cv::countNonZero(mine | truth_small);
+      scorer_.AddFloor(cv::countNonZero(mine & truth_small), cv::countNonZero(mine | truth_small));
     }
     Collect(result->ended);
     last_tracks_ = std::move(result->tracks);
@@ -163,12 +144,7 @@ class CrfRunner : public MethodRunner {
     std::vector<detector::TrackHistory> rest = detector_->Finish();
     total_ms_ += MsSince(t0);
     Collect(rest);
-    std::sort(record_.tracks.begin(), record_.tracks.end(),
-              [](const scoring::TrackRecord& a, const scoring::TrackRecord& b) {
-                return a.id < b.id;
-              });
-    record_.name = name_;
-    return record_;
+    return scorer_.Finish(name_);
   }
 
   const std::vector<detector::TrackState>* LastTracks() const override { return &last_tracks_; }
@@ -183,29 +159,10 @@ class CrfRunner : public MethodRunner {
           h.p_smoothed[k] = p;
         }
       }
-      scoring::TrackRecord r = scoring::ScoreTrack(h, truth_, path_m_,
-                                                   detector_->options().frontier_threshold);
-      // Per-step cue values against the label carried to each frame.
-      const std::vector<detector::CueInfo>& cues = detector::ObservationCues();
-      if (record_.cues.empty()) {
-        for (const detector::CueInfo& c : cues) {
-          scoring::CueHistogram hist;
-          hist.name = c.name;
-          hist.lo = c.lo;
-          hist.hi = c.hi;
-          record_.cues.push_back(std::move(hist));
-        }
-      }
-      for (size_t k = 0; k < h.observations.size() && k < r.labels.size(); ++k) {
-        const detector::CueVector values = detector::CueValues(h.observations[k]);
-        for (size_t c = 0; c < values.size(); ++c) record_.cues[c].Add(values[c], r.labels[k] != 0);
-      }
-      if (r.edge_id >= 0) {
-        const auto it = kinds_.find(r.edge_id);
-        if (it != kinds_.end()) r.edge_kind = it->second;
-      }
-      record_.tracks.push_back(std::move(r));
-      truth_.Forget(h.id);
+      std::vector<detector::CueVector> cues;
+      cues.reserve(h.observations.size());
+      for (const detector::Observation& z : h.observations) cues.push_back(detector::CueValues(z));
+      scorer_.AddEnded(h, cues);
     }
   }
 
@@ -218,12 +175,8 @@ class CrfRunner : public MethodRunner {
   Labels labels_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
-  scoring::TrackTruth truth_;
-  scoring::MatchOptions truth_options_;
-  std::map<int, EdgeKind> kinds_;
-  std::vector<double> path_m_;
+  scoring::TrackScorer scorer_;
   std::vector<detector::TrackState> last_tracks_;
-  scoring::MethodRecord record_;
 };
 
 // The sparse-map baseline (the paper's Section 4), scored detector-free on the oracle's
@@ -233,8 +186,7 @@ class CrfRunner : public MethodRunner {
 class SparseMapRunner : public MethodRunner {
  public:
   SparseMapRunner(std::unique_ptr<baseline::SparseMap> map, const oracle::Oracle& oracle)
-      : MethodRunner("sparse_map"), map_(std::move(map)) {
-    for (const worlds::VerticalEdge& e : oracle.candidate_edges()) kinds_[e.id] = e.kind;
+      : MethodRunner("sparse_map"), map_(std::move(map)), kinds_(EdgeKinds(oracle)) {
     radius_ = oracle.options().frontier_radius_m;
   }
 

@@ -4,6 +4,7 @@
 // what a robot would have (the image and the noisy odometry) plus, for
 // scoring only, the oracle's edges of the frame; scored at the end.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,10 +23,6 @@
 #include "worlds/world.h"
 
 namespace monofrontier::harness {
-
-// Visible ground-truth edges shorter than this in the image are left out of
-// line recall (DESIGN §5).
-constexpr double kRecallMinEdgeHeightPx = 40.0;
 
 class MethodRunner {
  public:
@@ -62,6 +59,9 @@ class MethodRunner {
 // flow rung of the ladder.
 cv::Mat ExactFlow(const cv::Mat& prev_depth, const Eigen::Isometry3d& world_from_prev,
                   const Eigen::Isometry3d& world_from_cur, const CameraIntrinsics& intrinsics);
+
+// The kind of every candidate edge of the oracle, by edge id.
+std::map<int, EdgeKind> EdgeKinds(const oracle::Oracle& oracle);
 
 // Builds the scoring::Methods() method `name`. `model` is the CRF model of
 // the crf methods; `oracle` gives the grid the map methods use.

@@ -70,7 +70,7 @@ void ReadFrameCounts(const Fields& f, const char* key, TrackRecord::FrameCounts*
 
 // Counts summed over runs of one cell (or all runs).
 struct Counts {
-  int runs = 0;
+  int runs = 0, failed_runs = 0;
   int tracks_pos = 0, tracks_neg = 0, fp = 0, fn = 0;
   long frames_pos = 0, frames_neg = 0, frame_fp = 0, frame_fn = 0;
   long lines_visible = 0, lines_matched = 0;
@@ -86,6 +86,10 @@ struct Counts {
 
 void AddRun(const MethodRecord& m, bool smoothing, Counts* c) {
   ++c->runs;
+  if (!m.failure.empty()) {
+    ++c->failed_runs;
+    return;
+  }
   if (m.edge_method()) {
     for (const EdgeDecision& e : m.edges) {
       if (e.truth) {
@@ -150,6 +154,7 @@ CellCounts ToCellCounts(const Counts& c, bool edge_method) {
   CellCounts out;
   out.edge_method = edge_method;
   out.runs = c.runs;
+  if (c.failed_runs > 0) out.failed_runs = c.failed_runs;
   out.tracks_pos = c.tracks_pos;
   out.tracks_neg = c.tracks_neg;
   out.fp = c.fp;
@@ -433,6 +438,10 @@ void to_json(json& j, const MethodRecord& m) {
   j = json::object();
   j["name"] = m.name;
   j["ms_per_frame"] = Round9(m.ms_per_frame);
+  if (!m.failure.empty()) {
+    j["failure"] = m.failure;
+    return;
+  }
   if (m.edge_method()) {
     j["edges"] = m.edges.empty() ? json::array() : json(m.edges);
     j["frontier_cells"] = m.frontier_cells;
@@ -457,6 +466,9 @@ void from_json(const json& j, MethodRecord& m) {
   const Fields f(j);
   f.Required("name", &m.name);
   f.Required("ms_per_frame", &m.ms_per_frame);
+  m.failure.clear();
+  f.Optional("failure", &m.failure);
+  if (!m.failure.empty()) return;
   if (m.edge_method()) {
     f.Required("edges", &m.edges);
     f.Required("frontier_cells", &m.frontier_cells);
@@ -662,6 +674,7 @@ void from_json(const json& j, OracleLabels& o) {
 void to_json(json& j, const CellCounts& c) {
   j = json::object();
   Put(j, "runs", c.runs);
+  Put(j, "failed_runs", c.failed_runs);
   j["tracks_pos"] = c.tracks_pos;
   j["tracks_neg"] = c.tracks_neg;
   j["fp"] = c.fp;
@@ -686,6 +699,7 @@ void to_json(json& j, const CellCounts& c) {
 void from_json(const json& j, CellCounts& c) {
   const Fields f(j);
   f.Optional("runs", &c.runs);
+  f.Optional("failed_runs", &c.failed_runs);
   f.Required("fp", &c.fp);
   f.Required("tracks_neg", &c.tracks_neg);
   CheckCount(c.fp, "fp", c.tracks_neg, "tracks_neg");
@@ -738,6 +752,7 @@ void to_json(json& j, const ResultsMethod& m) {
     j["cue_auc"] = auc;
   }
   Put(j, "ms_per_frame", m.ms_per_frame);
+  Put(j, "failures", m.failures);
 }
 
 void from_json(const json& j, ResultsMethod& m) {
@@ -755,6 +770,15 @@ void from_json(const json& j, ResultsMethod& m) {
     m.cue_auc = std::move(auc);
   });
   f.Optional("ms_per_frame", &m.ms_per_frame);
+  f.Optional("failures", &m.failures);
+}
+
+void to_json(json& j, const RunFailure& r) { j = {{"run", r.run}, {"reason", r.reason}}; }
+
+void from_json(const json& j, RunFailure& r) {
+  const Fields f(j);
+  f.Required("run", &r.run);
+  f.Required("reason", &r.reason);
 }
 
 void to_json(json& j, const ResultsRun& r) {
@@ -936,6 +960,13 @@ nlohmann::json AggregateResults(std::vector<RunRecord> runs, const ResultsMeta& 
         }
       }
       method.ms_per_frame = frames > 0 ? Round9(ms / frames) : 0.0;
+      std::vector<RunFailure> failures;
+      for (const RunRecord& r : runs) {
+        for (const MethodRecord& m : r.methods) {
+          if (m.name == name && !m.failure.empty()) failures.push_back({r.name, m.failure});
+        }
+      }
+      if (!failures.empty()) method.failures = std::move(failures);
       results.methods.push_back(std::move(method));
     }
     if (edge_method) {

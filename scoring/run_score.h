@@ -91,7 +91,10 @@ struct CueHistogram {
 };
 
 struct MethodRecord {
-  std::string name;                 // a scoring::Methods() name
+  std::string name;                 // a scoring::Methods() name or an external method's
+  // Why the method failed on this run (external methods, DESIGN §5.9);
+  // empty when it ran. A failed record holds nothing else and is not scored.
+  std::string failure;
   std::vector<TrackRecord> tracks;  // track methods
   std::vector<EdgeDecision> edges;  // edge methods (sparse_map)
   long lines_visible = 0, lines_matched = 0;
@@ -191,6 +194,8 @@ struct CellCounts {
   std::optional<double> line_recall, floor_iou;  // written as null if none
   std::optional<double> track_purity;            // written as null if none
   std::optional<AltLabels> alt_labels;           // under the oracle's other label version
+  // Runs of the cell on which the method failed (not counted above).
+  std::optional<long long> failed_runs;
   // Edge methods (sparse_map).
   std::optional<long long> frontier_cells, frontier_cells_into_walls;
   std::optional<double> into_walls_rate;
@@ -213,6 +218,11 @@ struct CueAuc {
   long long steps = 0;
 };
 
+// A run on which a method failed, and why (external methods).
+struct RunFailure {
+  std::string run, reason;
+};
+
 struct ResultsMethod {
   std::string name;
   std::string mode;  // "filtering", "smoothing", "map"; "" when absent
@@ -220,6 +230,7 @@ struct ResultsMethod {
   std::optional<CellCounts> totals;
   std::optional<std::map<std::string, CueAuc>> cue_auc;  // track methods
   std::optional<double> ms_per_frame;
+  std::optional<std::vector<RunFailure>> failures;  // written when any run failed
 };
 
 struct ResultsRun {
@@ -264,6 +275,8 @@ struct Results {
 
 void to_json(nlohmann::json& j, const AltLabels& a);
 void from_json(const nlohmann::json& j, AltLabels& a);
+void to_json(nlohmann::json& j, const RunFailure& f);
+void from_json(const nlohmann::json& j, RunFailure& f);
 void to_json(nlohmann::json& j, const CueAuc& c);
 void from_json(const nlohmann::json& j, CueAuc& c);
 void to_json(nlohmann::json& j, const OracleLabels& o);

@@ -70,9 +70,15 @@ TEST_F(DetectGlTest, WritesTracksOverlaysAndVideo) {
   EXPECT_GT(summary->ms_per_frame_median, 0.0);
   std::ifstream in(out + "/tracks.jsonl");
   std::string line;
-  int per_frame = 0, ended = 0;
+  int per_frame = 0, ended = 0, headers = 0;
   while (std::getline(in, line)) {
     const nlohmann::json j = nlohmann::json::parse(line);
+    if (j.contains("format")) {  // the header line, first
+      EXPECT_EQ(per_frame + ended, 0);
+      EXPECT_EQ(j, nlohmann::json({{"format", "monofrontier-tracks"}, {"version", 1}}));
+      ++headers;
+      continue;
+    }
     if (j.contains("track")) {
       ++ended;
       EXPECT_EQ(j["p_smoothed"].size(), j["frames"].size());
@@ -84,6 +90,7 @@ TEST_F(DetectGlTest, WritesTracksOverlaysAndVideo) {
       EXPECT_TRUE(j["label"] == "frontier" || j["label"] == "non_frontier");
     }
   }
+  EXPECT_EQ(headers, 1);
   EXPECT_GT(per_frame, 0);
   EXPECT_EQ(ended, summary->tracks);
   int overlays = 0;

@@ -28,9 +28,15 @@ TEST(RealFootage, DetectRunsOnTumFr1XyzAndWritesEveryCue) {
   std::ifstream in(dir.File("tracks.jsonl"));
   ASSERT_TRUE(in.good());
   std::string line;
-  int rows = 0, ended = 0, with_parallax = 0;
+  int rows = 0, ended = 0, with_parallax = 0, headers = 0;
   while (std::getline(in, line)) {
     const nlohmann::json j = nlohmann::json::parse(line);
+    if (j.contains("format")) {  // the header line, first
+      EXPECT_EQ(rows + ended, 0);
+      EXPECT_EQ(j, nlohmann::json({{"format", "monofrontier-tracks"}, {"version", 1}}));
+      ++headers;
+      continue;
+    }
     if (j.contains("track")) {  // a track's whole history, when it ends
       ++ended;
       EXPECT_EQ(j["p_filtered"].size(), j["frames"].size());
@@ -46,6 +52,7 @@ TEST(RealFootage, DetectRunsOnTumFr1XyzAndWritesEveryCue) {
     EXPECT_LE(p, 1.0);
     with_parallax += j["cues"]["parallax"].is_number() ? 1 : 0;
   }
+  EXPECT_EQ(headers, 1);
   EXPECT_GT(rows, 0);
   EXPECT_EQ(ended, summary->tracks);
   EXPECT_GT(with_parallax, 0);  // the camera moves: parallax is measured

@@ -4,6 +4,7 @@ add_library(monofrontier_commands
   commands.cc
   dataset_command.cc
   detect_command.cc
+  score_command.cc
 )
 add_library(monofrontier::commands ALIAS monofrontier_commands)
 target_link_libraries(monofrontier_commands

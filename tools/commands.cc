@@ -3,6 +3,7 @@
 #include <assimp/version.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -24,6 +25,7 @@
 #include "worlds/plan_image.h"
 #include "worlds/scene_mesh.h"
 #include "worlds/world_loader.h"
+#include "report/junit.h"
 #include "report/report.h"
 
 namespace monofrontier::tools {
@@ -441,6 +443,40 @@ std::vector<std::string> SplitList(const std::string& text) {
 
 void PrintResultTables(const nlohmann::json& results, std::ostream& out) {
   report::PrintTables(results, out);
+}
+
+Result<int> CheckSuiteResults(const nlohmann::json& json_results,
+                              const std::optional<scoring::Bounds>& bounds,
+                              const std::string& junit, bool pooled, std::ostream& out) {
+  MF_ASSIGN_OR_RETURN(auto results, scoring::ResultsFromJson(json_results));
+  int failed_runs = 0;
+  for (const scoring::ResultsMethod& m : results.methods) {
+    if (m.mode == "smoothing" || !m.failures) continue;
+    for (const scoring::RunFailure& f : *m.failures) {
+      out << "failed: " << m.name << " on " << f.run << ": " << f.reason << "\n";
+      ++failed_runs;
+    }
+  }
+  std::vector<scoring::BoundCheck> checks;
+  if (bounds) {
+    MF_ASSIGN_OR_RETURN(checks, scoring::CheckBounds(*bounds, results, pooled));
+    int violated = 0;
+    for (const scoring::BoundCheck& c : checks) {
+      if (c.ok) continue;
+      out << "bound violated: " << c.Message() << "\n";
+      ++violated;
+    }
+    out << "bounds: " << (checks.size() - violated) << " of " << checks.size() << " held ("
+        << bounds->path << (pooled ? "" : "; pooled bounds not checked on a part of the suite")
+        << ")\n";
+  }
+  if (!junit.empty()) {
+    MF_RETURN_IF_ERROR(WriteFileAtomic(junit, report::JunitXml(results, checks)));
+    out << "wrote " << junit << "\n";
+  }
+  const bool held = std::all_of(checks.begin(), checks.end(),
+                                [](const scoring::BoundCheck& c) { return c.ok; });
+  return held && failed_runs == 0 ? 0 : 3;
 }
 
 }  // namespace monofrontier::tools

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scoring/bounds.h"
+
 #include "core/camera.h"
 #include "core/status.h"
 #include "renderer/gl_context.h"
@@ -99,5 +101,15 @@ std::vector<std::string> SplitList(const std::string& text);
 
 // The paper's tables of a results.json on the terminal (report::PrintTables).
 void PrintResultTables(const nlohmann::json& results, std::ostream& out);
+
+// What `suite` and `run` do after scoring (DESIGN §5.9): print the runs a
+// method failed on, check `bounds` (when given; pooled bounds only when
+// `pooled`, i.e. the whole suite ran) printing every violated bound with
+// where and by how much, and write the JUnit XML to `junit` (when not
+// empty). Returns the exit status: 0 when every bound held and no run
+// failed, 3 otherwise.
+Result<int> CheckSuiteResults(const nlohmann::json& results,
+                              const std::optional<scoring::Bounds>& bounds,
+                              const std::string& junit, bool pooled, std::ostream& out);
 
 }  // namespace monofrontier::tools

@@ -25,6 +25,7 @@
 #include "detector/observations.h"
 #include "detector/overlay.h"
 #include "harness/harness.h"
+#include "scoring/tracks_file.h"
 #include "tools/dataset_command.h"
 #include "training/training.h"
 
@@ -168,10 +169,6 @@ Result<detector::CrfModel> LoadModel(const std::string& path) {
   return detector::LoadCrfModel(path.empty() ? DefaultModelPath() : path);
 }
 
-nlohmann::json LineJson(const detector::LineSegment& l) {
-  return {{l.bottom.x(), l.bottom.y()}, {l.top.x(), l.top.y()}};
-}
-
 // Resident set size of this process from /proc/self/status, megabytes.
 double ResidentMegabytes() {
   std::ifstream status("/proc/self/status");
@@ -219,17 +216,6 @@ Status DetectCommandOptions::Check() const {
   return Status::Ok();
 }
 
-// Every named cue of the observation (null when not measured).
-static nlohmann::json CuesJson(const detector::Observation& z) {
-  nlohmann::json j = nlohmann::json::object();
-  const detector::CueVector values = detector::CueValues(z);
-  const std::vector<detector::CueInfo>& cues = detector::ObservationCues();
-  for (size_t k = 0; k < cues.size(); ++k) {
-    j[cues[k].name] = std::isfinite(values[k]) ? nlohmann::json(values[k]) : nlohmann::json(nullptr);
-  }
-  return j;
-}
-
 Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
   MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
@@ -244,7 +230,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
 
   const size_t n = options.max_frames > 0 ? std::min<size_t>(frames.size(), options.max_frames)
                                           : frames.size();
-  std::string jsonl;
+  std::string jsonl = scoring::TracksHeaderJson().dump() + "\n";
   DetectSummary summary;
   std::vector<double> totals;
   cv::VideoWriter video;
@@ -255,9 +241,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
       ++summary.tracks;
       summary.frontier_tracks +=
           (!h.p_filtered.empty() && h.p_filtered.back() >= detector_options.frontier_threshold);
-      nlohmann::json j{{"track", h.id}, {"frames", h.frames}, {"p_filtered", h.p_filtered},
-                       {"p_smoothed", h.p_smoothed}};
-      jsonl += j.dump() + "\n";
+      jsonl += scoring::EndedTrackJson(h).dump() + "\n";
     }
   };
   for (size_t i = 0; i < n; ++i) {
@@ -267,17 +251,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
     if (!result.ok()) return Error{frames.Name(i) + ": " + result.error().message};
     totals.push_back(result->times.total);
     for (const detector::TrackState& t : result->tracks) {
-      nlohmann::json j{{"frame", static_cast<int>(i)},
-                       {"timestamp", frames.timestamp(i)},
-                       {"id", t.id},
-                       {"line", LineJson(t.line)},
-                       {"z1", t.observation.floor_spread},
-                       {"z2", t.observation.flow_spread},
-                       {"valid", t.observation.valid},
-                       {"cues", CuesJson(t.observation)},
-                       {"p", t.p_frontier},
-                       {"label", t.frontier ? "frontier" : "non_frontier"}};
-      jsonl += j.dump() + "\n";
+      jsonl += scoring::FrameTrackJson(static_cast<int>(i), frames.timestamp(i), t).dump() + "\n";
     }
     record_ended(result->ended);
     if (options.overlays) {

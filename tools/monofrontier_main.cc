@@ -13,6 +13,7 @@
 #include "tools/commands.h"
 #include "tools/dataset_command.h"
 #include "tools/detect_command.h"
+#include "tools/score_command.h"
 
 namespace mf = monofrontier;
 
@@ -226,6 +227,8 @@ int main(int argc, char** argv) {
               harness_shard = "1/1",
               harness_runs;
   bool harness_no_reports = false, harness_quiet = false;
+  std::vector<std::string> harness_externals;
+  std::string harness_bounds, harness_junit;
   auto add_harness_flags = [&](CLI::App* cmd, bool suite) {
     cmd->add_option("input", harness_opts.input,
                     suite ? "Suite YAML (e.g. scenarios/paper.yaml) or a scenario"
@@ -250,6 +253,25 @@ int main(int argc, char** argv) {
                     "scores the other version under alt_labels")
         ->check(CLI::IsMember({1, 2}))
         ->capture_default_str();
+    cmd->add_option("--external", harness_externals,
+                    "An external method NAME=COMMAND (repeatable): COMMAND is run per run on an "
+                    "export of its frames (images, odometry, calibration; no ground truth), split "
+                    "into words without a shell, {dataset} and {out} replaced by its folders; it "
+                    "writes {out}/tracks.jsonl (DESIGN §5.9)")
+        ->type_name("NAME=COMMAND");
+    cmd->add_option("--external-timeout", harness_opts.external_timeout_s,
+                    "Time limit of one external method on one run, seconds (its process group "
+                    "is killed and the run fails for it)")
+        ->capture_default_str();
+    cmd->add_flag("--keep-external", harness_opts.keep_external,
+                  "Keep OUT/external/ (the exported datasets and the methods' outputs)");
+    cmd->add_option("--bounds", harness_bounds,
+                    "Bounds YAML (FP/FN rate maxima pooled and per cell, minimum line recall, "
+                    "maximum median latency): exit status 3 when one fails or a method failed a "
+                    "run");
+    cmd->add_option("--junit", harness_junit,
+                    "Write JUnit XML: a testsuite per method, a testcase per cell (failure = "
+                    "violated bound, error = failed run)");
     cmd->add_flag("--no-reports", harness_no_reports, "Write results.json and runs/ only");
     cmd->add_flag("--quiet", harness_quiet, "No progress bar");
     AddGlFlag(cmd, &harness_gl);
@@ -279,6 +301,19 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("--out", merge_opts.out, "Merged output folder")->required();
   merge_cmd->add_flag("--no-reports", merge_no_reports, "Write results.json only");
 
+  mf::tools::ScoreCommandOptions score_opts;
+  CLI::App* score_cmd = app.add_subcommand(
+      "score", "Score a tracks.jsonl against an exported dataset's ground truth (results.json)");
+  score_cmd->add_option("--dataset", score_opts.dataset,
+                        "A run folder written by `monofrontier dataset` (with edges.jsonl)")
+      ->required();
+  score_cmd->add_option("--tracks", score_opts.tracks, "The tracks.jsonl to score (DESIGN §5.9)")
+      ->required();
+  score_cmd->add_option("--out", score_opts.out,
+                        "Write results.json and runs/<name>/run.json here");
+  score_cmd->add_option("--name", score_opts.name, "The method's name in the results")
+      ->capture_default_str();
+
   CLI::App* bench_detect_cmd = bench->add_subcommand(
       "detect", "Detector per-stage timing on a dataset, one thread; last line ms_per_frame=<n>");
   bench_detect_cmd->add_option("dataset", bench_detect.dataset, "Dataset folder")->required();
@@ -301,6 +336,12 @@ int main(int argc, char** argv) {
     const mf::Status s = mf::tools::RunTrain(train_opts, std::cout);
     return s.ok() ? 0 : Fail(s.error());
   }
+  if (score_cmd->parsed()) {
+    auto r = mf::tools::RunScore(score_opts, std::cout);
+    if (!r.ok()) return Fail(r.error());
+    mf::tools::PrintResultTables(*r, std::cout);
+    return 0;
+  }
   if (bench_detect_cmd->parsed()) {
     auto r = mf::tools::RunBenchDetect(bench_detect, std::cout);
     return r.ok() ? 0 : Fail(r.error());
@@ -316,10 +357,24 @@ int main(int argc, char** argv) {
     const mf::Status shard = mf::harness::ParseShard(harness_shard, &harness_opts.shard_index,
                                                      &harness_opts.shard_count);
     if (!shard.ok()) return Fail(shard.error());
+    for (const std::string& flag : harness_externals) {
+      auto external = mf::harness::ParseExternalMethod(flag);
+      if (!external.ok()) return Fail(external.error());
+      harness_opts.externals.push_back(*external);
+    }
+    std::optional<mf::scoring::Bounds> bounds;
+    if (!harness_bounds.empty()) {  // read first: a bad file fails before any run
+      auto b = mf::scoring::LoadBounds(harness_bounds);
+      if (!b.ok()) return Fail(b.error());
+      bounds = *b;
+    }
     auto r = mf::harness::RunHarness(harness_opts, std::cout);
     if (!r.ok()) return Fail(r.error());
     mf::tools::PrintResultTables(r->results, std::cout);
-    return 0;
+    const bool whole = harness_opts.shard_count == 1 && harness_opts.runs.empty();
+    auto status = mf::tools::CheckSuiteResults(r->results, bounds, harness_junit, whole, std::cout);
+    if (!status.ok()) return Fail(status.error());
+    return *status;
   }
   if (merge_cmd->parsed()) {
     merge_opts.reports = !merge_no_reports;
