@@ -130,7 +130,9 @@ RateGrid OurRates(const DistanceTable& table) {
       if (cell == nullptr) {
         grid[row].emplace_back(kDash, kDash);
       } else {
-        grid[row].emplace_back(PercentText(cell->stats.fp), PercentText(cell->stats.fn));
+        std::string fn = PercentText(cell->stats.fn);
+        if (cell->stats.failed_runs) fn += " (" + std::to_string(*cell->stats.failed_runs) + " failed)";
+        grid[row].emplace_back(PercentText(cell->stats.fp), fn);
       }
     }
   }

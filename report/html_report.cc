@@ -124,6 +124,13 @@ void HtmlMethodTables(const MethodResults& method, const ReportOptions& options,
   }
   html << "<p><b>Totals, " << HtmlEscape(method.Label()) << ":</b> "
        << HtmlEscape(method.totals ? CellDetailsText(*method.totals) : std::string(kDash)) << "</p>";
+  if (!method.failures.empty()) {
+    html << "<p><b>Runs " << HtmlEscape(method.Label()) << " failed on (not scored):</b></p><ul>";
+    for (const auto& [run, reason] : method.failures) {
+      html << "<li>" << HtmlEscape(run) << ": " << HtmlEscape(reason) << "</li>";
+    }
+    html << "</ul>";
+  }
 }
 
 // FP % and FN % against the approach angle, one line per frontier type,

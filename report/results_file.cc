@@ -47,6 +47,7 @@ CellStats Stats(const scoring::CellCounts& c) {
   s.floor_iou = c.floor_iou;
   s.frontier_cells = c.frontier_cells;
   s.frontier_cells_into_walls = c.frontier_cells_into_walls;
+  s.failed_runs = c.failed_runs;
   return s;
 }
 
@@ -76,6 +77,9 @@ ResultsFile View(const scoring::Results& in) {
       m.cells.push_back({cell.frontier_type, cell.angle_deg, cell.distance_m, Stats(cell.counts)});
     }
     if (method.totals) m.totals = Stats(*method.totals);
+    if (method.failures) {
+      for (const scoring::RunFailure& f : *method.failures) m.failures.emplace_back(f.run, f.reason);
+    }
     r.methods.push_back(std::move(m));
   }
   if (in.timing) {

@@ -50,6 +50,8 @@ struct CellStats {
   // Sparse-map baseline cells: its frontier cells and those lying on a wall.
   std::optional<int64_t> frontier_cells;
   std::optional<int64_t> frontier_cells_into_walls;
+  // Runs the method failed on (external methods; not counted above).
+  std::optional<int64_t> failed_runs;
 };
 
 struct ResultCell {
@@ -64,6 +66,8 @@ struct MethodResults {
   std::string mode;  // "filtering", "smoothing", "map"; may be empty
   std::vector<ResultCell> cells;
   std::optional<CellStats> totals;
+  // The runs the method failed on and why (external methods).
+  std::vector<std::pair<std::string, std::string>> failures;
   // "crf (filtering)", or the bare name when mode is empty.
   std::string Label() const;
 };

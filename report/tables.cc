@@ -62,6 +62,13 @@ void MdMethod(const MethodResults& method, std::ostream& md) {
   }
   md << "**Totals, " << label << ":** "
      << (method.totals ? CellDetailsText(*method.totals) : std::string(kDash)) << "\n\n";
+  if (!method.failures.empty()) {
+    md << "**Runs " << label << " failed on (not scored):**\n\n";
+    for (const auto& [run, reason] : method.failures) {
+      md << "- " << MdCell(run) << ": " << MdCell(reason) << "\n";
+    }
+    md << "\n";
+  }
 }
 
 void MdSparseMap(const SparseMapFigures& s, std::ostream& md) {
@@ -177,6 +184,9 @@ void PrintTables(const nlohmann::json& results, std::ostream& out) {
     if (method.totals) {
       out << "totals " << method.Label() << ": " << TotalText("FP", method.totals->fp) << ", "
           << TotalText("FN", method.totals->fn) << "\n";
+    }
+    for (const auto& [run, reason] : method.failures) {
+      out << "failed " << method.Label() << " on " << run << ": " << reason << "\n";
     }
   }
   if (r.sparse_map) {
