@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """A deliberately simple external frontier detector for MonoFrontier's harness.
 
 It reads a run in the dataset layout (rgb.txt, rgb/, calibration.yaml; the
@@ -40,8 +40,8 @@ MATCH_PX = 15.0          # largest move of a line's lower end between frames
 BOX_W, BOX_H = 12, 30    # the boxes beside the line, pixels
 BOX_GAP = 4              # between the line and a box, pixels
 FLOOR_ROWS = 20          # bottom rows that give the floor colour
-COLOUR_TOL = 30.0        # colour distance (BGR) counted as floor
-GAIN, CENTRE = 8.0, 0.35  # P = 1 / (1 + exp(-GAIN * (mean cue - CENTRE)))
+COLOUR_TOL = 15.0        # colour distance (BGR) counted as floor
+GAIN, CENTRE = 8.0, 0.8  # P = 1 / (1 + exp(-GAIN * (mean cue - CENTRE)))
 MIN_TRACK_FRAMES = 3     # shorter tracks are not reported
 
 

@@ -27,3 +27,15 @@ if(GL_TEST_SOURCES)
     MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MF_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(monofrontier_gl_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The example external detector (examples/lsd_frontier.py, Debian's python3
+# with python3-numpy and python3-opencv) scored on the ci suite through
+# `suite --external`, held to its bounds (exit status 3 otherwise), with the
+# JUnit file a CI job would publish (DESIGN §5.9).
+find_program(MF_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME example_external_detector_ci
+  COMMAND monofrontier suite ${CMAKE_SOURCE_DIR}/scenarios/ci.yaml --methods ""
+    --external "lsd_floor='${MF_DEBIAN_PYTHON3}' '${CMAKE_SOURCE_DIR}/examples/lsd_frontier.py' --dataset {dataset} --out {out}"
+    --bounds ${CMAKE_SOURCE_DIR}/examples/lsd_frontier_bounds.yaml
+    --junit ${CMAKE_BINARY_DIR}/example_ci/junit.xml
+    --out ${CMAKE_BINARY_DIR}/example_ci --jobs 1 --quiet --no-reports --overlays 0)
