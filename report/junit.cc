@@ -5,30 +5,19 @@
 #include <sstream>
 
 #include "core/yaml_fields.h"
+#include "report/html.h"
 
 namespace monofrontier::report {
 namespace {
 
+// XML text and attribute values: the HTML escapes (also XML's), and
+// control characters, which XML 1.0 does not allow, as blanks.
 std::string Escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      case '\n': out += "&#10;"; break;
-      default:
-        // Control characters are not allowed in XML 1.0.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
-          out += ' ';
-        } else {
-          out += c;
-        }
-    }
+  std::string clean = s;
+  for (char& c : clean) {
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') c = ' ';
   }
-  return out;
+  return HtmlEscape(clean);
 }
 
 struct Case {

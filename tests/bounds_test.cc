@@ -158,7 +158,7 @@ std::string Unescape(const std::string& s) {
     const size_t end = s.find(';', i);
     const std::string entity = s.substr(i + 1, end - i - 1);
     static const std::map<std::string, std::string> kEntities = {
-        {"amp", "&"}, {"lt", "<"}, {"gt", ">"}, {"quot", "\""}, {"apos", "'"}, {"#10", "\n"}};
+        {"amp", "&"}, {"lt", "<"}, {"gt", ">"}, {"quot", "\""}, {"apos", "'"}, {"#39", "'"}};
     EXPECT_TRUE(kEntities.count(entity)) << "unknown entity &" << entity << ";";
     out += kEntities.count(entity) ? kEntities.at(entity) : "";
     i = end;

@@ -37,22 +37,28 @@ ExternalMethod External(const std::string& flag) {
   return e.ok() ? *e : ExternalMethod{};
 }
 
+// `runs` of the ci suite, without reports or overlays.
+HarnessOptions CiRuns(const std::string& out, std::vector<std::string> runs) {
+  HarnessOptions o;
+  o.input = testing::SourcePath("scenarios/ci.yaml");
+  o.out = out;
+  o.runs = std::move(runs);
+  o.overlays = 0;
+  o.reports = false;
+  o.progress = false;
+  return o;
+}
+
 // The check of DESIGN §5.9: `monofrontier detect` as an external method gives
 // per-cell figures identical to the built-in crf (all but the floor IoU, which
 // a tracks file does not carry), on one ci run (61 frames), with an output
 // folder whose path holds spaces and quotes.
 TEST(ExternalGl, SelfCheckDetectGivesTheBuiltInCrfFigures) {
   testing::TempDir dir;
-  HarnessOptions o;
-  o.input = testing::SourcePath("scenarios/ci.yaml");
-  o.out = dir.File("out with spaces 'single' \"double\"");
-  o.runs = {"ci/door_a0_d2_s2000"};
+  HarnessOptions o = CiRuns(dir.File("out with spaces 'single' \"double\""), {"ci/door_a0_d2_s2000"});
   o.methods = {"crf"};
   o.externals = {External("self=" + testing::ProgramPath() +
                           " detect --dataset {dataset} --out {out}")};
-  o.overlays = 0;
-  o.reports = false;
-  o.progress = false;
   std::ostringstream log;
   auto r = RunHarness(o, log);
   ASSERT_TRUE(r.ok()) << r.error().message;
@@ -100,17 +106,13 @@ std::vector<ExternalMethod> BrokenDetectors() {
 
 TEST(ExternalGl, FailuresAreRecordedPerRunAndMethodAndTheRestGoesOn) {
   testing::TempDir dir;
-  HarnessOptions o;
-  o.input = testing::SourcePath("scenarios/ci.yaml");
-  o.out = dir.File("out");
-  o.runs = {"ci/corridor_a0_d2_s2000", "ci/door_a0_d2_s2000"};
+  HarnessOptions o = CiRuns(dir.File("out"), {"ci/corridor_a0_d2_s2000", "ci/door_a0_d2_s2000"});
   o.methods = {"crf"};
   o.externals = BrokenDetectors();
   o.external_timeout_s = 2;
   o.max_frames = 4;
   o.jobs = 2;
-  o.overlays = 0;
-  o.progress = false;
+  o.reports = true;
   std::ostringstream log;
   auto r = RunHarness(o, log);
   ASSERT_TRUE(r.ok()) << r.error().message;
@@ -158,10 +160,8 @@ TEST(ExternalGl, FailuresAreRecordedPerRunAndMethodAndTheRestGoesOn) {
 
 TEST(ExternalGl, TheExportHoldsOnlyWhatARobotHasAndIsKeptOnRequest) {
   testing::TempDir dir;
-  HarnessOptions o;
-  o.input = testing::SourcePath("scenarios/ci.yaml");
-  o.out = dir.File("out");
-  o.runs = {"ci/corridor_a0_d2_s2000", "ci/corridor_a30_d2_s2000"};  // suite indices 0 and 1
+  // Suite indices 0 and 1.
+  HarnessOptions o = CiRuns(dir.File("out"), {"ci/corridor_a0_d2_s2000", "ci/corridor_a30_d2_s2000"});
   o.methods = {};
   o.externals = {External("mine=/bin/sh -c 'printf \"%s\\n\" \"{\\\"format\\\": "
                           "\\\"monofrontier-tracks\\\", \\\"version\\\": 1}\" > "
@@ -171,9 +171,6 @@ TEST(ExternalGl, TheExportHoldsOnlyWhatARobotHasAndIsKeptOnRequest) {
   o.shard_count = 2;
   o.max_frames = 3;
   o.keep_external = true;
-  o.overlays = 0;
-  o.reports = false;
-  o.progress = false;
   std::ostringstream log;
   auto r = RunHarness(o, log);
   ASSERT_TRUE(r.ok()) << r.error().message;

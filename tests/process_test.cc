@@ -19,6 +19,17 @@ namespace {
 
 using Words = std::vector<std::string>;
 
+// `argv` run in `dir`, its output into o.txt and e.txt there.
+ProcessOptions InDir(const testing::TempDir& dir, Words argv, double timeout_s = 600) {
+  ProcessOptions p;
+  p.argv = std::move(argv);
+  p.working_dir = dir.path();
+  p.stdout_path = dir.File("o.txt");
+  p.stderr_path = dir.File("e.txt");
+  p.timeout_s = timeout_s;
+  return p;
+}
+
 TEST(SplitCommand, WordsQuotesAndEscapes) {
   EXPECT_EQ(*SplitCommand("monofrontier detect --dataset {dataset} --out {out}"),
             (Words{"monofrontier", "detect", "--dataset", "{dataset}", "--out", "{out}"}));
@@ -68,11 +79,7 @@ TEST(RunProcess, ArgumentsWithSpacesAndQuotesArriveIntactInItsOwnFolder) {
 
 TEST(RunProcess, ExitStatusSignalAndStderr) {
   testing::TempDir dir;
-  ProcessOptions p;
-  p.argv = {"/bin/sh", "-c", "echo out; echo oops >&2; exit 3"};
-  p.working_dir = dir.path();
-  p.stdout_path = dir.File("o.txt");
-  p.stderr_path = dir.File("e.txt");
+  ProcessOptions p = InDir(dir, {"/bin/sh", "-c", "echo out; echo oops >&2; exit 3"});
   auto r = RunProcess(p);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_FALSE(r->ok());
@@ -90,13 +97,8 @@ TEST(RunProcess, ExitStatusSignalAndStderr) {
 
 TEST(RunProcess, TimeoutKillsTheWholeProcessGroup) {
   testing::TempDir dir;
-  ProcessOptions p;
   // A child that leaves a grandchild running and then waits.
-  p.argv = {"/bin/sh", "-c", "sleep 30 & echo $! > bg.pid; wait"};
-  p.working_dir = dir.path();
-  p.stdout_path = dir.File("o.txt");
-  p.stderr_path = dir.File("e.txt");
-  p.timeout_s = 0.5;
+  const ProcessOptions p = InDir(dir, {"/bin/sh", "-c", "sleep 30 & echo $! > bg.pid; wait"}, 0.5);
   const auto t0 = std::chrono::steady_clock::now();
   auto r = RunProcess(p);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -115,11 +117,7 @@ TEST(RunProcess, TimeoutKillsTheWholeProcessGroup) {
 
 TEST(RunProcess, Errors) {
   testing::TempDir dir;
-  ProcessOptions p;
-  p.argv = {"no-such-program-for-monofrontier"};
-  p.working_dir = dir.path();
-  p.stdout_path = dir.File("o.txt");
-  p.stderr_path = dir.File("e.txt");
+  ProcessOptions p = InDir(dir, {"no-such-program-for-monofrontier"});
   EXPECT_EQ(RunProcess(p).error().message,
             "cannot run \"no-such-program-for-monofrontier\": No such file or directory");
   p.argv = {"/bin/true"};
