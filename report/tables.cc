@@ -185,8 +185,9 @@ void PrintTables(const nlohmann::json& results, std::ostream& out) {
       out << "totals " << method.Label() << ": " << TotalText("FP", method.totals->fp) << ", "
           << TotalText("FN", method.totals->fn) << "\n";
     }
-    for (const auto& [run, reason] : method.failures) {
-      out << "failed " << method.Label() << " on " << run << ": " << reason << "\n";
+    if (!method.failures.empty()) {
+      out << method.Label() << ": failed on " << method.failures.size() << " run"
+          << (method.failures.size() > 1 ? "s" : "") << " (not scored; reasons in table.md)\n";
     }
   }
   if (r.sparse_map) {

@@ -38,4 +38,4 @@ add_test(NAME example_external_detector_ci
     --external "lsd_floor='${MF_DEBIAN_PYTHON3}' '${CMAKE_SOURCE_DIR}/examples/lsd_frontier.py' --dataset {dataset} --out {out}"
     --bounds ${CMAKE_SOURCE_DIR}/examples/lsd_frontier_bounds.yaml
     --junit ${CMAKE_BINARY_DIR}/example_ci/junit.xml
-    --out ${CMAKE_BINARY_DIR}/example_ci --jobs 1 --quiet --no-reports --overlays 0)
+    --out ${CMAKE_BINARY_DIR}/example_ci --jobs 2 --quiet --no-reports --overlays 0)

@@ -105,5 +105,35 @@ TEST(MergeResults, MissingInputSaysWhatToRun) {
   EXPECT_NE(r.error().message.find("(run `monofrontier suite` first)"), std::string::npos);
 }
 
+TEST(ExternalMethods, ParseAndCheck) {
+  auto m = ParseExternalMethod("mine=python3 'my det.py' --dataset {dataset}");
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m->name, "mine");
+  EXPECT_EQ(m->command, "python3 'my det.py' --dataset {dataset}");
+  EXPECT_EQ(ParseExternalMethod("mine").error().message,
+            "--external: expected NAME=COMMAND, got \"mine\"");
+  EXPECT_EQ(ParseExternalMethod("=x").error().message,
+            "--external: expected NAME=COMMAND, got \"=x\"");
+  EXPECT_EQ(ParseExternalMethod("my det=x").error().message,
+            "--external my det: name must be letters, digits, '_', '-' or '.'");
+  EXPECT_EQ(ParseExternalMethod("crf=x").error().message,
+            "--external crf: name is a built-in method's (choose another)");
+  EXPECT_EQ(ParseExternalMethod("mine=x 'y").error().message,
+            "--external mine: unterminated ' quote");
+
+  HarnessOptions o;
+  o.input = "suite.yaml";
+  o.out = "out";
+  o.methods = {};
+  EXPECT_EQ(o.Check().error().message, "--methods: at least one method is required");
+  o.externals = {*m};
+  EXPECT_TRUE(o.Check().ok());  // external methods alone
+  o.externals = {*m, *m};
+  EXPECT_EQ(o.Check().error().message, "--external mine: the name is used twice");
+  o.externals = {*m};
+  o.external_timeout_s = 0;
+  EXPECT_EQ(o.Check().error().message, "--external-timeout: must be > 0 s, got 0");
+}
+
 }  // namespace
 }  // namespace monofrontier::harness
