@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "core/files.h"
 #include "tests/test_util.h"
 #include "tools/commands.h"
 
@@ -230,6 +231,48 @@ TEST(CliDataset, PlainProgressLinesWhenNotATerminal) {
   EXPECT_NE(r.output.find("dataset: 1/1 done"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("frames_per_s="), std::string::npos);
   EXPECT_TRUE(fs::exists(tmp.File("d/corridor_30deg_2m/scenario.yaml")));
+}
+
+// `suite --bounds`: exit status 3 with what, where and by how much; 0 when
+// the bounds hold; 1 (before any run) for a bad bounds file; `merge --bounds`
+// checks the pooled bounds too. JUnit written beside.
+TEST(CliSuiteBounds, ExitStatusThreeZeroAndOne) {
+  testing::TempDir tmp;
+  const std::string suite = "suite " + testing::SourcePath("scenarios/ci.yaml") +
+                            " --runs ci/door_a0_d2_s2000 --max-frames 8 --overlays 0 --quiet "
+                            "--no-reports";
+  ASSERT_TRUE(WriteFileAtomic(tmp.File("tight.yaml"),
+                              "methods:\n  crf:\n    every_cell: {min_line_recall: 1}\n").ok());
+  ASSERT_TRUE(WriteFileAtomic(tmp.File("loose.yaml"),
+                              "methods:\n  crf:\n    pooled: {max_fp_rate: 1}\n"
+                              "    every_cell: {max_fp_rate: 1, max_fn_rate: 1}\n").ok());
+  ASSERT_TRUE(WriteFileAtomic(tmp.File("bad.yaml"), "methods:\n  crf: {pooled: {max_fn_rate: 2}}\n").ok());
+  RunResult r = RunProgram(suite + " --out " + tmp.File("a") + " --bounds " + tmp.File("tight.yaml") +
+                           " --junit " + tmp.File("a/junit.xml"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("bound violated: crf, cell door 0° 2 m: line recall "), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("bounds: 0 of 1 held (" + tmp.File("tight.yaml") +
+                          "; pooled bounds not checked on a part of the suite)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(ReadFile(tmp.File("a/junit.xml"))->find("<failure message=\"crf, cell door 0° 2 m: line recall"),
+            std::string::npos);
+
+  r = RunProgram(suite + " --out " + tmp.File("b") + " --bounds " + tmp.File("loose.yaml"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("bounds: 2 of 2 held"), std::string::npos) << r.output;
+  r = RunProgram("merge " + tmp.File("b") + " --out " + tmp.File("m") + " --no-reports --bounds " +
+                 tmp.File("loose.yaml"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("bounds: 3 of 3 held"), std::string::npos) << r.output;
+
+  r = RunProgram(suite + " --out " + tmp.File("c") + " --bounds " + tmp.File("bad.yaml"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.output, "error: " + tmp.File("bad.yaml") +
+                          ":2:31: methods.crf.pooled.max_fn_rate: must be a fraction K/N or a "
+                          "number in [0, 1], got '2'\n");
+  EXPECT_FALSE(fs::exists(tmp.File("c")));
 }
 
 }  // namespace

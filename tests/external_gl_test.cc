@@ -11,6 +11,9 @@
 #include "core/files.h"
 #include "harness/harness.h"
 #include "tests/test_util.h"
+#include "tools/dataset_command.h"
+#include "tools/detect_command.h"
+#include "tools/score_command.h"
 
 namespace monofrontier::harness {
 namespace {
@@ -187,6 +190,56 @@ TEST(ExternalGl, TheExportHoldsOnlyWhatARobotHasAndIsKeptOnRequest) {
   EXPECT_TRUE(fs::exists(work + "/out/tracks.jsonl"));
   EXPECT_TRUE(fs::exists(work + "/listing.txt"));  // written in its own working folder
   EXPECT_FALSE(fs::exists(o.out + "/external/ci/corridor_a0_d2_s2000"));  // not this shard's
+}
+
+// `monofrontier score` on an exported run and the tracks `detect` wrote for
+// it gives the harness's crf figures for that run (30 frames of one
+// scenario); metres driven come from the ground-truth file, so the latency in
+// metres agrees to 1e-6.
+TEST(ExternalGl, ScoreOfAnExportedRunGivesTheHarnessFigures) {
+  testing::TempDir dir;
+  const std::string scenario = testing::SourcePath("scenarios/corridor_30deg_2m.yaml");
+  HarnessOptions o = CiRuns(dir.File("harness"), {});
+  o.input = scenario;
+  o.methods = {"crf"};
+  o.max_frames = 30;
+  std::ostringstream log;
+  auto h = RunHarness(o, log);
+  ASSERT_TRUE(h.ok()) << h.error().message;
+
+  tools::DatasetCommandOptions d;
+  d.input = scenario;
+  d.out = dir.File("data");
+  d.max_frames = 30;
+  ASSERT_TRUE(tools::RunDataset(d, log).ok());
+  tools::DetectCommandOptions detect;
+  detect.dataset = dir.File("data/corridor_30deg_2m");
+  detect.out = dir.File("detect");
+  detect.overlays = false;
+  auto tracks = tools::RunDetect(detect, log);
+  ASSERT_TRUE(tracks.ok()) << tracks.error().message;
+  tools::ScoreCommandOptions score;
+  score.dataset = detect.dataset;
+  score.tracks = dir.File("detect/tracks.jsonl");
+  score.name = "crf";
+  auto s = tools::RunScore(score, log);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  for (const char* mode : {"filtering", "smoothing"}) {
+    json a = (*Method(h->results, "crf", mode))["cells"].at(0);
+    json b = (*Method(*s, "crf", mode))["cells"].at(0);
+    for (json* c : {&a, &b}) {
+      c->erase("floor_iou");
+      c->erase("alt_labels");  // the files hold one label version
+    }
+    ASSERT_EQ(a["latency_m_median"].is_null(), b["latency_m_median"].is_null());
+    if (!a["latency_m_median"].is_null()) {
+      EXPECT_NEAR(a["latency_m_median"].get<double>(), b["latency_m_median"].get<double>(), 1e-6);
+    }
+    a.erase("latency_m_median");
+    b.erase("latency_m_median");
+    EXPECT_EQ(a, b) << mode;
+    EXPECT_GT(a["tracks_neg"].get<int>() + a["tracks_pos"].get<int>(), 0);
+  }
 }
 
 }  // namespace

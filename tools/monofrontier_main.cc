@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -300,6 +301,11 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("inputs", merge_opts.inputs, "Output folders of the shards")->required();
   merge_cmd->add_option("--out", merge_opts.out, "Merged output folder")->required();
   merge_cmd->add_flag("--no-reports", merge_no_reports, "Write results.json only");
+  std::string merge_bounds, merge_junit;
+  merge_cmd->add_option("--bounds", merge_bounds,
+                        "Bounds YAML checked on the merged results (pooled included): exit "
+                        "status 3 when one fails or a method failed a run");
+  merge_cmd->add_option("--junit", merge_junit, "Write JUnit XML of the merged results");
 
   mf::tools::ScoreCommandOptions score_opts;
   CLI::App* score_cmd = app.add_subcommand(
@@ -378,10 +384,18 @@ int main(int argc, char** argv) {
   }
   if (merge_cmd->parsed()) {
     merge_opts.reports = !merge_no_reports;
+    std::optional<mf::scoring::Bounds> bounds;
+    if (!merge_bounds.empty()) {
+      auto b = mf::scoring::LoadBounds(merge_bounds);
+      if (!b.ok()) return Fail(b.error());
+      bounds = *b;
+    }
     auto r = mf::harness::MergeResults(merge_opts, std::cout);
     if (!r.ok()) return Fail(r.error());
     mf::tools::PrintResultTables(*r, std::cout);
-    return 0;
+    auto status = mf::tools::CheckSuiteResults(*r, bounds, merge_junit, true, std::cout);
+    if (!status.ok()) return Fail(status.error());
+    return *status;
   }
   if (dataset_cmd->parsed()) {
     dataset_opts.gl = *mf::renderer::ParseGlBackend(dataset_gl);
