@@ -7,6 +7,8 @@
 #include <thread>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
+
 namespace monofrontier {
 
 Status ForEachParallel(size_t items, int jobs, const std::function<Status(int worker)>& init,
@@ -51,6 +53,16 @@ Status ForEachParallel(size_t items, int jobs, const std::function<Status(int wo
   }
   if (first_error) return *first_error;
   return Status::Ok();
+}
+
+ScopedOpenCvThreads::ScopedOpenCvThreads(int n) {
+  if (n <= 0) return;
+  saved_ = cv::getNumThreads();
+  cv::setNumThreads(n);
+}
+
+ScopedOpenCvThreads::~ScopedOpenCvThreads() {
+  if (saved_ >= 0) cv::setNumThreads(saved_);
 }
 
 }  // namespace monofrontier

@@ -19,4 +19,20 @@ namespace monofrontier {
 Status ForEachParallel(size_t items, int jobs, const std::function<Status(int worker)>& init,
                        const std::function<Status(int worker, size_t item)>& work);
 
+// OpenCV's own thread count set for the guard's lifetime and restored after
+// (n <= 0: left as it is). OpenCV's threads make some results depend on the
+// host's core count (DIS optical flow splits the image into one stripe per
+// thread), so every command that must give the same output on every host
+// runs OpenCV with one thread and parallelises itself.
+class ScopedOpenCvThreads {
+ public:
+  explicit ScopedOpenCvThreads(int n);
+  ~ScopedOpenCvThreads();
+  ScopedOpenCvThreads(const ScopedOpenCvThreads&) = delete;
+  ScopedOpenCvThreads& operator=(const ScopedOpenCvThreads&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
 }  // namespace monofrontier

@@ -326,11 +326,7 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
   // OpenCV's own threads would make results depend on the host's core count
   // (DIS splits the image into one stripe per thread): one thread per
   // worker, --jobs gives the parallelism. Restored on return.
-  struct ThreadsGuard {
-    int saved = cv::getNumThreads();
-    ThreadsGuard() { cv::setNumThreads(1); }
-    ~ThreadsGuard() { cv::setNumThreads(saved); }
-  } threads_guard;
+  const ScopedOpenCvThreads one_thread(1);
   log << suite << ": " << runs.size() << " runs";
   if (options.shard_count > 1) {
     log << " (shard " << options.shard_index << "/" << options.shard_count << " of "

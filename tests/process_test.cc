@@ -10,8 +10,10 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 
 #include "core/files.h"
+#include "core/parallel.h"
 #include "tests/test_util.h"
 
 namespace monofrontier {
@@ -127,6 +129,20 @@ TEST(RunProcess, Errors) {
   p.working_dir = dir.File("missing");
   EXPECT_EQ(RunProcess(p).error().message,
             "process: working folder " + dir.File("missing") + " is not a directory");
+}
+
+TEST(ScopedOpenCvThreads, SetsAndRestoresOpenCvsThreadCount) {
+  const int before = cv::getNumThreads();
+  {
+    const ScopedOpenCvThreads one(1);
+    EXPECT_EQ(cv::getNumThreads(), 1);
+    {
+      const ScopedOpenCvThreads unchanged(0);  // n <= 0 leaves it
+      EXPECT_EQ(cv::getNumThreads(), 1);
+    }
+    EXPECT_EQ(cv::getNumThreads(), 1);
+  }
+  EXPECT_EQ(cv::getNumThreads(), before);
 }
 
 }  // namespace

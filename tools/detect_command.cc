@@ -17,6 +17,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/files.h"
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "dataset/dataset.h"
 #include "detector/crf.h"
@@ -213,11 +214,15 @@ Status DetectCommandOptions::Check() const {
   if (out.empty()) return Error{"detect: --out must not be empty"};
   if (fps < 0) return Error{"detect: --fps must be >= 0"};
   if (!(max_odometry_gap_s > 0)) return Error{"detect: --max-odometry-gap must be > 0 s"};
+  if (opencv_threads < 0) {
+    return Error{"detect: --threads must be >= 0, got " + std::to_string(opencv_threads)};
+  }
   return Status::Ok();
 }
 
 Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
+  const ScopedOpenCvThreads threads(options.opencv_threads);
   MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
   MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
   MF_ASSIGN_OR_RETURN(auto source, OpenSource(options));

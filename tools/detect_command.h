@@ -27,6 +27,10 @@ struct DetectCommandOptions {
   std::string flow = "dis";      // dis | deepflow | dualtvl1 | farneback
   bool overlays = true;          // overlay PNGs and overlay.avi
   int max_frames = 0;            // > 0: stop after N frames
+  // OpenCV threads: 1 (default) gives the same tracks on every host, as the
+  // harness's crf (so `detect` as an external method matches it, DESIGN
+  // §5.9); 0 = OpenCV's default.
+  int opencv_threads = 1;
 
   Status Check() const;
 };

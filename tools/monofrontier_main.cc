@@ -195,6 +195,10 @@ int main(int argc, char** argv) {
   detect_cmd->add_flag("--no-overlays{false}", detect_opts.overlays,
                        "Skip overlay images and overlay.avi");
   detect_cmd->add_option("--max-frames", detect_opts.max_frames, "Stop after N frames (0 = all)");
+  detect_cmd->add_option("--threads", detect_opts.opencv_threads,
+                         "OpenCV threads: 1 gives the same tracks on every host (as the "
+                         "harness); 0 = OpenCV's default")
+      ->capture_default_str();
 
   // train
   mf::tools::TrainCommandOptions train_opts;
