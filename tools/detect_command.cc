@@ -17,6 +17,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/files.h"
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "dataset/dataset.h"
 #include "detector/crf.h"
@@ -25,6 +26,7 @@
 #include "detector/observations.h"
 #include "detector/overlay.h"
 #include "harness/harness.h"
+#include "scoring/tracks_file.h"
 #include "tools/dataset_command.h"
 #include "training/training.h"
 
@@ -168,10 +170,6 @@ Result<detector::CrfModel> LoadModel(const std::string& path) {
   return detector::LoadCrfModel(path.empty() ? DefaultModelPath() : path);
 }
 
-nlohmann::json LineJson(const detector::LineSegment& l) {
-  return {{l.bottom.x(), l.bottom.y()}, {l.top.x(), l.top.y()}};
-}
-
 // Resident set size of this process from /proc/self/status, megabytes.
 double ResidentMegabytes() {
   std::ifstream status("/proc/self/status");
@@ -216,22 +214,15 @@ Status DetectCommandOptions::Check() const {
   if (out.empty()) return Error{"detect: --out must not be empty"};
   if (fps < 0) return Error{"detect: --fps must be >= 0"};
   if (!(max_odometry_gap_s > 0)) return Error{"detect: --max-odometry-gap must be > 0 s"};
-  return Status::Ok();
-}
-
-// Every named cue of the observation (null when not measured).
-static nlohmann::json CuesJson(const detector::Observation& z) {
-  nlohmann::json j = nlohmann::json::object();
-  const detector::CueVector values = detector::CueValues(z);
-  const std::vector<detector::CueInfo>& cues = detector::ObservationCues();
-  for (size_t k = 0; k < cues.size(); ++k) {
-    j[cues[k].name] = std::isfinite(values[k]) ? nlohmann::json(values[k]) : nlohmann::json(nullptr);
+  if (opencv_threads < 0) {
+    return Error{"detect: --threads must be >= 0, got " + std::to_string(opencv_threads)};
   }
-  return j;
+  return Status::Ok();
 }
 
 Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
+  const ScopedOpenCvThreads threads(options.opencv_threads);
   MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
   MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
   MF_ASSIGN_OR_RETURN(auto source, OpenSource(options));
@@ -244,7 +235,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
 
   const size_t n = options.max_frames > 0 ? std::min<size_t>(frames.size(), options.max_frames)
                                           : frames.size();
-  std::string jsonl;
+  std::string jsonl = scoring::TracksHeaderJson().dump() + "\n";
   DetectSummary summary;
   std::vector<double> totals;
   cv::VideoWriter video;
@@ -255,9 +246,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
       ++summary.tracks;
       summary.frontier_tracks +=
           (!h.p_filtered.empty() && h.p_filtered.back() >= detector_options.frontier_threshold);
-      nlohmann::json j{{"track", h.id}, {"frames", h.frames}, {"p_filtered", h.p_filtered},
-                       {"p_smoothed", h.p_smoothed}};
-      jsonl += j.dump() + "\n";
+      jsonl += scoring::EndedTrackJson(h).dump() + "\n";
     }
   };
   for (size_t i = 0; i < n; ++i) {
@@ -267,17 +256,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
     if (!result.ok()) return Error{frames.Name(i) + ": " + result.error().message};
     totals.push_back(result->times.total);
     for (const detector::TrackState& t : result->tracks) {
-      nlohmann::json j{{"frame", static_cast<int>(i)},
-                       {"timestamp", frames.timestamp(i)},
-                       {"id", t.id},
-                       {"line", LineJson(t.line)},
-                       {"z1", t.observation.floor_spread},
-                       {"z2", t.observation.flow_spread},
-                       {"valid", t.observation.valid},
-                       {"cues", CuesJson(t.observation)},
-                       {"p", t.p_frontier},
-                       {"label", t.frontier ? "frontier" : "non_frontier"}};
-      jsonl += j.dump() + "\n";
+      jsonl += scoring::FrameTrackJson(static_cast<int>(i), frames.timestamp(i), t).dump() + "\n";
     }
     record_ended(result->ended);
     if (options.overlays) {

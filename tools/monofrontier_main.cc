@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "tools/commands.h"
 #include "tools/dataset_command.h"
 #include "tools/detect_command.h"
+#include "tools/score_command.h"
 
 namespace mf = monofrontier;
 
@@ -193,6 +195,10 @@ int main(int argc, char** argv) {
   detect_cmd->add_flag("--no-overlays{false}", detect_opts.overlays,
                        "Skip overlay images and overlay.avi");
   detect_cmd->add_option("--max-frames", detect_opts.max_frames, "Stop after N frames (0 = all)");
+  detect_cmd->add_option("--threads", detect_opts.opencv_threads,
+                         "OpenCV threads: 1 gives the same tracks on every host (as the "
+                         "harness); 0 = OpenCV's default")
+      ->capture_default_str();
 
   // train
   mf::tools::TrainCommandOptions train_opts;
@@ -233,6 +239,8 @@ int main(int argc, char** argv) {
               harness_runs;
   std::vector<std::string> harness_method_models;
   bool harness_no_reports = false, harness_quiet = false;
+  std::vector<std::string> harness_externals;
+  std::string harness_bounds, harness_junit;
   auto add_harness_flags = [&](CLI::App* cmd, bool suite) {
     cmd->add_option("input", harness_opts.input,
                     suite ? "Suite YAML (e.g. scenarios/paper.yaml) or a scenario"
@@ -263,6 +271,25 @@ int main(int argc, char** argv) {
                     "scores the other version under alt_labels")
         ->check(CLI::IsMember({1, 2}))
         ->capture_default_str();
+    cmd->add_option("--external", harness_externals,
+                    "An external method NAME=COMMAND (repeatable): COMMAND is run per run on an "
+                    "export of its frames (images, odometry, calibration; no ground truth), split "
+                    "into words without a shell, {dataset} and {out} replaced by its folders; it "
+                    "writes {out}/tracks.jsonl (DESIGN §5.9)")
+        ->type_name("NAME=COMMAND");
+    cmd->add_option("--external-timeout", harness_opts.external_timeout_s,
+                    "Time limit of one external method on one run, seconds (its process group "
+                    "is killed and the run fails for it)")
+        ->capture_default_str();
+    cmd->add_flag("--keep-external", harness_opts.keep_external,
+                  "Keep OUT/external/ (the exported datasets and the methods' outputs)");
+    cmd->add_option("--bounds", harness_bounds,
+                    "Bounds YAML (FP/FN rate maxima pooled and per cell, minimum line recall, "
+                    "maximum median latency): exit status 3 when one fails or a method failed a "
+                    "run");
+    cmd->add_option("--junit", harness_junit,
+                    "Write JUnit XML: a testsuite per method, a testcase per cell (failure = "
+                    "violated bound, error = failed run)");
     cmd->add_flag("--no-reports", harness_no_reports, "Write results.json and runs/ only");
     cmd->add_flag("--quiet", harness_quiet, "No progress bar");
     AddGlFlag(cmd, &harness_gl);
@@ -291,6 +318,24 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("inputs", merge_opts.inputs, "Output folders of the shards")->required();
   merge_cmd->add_option("--out", merge_opts.out, "Merged output folder")->required();
   merge_cmd->add_flag("--no-reports", merge_no_reports, "Write results.json only");
+  std::string merge_bounds, merge_junit;
+  merge_cmd->add_option("--bounds", merge_bounds,
+                        "Bounds YAML checked on the merged results (pooled included): exit "
+                        "status 3 when one fails or a method failed a run");
+  merge_cmd->add_option("--junit", merge_junit, "Write JUnit XML of the merged results");
+
+  mf::tools::ScoreCommandOptions score_opts;
+  CLI::App* score_cmd = app.add_subcommand(
+      "score", "Score a tracks.jsonl against an exported dataset's ground truth (results.json)");
+  score_cmd->add_option("--dataset", score_opts.dataset,
+                        "A run folder written by `monofrontier dataset` (with edges.jsonl)")
+      ->required();
+  score_cmd->add_option("--tracks", score_opts.tracks, "The tracks.jsonl to score (DESIGN §5.9)")
+      ->required();
+  score_cmd->add_option("--out", score_opts.out,
+                        "Write results.json and runs/<name>/run.json here");
+  score_cmd->add_option("--name", score_opts.name, "The method's name in the results")
+      ->capture_default_str();
 
   CLI::App* bench_detect_cmd = bench->add_subcommand(
       "detect", "Detector per-stage timing on a dataset, one thread; last line ms_per_frame=<n>");
@@ -313,6 +358,12 @@ int main(int argc, char** argv) {
     for (int i = 0; i < argc; ++i) train_opts.command_line += (i ? " " : "") + std::string(argv[i]);
     const mf::Status s = mf::tools::RunTrain(train_opts, std::cout);
     return s.ok() ? 0 : Fail(s.error());
+  }
+  if (score_cmd->parsed()) {
+    auto r = mf::tools::RunScore(score_opts, std::cout);
+    if (!r.ok()) return Fail(r.error());
+    mf::tools::PrintResultTables(*r, std::cout);
+    return 0;
   }
   if (bench_detect_cmd->parsed()) {
     auto r = mf::tools::RunBenchDetect(bench_detect, std::cout);
@@ -340,17 +391,39 @@ int main(int argc, char** argv) {
     const mf::Status shard = mf::harness::ParseShard(harness_shard, &harness_opts.shard_index,
                                                      &harness_opts.shard_count);
     if (!shard.ok()) return Fail(shard.error());
+    for (const std::string& flag : harness_externals) {
+      auto external = mf::harness::ParseExternalMethod(flag);
+      if (!external.ok()) return Fail(external.error());
+      harness_opts.externals.push_back(*external);
+    }
+    std::optional<mf::scoring::Bounds> bounds;
+    if (!harness_bounds.empty()) {  // read first: a bad file fails before any run
+      auto b = mf::scoring::LoadBounds(harness_bounds);
+      if (!b.ok()) return Fail(b.error());
+      bounds = *b;
+    }
     auto r = mf::harness::RunHarness(harness_opts, std::cout);
     if (!r.ok()) return Fail(r.error());
     mf::tools::PrintResultTables(r->results, std::cout);
-    return 0;
+    const bool whole = harness_opts.shard_count == 1 && harness_opts.runs.empty();
+    auto status = mf::tools::CheckSuiteResults(r->results, bounds, harness_junit, whole, std::cout);
+    if (!status.ok()) return Fail(status.error());
+    return *status;
   }
   if (merge_cmd->parsed()) {
     merge_opts.reports = !merge_no_reports;
+    std::optional<mf::scoring::Bounds> bounds;
+    if (!merge_bounds.empty()) {
+      auto b = mf::scoring::LoadBounds(merge_bounds);
+      if (!b.ok()) return Fail(b.error());
+      bounds = *b;
+    }
     auto r = mf::harness::MergeResults(merge_opts, std::cout);
     if (!r.ok()) return Fail(r.error());
     mf::tools::PrintResultTables(*r, std::cout);
-    return 0;
+    auto status = mf::tools::CheckSuiteResults(*r, bounds, merge_junit, true, std::cout);
+    if (!status.ok()) return Fail(status.error());
+    return *status;
   }
   if (dataset_cmd->parsed()) {
     dataset_opts.gl = *mf::renderer::ParseGlBackend(dataset_gl);
