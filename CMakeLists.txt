@@ -12,6 +12,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
 
 option(MONOFRONTIER_BUILD_TESTS "Build the GoogleTest suites" ON)
+# `make sanitize`: AddressSanitizer + UndefinedBehaviorSanitizer, any
+# undefined behaviour is fatal. `make fuzz`: the libFuzzer targets of fuzz/
+# (clang only), every library instrumented for them.
+option(MONOFRONTIER_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(MONOFRONTIER_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(MONOFRONTIER_SANITIZE OR MONOFRONTIER_FUZZ)
+  set(MF_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                    -fno-omit-frame-pointer)
+  add_compile_options(${MF_SANITIZERS})
+  add_link_options(${MF_SANITIZERS})
+endif()
+if(MONOFRONTIER_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(PkgConfig REQUIRED)
 # OSMesa and EGL only: never -lGL / OpenGL::GL (DESIGN §9). GL entry points
@@ -40,6 +54,10 @@ add_subdirectory(baseline)
 add_subdirectory(report)
 add_subdirectory(harness)
 add_subdirectory(tools)
+
+if(MONOFRONTIER_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(MONOFRONTIER_BUILD_TESTS)
   enable_testing()

@@ -10,11 +10,24 @@ PACKAGES := build-essential cmake ninja-build pkg-config \
   libopencv-dev libopencv-contrib-dev libeigen3-dev \
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglm-dev \
   libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev libceres-dev chromium
+  libgtest-dev libgmock-dev libbenchmark-dev libceres-dev chromium \
+  clang-14 libfuzzer-14-dev
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build test demo overview bench clean
+# `make sanitize`: the whole test suite (unit tests, and the GL tests on both
+# backends, osmesa and egl) built with AddressSanitizer and
+# UndefinedBehaviorSanitizer in its own build folder; any report fails.
+SANITIZE_DIR ?= build-sanitize
+SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# `make fuzz`: every libFuzzer target of fuzz/ (clang-14) for FUZZ_SECONDS
+# each, after replaying the inputs that once crashed (fuzz/README.md).
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+
+.PHONY: all deps build test demo overview bench soak sanitize fuzz clean
 
 all: build
 
@@ -67,5 +80,24 @@ bench: build
 	  $(BUILD_DIR)/bin/monofrontier bench detect out/bench/corridor_30deg_2m --flow $$flow --frames 60 | tail -n 3 | tr '\n' ' '; echo; \
 	done
 
+# 50 000 frames through one detector: resident memory and open file
+# descriptors at the start and the end (README "Soak").
+soak: build
+	@$(BUILD_DIR)/bin/monofrontier dataset scenarios/corridor_30deg_2m.yaml --out out/bench --resume > /dev/null
+	$(BUILD_DIR)/bin/monofrontier bench soak out/bench/corridor_30deg_2m --frames 50000
+
+sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=None \
+	  -DCMAKE_CXX_FLAGS="-O1 -g1 -DNDEBUG" -DMONOFRONTIER_SANITIZE=ON $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_COMPILER=clang++-14 -DMONOFRONTIER_FUZZ=ON -DMONOFRONTIER_BUILD_TESTS=OFF \
+	  $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzzers
+	fuzz/run.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(FUZZ_DIR)

@@ -1,5 +1,9 @@
 #include "core/text.h"
 
+#include <cctype>
+#include <charconv>
+#include <cmath>
+
 #include <algorithm>
 
 namespace monofrontier {
@@ -41,6 +45,21 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
     }
   }
   return "";
+}
+
+bool ParseDecimal(const std::string& text, double* out) {
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  if (begin == end || !(std::isdigit(static_cast<unsigned char>(*begin)) || *begin == '.' ||
+                        *begin == '-')) {
+    return false;
+  }
+  double value = 0.0;
+  const auto [ptr, ec] = std::from_chars(begin, end, value, std::chars_format::general);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value)) return false;
+  *out = value;
+  return true;
 }
 
 }  // namespace monofrontier

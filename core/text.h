@@ -16,4 +16,9 @@ int EditDistance(const std::string& a, const std::string& b);
 // candidate. `word` itself is never suggested.
 std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates);
 
+// Parses the whole of `text` as a finite decimal number ("-1.5", "2e-3",
+// "+7"); false for anything else: hexadecimal ("0x10"), "inf", "nan",
+// trailing characters ("1.5s"), an out-of-range value ("1e999").
+bool ParseDecimal(const std::string& text, double* out);
+
 }  // namespace monofrontier

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "core/text.h"
@@ -18,8 +19,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Parses a YAML number literal: optional sign, decimal or scientific
 // notation, or the YAML specials .inf / .nan. Returns false if `text` is
-// not a number literal (it may still be an expression).
-bool ParseNumberLiteral(const std::string& text, double* out) {
+// not a number literal (it may still be an expression). A literal too small
+// for a double ("1e-400") sets *underflow (when given) and *out = 0.
+bool ParseNumberLiteral(const std::string& text, double* out, bool* underflow = nullptr) {
   if (text.empty()) return false;
   std::string body = text;
   bool negative = false;
@@ -46,8 +48,14 @@ bool ParseNumberLiteral(const std::string& text, double* out) {
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ptr != end) return false;
   if (ec == std::errc::result_out_of_range) {
-    // Let the caller report it as not finite.
-    value = std::numeric_limits<double>::infinity();
+    // Overflow: let the caller report it as not finite. Underflow: say so.
+    const double approx = std::strtod(std::string(body).c_str(), nullptr);
+    if (std::abs(approx) < 1.0) {
+      if (underflow != nullptr) *underflow = true;
+      value = 0.0;
+    } else {
+      value = std::numeric_limits<double>::infinity();
+    }
   } else if (ec != std::errc()) {
     return false;
   }
@@ -160,6 +168,10 @@ std::string BoundViolation(double value, const Bound& bound) {
                  ? ""
                  : "must be in [" + FormatNumber(bound.lo) + ", " + FormatNumber(bound.hi) +
                        "], got " + FormatNumber(value);
+    case Bound::Kind::kPositiveAtMost:
+      return value > 0.0 && value <= bound.hi
+                 ? ""
+                 : "must be in (0, " + FormatNumber(bound.hi) + "], got " + FormatNumber(value);
   }
   return "";
 }
@@ -171,7 +183,13 @@ Status ReadNumber(const Source& source, const YAML::Node& node, const std::strin
   }
   const std::string& text = node.Scalar();
   double value = 0.0;
-  if (ParseNumberLiteral(text, &value)) {
+  bool underflow = false;
+  if (ParseNumberLiteral(text, &value, &underflow)) {
+    if (underflow) {
+      return MakeError(source, node.Mark(), field,
+                       "must be 0 or at least 2.2e-308 in magnitude (the smallest double), got " +
+                           QuoteText(text));
+    }
     if (!std::isfinite(value)) {
       return MakeError(source, node.Mark(), field,
                        "must be a finite number, got " + QuoteText(text));
@@ -185,7 +203,11 @@ Status ReadNumber(const Source& source, const YAML::Node& node, const std::strin
       const bool suggested = message.rfind("unknown parameter", 0) == 0 &&
                              message.find("(did you mean") != std::string::npos;
       if (!suggested && !HasExpressionCharacters(text)) {
-        return MakeError(source, node.Mark(), field, "must be a number, got " + QuoteText(text));
+        const bool unknown_name = message.rfind("unknown parameter", 0) == 0;
+        return MakeError(source, node.Mark(), field,
+                         unknown_name ? "must be a number or a parameter name, got " +
+                                            QuoteText(text) + " (no parameter of that name)"
+                                      : "must be a number, got " + QuoteText(text));
       }
       return MakeError(source, node.Mark(), field, message);
     }
@@ -218,15 +240,16 @@ Status ReadPlainNumber(const Source& source, const YAML::Node& node, const std::
 }
 
 Status ReadInteger(const Source& source, const YAML::Node& node, const std::string& field,
-                   int* out) {
+                   int* out, int lo, int hi) {
   double value = 0.0;
   MF_RETURN_IF_ERROR(ReadNumber(source, node, field, &value));
   if (value != std::floor(value)) {
     return MakeError(source, node.Mark(), field, "must be an integer, got " + FormatNumber(value));
   }
-  if (std::abs(value) > 1e9) {
+  if (value < lo || value > hi) {
     return MakeError(source, node.Mark(), field,
-                     "must be in [-1e9, 1e9], got " + FormatNumber(value));
+                     "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                         "], got " + FormatNumber(value));
   }
   *out = static_cast<int>(value);
   return Status::Ok();
@@ -446,12 +469,16 @@ Status MapFields::Degrees(const std::string& key, double* out_radians,
   MF_RETURN_IF_ERROR(
       Relocate(key, ReadNumber(*source_, Value(key), Path(key), &degrees, bound_deg)));
   *out_radians = degrees * kPi / 180.0;
+  // Past 5.7e307 degrees the product overflows; the other order does not
+  // (and changes no ordinary angle's rounding).
+  if (!std::isfinite(*out_radians)) *out_radians = degrees * (kPi / 180.0);
   return Status::Ok();
 }
 
-Status MapFields::Integer(const std::string& key, int* out, bool required) const {
+Status MapFields::Integer(const std::string& key, int* out, bool required, int lo,
+                         int hi) const {
   if (!Has(key)) return required ? Status(Missing(key)) : Status::Ok();
-  return Relocate(key, ReadInteger(*source_, Value(key), Path(key), out));
+  return Relocate(key, ReadInteger(*source_, Value(key), Path(key), out, lo, hi));
 }
 
 Status MapFields::Bool(const std::string& key, bool* out) const {

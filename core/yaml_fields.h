@@ -73,7 +73,7 @@ Error MakeError(const Source& source, const YAML::Mark& mark, const std::string&
 
 // A constraint on a number, with its standard message.
 struct Bound {
-  enum class Kind { kAny, kPositive, kNonNegative, kClosed };
+  enum class Kind { kAny, kPositive, kNonNegative, kClosed, kPositiveAtMost };
   Kind kind = Kind::kAny;
   double lo = 0.0;
   double hi = 0.0;
@@ -81,6 +81,7 @@ struct Bound {
   static Bound Positive() { return {Kind::kPositive, 0.0, 0.0}; }                // "must be > 0"
   static Bound NonNegative() { return {Kind::kNonNegative, 0.0, 0.0}; }          // "must be >= 0"
   static Bound Closed(double lo, double hi) { return {Kind::kClosed, lo, hi}; }  // "[lo, hi]"
+  static Bound PositiveAtMost(double hi) { return {Kind::kPositiveAtMost, 0.0, hi}; }  // "(0, hi]"
 };
 // "" if `value` satisfies `bound`, else e.g. "must be > 0, got -0.9".
 std::string BoundViolation(double value, const Bound& bound);
@@ -93,9 +94,11 @@ Status ReadNumber(const Source& source, const YAML::Node& node, const std::strin
 // A number literal only (no expressions), finite.
 Status ReadPlainNumber(const Source& source, const YAML::Node& node, const std::string& field,
                        double* out);
-// A number/expression with an integral value.
+// A number/expression with an integral value in [lo, hi] (at most 1e9 in
+// magnitude): "must be an integer in [0, 1000000000], got 5e+09".
+constexpr int kMaxIntegerMagnitude = 1000000000;
 Status ReadInteger(const Source& source, const YAML::Node& node, const std::string& field,
-                   int* out);
+                   int* out, int lo = -kMaxIntegerMagnitude, int hi = kMaxIntegerMagnitude);
 Status ReadBool(const Source& source, const YAML::Node& node, const std::string& field, bool* out);
 Status ReadString(const Source& source, const YAML::Node& node, const std::string& field,
                   std::string* out);
@@ -152,7 +155,8 @@ class MapFields {
   // Reads "<key>" in degrees (checked against `bound_deg`) into radians.
   Status Degrees(const std::string& key, double* out_radians,
                  const Bound& bound_deg = Bound::Any()) const;
-  Status Integer(const std::string& key, int* out, bool required = false) const;
+  Status Integer(const std::string& key, int* out, bool required = false,
+                 int lo = -kMaxIntegerMagnitude, int hi = kMaxIntegerMagnitude) const;
   Status Bool(const std::string& key, bool* out) const;
   Status String(const std::string& key, std::string* out, bool required = false) const;
   Status Enum(const std::string& key, const std::vector<std::string>& allowed, int* out) const;

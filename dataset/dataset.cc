@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/files.h"
+#include "core/text.h"
 #include "core/yaml_fields.h"
 
 namespace monofrontier::dataset {
@@ -19,19 +20,11 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
-
-std::string Where(const std::string& path, const YAML::Mark& mark) {
-  return path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-}
-
-// Opens the map at `key` of `parent` (any keys: other tools' calibration
-// files may carry more); an absent or empty value opens as empty.
-Status OpenSection(const yaml_fields::Source& source, const yaml_fields::MapFields& parent,
-                   const std::string& key, yaml_fields::MapFields* out) {
-  constexpr size_t kMaxKeys = 1000;
-  const YAML::Node node = parent.Has(key) ? parent.Value(key) : YAML::Node();
-  return yaml_fields::MapFields::OpenNamed(source, node, parent.Path(key), kMaxKeys, out);
-}
+// rgb.txt, depth.txt and pose files: 64 MiB is over 500 000 lines.
+constexpr size_t kMaxListBytes = size_t{64} << 20;
+constexpr size_t kMaxCalibrationBytes = size_t{1} << 20;
+// edges.jsonl: every visible candidate edge of every frame.
+constexpr size_t kMaxEdgesBytes = size_t{512} << 20;
 
 std::string FormatDouble(double v, int decimals) {
   char buf[64];
@@ -61,7 +54,7 @@ nlohmann::json EdgeJson(const EdgeRecord& e) {
 // Lines of a "timestamp path" list (rgb.txt, depth.txt), comments skipped.
 Status ReadFileList(const std::string& path, std::vector<double>* timestamps,
                     std::vector<std::string>* files) {
-  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path));  // the error gives the system's reason
+  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path, kMaxListBytes));  // the error gives the system's reason
   std::istringstream in(text);
   std::string line;
   int number = 0;
@@ -70,8 +63,8 @@ Status ReadFileList(const std::string& path, std::vector<double>* timestamps,
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ss(line);
     double t = 0.0;
-    std::string file;
-    if (!(ss >> t >> file) || !std::isfinite(t)) {
+    std::string stamp, file;
+    if (!(ss >> stamp >> file) || !ParseDecimal(stamp, &t)) {
       return Error{path + ":" + std::to_string(number) + ": expected 'timestamp path', got '" +
                    line + "'"};
     }
@@ -88,8 +81,7 @@ Status ReadFileList(const std::string& path, std::vector<double>* timestamps,
 
 Result<cv::Mat> ReadImage(const std::string& path, int flags, int expected_type,
                           const CameraIntrinsics& camera) {
-  cv::Mat image = cv::imread(path, flags);
-  if (image.empty()) return Error{"cannot read image " + path + " (missing or not an image)"};
+  MF_ASSIGN_OR_RETURN(cv::Mat image, ReadImageFile(path, flags));
   if (expected_type >= 0 && image.type() != expected_type) {
     return Error{"image " + path + " has the wrong pixel type for its folder"};
   }
@@ -138,27 +130,30 @@ std::string CalibrationYaml(const Calibration& c) {
 }
 
 Result<Calibration> ReadCalibration(const std::string& path) {
-  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path));  // the error gives the system's reason
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    return Error{Where(path, e.mark) + ": YAML syntax error: " + e.msg};
-  }
+  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path, kMaxCalibrationBytes));
+  MF_ASSIGN_OR_RETURN(const YAML::Node root,
+                      yaml_fields::ParseSingleDocument(
+                          text, path, kMaxCalibrationBytes,
+                          "empty document (expected a map with 'camera')",
+                          "more than one YAML document (a calibration file holds exactly one)"));
   if (!root.IsMap()) return Error{path + ":1:1: calibration: must be a map with 'camera'"};
   const yaml_fields::Source source(path);
   yaml_fields::MapFields top, camera, mount;
-  MF_RETURN_IF_ERROR(yaml_fields::MapFields::OpenNamed(source, root, "", 1000, &top));
+  MF_RETURN_IF_ERROR(yaml_fields::MapFields::Open(source, root, "", {"camera", "mount", "fps"},
+                                                  &top));
   if (!top.Has("camera") || top.Value("camera").IsNull()) return top.Missing("camera");
-  MF_RETURN_IF_ERROR(OpenSection(source, top, "camera", &camera));
+  MF_RETURN_IF_ERROR(yaml_fields::MapFields::Open(
+      source, top.Value("camera"), "camera",
+      {"width", "height", "fx", "fy", "cx", "cy", "distortion"}, &camera, top.MarkOf("camera")));
   Calibration c;
   double width = c.camera.width, height = c.camera.height;
-  MF_RETURN_IF_ERROR(camera.Number("width", &width));
-  MF_RETURN_IF_ERROR(camera.Number("height", &height));
-  MF_RETURN_IF_ERROR(camera.Number("fx", &c.camera.fx));
-  MF_RETURN_IF_ERROR(camera.Number("fy", &c.camera.fy));
-  MF_RETURN_IF_ERROR(camera.Number("cx", &c.camera.cx));
-  MF_RETURN_IF_ERROR(camera.Number("cy", &c.camera.cy));
+  constexpr bool kRequired = true;
+  MF_RETURN_IF_ERROR(camera.Number("width", &width, yaml_fields::Bound::Any(), kRequired));
+  MF_RETURN_IF_ERROR(camera.Number("height", &height, yaml_fields::Bound::Any(), kRequired));
+  MF_RETURN_IF_ERROR(camera.Number("fx", &c.camera.fx, yaml_fields::Bound::Any(), kRequired));
+  MF_RETURN_IF_ERROR(camera.Number("fy", &c.camera.fy, yaml_fields::Bound::Any(), kRequired));
+  MF_RETURN_IF_ERROR(camera.Number("cx", &c.camera.cx, yaml_fields::Bound::Any(), kRequired));
+  MF_RETURN_IF_ERROR(camera.Number("cy", &c.camera.cy, yaml_fields::Bound::Any(), kRequired));
   if (width != std::floor(width) || height != std::floor(height) || width < 1 || height < 1 ||
       width > 8192 || height > 8192) {
     return Error{yaml_fields::Position(source, camera.mark()) +
@@ -185,7 +180,9 @@ Result<Calibration> ReadCalibration(const std::string& path) {
     return Error{yaml_fields::Position(source, camera.mark()) + ": " + camera_ok.error().message};
   }
   if (top.Has("mount")) {
-    MF_RETURN_IF_ERROR(OpenSection(source, top, "mount", &mount));
+    MF_RETURN_IF_ERROR(yaml_fields::MapFields::Open(
+        source, top.Value("mount"), "mount", {"height", "forward", "pitch_deg", "robot_radius"},
+        &mount, top.MarkOf("mount")));
     double pitch_deg = 0.0;
     MF_RETURN_IF_ERROR(mount.Number("height", &c.mount.height));
     MF_RETURN_IF_ERROR(mount.Number("forward", &c.mount.forward));
@@ -208,7 +205,7 @@ std::string TumTrajectoryText(const std::vector<StampedPose>& poses) {
 }
 
 Result<std::vector<StampedPose>> ReadTumTrajectory(const std::string& path) {
-  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path));  // the error gives the system's reason
+  MF_ASSIGN_OR_RETURN(auto text, ReadFile(path, kMaxListBytes));
   std::istringstream in(text);
   std::vector<StampedPose> poses;
   std::string line;
@@ -218,8 +215,9 @@ Result<std::vector<StampedPose>> ReadTumTrajectory(const std::string& path) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ss(line);
     double v[8];
+    std::string token;
     for (double& x : v) {
-      if (!(ss >> x) || !std::isfinite(x)) {
+      if (!(ss >> token) || !ParseDecimal(token, &x)) {
         return Error{path + ":" + std::to_string(number) +
                      ": expected 'timestamp tx ty tz qx qy qz qw', got '" + line + "'"};
       }
@@ -382,7 +380,9 @@ Result<DatasetReader> DatasetReader::Open(const std::string& dir, const ReaderOp
     r.truth_ = truth;
   }
   if (fs::exists(root / "edges.jsonl")) {
-    std::ifstream in((root / "edges.jsonl").string());
+    MF_ASSIGN_OR_RETURN(const std::string edges_text,
+                        ReadFile((root / "edges.jsonl").string(), kMaxEdgesBytes));
+    std::istringstream in(edges_text);
     std::string line;
     int number = 0;
     while (std::getline(in, line)) {

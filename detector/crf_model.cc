@@ -501,7 +501,7 @@ Result<CrfModel> LoadCrfModelFromString(const std::string& yaml, const std::stri
 }
 
 Result<CrfModel> LoadCrfModel(const std::string& path) {
-  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxFileBytes));
   return LoadCrfModelFromString(text, path);
 }
 

@@ -103,7 +103,7 @@ class Worker {
       }
     }
     const std::vector<int> overlay_frames = OverlayFrames(sim->frames(), options.overlays);
-    const std::string dir = (fs::path(options.out) / scoring::RunDirName(run.name)).string();
+    MF_ASSIGN_OR_RETURN(const std::string dir, OutputPath(options.out, scoring::RunDirName(run.name)));
 
     double render_ms = 0, oracle_ms = 0;
     SimulatedFrame frame;
@@ -299,9 +299,28 @@ Result<HarnessSummary> RunHarness(const HarnessOptions& options, std::ostream& l
     suite = slash == std::string::npos ? first : first.substr(0, slash);
   }
   MF_RETURN_IF_ERROR(MakeDirs(options.out));
-  // A results.json of an earlier invocation must not outlive a failed one.
+  // A clean slate (DESIGN §8.3): the results and reports of an earlier
+  // invocation must not outlive a failed or interrupted one, and no run
+  // folder may mix old files (overlays) with new ones. A whole suite (no
+  // --shard, no --runs) starts from an empty runs/ tree; a slice removes the
+  // folders of its own runs only, so shards may share a folder.
   std::error_code stale_ec;
-  fs::remove(fs::path(options.out) / "results.json", stale_ec);
+  for (const char* file : {"results.json", "table.md", "report.html"}) {
+    fs::remove(fs::path(options.out) / file, stale_ec);
+  }
+  if (options.shard_count == 1 && options.runs.empty()) {
+    fs::remove_all(fs::path(options.out) / "runs", stale_ec);
+  } else {
+    for (const scenarios::SuiteRun* run : runs) {
+      MF_ASSIGN_OR_RETURN(const std::string dir,
+                          OutputPath(options.out, scoring::RunDirName(run->name)));
+      fs::remove_all(dir, stale_ec);
+    }
+  }
+  if (stale_ec) {
+    return Error{"cannot remove the earlier results in " + options.out + ": " +
+                 stale_ec.message()};
+  }
   // OpenCV's own threads would make results depend on the host's core count
   // (DIS splits the image into one stripe per thread): one thread per
   // worker, --jobs gives the parallelism. Restored on return.
@@ -444,7 +463,8 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
       if (j.is_discarded()) return Error{run_json + ": not valid JSON"};
       MF_ASSIGN_OR_RETURN(auto record, scoring::RunRecordFromJson(j, run_json));
       const fs::path from = fs::path(input) / dir;
-      const fs::path to = fs::path(options.out) / dir;
+      MF_ASSIGN_OR_RETURN(const std::string to_dir, OutputPath(options.out, dir));
+      const fs::path to(to_dir);
       std::error_code ec;
       if (fs::weakly_canonical(from, ec) != fs::weakly_canonical(to, ec)) {
         MF_RETURN_IF_ERROR(MakeDirs(to.string()));

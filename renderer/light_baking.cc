@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace monofrontier::renderer {
 namespace {
@@ -104,6 +105,30 @@ Eigen::Vector3d DiffuseLight(const worlds::Lighting& lighting, const Eigen::Vect
     light += radiance * (attenuation * std::max(normal.dot(to_light) / std::sqrt(d2), 0.0));
   }
   return light;
+}
+
+double TessellatedTrianglesEstimate(const worlds::MeshBatch& batch, double cell_m) {
+  double total = 0.0;
+  for (size_t t = 0; t + 2 < batch.indices.size(); t += 3) {
+    double n[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (size_t k = 0; k < 3; ++k) {
+        const size_t index = batch.indices[t + k];
+        if (index >= batch.vertices.size()) return total;  // TessellateAndLight's precondition
+        const double p = batch.vertices[index].position[axis];
+        lo = std::min(lo, p);
+        hi = std::max(hi, p);
+      }
+      // Grid planes strictly inside (lo, hi), plus one.
+      n[axis] = std::floor(hi / cell_m) - std::floor(lo / cell_m) + 1.0;
+      if (!std::isfinite(n[axis])) return std::numeric_limits<double>::infinity();
+    }
+    // A plane meets about as many cells as its three axis projections
+    // cover; each cell's piece is fanned into a few triangles.
+    total += 2.0 * (n[0] * n[1] + n[1] * n[2] + n[0] * n[2]);
+  }
+  return total;
 }
 
 std::vector<LitVertex> TessellateAndLight(const worlds::MeshBatch& batch,

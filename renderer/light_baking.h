@@ -33,7 +33,15 @@ Eigen::Vector3d DiffuseLight(const worlds::Lighting& lighting, const Eigen::Vect
 
 // Splits every triangle of `batch` by the planes x, y, z = k * cell_m and
 // lights the resulting vertices. Returns a non-indexed triangle list.
+// Its time and memory grow with the number of cells each triangle crosses:
+// check TessellatedTrianglesEstimate first (the renderer does).
 std::vector<LitVertex> TessellateAndLight(const worlds::MeshBatch& batch,
                                           const worlds::Lighting& lighting, double cell_m);
+
+// An estimate (within a small factor, from above for planar triangles) of
+// the triangles TessellateAndLight(batch, ., cell_m) returns, computed from
+// each triangle's bounding box without tessellating: finite for any finite
+// input, +inf for non-finite vertices.
+double TessellatedTrianglesEstimate(const worlds::MeshBatch& batch, double cell_m);
 
 }  // namespace monofrontier::renderer

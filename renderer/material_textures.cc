@@ -8,6 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/files.h"
+
 namespace monofrontier::renderer {
 namespace {
 
@@ -171,11 +173,12 @@ Result<cv::Mat> MakeMaterialTexture(const Material& material, uint64_t seed, int
     case Material::Kind::kCarpet: return Carpet(material, &rng, size);
     case Material::Kind::kOutdoor: return Outdoor(material, &rng, size);
     case Material::Kind::kImage: {
-      cv::Mat bgr = cv::imread(material.image_path, cv::IMREAD_COLOR);
-      if (bgr.empty()) {
-        return Error{"materials." + material.name + ".image: cannot read image " +
-                     material.image_path};
+      const std::string where = material.image_where.empty() ? "" : material.image_where + ": ";
+      Result<cv::Mat> read = ReadImageFile(material.image_path, cv::IMREAD_COLOR);
+      if (!read.ok()) {
+        return Error{where + "materials." + material.name + ".image: " + read.error().message};
       }
+      const cv::Mat bgr = std::move(read).value();
       cv::Mat resized, rgb;
       cv::resize(bgr, resized, cv::Size(size, size), 0, 0, cv::INTER_AREA);
       // Image row 0 is the top of the picture; texture v = 0 is the bottom.

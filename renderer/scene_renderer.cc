@@ -137,7 +137,8 @@ Status RendererOptions::Check() const {
             FormatOptionValue(near_m) + ", " + FormatOptionValue(far_m))
       .Ge("light_cell_m", light_cell_m, 0.05, "m")
       .InRange("distortion_supersample", distortion_supersample, 1, 4)
-      .Ge("max_virtual_scale", max_virtual_scale, 1);
+      .Ge("max_virtual_scale", max_virtual_scale, 1)
+      .AtLeast("max_triangles", max_triangles, 1);
 }
 
 struct SceneRenderer::Impl {
@@ -270,6 +271,16 @@ struct SceneRenderer::Impl {
 
   Status UploadMesh(const worlds::World& world, const worlds::SceneMesh& mesh,
                     const RendererOptions& options) {
+    double estimate = 0.0;
+    for (const worlds::MeshBatch& b : mesh.batches) {
+      estimate += TessellatedTrianglesEstimate(b, options.light_cell_m);
+    }
+    if (!(estimate <= static_cast<double>(options.max_triangles))) {
+      return Error{"world '" + world.name + "': about " + FormatOptionValue(estimate) +
+                   " triangles after light tessellation, more than renderer.max_triangles (" +
+                   std::to_string(options.max_triangles) +
+                   "): make the world smaller or raise renderer.light_cell_m"};
+    }
     std::map<std::string, GLuint> texture_of;
     for (const worlds::MeshBatch& b : mesh.batches) {
       if (b.indices.empty()) continue;

@@ -42,6 +42,10 @@ struct RendererOptions {
   // Virtual pixels per image pixel (per axis) when resampling through
   // distortion: 2 halves the nearest-neighbour error of depth/class/instance.
   int distortion_supersample = 2;
+  // Most triangles the light tessellation may make (DESIGN §8.3), estimated
+  // by TessellatedTrianglesEstimate before tessellating; Create() fails past
+  // it. 4 000 000 triangles are about 670 MB of vertices. >= 1.
+  long long max_triangles = 4000000;
 
   Status Check() const;
 };

@@ -75,7 +75,7 @@ Result<Scenario> LoadScenarioFromString(const std::string& yaml, const std::stri
 }
 
 Result<Scenario> LoadScenario(const std::string& path) {
-  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxFileBytes));
   return LoadScenarioFromString(text, path);
 }
 

@@ -179,10 +179,16 @@ struct ResolvedScenario {
                             // (stopped short of a collision) or "" (waypoints)
 };
 
+// The most frames one run may have (DESIGN §8.3): about 55 minutes at 30 fps.
+constexpr long long kDefaultMaxFramesPerRun = 100000;
+
 // Loads the world with `set` and the jitter drawn from the seed, computes
 // and collision-checks the trajectory. Deterministic: the same scenario
-// gives the same result, bit for bit. Calls scenario.Check() first.
-Result<ResolvedScenario> ResolveScenario(const Scenario& scenario);
+// gives the same result, bit for bit. Calls scenario.Check() first. A
+// trajectory of more than `max_frames` frames (a speed of 1e-6 m/s) is an
+// error found before any pose is sampled.
+Result<ResolvedScenario> ResolveScenario(const Scenario& scenario,
+                                         long long max_frames = kDefaultMaxFramesPerRun);
 
 // The fully resolved scenario as YAML: every default filled in, `set`
 // holding every parameter's value (jitter drawn), the target as an edge id

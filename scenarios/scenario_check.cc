@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/files.h"
 #include "worlds/expression.h"
 
 namespace monofrontier::scenarios {
@@ -31,6 +32,10 @@ class Checker {
 
   Status Run() const {
     if (s_.name.empty()) return Bad("name", "must not be empty");
+    if (!IsSafeRelativeName(s_.name)) {
+      return Bad("name", std::string(kFileNameRule) + ", got " +
+                             worlds::yaml_fields::QuoteText(s_.name));
+    }
     if (s_.world.empty()) return Bad("world", "must not be empty");
     for (const auto& [name, value] : s_.set) {
       MF_RETURN_IF_ERROR(Bounded("set." + name, value, Bound::Any()));
@@ -57,6 +62,8 @@ class Checker {
       if (!std::isfinite(k)) return Bad("camera.distortion", "must be finite numbers");
     }
     MF_RETURN_IF_ERROR(Bounded("mount.forward", s_.mount.forward, Bound::Closed(-1.0, 1.0)));
+    // A camera on a ground robot, below any indoor ceiling (DESIGN §8.3).
+    MF_RETURN_IF_ERROR(Bounded("mount.height", s_.mount.height, Bound::PositiveAtMost(5.0)));
     const Status mount = s_.mount.Check();
     if (!mount.ok()) return Error{s_.Where("mount") + mount.error().message};
     MF_RETURN_IF_ERROR(Bounded("mount.robot_height", s_.robot_height, Bound::Positive()));

@@ -48,11 +48,8 @@ class Parser {
     scenario_.frontier_type = static_cast<FrontierType>(type);
     if (root_.Has("seed")) {
       int seed = 0;
-      MF_RETURN_IF_ERROR(root_.Integer("seed", &seed));
-      if (seed < 0) {
-        return MakeError(source_, root_.MarkOf("seed"), "seed",
-                         "must be >= 0, got " + std::to_string(seed));
-      }
+      MF_RETURN_IF_ERROR(root_.Integer("seed", &seed, /*required=*/false, 0,
+                                       worlds::yaml_fields::kMaxIntegerMagnitude));
       scenario_.seed = static_cast<uint64_t>(seed);
     }
     MF_RETURN_IF_ERROR(root_.Number("fps", &scenario_.fps));

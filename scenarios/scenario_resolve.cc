@@ -320,7 +320,7 @@ double DrawUniform(uint64_t seed, double lo, double hi) {
 
 }  // namespace
 
-Result<ResolvedScenario> ResolveScenario(const Scenario& s) {
+Result<ResolvedScenario> ResolveScenario(const Scenario& s, long long max_frames) {
   MF_RETURN_IF_ERROR(s.Check());
   ResolvedScenario out;
   out.scenario = s;
@@ -405,6 +405,14 @@ Result<ResolvedScenario> ResolveScenario(const Scenario& s) {
     MF_RETURN_IF_ERROR(BuildApproach(s, out.world, footprints, &out));
   } else {
     MF_RETURN_IF_ERROR(BuildWaypoints(s, out.world, &out));
+  }
+  const double frames = std::floor(out.trajectory.duration() * s.fps + 1e-9) + 1.0;
+  if (!(frames <= static_cast<double>(max_frames))) {
+    return Error{s.Where("trajectory") + "trajectory: takes " +
+                 FormatNumber(out.trajectory.duration()) + " s, " + FormatNumber(frames) +
+                 " frames at " + FormatNumber(s.fps) + " fps, more than the limit of " +
+                 std::to_string(max_frames) +
+                 " frames per run (raise the speeds and accelerations, or shorten the path)"};
   }
   out.poses = out.trajectory.Sample(s.fps);
   const std::optional<Collision> collision =

@@ -137,9 +137,9 @@ class SuiteLoader {
     }
     MF_RETURN_IF_ERROR(MapFields::Open(source_, root, "", kSuiteKeys, &root_));
     MF_RETURN_IF_ERROR(root_.String("name", &name_, /*required=*/true));
-    if (name_.empty() || SanitizeForName(name_) != name_) {
+    if (!IsSafeFileName(name_)) {
       return MakeError(source_, root_.MarkOf("name"), "name",
-                       "must be a non-empty name of letters, digits, '.', '_' or '-', got " +
+                       std::string(kFileNameRule) + ", got " +
                            worlds::yaml_fields::QuoteText(name_));
     }
     std::string description;
@@ -255,11 +255,8 @@ class SuiteLoader {
       for (size_t i = 0; i < axis->values.size(); ++i) {
         int seed = 0;
         MF_RETURN_IF_ERROR(worlds::yaml_fields::ReadInteger(
-            source_, entry.value[i], field + "[" + std::to_string(i) + "]", &seed));
-        if (seed < 0) {
-          return MakeError(source_, entry.value[i].Mark(), field + "[" + std::to_string(i) + "]",
-                           "must be >= 0, got " + std::to_string(seed));
-        }
+            source_, entry.value[i], field + "[" + std::to_string(i) + "]", &seed, 0,
+            worlds::yaml_fields::kMaxIntegerMagnitude));
         axis->values[i].text = std::to_string(seed);
         axis->values[i].node = YAML::Node(std::to_string(seed));
       }
@@ -269,17 +266,10 @@ class SuiteLoader {
     MF_RETURN_IF_ERROR(MapFields::Open(source_, entry.value, field, {"count", "first"}, &seeds,
                                        block.MarkOf(entry.key)));
     int count = 0, first = 0;
-    MF_RETURN_IF_ERROR(seeds.Integer("count", &count, /*required=*/true));
-    MF_RETURN_IF_ERROR(seeds.Integer("first", &first));
-    if (count < 1 || count > static_cast<int>(kMaxValues)) {
-      return MakeError(source_, seeds.MarkOf("count"), seeds.Path("count"),
-                       "must be in [1, " + std::to_string(kMaxValues) + "], got " +
-                           std::to_string(count));
-    }
-    if (first < 0) {
-      return MakeError(source_, seeds.MarkOf("first"), seeds.Path("first"),
-                       "must be >= 0, got " + std::to_string(first));
-    }
+    MF_RETURN_IF_ERROR(
+        seeds.Integer("count", &count, /*required=*/true, 1, static_cast<int>(kMaxValues)));
+    MF_RETURN_IF_ERROR(seeds.Integer("first", &first, /*required=*/false, 0,
+                                     worlds::yaml_fields::kMaxIntegerMagnitude - count + 1));
     for (int i = 0; i < count; ++i) {
       const std::string seed = std::to_string(static_cast<long long>(first) + i);
       axis->values.push_back({seed, "", YAML::Node(seed)});
@@ -334,6 +324,16 @@ class SuiteLoader {
         return MakeError(source_, entry.key_node.Mark(), block.Path(entry.key),
                          "sets " + axis.path + ", which another matrix key already sets");
       }
+      for (const auto& [key, value] : overrides_) {
+        const bool overlap = !axis.path.empty() &&
+                             (key == axis.path || key.rfind(axis.path + ".", 0) == 0 ||
+                              axis.path.rfind(key + ".", 0) == 0);
+        if (overlap) {
+          return MakeError(source_, entry.key_node.Mark(), block.Path(entry.key),
+                           "sets " + axis.path + ", which override." + key +
+                               " also sets; give one of them");
+        }
+      }
       axes.push_back(std::move(axis));
     }
     if (!has_base_axis && base_.empty()) {
@@ -366,7 +366,7 @@ class SuiteLoader {
                                const std::string& field) {
     const auto it = texts_.find(file);
     if (it != texts_.end()) return it->second;
-    Result<std::string> text = ReadFile(file);
+    Result<std::string> text = ReadFile(file, kMaxFileBytes);
     if (!text.ok()) return MakeError(source_, mark, field, text.error().message);
     texts_[file] = *text;
     return *text;
@@ -464,12 +464,12 @@ Result<std::vector<SuiteRun>> LoadSuiteFromString(const std::string& yaml,
 }
 
 Result<std::vector<SuiteRun>> LoadSuite(const std::string& path) {
-  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxFileBytes));
   return LoadSuiteFromString(text, path);
 }
 
 Result<std::vector<SuiteRun>> LoadScenarioOrSuite(const std::string& path) {
-  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxFileBytes));
   MF_ASSIGN_OR_RETURN(YAML::Node root, ParseOne(text, path));
   const YAML::Node& document = root;
   if (document.IsMap() && document["matrix"].IsDefined()) {

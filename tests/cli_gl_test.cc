@@ -18,23 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-RunResult RunProgram(const std::string& args) {
-  RunResult r;
-  const std::string cmd = testing::ProgramPath() + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using ::monofrontier::testing::RunProgram;
+using ::monofrontier::testing::RunResult;
 
 TEST(CliRender, WritesTheFiveOutputsInTumFormats) {
   testing::TempDir tmp;

@@ -188,13 +188,19 @@ TEST(DatasetReader, FileErrorsGiveTheSystemsReason) {
 
 TEST(ReadCalibration, ErrorsNameLineAndField) {
   testing::TempDir tmp;
+  const std::string size = "  width: 640\n  height: 480\n";
+  const std::string centre = "  cx: 320\n  cy: 240\n";
   WriteText(tmp.File("c.yaml"), "camera:\n  width: 640\n  fx: abc\n");
   EXPECT_EQ(ReadCalibration(tmp.File("c.yaml")).error().message,
-            tmp.File("c.yaml") + ":3:7: camera.fx: must be a number, got 'abc'");
-  WriteText(tmp.File("c.yaml"), "camera:\n  fx: -5\n");
+            tmp.File("c.yaml") + ":2:3: camera.height: missing (required)");
+  WriteText(tmp.File("c.yaml"), "camera:\n" + size + "  fx: abc\n  fy: 525\n" + centre);
+  EXPECT_EQ(ReadCalibration(tmp.File("c.yaml")).error().message,
+            tmp.File("c.yaml") + ":4:7: camera.fx: must be a number, got 'abc'");
+  WriteText(tmp.File("c.yaml"), "camera:\n" + size + "  fx: -5\n  fy: 525\n" + centre);
   EXPECT_EQ(ReadCalibration(tmp.File("c.yaml")).error().message,
             tmp.File("c.yaml") + ":2:3: camera focal length: fx and fy must be > 0, got -5, 525");
-  WriteText(tmp.File("c.yaml"), "camera:\n  distortion: [1, 2]\n");
+  WriteText(tmp.File("c.yaml"),
+            "camera:\n  distortion: [1, 2]\n" + size + "  fx: 5\n  fy: 525\n" + centre);
   EXPECT_EQ(ReadCalibration(tmp.File("c.yaml")).error().message,
             tmp.File("c.yaml") +
                 ":2:15: camera.distortion: must be a list of 5 numbers [k1, k2, p1, p2, k3]");

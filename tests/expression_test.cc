@@ -89,7 +89,7 @@ TEST(Expression, EmptyIsAnError) {
 
 TEST(Expression, DeepNestingIsAnErrorNotACrash) {
   const std::string message = "expression nested too deeply at column " +
-                              std::to_string(kMaxExpressionDepth + 1) + " (limit " +
+                              std::to_string(kMaxExpressionDepth + 2) + " (limit " +
                               std::to_string(kMaxExpressionDepth) + ")";
   EXPECT_EQ(EvalError(std::string(1000, '(') + "1" + std::string(1000, ')')), message);
   // Unary chains and calls count too.

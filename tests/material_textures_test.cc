@@ -211,7 +211,8 @@ TEST(MaterialTextureImage, MissingFileMessage) {
   m.image_path = dir.File("missing.png");
   const Result<cv::Mat> t = MakeMaterialTexture(m, 1, 16);
   ASSERT_FALSE(t.ok());
-  EXPECT_EQ(t.error().message, "materials.poster.image: cannot read image " + m.image_path);
+  EXPECT_EQ(t.error().message, "materials.poster.image: cannot read image " + m.image_path +
+                                   " (missing or not an image)");
 }
 
 TEST(MaterialTextureImage, NotAnImageMessage) {
@@ -228,7 +229,8 @@ TEST(MaterialTextureImage, NotAnImageMessage) {
   }
   const Result<cv::Mat> t = MakeMaterialTexture(m, 1, 16);
   ASSERT_FALSE(t.ok());
-  EXPECT_EQ(t.error().message, "materials.poster.image: cannot read image " + m.image_path);
+  EXPECT_EQ(t.error().message, "materials.poster.image: cannot read image " + m.image_path +
+                                   " (missing or not an image)");
 }
 
 TEST(MaterialTextureImage, ResizedFlippedAndRgb) {

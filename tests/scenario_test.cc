@@ -228,7 +228,7 @@ TEST(LoadScenario, ValueRanges) {
             "test.yaml:3:6: fps: must be > 0, got 0");
   EXPECT_EQ(LoadError("name: t\nworld: w.yaml\nmount: {height: -1}\n"
                       "trajectory: {approach: {target: {edge: 0}}}\n"),
-            "test.yaml:3:8: mount.height: must be > 0 metres, got -1");
+            "test.yaml:3:17: mount.height: must be in (0, 5], got -1");
   EXPECT_EQ(LoadError("name: t\nworld: w.yaml\njitter: {a: [2, 1]}\n"
                       "trajectory: {approach: {target: {edge: 0}}}\n"),
             "test.yaml:3:13: jitter.a: max must be >= min, got [2, 1]");
@@ -576,7 +576,7 @@ TEST(ResolvedScenarioYaml, RoundTripApproach) {
 
 TEST(ResolvedScenarioYaml, RoundTripWaypointsAndPerfectOdometry) {
   const Scenario s = LoadOk(
-      "name: \"w \\\"quoted\\\"\"\n"
+      "name: \"null\"\n"  // a file name that must stay quoted in YAML
       "world: ../worlds/door_open.yaml\n"
       "odometry: perfect\n"
       "jitter: true\n"
@@ -594,7 +594,7 @@ TEST(ResolvedScenarioYaml, RoundTripWaypointsAndPerfectOdometry) {
   EXPECT_NE(yaml.find("odometry: perfect"), std::string::npos);
   Result<Scenario> again = LoadScenarioFromString(yaml, "scenario.yaml");
   ASSERT_TRUE(again.ok()) << again.error().message << "\n" << yaml;
-  EXPECT_EQ(again->name, "w \"quoted\"");
+  EXPECT_EQ(again->name, "null");
   ExpectSameResolution(first, ResolveOk(*again));
 }
 

@@ -178,7 +178,7 @@ TEST(LoadSuite, Errors) {
   EXPECT_EQ(SuiteError("name: s\nbase: nothere.yaml\nmatrix: {seeds: [1]}\n"),
             "test_suite.yaml:3:9: matrix: cannot read nothere.yaml: No such file or directory");
   EXPECT_EQ(SuiteError("name: s\nbase: corridor_base.yaml\nmatrix: {seeds: {count: 0}}\n"),
-            "test_suite.yaml:3:25: matrix.seeds.count: must be in [1, 10000], got 0");
+            "test_suite.yaml:3:25: matrix.seeds.count: must be an integer in [1, 10000], got 0");
 }
 
 TEST(LoadScenarioOrSuite, PlainScenarioIsOneRun) {

@@ -3,6 +3,10 @@
 // Shared test helpers: source-tree paths injected by CMake (never the
 // working directory) and a per-test temporary directory.
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -41,5 +45,24 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// The built `monofrontier` program run with `args` (shell words) and its
+// exit code and output (stdout and stderr together).
+struct RunResult {
+  int exit_code = -1;
+  std::string output;
+};
+inline RunResult RunProgram(const std::string& args) {
+  RunResult r;
+  const std::string cmd = ProgramPath() + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
 
 }  // namespace monofrontier::testing

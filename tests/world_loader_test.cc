@@ -436,13 +436,13 @@ TEST(LoadWorld, ValueErrors) {
                            "  - wall: box\n"
                            "    offset: 2.0\n";
   EXPECT_EQ(LoadError(door + "    width: -0.9\n"),
-            "test.yaml:12:12: doors[0].width: must be > 0, got -0.9");
+            "test.yaml:12:12: doors[0].width: must be in (0, 100], got -0.9");
   EXPECT_EQ(LoadError(door + "    open_deg: 200\n"),
             "test.yaml:12:15: doors[0].open_deg: must be in [0, 180], got 200");
   EXPECT_EQ(LoadError(door + "    open_deg: -5\n"),
             "test.yaml:12:15: doors[0].open_deg: must be in [0, 180], got -5");
   EXPECT_EQ(LoadError(door + "    frame_width: -0.01\n"),
-            "test.yaml:12:18: doors[0].frame_width: must be >= 0, got -0.01");
+            "test.yaml:12:18: doors[0].frame_width: must be in [0, 10], got -0.01");
   EXPECT_EQ(LoadError(door + "    width: .nan\n"),
             "test.yaml:12:12: doors[0].width: must be a finite number, got '.nan'");
   EXPECT_EQ(LoadError(door + "    width: -.inf\n"),
@@ -455,16 +455,16 @@ TEST(LoadWorld, ValueErrors) {
   EXPECT_EQ(LoadError("name: t\n"
                       "walls:\n"
                       "  - points: [[0, 0], [1e308, 0], [0, 1]]\n"),
-            "test.yaml:3:23: walls[0].points[1][0]: must be in [-100000, 100000], got 1e+308");
+            "test.yaml:3:23: walls[0].points[1][0]: must be in [-500, 500], got 1e+308");
   EXPECT_EQ(LoadError(kRoom + "lighting: {ambient: -0.1}\n"),
             "test.yaml:9:21: lighting.ambient: must be >= 0, got -0.1");
   EXPECT_EQ(LoadError(kRoom + "ceiling: {height: 0}\n"),
-            "test.yaml:9:19: ceiling.height: must be > 0, got 0");
+            "test.yaml:9:19: ceiling.height: must be in (0, 100], got 0");
   EXPECT_EQ(LoadError("name: t\n"
                       "walls:\n"
                       "  - points: [[0, 0], [4, 0], [4, 3]]\n"
                       "    thickness: 0\n"),
-            "test.yaml:4:16: walls[0].thickness: must be > 0, got 0");
+            "test.yaml:4:16: walls[0].thickness: must be in (0, 10], got 0");
   EXPECT_EQ(LoadError(kRoom + "name2: x\n"),
             "test.yaml:9:1: name2: unknown key (did you mean 'name'?)");
   EXPECT_EQ(LoadError(kRoom +
@@ -477,7 +477,7 @@ TEST(LoadWorld, ValueErrors) {
                       "props:\n"
                       "  - mesh: " + SourcePath("worlds/meshes/cabinet.obj") + "\n"
                       "    scale: [1, 0, 1]\n"),
-            "test.yaml:11:16: props[0].scale[1]: must be > 0, got 0");
+            "test.yaml:11:16: props[0].scale[1]: must be in (0, 100], got 0");
 }
 
 TEST(LoadWorld, TypeErrors) {
@@ -486,7 +486,8 @@ TEST(LoadWorld, TypeErrors) {
                            "  - wall: box\n"
                            "    offset: 2.0\n";
   EXPECT_EQ(LoadError(door + "    width: abc\n"),
-            "test.yaml:12:12: doors[0].width: must be a number, got 'abc'");
+            "test.yaml:12:12: doors[0].width: must be a number or a parameter name, got 'abc' (no "
+            "parameter of that name)");
   EXPECT_EQ(LoadError(door + "    width: [1]\n"),
             "test.yaml:12:12: doors[0].width: must be a number, got a list");
   EXPECT_EQ(LoadError(door + "    width:\n"),
@@ -496,7 +497,8 @@ TEST(LoadWorld, TypeErrors) {
   EXPECT_EQ(LoadError(door + "    segment: 0.5\n"),
             "test.yaml:12:14: doors[0].segment: must be an integer, got 0.5");
   EXPECT_EQ(LoadError(door + "    segment: 1e10\n"),
-            "test.yaml:12:14: doors[0].segment: must be in [-1e9, 1e9], got 10000000000");
+            "test.yaml:12:14: doors[0].segment: must be an integer in [-1000000000, 1000000000], "
+            "got 10000000000");
   EXPECT_EQ(LoadError(door + "    name: [a]\n"),
             "test.yaml:12:11: doors[0].name: must be a string, got a list");
   EXPECT_EQ(LoadError("name: t\n"
@@ -717,7 +719,7 @@ TEST(LoadWorld, OpeningGeometryErrors) {
   EXPECT_EQ(LoadError(windows + "  - {wall: box, offset: 2.0, sill: 0.0}\n"),
             "test.yaml:10:36: windows[0].sill: must be >= frame_width (0.05), got 0");
   EXPECT_EQ(LoadError(windows + "  - {wall: box, offset: 2.0, backdrop_distance: 0}\n"),
-            "test.yaml:10:49: windows[0].backdrop_distance: must be > 0, got 0");
+            "test.yaml:10:49: windows[0].backdrop_distance: must be in (0, 100], got 0");
 }
 
 // ---- hostile input ---------------------------------------------------------
@@ -756,7 +758,11 @@ TEST(LoadWorld, HostileInputs) {
 
 TEST(LoadWorld, TotalPointBudget) {
   std::string points = "[";
-  for (int i = 0; i < 9000; ++i) points += std::string(i ? ", " : "") + "[" + std::to_string(i) + ", 0]";
+  // Points 0.01 m apart stay inside the world extent (DESIGN §8.3).
+  for (int i = 0; i < 9000; ++i) {
+    points += std::string(i ? ", " : "") + "[" + std::to_string(i / 100) + "." +
+              std::to_string(i % 100 / 10) + std::to_string(i % 10) + ", 0]";
+  }
   points += "]";
   std::string yaml = "name: t\nwalls:\n  - {name: w0, points: &p " + points + "}\n";
   for (int i = 1; i < 12; ++i) yaml += "  - {name: w" + std::to_string(i) + ", points: *p}\n";

@@ -47,7 +47,7 @@ class Worker {
     calibration.camera = s.camera;
     calibration.mount = s.mount;
     calibration.fps = s.fps;
-    const std::string run_dir = (fs::path(options.out) / run.name).string();
+    MF_ASSIGN_OR_RETURN(const std::string run_dir, OutputPath(options.out, run.name));
     MF_ASSIGN_OR_RETURN(auto writer, dataset::DatasetWriter::Begin(run_dir, calibration));
     harness::SimulatedFrame frame;
     while (true) {
@@ -93,7 +93,7 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
   std::vector<const scenarios::SuiteRun*> todo;
   int changed = 0;
   for (const scenarios::SuiteRun& run : runs) {
-    const std::string dir = (fs::path(options.out) / run.name).string();
+    MF_ASSIGN_OR_RETURN(const std::string dir, OutputPath(options.out, run.name));
     if (options.resume && dataset::IsCompleteRun(dir)) {
       // A complete run is reused only if it was made from the same resolved
       // scenario (an edited base file, e.g. another fps, makes it stale).
@@ -142,6 +142,9 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
 Status OracleCommandOptions::Check() const {
   if (scenario.empty()) return Error{"oracle: a SCENARIO file is required"};
   if (out.empty()) return Error{"oracle: --out FILE.png is required"};
+  if (frame < 0 && frame != kLastFrame) {
+    return Error{"oracle: --frame must be >= 0, got " + std::to_string(frame)};
+  }
   return Status::Ok();
 }
 
@@ -150,7 +153,7 @@ Status RunOracle(const OracleCommandOptions& options, std::ostream& log) {
   MF_ASSIGN_OR_RETURN(auto scenario, scenarios::LoadScenario(options.scenario));
   MF_ASSIGN_OR_RETURN(auto resolved, scenarios::ResolveScenario(scenario));
   const int last = static_cast<int>(resolved.poses.size()) - 1;
-  const int frame = options.frame < 0 ? last : options.frame;
+  const int frame = options.frame == OracleCommandOptions::kLastFrame ? last : options.frame;
   if (frame > last) {
     return Error{"oracle: --frame " + std::to_string(frame) + " is past the last frame (" +
                  std::to_string(last) + ") of " + options.scenario};

@@ -33,7 +33,8 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
 
 struct OracleCommandOptions {
   std::string scenario;              // a scenario YAML file
-  int frame = -1;                    // frame to draw; < 0: the last frame
+  int frame = kLastFrame;            // frame to draw, >= 0, or kLastFrame
+  static constexpr int kLastFrame = -1;
   std::string out;                   // PNG file
 
   Status Check() const;

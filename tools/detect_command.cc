@@ -25,6 +25,7 @@
 #include "detector/observations.h"
 #include "detector/overlay.h"
 #include "harness/harness.h"
+#include "scenarios/scenario.h"
 #include "tools/dataset_command.h"
 #include "training/training.h"
 
@@ -74,16 +75,36 @@ class StreamSource final : public FrameSource {
     if (!o.video.empty()) {
       s->video_.open(o.video);
       if (!s->video_.isOpened()) return Error{"cannot open video " + o.video};
-      const int n = static_cast<int>(s->video_.get(cv::CAP_PROP_FRAME_COUNT));
-      if (n <= 0) return Error{"video " + o.video + ": no frames"};
+      const double count = s->video_.get(cv::CAP_PROP_FRAME_COUNT);
+      if (!(count >= 1)) return Error{"video " + o.video + ": no frames"};
+      if (count > static_cast<double>(scenarios::kDefaultMaxFramesPerRun)) {
+        return Error{"video " + o.video + ": " + FormatOptionValue(count) +
+                     " frames, more than the limit of " +
+                     std::to_string(scenarios::kDefaultMaxFramesPerRun) + " per run"};
+      }
+      const int n = static_cast<int>(count);
       for (int i = 0; i < n; ++i) {
         s->timestamps_.push_back(s->poses_.front().t + i / fps);
         s->names_.push_back(o.video + "#" + std::to_string(i));
       }
     } else {
       std::vector<cv::String> files;
-      cv::glob(o.images, files, false);
+      const fs::path folder = fs::path(o.images).parent_path();
+      std::error_code ec;
+      if (!folder.empty() && !fs::is_directory(folder, ec)) {
+        return Error{"--images " + o.images + ": no folder " + folder.string()};
+      }
+      try {
+        cv::glob(o.images, files, false);
+      } catch (const cv::Exception& e) {
+        return Error{"--images " + o.images + ": " + e.err};
+      }
       if (files.empty()) return Error{"--images " + o.images + ": no files match"};
+      if (files.size() > static_cast<size_t>(scenarios::kDefaultMaxFramesPerRun)) {
+        return Error{"--images " + o.images + ": " + std::to_string(files.size()) +
+                     " files, more than the limit of " +
+                     std::to_string(scenarios::kDefaultMaxFramesPerRun) + " per run"};
+      }
       std::sort(files.begin(), files.end());
       // Timestamps from TUM-style names ("1305031102.175304.png"), else fps.
       bool named = true;
@@ -117,8 +138,7 @@ class StreamSource final : public FrameSource {
     if (video_.isOpened()) {
       if (!video_.read(image) || image.empty()) return Error{names_[i] + ": cannot decode frame"};
     } else {
-      image = cv::imread(names_[i], cv::IMREAD_COLOR);
-      if (image.empty()) return Error{"cannot read image " + names_[i] + " (missing or not an image)"};
+      MF_ASSIGN_OR_RETURN(image, ReadImageFile(names_[i], cv::IMREAD_COLOR));
     }
     if (image.cols != calibration.camera.width || image.rows != calibration.camera.height) {
       return Error{names_[i] + " is " + std::to_string(image.cols) + "x" +
@@ -182,6 +202,29 @@ double ResidentMegabytes() {
   return 0.0;
 }
 
+// Open file descriptors of this process (entries of /proc/self/fd, less
+// the one the listing itself holds).
+int OpenFileDescriptors() {
+  std::error_code ec;
+  int n = 0;
+  for (fs::directory_iterator it("/proc/self/fd", ec), end; !ec && it != end; it.increment(ec)) {
+    ++n;
+  }
+  return std::max(0, n - 1);
+}
+
+// The first `n` frames of `reader`, decoded, and their odometry.
+Status DecodeFrames(const dataset::DatasetReader& reader, size_t n, std::vector<cv::Mat>* images,
+                    std::vector<Eigen::Isometry3d>* poses) {
+  for (size_t i = 0; i < n; ++i) {
+    MF_ASSIGN_OR_RETURN(auto image, reader.ReadRgb(i));
+    MF_ASSIGN_OR_RETURN(auto pose, reader.Odometry(i));
+    images->push_back(image);
+    poses->push_back(pose);
+  }
+  return Status::Ok();
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -214,7 +257,14 @@ Status DetectCommandOptions::Check() const {
     return Error{"detect: --video and --images need --odometry FILE and --calibration FILE"};
   }
   if (out.empty()) return Error{"detect: --out must not be empty"};
-  if (fps < 0) return Error{"detect: --fps must be >= 0"};
+  if (!(fps >= 0) || !std::isfinite(fps)) {
+    return Error{"detect: --fps must be a finite number >= 0 (0 = the calibration's), got " +
+                 FormatOptionValue(fps)};
+  }
+  if (max_frames < 0) {
+    return Error{"detect: --max-frames must be >= 0 (0 = all), got " +
+                 std::to_string(max_frames)};
+  }
   if (!(max_odometry_gap_s > 0)) return Error{"detect: --max-odometry-gap must be > 0 s"};
   return Status::Ok();
 }
@@ -401,12 +451,7 @@ Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& l
   // Decode everything first: the benchmark times the detector, not PNG.
   std::vector<cv::Mat> images;
   std::vector<Eigen::Isometry3d> poses;
-  for (size_t i = 0; i < n; ++i) {
-    MF_ASSIGN_OR_RETURN(auto image, reader.ReadRgb(i));
-    MF_ASSIGN_OR_RETURN(auto pose, reader.Odometry(i));
-    images.push_back(image);
-    poses.push_back(pose);
-  }
+  MF_RETURN_IF_ERROR(DecodeFrames(reader, n, &images, &poses));
   MF_ASSIGN_OR_RETURN(auto detector, detector::Detector::Create(detector_options, model,
                                                                 reader.calibration().camera,
                                                                 reader.calibration().mount));
@@ -466,6 +511,60 @@ Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& l
   log << "ratio_to_lsd=" << (lsd > 0 ? ms / lsd : 0.0) << "\n";
   log << "ms_per_frame=" << std::setprecision(3) << ms << "\n";
   return ms;
+}
+
+Status BenchSoakOptions::Check() const {
+  if (dataset.empty()) return Error{"bench soak: a DATASET folder is required"};
+  if (frames < 1) return Error{"bench soak: --frames must be >= 1, got " + std::to_string(frames)};
+  return Status::Ok();
+}
+
+Result<SoakReport> RunBenchSoak(const BenchSoakOptions& options, std::ostream& log) {
+  MF_RETURN_IF_ERROR(options.Check());
+  MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(options.dataset));
+  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
+  MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
+  cv::setNumThreads(1);
+  std::vector<cv::Mat> images;
+  std::vector<Eigen::Isometry3d> poses;
+  MF_RETURN_IF_ERROR(DecodeFrames(reader, reader.size(), &images, &poses));
+  MF_ASSIGN_OR_RETURN(auto detector, detector::Detector::Create(detector_options, model,
+                                                                reader.calibration().camera,
+                                                                reader.calibration().mount));
+  const size_t n = images.size();
+  const double period = reader.timestamp(n - 1) - reader.timestamp(0) + 1.0;
+  SoakReport report;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto line = [&](long long frames) {
+    log << std::fixed << std::setprecision(1) << "bench soak: " << frames << " frames, resident "
+        << ResidentMegabytes() << " MB, open fds " << OpenFileDescriptors() << ", "
+        << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+        << " s\n" << std::flush;
+  };
+  for (long long k = 0; k < options.frames; ++k) {
+    const size_t i = static_cast<size_t>(k) % n;
+    const double t = reader.timestamp(i) + period * static_cast<double>(static_cast<size_t>(k) / n);
+    MF_ASSIGN_OR_RETURN(auto result, detector->Process(images[i], poses[i], t));
+    (void)result;
+    if (k == 0) {
+      report.resident_start_mb = ResidentMegabytes();
+      report.open_fds_start = OpenFileDescriptors();
+      line(1);
+    } else if ((k + 1) % 5000 == 0) {
+      line(k + 1);
+    }
+  }
+  detector->Finish();
+  report.frames = options.frames;
+  report.resident_end_mb = ResidentMegabytes();
+  report.open_fds_end = OpenFileDescriptors();
+  log << std::fixed << std::setprecision(1) << "bench soak: " << report.frames
+      << " frames through one detector (" << n << " distinct, flow=" << options.flow
+      << "): resident " << report.resident_start_mb << " MB after the first frame, "
+      << report.resident_end_mb << " MB at the end; open fds " << report.open_fds_start << " -> "
+      << report.open_fds_end << "\n";
+  log << "rss_growth_mb=" << (report.resident_end_mb - report.resident_start_mb) << "\n";
+  return report;
 }
 
 }  // namespace monofrontier::tools

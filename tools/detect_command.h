@@ -69,6 +69,27 @@ struct BenchDetectOptions {
 // Prints per-stage medians and, last, "ms_per_frame=<median total>".
 Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& log);
 
+// The soak benchmark (README "Soak"): `frames` frames through one detector,
+// the dataset's frames played again and again; prints resident memory and
+// open file descriptors at the start, every 5000 frames and at the end.
+// Not a timed test: both must stay flat over the run.
+struct BenchSoakOptions {
+  std::string dataset;
+  std::string flow = "dis";
+  long long frames = 50000;  // >= 1
+  std::string model;
+
+  Status Check() const;
+};
+struct SoakReport {
+  long long frames = 0;
+  double resident_start_mb = 0.0;   // after the detector's first frame
+  double resident_end_mb = 0.0;
+  int open_fds_start = 0;
+  int open_fds_end = 0;
+};
+Result<SoakReport> RunBenchSoak(const BenchSoakOptions& options, std::ostream& log);
+
 // The shipped model's path (source tree, injected by CMake).
 std::string DefaultModelPath();
 

@@ -1,12 +1,16 @@
 // monofrontier: one dispatcher binary; each subcommand parses its flags into
 // an options struct and calls the matching tools::RunXxx.
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
+
+#include "core/text.h"
 
 #include "harness/harness.h"
 #include "scoring/methods.h"
@@ -46,12 +50,47 @@ void AddGlFlag(CLI::App* cmd, std::string* gl) {
       ->capture_default_str();
 }
 
+// The subcommand being run, for errors that escape it: "render", "bench detect".
+std::string CommandName(const CLI::App& app) {
+  std::string name;
+  const CLI::App* at = &app;
+  while (true) {
+    const auto used = at->get_subcommands();
+    if (used.empty()) break;
+    at = used.front();
+    name += (name.empty() ? "" : " ") + at->get_name();
+  }
+  return name.empty() ? "monofrontier" : name;
+}
+
+int Main(int argc, char** argv, CLI::App& app);
+
 }  // namespace
 
+// The command boundary (DESIGN §8.3): every exception that escapes a command
+// (OpenCV, yaml-cpp, assimp, std allocation) becomes "error: <command>:
+// <what>" and exit status 1, never an abort.
 int main(int argc, char** argv) {
   CLI::App app{
       "MonoFrontier: monocular CRF frontier detection and its simulation harness.\n"
       "Run 'monofrontier <command> --help' for a command's flags."};
+  try {
+    return Main(argc, argv, app);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: " << CommandName(app) << ": out of memory\n";
+  } catch (const cv::Exception& e) {
+    std::cerr << "error: " << CommandName(app) << ": OpenCV: " << e.err << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << CommandName(app) << ": " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "error: " << CommandName(app) << ": unknown exception\n";
+  }
+  return 1;
+}
+
+namespace {
+
+int Main(int argc, char** argv, CLI::App& app) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(MONOFRONTIER_VERSION));
 
@@ -75,6 +114,7 @@ int main(int argc, char** argv) {
                          "Output directory (with --topdown: the PNG file)")
       ->capture_default_str();
   render_cmd->add_option("--seed", render.seed, "Seed of the procedural materials")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   render_cmd->add_flag("--topdown", render.topdown, "Write the floor plan picture to --out");
   render_cmd->add_option("--pixels-per-metre", render.pixels_per_metre,
@@ -110,6 +150,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   AddGlFlag(bench_render_cmd, &bench_gl);
   bench_render_cmd->add_option("--seed", bench_render.seed, "Seed of the procedural materials")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 
   // export
@@ -162,7 +203,7 @@ int main(int argc, char** argv) {
   CLI::App* oracle_cmd = app.add_subcommand(
       "oracle", "Top-down picture of the ground-truth frontiers at one frame of a scenario");
   oracle_cmd->add_option("scenario", oracle_opts.scenario, "Scenario YAML file")->required();
-  oracle_cmd->add_option("--frame", oracle_opts.frame, "Frame to draw (default: the last)");
+  oracle_cmd->add_option("--frame", oracle_opts.frame, "Frame to draw, >= 0 (default: the last)");
   oracle_cmd->add_option("--out", oracle_opts.out, "Output PNG file")->required();
 
   // detect
@@ -279,6 +320,17 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("--out", merge_opts.out, "Merged output folder")->required();
   merge_cmd->add_flag("--no-reports", merge_no_reports, "Write results.json only");
 
+  mf::tools::BenchSoakOptions bench_soak;
+  CLI::App* bench_soak_cmd = bench->add_subcommand(
+      "soak", "Many frames through one detector: resident memory and open file descriptors at "
+              "the start, every 5000 frames and at the end (both must stay flat)");
+  bench_soak_cmd->add_option("dataset", bench_soak.dataset, "Dataset folder")->required();
+  bench_soak_cmd->add_option("--frames", bench_soak.frames, "Frames in all (the dataset repeats)")
+      ->capture_default_str();
+  bench_soak_cmd->add_option("--flow", bench_soak.flow, "Optical flow method")
+      ->capture_default_str();
+  bench_soak_cmd->add_option("--model", bench_soak.model, "CRF model YAML");
+
   CLI::App* bench_detect_cmd = bench->add_subcommand(
       "detect", "Detector per-stage timing on a dataset, one thread; last line ms_per_frame=<n>");
   bench_detect_cmd->add_option("dataset", bench_detect.dataset, "Dataset folder")->required();
@@ -290,6 +342,20 @@ int main(int argc, char** argv) {
                                "Play the frames N times (long-stream memory check)")
       ->capture_default_str();
 
+  // A first word that is no command: name it ("unknown command 'rendr'"),
+  // not CLI11's "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const std::string suggestion = mf::DidYouMean(argv[1], names);
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      return Fail(mf::Error{"unknown command '" + std::string(argv[1]) + "'" +
+                            (suggestion.empty() ? " (commands: " + list + ")"
+                                                : " (did you mean '" + suggestion + "'?)")});
+    }
+  }
   CLI11_PARSE(app, argc, argv);
 
   if (detect_cmd->parsed()) {
@@ -300,6 +366,10 @@ int main(int argc, char** argv) {
     for (int i = 0; i < argc; ++i) train_opts.command_line += (i ? " " : "") + std::string(argv[i]);
     const mf::Status s = mf::tools::RunTrain(train_opts, std::cout);
     return s.ok() ? 0 : Fail(s.error());
+  }
+  if (bench_soak_cmd->parsed()) {
+    auto r = mf::tools::RunBenchSoak(bench_soak, std::cout);
+    return r.ok() ? 0 : Fail(r.error());
   }
   if (bench_detect_cmd->parsed()) {
     auto r = mf::tools::RunBenchDetect(bench_detect, std::cout);
@@ -384,3 +454,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace

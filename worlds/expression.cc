@@ -238,7 +238,9 @@ class Parser {
   const std::string& text_;
   const std::map<std::string, double>& variables_;
   size_t pos_ = 0;
-  int depth_ = 0;
+  // The whole expression is level 0, so 64 nested parentheses (levels 1..64)
+  // are within kMaxExpressionDepth, as the format reference says.
+  int depth_ = -1;
   std::string error_;
 };
 

@@ -154,7 +154,8 @@ Result<PlanLayout> ComputePlanLayout(const World& world, const PlanImageOptions&
                 2.0 * options.margin_px;
   if (options.draw_legend) rows = std::max(rows, static_cast<double>(kPlanLegendMinRows));
   if (cols > kPlanMaxSidePx || rows > kPlanMaxSidePx) {
-    return Error{"plan image: " + Number(cols) + " x " + Number(rows) +
+    const std::string where = world.source_path.empty() ? "" : world.source_path + ": ";
+    return Error{where + "plan image: " + Number(cols) + " x " + Number(rows) +
                  " pixels is too large (at most " + std::to_string(kPlanMaxSidePx) +
                  " per side): lower pixels_per_metre"};
   }

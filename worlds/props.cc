@@ -1,7 +1,10 @@
 #include "worlds/props.h"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include <assimp/Importer.hpp>
@@ -26,14 +29,68 @@ void PropPartsBounds(const std::vector<PropPart>& parts, Eigen::Vector3d* lo,
   }
 }
 
+namespace {
+
+// The counts a PLY header declares ("element vertex 2000000000"), or -1 when
+// the file is not PLY. Only the header (at most 64 KiB) is read.
+void PlyHeaderCounts(const std::string& path, long long* vertices, long long* faces) {
+  *vertices = *faces = -1;
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return;
+  std::string head(65536, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), file));
+  std::fclose(file);
+  if (head.rfind("ply", 0) != 0) return;
+  *vertices = *faces = 0;
+  std::istringstream in(head);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string keyword, element;
+    long long count = 0;
+    words >> keyword;
+    if (keyword == "end_header") break;
+    if (keyword != "element" || !(words >> element >> count)) continue;
+    if (element == "vertex") *vertices = count;
+    if (element == "face") *faces = count;
+  }
+}
+
+}  // namespace
+
 Result<std::vector<PropPart>> LoadPropParts(const Prop& prop, int index) {
-  const std::string field = "props[" + std::to_string(index) + "].mesh: ";
+  const std::string field = (prop.mesh_where.empty() ? "" : prop.mesh_where + ": ") + "props[" +
+                            std::to_string(index) + "].mesh: ";
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(prop.mesh_path, ec);
+  if (!ec && bytes > static_cast<uintmax_t>(kMaxMeshFileBytes)) {
+    return Error{field + prop.mesh_path + ": file too large (more than " +
+                 std::to_string(kMaxMeshFileBytes) + " bytes)"};
+  }
+  long long ply_vertices = 0, ply_faces = 0;
+  PlyHeaderCounts(prop.mesh_path, &ply_vertices, &ply_faces);
+  if (ply_vertices > kMaxMeshVertices || ply_vertices < -1) {
+    return Error{field + prop.mesh_path + ": " + std::to_string(ply_vertices) +
+                 " vertices in the PLY header, more than the limit of " +
+                 std::to_string(kMaxMeshVertices)};
+  }
+  if (ply_faces > kMaxMeshTriangles || ply_faces < -1) {
+    return Error{field + prop.mesh_path + ": " + std::to_string(ply_faces) +
+                 " faces in the PLY header, more than the limit of " +
+                 std::to_string(kMaxMeshTriangles)};
+  }
   Assimp::Importer importer;
-  // No aiProcess_FlipUVs: the glTF2 importer of assimp 5.2 flips V already.
-  const aiScene* scene =
-      importer.ReadFile(prop.mesh_path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
-                                            aiProcess_JoinIdenticalVertices |
-                                            aiProcess_PreTransformVertices);
+  const aiScene* scene = nullptr;
+  try {
+    // No aiProcess_FlipUVs: the glTF2 importer of assimp 5.2 flips V already.
+    scene = importer.ReadFile(prop.mesh_path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                                                  aiProcess_JoinIdenticalVertices |
+                                                  aiProcess_PreTransformVertices);
+  } catch (const std::bad_alloc&) {
+    return Error{field + "cannot load " + prop.mesh_path + ": out of memory"};
+  } catch (const std::exception& e) {
+    return Error{field + "cannot load " + prop.mesh_path + ": " + e.what()};
+  }
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     return Error{field + "cannot load " + prop.mesh_path + ": " + importer.GetErrorString()};
   }
@@ -51,6 +108,12 @@ Result<std::vector<PropPart>> LoadPropParts(const Prop& prop, int index) {
     part.positions.reserve(mesh->mNumVertices);
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       part.positions.push_back(axes(mesh->mVertices[v]).cwiseProduct(scale));
+      const double reach = part.positions.back().cwiseAbs().maxCoeff();
+      if (!(reach <= kMaxMeshExtentM)) {
+        return Error{field + prop.mesh_path + ": vertex " + std::to_string(v) + " lies " +
+                     FormatOptionValue(reach) + " m from the prop origin after scale (at most " +
+                     FormatOptionValue(kMaxMeshExtentM) + " m)"};
+      }
       Eigen::Vector3d normal(0, 0, 1);
       if (mesh->HasNormals()) {
         normal = axes(mesh->mNormals[v]).cwiseQuotient(scale);
@@ -71,6 +134,10 @@ Result<std::vector<PropPart>> LoadPropParts(const Prop& prop, int index) {
     }
     if (part.indices.empty()) continue;
     triangles += part.indices.size() / 3;
+    if (triangles > static_cast<size_t>(kMaxMeshTriangles)) {
+      return Error{field + prop.mesh_path + ": more than " + std::to_string(kMaxMeshTriangles) +
+                   " triangles"};
+    }
     if (mesh->HasVertexColors(0) && mesh->mNumVertices > 0) {
       // MeshVertex has no colour: a vertex-coloured mesh (PLY) gets its mean.
       Eigen::Vector3d sum(0, 0, 0);

@@ -24,8 +24,20 @@ struct PropPart {
                                          // vertex colours, else its material's
                                          // base colour (glTF) or diffuse colour
 };
-// Loads props[index]; errors: "props[0].mesh: cannot load /abs/path:
-// <assimp error>" and "props[0].mesh: /abs/path has no triangles".
+// Limits of one prop mesh (DESIGN §8.3), checked before assimp allocates:
+// the file's size, and a PLY header's vertex and face counts.
+constexpr long long kMaxMeshFileBytes = 64LL << 20;  // 64 MiB
+constexpr long long kMaxMeshVertices = 1000000;
+constexpr long long kMaxMeshTriangles = 1000000;
+// Every vertex, scaled, must lie within this distance of the prop origin.
+constexpr double kMaxMeshExtentM = 100.0;
+
+// Loads props[index]; errors start with the mesh field's position (the
+// prop's mesh_where, when known) and field: "<file>:<line>:<col>:
+// props[0].mesh: cannot load /abs/path: <assimp error>", "... has no
+// triangles", "... : <n> vertices in the PLY header, more than the limit of
+// 1000000", "... : vertex 3 lies 1e+30 m from the prop origin after scale
+// (at most 100 m)", "... : file too large (more than 67108864 bytes)".
 Result<std::vector<PropPart>> LoadPropParts(const Prop& prop, int index);
 // Bounding box of all parts' positions (in the parts' frame).
 void PropPartsBounds(const std::vector<PropPart>& parts, Eigen::Vector3d* lo, Eigen::Vector3d* hi);

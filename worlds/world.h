@@ -51,6 +51,7 @@ struct Material {
   double scale_m = 1.0;     // metres covered by one texture repeat, > 0
   double contrast = 0.05;   // amplitude of the procedural variation, [0,1]
   std::string image_path;   // absolute path, kind == kImage only
+  std::string image_where;  // "<file>:<line>:<col>" of `image`, for load-time errors
 };
 
 // A wall: a polyline extruded to `height`, `thickness` wide centred on it.
@@ -118,6 +119,7 @@ struct Desk {
 struct Prop {
   std::string name;
   std::string mesh_path;              // absolute path
+  std::string mesh_where;             // "<file>:<line>:<col>" of `mesh`, for load-time errors
   Eigen::Vector3d position{0, 0, 0};  // metres, of the mesh origin
   double yaw = 0.0;                   // radians about world z
   Eigen::Vector3d scale{1, 1, 1};     // per-axis scale of the mesh

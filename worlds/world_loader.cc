@@ -12,6 +12,7 @@
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
+#include "core/files.h"
 #include "worlds/expression.h"
 #include "worlds/yaml_fields.h"
 
@@ -35,7 +36,12 @@ constexpr double kSamePointTolerance = 1e-6;
 // Slack when comparing an opening's extent to its segment (metres).
 constexpr double kFitTolerance = 1e-9;
 // Plan coordinates are building-sized: |x|, |y| <= 100 km.
-const Bound kCoordinate = Bound::Closed(-1e5, 1e5);
+// Physical limits of an indoor world (DESIGN §8.3): larger values are errors
+// of the field, found before any geometry is built.
+const Bound kCoordinate = Bound::Closed(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+const Bound kThickness = Bound::PositiveAtMost(kMaxThicknessM);
+const Bound kSize = Bound::PositiveAtMost(kMaxSizeM);
+const Bound kPropScale = Bound::PositiveAtMost(kMaxPropScale);
 
 const std::vector<std::string> kRootKeys = {
     "name",     "parameters", "materials", "walls", "doors", "windows", "desks",
@@ -140,8 +146,10 @@ class Loader {
     for (const Parameter& parameter : world_.parameters) names.push_back(parameter.name);
     for (const auto& [name, value] : options_.parameter_overrides) {
       const std::string field = "parameter override '" + name + "'";
+      // A plain reference: C++17 lambdas may not capture structured bindings (clang).
+      const std::string& wanted = name;
       auto it = std::find_if(world_.parameters.begin(), world_.parameters.end(),
-                             [&](const Parameter& p) { return p.name == name; });
+                             [&wanted](const Parameter& p) { return p.name == wanted; });
       if (it == world_.parameters.end()) {
         const std::string suggestion = DidYouMean(name, names);
         std::string hint;
@@ -194,6 +202,7 @@ class Loader {
       if (material.kind == Material::Kind::kImage) {
         if (!fields.Has("image")) return fields.Missing("image", " for kind 'image'");
         MF_RETURN_IF_ERROR(ResolveFile(fields, "image", &material.image_path));
+        material.image_where = yaml_fields::Position(source_, fields.MarkOf("image"));
       } else if (fields.Has("image")) {
         return MakeError(source_, fields.MarkOf("image"), fields.Path("image"),
                          "only allowed with kind 'image'");
@@ -299,8 +308,8 @@ class Loader {
                                "])");
         }
       }
-      MF_RETURN_IF_ERROR(fields.Number("thickness", &wall.thickness, Bound::Positive()));
-      MF_RETURN_IF_ERROR(fields.Number("height", &wall.height, Bound::Positive()));
+      MF_RETURN_IF_ERROR(fields.Number("thickness", &wall.thickness, kThickness));
+      MF_RETURN_IF_ERROR(fields.Number("height", &wall.height, kSize));
       MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &wall.material));
       world_.walls.push_back(wall);
     }
@@ -346,7 +355,7 @@ class Loader {
                            std::to_string(at->segment));
     }
     MF_RETURN_IF_ERROR(fields.Number("offset", &at->offset, kCoordinate, /*required=*/true));
-    MF_RETURN_IF_ERROR(fields.Number("width", &at->width, Bound::Positive()));
+    MF_RETURN_IF_ERROR(fields.Number("width", &at->width, kSize));
     return Status::Ok();
   }
 
@@ -456,7 +465,7 @@ class Loader {
           door.name = path;
           MF_RETURN_IF_ERROR(fields.String("name", &door.name));
           MF_RETURN_IF_ERROR(ReadPlacement(fields, &door.at));
-          MF_RETURN_IF_ERROR(fields.Number("height", &door.height, Bound::Positive()));
+          MF_RETURN_IF_ERROR(fields.Number("height", &door.height, kSize));
           MF_RETURN_IF_ERROR(fields.Degrees("open_deg", &door.open, Bound::Closed(0.0, 180.0)));
           int hinge = 0;
           MF_RETURN_IF_ERROR(fields.Enum("hinge", {"start", "end"}, &hinge));
@@ -465,8 +474,9 @@ class Loader {
           MF_RETURN_IF_ERROR(fields.Enum("swing", {"left", "right"}, &swing));
           door.swing = static_cast<Door::Swing>(swing);
           MF_RETURN_IF_ERROR(
-              fields.Number("leaf_thickness", &door.leaf_thickness, Bound::Positive()));
-          MF_RETURN_IF_ERROR(fields.Number("frame_width", &door.frame_width, Bound::NonNegative()));
+              fields.Number("leaf_thickness", &door.leaf_thickness, kThickness));
+          MF_RETURN_IF_ERROR(
+              fields.Number("frame_width", &door.frame_width, Bound::Closed(0.0, kMaxThicknessM)));
           MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &door.material));
           MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "frame_material", &door.frame_material));
           MF_RETURN_IF_ERROR(CheckOpening(fields, path, door.at, door.frame_width));
@@ -487,12 +497,12 @@ class Loader {
           window.name = path;
           MF_RETURN_IF_ERROR(fields.String("name", &window.name));
           MF_RETURN_IF_ERROR(ReadPlacement(fields, &window.at));
-          MF_RETURN_IF_ERROR(fields.Number("sill", &window.sill, Bound::NonNegative()));
-          MF_RETURN_IF_ERROR(fields.Number("height", &window.height, Bound::Positive()));
+          MF_RETURN_IF_ERROR(fields.Number("sill", &window.sill, Bound::Closed(0.0, kMaxSizeM)));
+          MF_RETURN_IF_ERROR(fields.Number("height", &window.height, kSize));
           MF_RETURN_IF_ERROR(
-              fields.Number("frame_width", &window.frame_width, Bound::NonNegative()));
+              fields.Number("frame_width", &window.frame_width, Bound::Closed(0.0, kMaxThicknessM)));
           MF_RETURN_IF_ERROR(
-              fields.Number("backdrop_distance", &window.backdrop_distance, Bound::Positive()));
+              fields.Number("backdrop_distance", &window.backdrop_distance, kSize));
           MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &window.material));
           MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "frame_material", &window.frame_material));
           if (window.sill < window.frame_width) {
@@ -527,10 +537,10 @@ class Loader {
       MF_RETURN_IF_ERROR(fields.String("name", &desk.name));
       MF_RETURN_IF_ERROR(fields.Vec2("center", &desk.center, /*required=*/true, kCoordinate));
       MF_RETURN_IF_ERROR(fields.Degrees("yaw_deg", &desk.yaw));
-      MF_RETURN_IF_ERROR(fields.Number("width", &desk.width, Bound::Positive()));
-      MF_RETURN_IF_ERROR(fields.Number("depth", &desk.depth, Bound::Positive()));
-      MF_RETURN_IF_ERROR(fields.Number("height", &desk.height, Bound::Positive()));
-      MF_RETURN_IF_ERROR(fields.Number("top_thickness", &desk.top_thickness, Bound::Positive()));
+      MF_RETURN_IF_ERROR(fields.Number("width", &desk.width, kSize));
+      MF_RETURN_IF_ERROR(fields.Number("depth", &desk.depth, kSize));
+      MF_RETURN_IF_ERROR(fields.Number("height", &desk.height, kSize));
+      MF_RETURN_IF_ERROR(fields.Number("top_thickness", &desk.top_thickness, kThickness));
       if (desk.top_thickness >= desk.height) {
         return MakeError(source_, fields.MarkOf("top_thickness"), fields.Path("top_thickness"),
                          "must be < height (" + FormatNumber(desk.height) + "), got " +
@@ -560,17 +570,17 @@ class Loader {
       MF_RETURN_IF_ERROR(fields.String("name", &prop.name));
       if (!fields.Has("mesh")) return fields.Missing("mesh");
       MF_RETURN_IF_ERROR(ResolveFile(fields, "mesh", &prop.mesh_path));
+      prop.mesh_where = yaml_fields::Position(source_, fields.MarkOf("mesh"));
       MF_RETURN_IF_ERROR(fields.Vec3("position", "[x, y, z]", &prop.position, kCoordinate));
       MF_RETURN_IF_ERROR(fields.Degrees("yaw_deg", &prop.yaw));
       if (fields.Has("scale")) {
         const YAML::Node& scale = fields.Value("scale");
         if (scale.IsSequence()) {
           MF_RETURN_IF_ERROR(yaml_fields::ReadVec3(source_, scale, fields.Path("scale"),
-                                                   "[sx, sy, sz]", &prop.scale,
-                                                   Bound::Positive()));
+                                                   "[sx, sy, sz]", &prop.scale, kPropScale));
         } else {
           double uniform = 1.0;
-          MF_RETURN_IF_ERROR(fields.Number("scale", &uniform, Bound::Positive()));
+          MF_RETURN_IF_ERROR(fields.Number("scale", &uniform, kPropScale));
           prop.scale.setConstant(uniform);
         }
       }
@@ -695,7 +705,7 @@ class Loader {
                                        {"enabled", "height", "material"}, &ceiling,
                                        root_.MarkOf("ceiling")));
     MF_RETURN_IF_ERROR(ceiling.Bool("enabled", &world_.ceiling.enabled));
-    MF_RETURN_IF_ERROR(ceiling.Number("height", &world_.ceiling.height, Bound::Positive()));
+    MF_RETURN_IF_ERROR(ceiling.Number("height", &world_.ceiling.height, kSize));
     MF_RETURN_IF_ERROR(ReadMaterialRef(ceiling, "material", &world_.ceiling.material));
     return Status::Ok();
   }
@@ -779,25 +789,7 @@ Result<World> LoadWorldFromString(const std::string& yaml, const std::string& pa
 }
 
 Result<World> LoadWorld(const std::string& path, const WorldLoadOptions& options) {
-  std::error_code error;
-  if (fs::is_directory(path, error)) return Error{"cannot read " + path + ": Is a directory"};
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return Error{"cannot read " + path + ": " + std::strerror(errno)};
-  std::string text;
-  char buffer[65536];
-  size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), file)) > 0) {
-    text.append(buffer, n);
-    if (text.size() > kMaxFileBytes) {
-      std::fclose(file);
-      return Error{path + ": file too large (more than " + std::to_string(kMaxFileBytes) +
-                   " bytes)"};
-    }
-  }
-  const bool failed = std::ferror(file) != 0;
-  const int saved_errno = errno;
-  std::fclose(file);
-  if (failed) return Error{"cannot read " + path + ": " + std::strerror(saved_errno)};
+  MF_ASSIGN_OR_RETURN(const std::string text, ReadFile(path, kMaxFileBytes));
   return LoadWorldFromString(text, path, options);
 }
 

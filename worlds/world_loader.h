@@ -10,6 +10,17 @@
 
 namespace monofrontier::worlds {
 
+// Physical limits of an indoor world (DESIGN §8.3), checked by the loader
+// with the field's located message ("walls[0].thickness: must be in (0, 10],
+// got 1000000"): coordinates (wall points, offsets, positions, poses) in
+// [-500, 500] m, so the world fits in 1 km per side; wall and door
+// thicknesses, desk tops and frame widths at most 10 m; heights, widths and
+// lengths at most 100 m; prop scales at most 100.
+constexpr double kMaxWorldCoordinate = 500.0;
+constexpr double kMaxThicknessM = 10.0;
+constexpr double kMaxSizeM = 100.0;
+constexpr double kMaxPropScale = 100.0;
+
 struct WorldLoadOptions {
   // Parameter values replacing the file's defaults, by parameter name.
   // An unknown name is an error; a value outside [min, max] is an error.

@@ -1,0 +1,3 @@
+format: monofrontier-crf-model
+version: 2
+bins: 1e-400

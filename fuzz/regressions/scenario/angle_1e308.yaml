@@ -1,0 +1,8 @@
+name: slow
+world: ../worlds/corridor_t.yaml
+seed: 1
+trajectory:
+  approach:
+    target: {kind: wall_end, owner: north_west, near: [5.1, 1.8]}
+    distance: 2.0
+    angle_deg: 1e308

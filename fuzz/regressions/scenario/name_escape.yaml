@@ -1,0 +1,2 @@
+name: ../../escape
+world: ../worlds/corridor_t.yaml

@@ -1,0 +1,4 @@
+name: s
+matrix:
+  scenario: {z: /dev/zero}
+  seeds: [1]

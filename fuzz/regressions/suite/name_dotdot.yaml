@@ -1,0 +1,4 @@
+name: '..'
+base: corridor_base.yaml
+matrix:
+  seeds: [1]

@@ -1,0 +1,144 @@
+// The `monofrontier` program given hostile input (DESIGN §8.3): every case
+// prints "error: <where>: <what>" and exits 1, writes nothing outside --out
+// and leaves no report of other results behind.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace monofrontier {
+namespace {
+
+namespace fs = std::filesystem;
+using ::monofrontier::testing::SourcePath;
+using ::monofrontier::testing::TempDir;
+
+using ::monofrontier::testing::RunResult;
+
+using ::monofrontier::testing::RunProgram;
+
+void Write(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// A PNG whose header claims 100000 x 100000 pixels.
+std::string HugePng() {
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR", 8);
+  for (uint32_t v : {100000u, 100000u}) {
+    for (int shift = 24; shift >= 0; shift -= 8) png += static_cast<char>((v >> shift) & 0xff);
+  }
+  png += std::string("\x08\x02\0\0\0\0\0\0\0", 9);
+  return png;
+}
+
+const std::string kReal = "tests/data/real/tum_fr1_xyz_24/";
+
+TEST(HostileCli, UnknownCommandIsNamed) {
+  const RunResult r = RunProgram("rendr worlds/corridor_t.yaml");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: unknown command 'rendr' (did you mean 'render'?)\n");
+}
+
+TEST(HostileCli, ImagesGlobInAMissingFolder) {
+  const RunResult r = RunProgram("detect --images '/no/such/folder/*.png' --odometry " +
+                          SourcePath(kReal + "odometry.txt") + " --calibration " +
+                          SourcePath(kReal + "calibration.yaml") + " --out /tmp/mf_never");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: --images /no/such/folder/*.png: no folder /no/such/folder\n");
+}
+
+TEST(HostileCli, DetectFlagsOutOfRange) {
+  TempDir tmp;
+  const std::string dataset = " --dataset " + SourcePath(kReal) + " --out " + tmp.File("o");
+  RunResult r = RunProgram("detect" + dataset + " --max-frames -5");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: detect: --max-frames must be >= 0 (0 = all), got -5\n");
+  r = RunProgram("detect" + dataset + " --fps nan");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output,
+            "error: detect: --fps must be a finite number >= 0 (0 = the calibration's), got nan\n");
+  EXPECT_FALSE(fs::exists(tmp.File("o")));
+}
+
+TEST(HostileCli, NegativeOracleFrameAndSeed) {
+  TempDir tmp;
+  RunResult r = RunProgram("oracle " + SourcePath("scenarios/corridor_30deg_2m.yaml") +
+                    " --frame -5 --out " + tmp.File("o.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: oracle: --frame must be >= 0, got -5\n");
+  r = RunProgram("render " + SourcePath("worlds/corridor_t.yaml") + " --seed -1 --out " + tmp.File("r"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--seed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("negative"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.File("r")));
+}
+
+TEST(HostileCli, DatasetNeverWritesOutsideOut) {
+  TempDir tmp;
+  fs::create_directories(tmp.File("a/b"));
+  const std::string scenario = tmp.File("a/b/escape.yaml");
+  Write(scenario, "name: ../../escape\nworld: " + SourcePath("worlds/corridor_t.yaml") + "\n");
+  const RunResult r = RunProgram("dataset " + scenario + " --out " + tmp.File("a/b/out"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: " + scenario +
+                          ":1:7: name: must be a non-empty name of letters, digits, '.', '_' or "
+                          "'-' (not '.' or '..'), got '../../escape'\n");
+  EXPECT_FALSE(fs::exists(tmp.File("escape")));
+  EXPECT_FALSE(fs::exists(tmp.File("a/escape")));
+}
+
+// A world whose only material is an image with a 100000 x 100000 header.
+std::string HugeImageWorld(const TempDir& tmp) {
+  Write(tmp.File("huge.png"), HugePng());
+  const std::string world = tmp.File("huge_world.yaml");
+  Write(world,
+        "name: hostile\n"
+        "materials:\n"
+        "  poster: {kind: image, image: huge.png}\n"
+        "walls:\n"
+        "  - name: box\n"
+        "    points: [[0, 0], [4, 0], [4, 3], [0, 3]]\n"
+        "    closed: true\n"
+        "    material: poster\n"
+        "start: {x: 1, y: 1}\n");
+  return world;
+}
+
+TEST(HostileCli, RenderOfAHugeImageMaterialIsALocatedError) {
+  TempDir tmp;
+  const std::string world = HugeImageWorld(tmp);
+  const RunResult r = RunProgram("render " + world + " --out " + tmp.File("r"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: " + world + ":3:32: materials.poster.image: " + tmp.File("huge.png") +
+                          ": image of 100000 x 100000 pixels is too large (at most 67108864 "
+                          "pixels)\n");
+}
+
+TEST(HostileCli, ARunIntoAnOldFolderLeavesNoStaleReport) {
+  TempDir tmp;
+  const std::string out = tmp.File("out");
+  fs::create_directories(out + "/runs/old_suite/old_run");
+  for (const char* f : {"results.json", "table.md", "report.html"}) Write(out + "/" + f, "old");
+  Write(out + "/runs/old_suite/old_run/overlay_0000.png", "old");
+  // The run fails at its first render (the image material): nothing old survives.
+  const std::string world = HugeImageWorld(tmp);
+  const std::string scenario = tmp.File("s.yaml");
+  Write(scenario, "name: fresh\nworld: " + world +
+                      "\ntrajectory:\n  waypoints:\n    start: {x: 1, y: 1}\n"
+                      "    segments: [{straight: 0.5}]\n");
+  const RunResult r = RunProgram("run " + scenario + " --out " + out + " --quiet --no-reports");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("image of 100000 x 100000 pixels is too large"), std::string::npos)
+      << r.output;
+  for (const char* f : {"results.json", "table.md", "report.html", "runs/old_suite"}) {
+    EXPECT_FALSE(fs::exists(out + "/" + f)) << f;
+  }
+}
+
+}  // namespace
+}  // namespace monofrontier
