@@ -359,8 +359,10 @@ Status OpenMap(const Source& source, const YAML::Node& node, const std::string& 
   }
   std::map<std::string, int> first_line;
   for (auto it = node.begin(); it != node.end(); ++it) {
-    const YAML::Node& key = it->first;
-    const YAML::Node& value = it->second;
+    // Copies (cheap handles): yaml-cpp's operator-> returns a temporary
+    // proxy, so references to its members dangle (found by the fuzzers).
+    const YAML::Node key = it->first;
+    const YAML::Node value = it->second;
     if (!key.IsScalar()) {
       return MakeError(source, key.Mark(), path,
                        "keys must be plain strings, got " + Describe(key) + " as a key");

@@ -73,8 +73,7 @@ TEST(HostileCli, NegativeOracleFrameAndSeed) {
   EXPECT_EQ(r.output, "error: oracle: --frame must be >= 0, got -5\n");
   r = RunProgram("render " + SourcePath("worlds/corridor_t.yaml") + " --seed -1 --out " + tmp.File("r"));
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("--seed"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("negative"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.rfind("--seed: must be a whole number >= 0, got -1\n", 0), 0u) << r.output;
   EXPECT_FALSE(fs::exists(tmp.File("r")));
 }
 
@@ -82,7 +81,8 @@ TEST(HostileCli, DatasetNeverWritesOutsideOut) {
   TempDir tmp;
   fs::create_directories(tmp.File("a/b"));
   const std::string scenario = tmp.File("a/b/escape.yaml");
-  Write(scenario, "name: ../../escape\nworld: " + SourcePath("worlds/corridor_t.yaml") + "\n");
+  Write(scenario, "name: ../../escape\nworld: " + SourcePath("worlds/corridor_t.yaml") +
+                      "\ntrajectory: {waypoints: {segments: [{wait: 1}]}}\n");
   const RunResult r = RunProgram("dataset " + scenario + " --out " + tmp.File("a/b/out"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.output, "error: " + scenario +

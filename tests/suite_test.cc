@@ -193,5 +193,43 @@ TEST(LoadScenarioOrSuite, PlainScenarioIsOneRun) {
   EXPECT_EQ(suite->size(), 7u);
 }
 
+// Hostile suites (DESIGN §8.3).
+
+TEST(SuiteOverride, AKeyTheMatrixAlsoSetsIsAnError) {
+  EXPECT_EQ(SuiteError("name: s\nbase: corridor_base.yaml\n"
+                       "override: {trajectory.approach.speed: 0.5}\n"
+                       "matrix:\n  trajectory.approach.speed: [0.3, 0.4]\n  seeds: [1]\n"),
+            "test_suite.yaml:5:3: matrix.trajectory.approach.speed: sets "
+            "trajectory.approach.speed, which override.trajectory.approach.speed also sets; give "
+            "one of them");
+  EXPECT_EQ(SuiteError("name: s\nbase: corridor_base.yaml\n"
+                       "override: {trajectory.approach: {speed: 0.5}}\n"
+                       "matrix:\n  distance: [2]\n  seeds: [1]\n"),
+            "test_suite.yaml:5:3: matrix.distance: sets trajectory.approach.distance, which "
+            "override.trajectory.approach also sets; give one of them");
+  EXPECT_EQ(SuiteError("name: s\nbase: corridor_base.yaml\n"
+                       "override: {trajectory.approach.speed: 0.5}\n"
+                       "matrix:\n  distance: [2]\n  seeds: [1]\n"),
+            "<loaded 1>");
+}
+
+TEST(SuiteName, DotDotIsAnError) {
+  EXPECT_EQ(SuiteError("name: '..'\nbase: corridor_base.yaml\nmatrix:\n  seeds: [1]\n"),
+            "test_suite.yaml:1:7: name: must be a non-empty name of letters, digits, '.', '_' or "
+            "'-' (not '.' or '..'), got '..'");
+}
+
+TEST(SuiteBase, EndlessBaseFileIsAnError) {
+  EXPECT_EQ(SuiteError("name: s\nmatrix:\n  scenario: {z: /dev/zero}\n  seeds: [1]\n"),
+            "test_suite.yaml:3:3: matrix: /dev/zero: file too large (more than 1048576 bytes)");
+  EXPECT_EQ(SuiteError("name: s\nbase: /dev/zero\nmatrix:\n  seeds: [1]\n"),
+            "test_suite.yaml:4:3: matrix: /dev/zero: file too large (more than 1048576 bytes)");
+}
+
+TEST(LoadSuite, SeedRangeIsTheRealOne) {
+  EXPECT_EQ(SuiteError("name: s\nbase: corridor_base.yaml\nmatrix:\n  seeds: [-1]\n"),
+            "test_suite.yaml:4:11: matrix.seeds[0]: must be an integer in [0, 1000000000], got -1");
+}
+
 }  // namespace
 }  // namespace monofrontier::scenarios

@@ -213,17 +213,17 @@ int OpenFileDescriptors() {
   return std::max(0, n - 1);
 }
 
-// The first `n` frames of `reader`, decoded, and their odometry.
-Status DecodeFrames(const dataset::DatasetReader& reader, size_t n, std::vector<cv::Mat>* images,
-                    std::vector<Eigen::Isometry3d>* poses) {
-  for (size_t i = 0; i < n; ++i) {
-    MF_ASSIGN_OR_RETURN(auto image, reader.ReadRgb(i));
-    MF_ASSIGN_OR_RETURN(auto pose, reader.Odometry(i));
-    images->push_back(image);
-    poses->push_back(pose);
-  }
-  return Status::Ok();
-}
+// What the detector benchmarks share: the dataset, its first `frames`
+// frames (0 = all) decoded with their odometry (the benchmarks time the
+// detector, not PNG), and one detector on one OpenCV thread (DESIGN §7).
+struct BenchSetup {
+  dataset::DatasetReader reader;
+  std::vector<cv::Mat> images;
+  std::vector<Eigen::Isometry3d> poses;
+  std::unique_ptr<detector::Detector> detector;
+};
+Result<BenchSetup> PrepareBench(const std::string& dataset_dir, const std::string& flow,
+                                const std::string& model_path, size_t frames);
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -440,21 +440,41 @@ Status BenchDetectOptions::Check() const {
   return Status::Ok();
 }
 
+namespace {
+
+Result<BenchSetup> PrepareBench(const std::string& dataset_dir, const std::string& flow,
+                                const std::string& model_path, size_t frames) {
+  MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(dataset_dir));
+  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(flow));
+  MF_ASSIGN_OR_RETURN(auto model, LoadModel(model_path));
+  const size_t n = frames > 0 ? std::min(reader.size(), frames) : reader.size();
+  cv::setNumThreads(1);
+  BenchSetup setup{std::move(reader), {}, {}, nullptr};
+  for (size_t i = 0; i < n; ++i) {
+    MF_ASSIGN_OR_RETURN(auto image, setup.reader.ReadRgb(i));
+    MF_ASSIGN_OR_RETURN(auto pose, setup.reader.Odometry(i));
+    setup.images.push_back(image);
+    setup.poses.push_back(pose);
+  }
+  MF_ASSIGN_OR_RETURN(setup.detector,
+                      detector::Detector::Create(detector_options, model,
+                                                 setup.reader.calibration().camera,
+                                                 setup.reader.calibration().mount));
+  return setup;
+}
+
+}  // namespace
+
 Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(options.dataset));
-  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
-  MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
-  const size_t n =
-      options.frames > 0 ? std::min<size_t>(reader.size(), options.frames) : reader.size();
-  cv::setNumThreads(1);  // one thread, as DESIGN §7 measures
-  // Decode everything first: the benchmark times the detector, not PNG.
-  std::vector<cv::Mat> images;
-  std::vector<Eigen::Isometry3d> poses;
-  MF_RETURN_IF_ERROR(DecodeFrames(reader, n, &images, &poses));
-  MF_ASSIGN_OR_RETURN(auto detector, detector::Detector::Create(detector_options, model,
-                                                                reader.calibration().camera,
-                                                                reader.calibration().mount));
+  MF_ASSIGN_OR_RETURN(BenchSetup setup,
+                      PrepareBench(options.dataset, options.flow, options.model,
+                                   static_cast<size_t>(options.frames)));
+  const dataset::DatasetReader& reader = setup.reader;
+  const std::vector<cv::Mat>& images = setup.images;
+  const std::vector<Eigen::Isometry3d>& poses = setup.poses;
+  detector::Detector* detector = setup.detector.get();
+  const size_t n = images.size();
   std::vector<double> lines, floor, tracking, observations, crf, total;
   const double period = reader.timestamp(n - 1) - reader.timestamp(0) + 1.0;
   double rss_at_1000 = 0.0;
@@ -521,17 +541,9 @@ Status BenchSoakOptions::Check() const {
 
 Result<SoakReport> RunBenchSoak(const BenchSoakOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
-  MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(options.dataset));
-  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
-  MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
-  cv::setNumThreads(1);
-  std::vector<cv::Mat> images;
-  std::vector<Eigen::Isometry3d> poses;
-  MF_RETURN_IF_ERROR(DecodeFrames(reader, reader.size(), &images, &poses));
-  MF_ASSIGN_OR_RETURN(auto detector, detector::Detector::Create(detector_options, model,
-                                                                reader.calibration().camera,
-                                                                reader.calibration().mount));
-  const size_t n = images.size();
+  MF_ASSIGN_OR_RETURN(BenchSetup setup, PrepareBench(options.dataset, options.flow, options.model, 0));
+  const dataset::DatasetReader& reader = setup.reader;
+  const size_t n = setup.images.size();
   const double period = reader.timestamp(n - 1) - reader.timestamp(0) + 1.0;
   SoakReport report;
   const auto t0 = std::chrono::steady_clock::now();
@@ -544,7 +556,7 @@ Result<SoakReport> RunBenchSoak(const BenchSoakOptions& options, std::ostream& l
   for (long long k = 0; k < options.frames; ++k) {
     const size_t i = static_cast<size_t>(k) % n;
     const double t = reader.timestamp(i) + period * static_cast<double>(static_cast<size_t>(k) / n);
-    MF_ASSIGN_OR_RETURN(auto result, detector->Process(images[i], poses[i], t));
+    MF_ASSIGN_OR_RETURN(auto result, setup.detector->Process(setup.images[i], setup.poses[i], t));
     (void)result;
     if (k == 0) {
       report.resident_start_mb = ResidentMegabytes();
@@ -554,7 +566,7 @@ Result<SoakReport> RunBenchSoak(const BenchSoakOptions& options, std::ostream& l
       line(k + 1);
     }
   }
-  detector->Finish();
+  setup.detector->Finish();
   report.frames = options.frames;
   report.resident_end_mb = ResidentMegabytes();
   report.open_fds_end = OpenFileDescriptors();

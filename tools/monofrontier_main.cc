@@ -44,6 +44,16 @@ mf::Result<std::map<std::string, double>> ParseSets(const std::vector<std::strin
   return out;
 }
 
+// Unsigned flags (seeds): CLI11 would wrap "-1" to 2^64 - 1.
+CLI::Validator NonNegativeInteger() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        return digits ? "" : "must be a whole number >= 0, got " + text;
+      },
+      "UINT");
+}
+
 void AddGlFlag(CLI::App* cmd, std::string* gl) {
   cmd->add_option("--gl", *gl, "OpenGL backend: osmesa (default) or egl (surfaceless)")
       ->check(CLI::IsMember({"osmesa", "egl"}))
@@ -114,7 +124,7 @@ int Main(int argc, char** argv, CLI::App& app) {
                          "Output directory (with --topdown: the PNG file)")
       ->capture_default_str();
   render_cmd->add_option("--seed", render.seed, "Seed of the procedural materials")
-      ->check(CLI::NonNegativeNumber)
+      ->check(NonNegativeInteger())
       ->capture_default_str();
   render_cmd->add_flag("--topdown", render.topdown, "Write the floor plan picture to --out");
   render_cmd->add_option("--pixels-per-metre", render.pixels_per_metre,
@@ -150,7 +160,7 @@ int Main(int argc, char** argv, CLI::App& app) {
       ->capture_default_str();
   AddGlFlag(bench_render_cmd, &bench_gl);
   bench_render_cmd->add_option("--seed", bench_render.seed, "Seed of the procedural materials")
-      ->check(CLI::NonNegativeNumber)
+      ->check(NonNegativeInteger())
       ->capture_default_str();
 
   // export
