@@ -1,6 +1,8 @@
 #include "core/yaml_fields.h"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <algorithm>
 #include <cctype>
@@ -9,6 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
+#include <sstream>
 
 #include "core/text.h"
 
@@ -62,6 +66,37 @@ bool ParseNumberLiteral(const std::string& text, double* out, bool* underflow = 
   *out = negative ? -value : value;
   return true;
 }
+
+// Parser events of a stream, for the position of its second document's root.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  std::optional<YAML::Mark> second_root;
+
+  void OnDocumentStart(const YAML::Mark&) override { ++documents_; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& mark) {
+    if (documents_ == 2 && !second_root) second_root = mark;
+  }
+  int documents_ = 0;
+};
 
 bool HasExpressionCharacters(const std::string& text) {
   return text.find_first_of("0123456789+-*/(),.") != std::string::npos;
@@ -130,9 +165,19 @@ Result<YAML::Node> ParseSingleDocument(const std::string& yaml, const std::strin
     return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
                  std::to_string(max_bytes) + ")"};
   }
-  std::vector<YAML::Node> documents;
+  // Never YAML::LoadAll: on some malformed input (found by the fuzzers)
+  // yaml-cpp 0.7 returns empty documents without end, growing memory until
+  // killed. The first document is loaded; a second is only looked for.
+  YAML::Node first;
+  std::optional<YAML::Mark> second;
   try {
-    documents = YAML::LoadAll(yaml);
+    first = YAML::Load(yaml);
+    std::istringstream in(yaml);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    if (parser.HandleNextDocument(counter) && parser.HandleNextDocument(counter)) {
+      second = counter.second_root.value_or(YAML::Mark());
+    }
   } catch (const YAML::DeepRecursion& e) {
     // yaml-cpp's own message for this is "bad file".
     return MakeError(source, e.mark, "", "YAML syntax error: nested too deeply");
@@ -141,11 +186,11 @@ Result<YAML::Node> ParseSingleDocument(const std::string& yaml, const std::strin
   } catch (const std::exception& e) {
     return Error{path + ": YAML syntax error: " + e.what()};
   }
-  if (documents.empty() || documents[0].IsNull()) {
+  if (!first.IsDefined() || first.IsNull()) {
     return MakeError(source, YAML::Mark(), "", empty_message);
   }
-  if (documents.size() > 1) return MakeError(source, documents[1].Mark(), "", multiple_message);
-  return documents[0];
+  if (second.has_value()) return MakeError(source, *second, "", multiple_message);
+  return first;
 }
 
 Error MakeError(const Source& source, const YAML::Mark& mark, const std::string& field,

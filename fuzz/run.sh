@@ -21,7 +21,7 @@ seed_dir() {  # seed_dir TARGET DIR: the shipped files that seed TARGET
     world) cp worlds/*.yaml "$d"/ ;;
     expression) cp fuzz/seeds/expression/* "$d"/ ;;
     scenario) for f in scenarios/*.yaml; do grep -q '^matrix:' "$f" || cp "$f" "$d"/; done ;;
-    suite) for f in scenarios/*.yaml; do grep -q '^matrix:' "$f" && cp "$f" "$d"/; done ;;
+    suite) cp scenarios/ci.yaml "$d"/ ;;  # the larger suites take seconds per input
     crf_model) cp detector/models/*.yaml "$d"/ ;;
     dataset)
       local real=tests/data/real/tum_fr1_xyz_24 i=0

@@ -474,5 +474,35 @@ TEST(ClearErrors, MountHeightIsBlamedOnTheMount) {
             "test.yaml:3:17: mount.height: must be in (0, 5], got 100");
 }
 
+// ------------------------------------------------- fuzzer regression inputs
+
+TEST(FuzzRegressions, EndlessYamlDocumentsAreOneLocatedError) {
+  // yaml-cpp's LoadAll returned empty documents without end on this input.
+  const std::string path = SourcePath("fuzz/regressions/world/yaml_loadall_endless_documents.yaml");
+  const Result<worlds::World> w = worlds::LoadWorld(path);
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error().message,
+            path + ":5:82: more than one YAML document (a world file holds exactly one)");
+}
+
+TEST(FuzzRegressions, EveryWorldAndExpressionInputIsAnError) {
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(SourcePath("fuzz/regressions/world"))) {
+    EXPECT_FALSE(worlds::LoadWorld(entry.path().string()).ok()) << entry.path();
+    ++files;
+  }
+  for (const auto& entry :
+       std::filesystem::directory_iterator(SourcePath("fuzz/regressions/expression"))) {
+    const Result<std::string> text = ReadFile(entry.path().string());
+    ASSERT_TRUE(text.ok());
+    const Result<double> v = worlds::EvaluateExpression(*text, {});
+    // 64 levels are allowed; deeper or unclosed nesting is an error.
+    EXPECT_EQ(v.ok(), entry.path().filename() == "nested_64.txt") << entry.path();
+    ++files;
+  }
+  EXPECT_GE(files, 9);
+}
+
 }  // namespace
 }  // namespace monofrontier
