@@ -1,13 +1,18 @@
 #include "core/yaml_fields.h"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <optional>
+#include <sstream>
 
 #include "core/text.h"
 
@@ -18,8 +23,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Parses a YAML number literal: optional sign, decimal or scientific
 // notation, or the YAML specials .inf / .nan. Returns false if `text` is
-// not a number literal (it may still be an expression).
-bool ParseNumberLiteral(const std::string& text, double* out) {
+// not a number literal (it may still be an expression). A literal too small
+// for a double ("1e-400") sets *underflow (when given) and *out = 0.
+bool ParseNumberLiteral(const std::string& text, double* out, bool* underflow = nullptr) {
   if (text.empty()) return false;
   std::string body = text;
   bool negative = false;
@@ -46,14 +52,51 @@ bool ParseNumberLiteral(const std::string& text, double* out) {
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ptr != end) return false;
   if (ec == std::errc::result_out_of_range) {
-    // Let the caller report it as not finite.
-    value = std::numeric_limits<double>::infinity();
+    // Overflow: let the caller report it as not finite. Underflow: say so.
+    const double approx = std::strtod(std::string(body).c_str(), nullptr);
+    if (std::abs(approx) < 1.0) {
+      if (underflow != nullptr) *underflow = true;
+      value = 0.0;
+    } else {
+      value = std::numeric_limits<double>::infinity();
+    }
   } else if (ec != std::errc()) {
     return false;
   }
   *out = negative ? -value : value;
   return true;
 }
+
+// Parser events of a stream, for the position of its second document's root.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  std::optional<YAML::Mark> second_root;
+
+  void OnDocumentStart(const YAML::Mark&) override { ++documents_; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& mark) {
+    if (documents_ == 2 && !second_root) second_root = mark;
+  }
+  int documents_ = 0;
+};
 
 bool HasExpressionCharacters(const std::string& text) {
   return text.find_first_of("0123456789+-*/(),.") != std::string::npos;
@@ -122,9 +165,19 @@ Result<YAML::Node> ParseSingleDocument(const std::string& yaml, const std::strin
     return Error{path + ": file too large (" + std::to_string(yaml.size()) + " bytes, limit " +
                  std::to_string(max_bytes) + ")"};
   }
-  std::vector<YAML::Node> documents;
+  // Never YAML::LoadAll: on some malformed input (found by the fuzzers)
+  // yaml-cpp 0.7 returns empty documents without end, growing memory until
+  // killed. The first document is loaded; a second is only looked for.
+  YAML::Node first;
+  std::optional<YAML::Mark> second;
   try {
-    documents = YAML::LoadAll(yaml);
+    first = YAML::Load(yaml);
+    std::istringstream in(yaml);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    if (parser.HandleNextDocument(counter) && parser.HandleNextDocument(counter)) {
+      second = counter.second_root.value_or(YAML::Mark());
+    }
   } catch (const YAML::DeepRecursion& e) {
     // yaml-cpp's own message for this is "bad file".
     return MakeError(source, e.mark, "", "YAML syntax error: nested too deeply");
@@ -133,11 +186,11 @@ Result<YAML::Node> ParseSingleDocument(const std::string& yaml, const std::strin
   } catch (const std::exception& e) {
     return Error{path + ": YAML syntax error: " + e.what()};
   }
-  if (documents.empty() || documents[0].IsNull()) {
+  if (!first.IsDefined() || first.IsNull()) {
     return MakeError(source, YAML::Mark(), "", empty_message);
   }
-  if (documents.size() > 1) return MakeError(source, documents[1].Mark(), "", multiple_message);
-  return documents[0];
+  if (second.has_value()) return MakeError(source, *second, "", multiple_message);
+  return first;
 }
 
 Error MakeError(const Source& source, const YAML::Mark& mark, const std::string& field,
@@ -160,6 +213,10 @@ std::string BoundViolation(double value, const Bound& bound) {
                  ? ""
                  : "must be in [" + FormatNumber(bound.lo) + ", " + FormatNumber(bound.hi) +
                        "], got " + FormatNumber(value);
+    case Bound::Kind::kPositiveAtMost:
+      return value > 0.0 && value <= bound.hi
+                 ? ""
+                 : "must be in (0, " + FormatNumber(bound.hi) + "], got " + FormatNumber(value);
   }
   return "";
 }
@@ -171,7 +228,13 @@ Status ReadNumber(const Source& source, const YAML::Node& node, const std::strin
   }
   const std::string& text = node.Scalar();
   double value = 0.0;
-  if (ParseNumberLiteral(text, &value)) {
+  bool underflow = false;
+  if (ParseNumberLiteral(text, &value, &underflow)) {
+    if (underflow) {
+      return MakeError(source, node.Mark(), field,
+                       "must be 0 or at least 2.2e-308 in magnitude (the smallest double), got " +
+                           QuoteText(text));
+    }
     if (!std::isfinite(value)) {
       return MakeError(source, node.Mark(), field,
                        "must be a finite number, got " + QuoteText(text));
@@ -185,7 +248,11 @@ Status ReadNumber(const Source& source, const YAML::Node& node, const std::strin
       const bool suggested = message.rfind("unknown parameter", 0) == 0 &&
                              message.find("(did you mean") != std::string::npos;
       if (!suggested && !HasExpressionCharacters(text)) {
-        return MakeError(source, node.Mark(), field, "must be a number, got " + QuoteText(text));
+        const bool unknown_name = message.rfind("unknown parameter", 0) == 0;
+        return MakeError(source, node.Mark(), field,
+                         unknown_name ? "must be a number or a parameter name, got " +
+                                            QuoteText(text) + " (no parameter of that name)"
+                                      : "must be a number, got " + QuoteText(text));
       }
       return MakeError(source, node.Mark(), field, message);
     }
@@ -218,15 +285,16 @@ Status ReadPlainNumber(const Source& source, const YAML::Node& node, const std::
 }
 
 Status ReadInteger(const Source& source, const YAML::Node& node, const std::string& field,
-                   int* out) {
+                   int* out, int lo, int hi) {
   double value = 0.0;
   MF_RETURN_IF_ERROR(ReadNumber(source, node, field, &value));
   if (value != std::floor(value)) {
     return MakeError(source, node.Mark(), field, "must be an integer, got " + FormatNumber(value));
   }
-  if (std::abs(value) > 1e9) {
+  if (value < lo || value > hi) {
     return MakeError(source, node.Mark(), field,
-                     "must be in [-1e9, 1e9], got " + FormatNumber(value));
+                     "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                         "], got " + FormatNumber(value));
   }
   *out = static_cast<int>(value);
   return Status::Ok();
@@ -336,8 +404,10 @@ Status OpenMap(const Source& source, const YAML::Node& node, const std::string& 
   }
   std::map<std::string, int> first_line;
   for (auto it = node.begin(); it != node.end(); ++it) {
-    const YAML::Node& key = it->first;
-    const YAML::Node& value = it->second;
+    // Copies (cheap handles): yaml-cpp's operator-> returns a temporary
+    // proxy, so references to its members dangle (found by the fuzzers).
+    const YAML::Node key = it->first;
+    const YAML::Node value = it->second;
     if (!key.IsScalar()) {
       return MakeError(source, key.Mark(), path,
                        "keys must be plain strings, got " + Describe(key) + " as a key");
@@ -446,12 +516,16 @@ Status MapFields::Degrees(const std::string& key, double* out_radians,
   MF_RETURN_IF_ERROR(
       Relocate(key, ReadNumber(*source_, Value(key), Path(key), &degrees, bound_deg)));
   *out_radians = degrees * kPi / 180.0;
+  // Past 5.7e307 degrees the product overflows; the other order does not
+  // (and changes no ordinary angle's rounding).
+  if (!std::isfinite(*out_radians)) *out_radians = degrees * (kPi / 180.0);
   return Status::Ok();
 }
 
-Status MapFields::Integer(const std::string& key, int* out, bool required) const {
+Status MapFields::Integer(const std::string& key, int* out, bool required, int lo,
+                         int hi) const {
   if (!Has(key)) return required ? Status(Missing(key)) : Status::Ok();
-  return Relocate(key, ReadInteger(*source_, Value(key), Path(key), out));
+  return Relocate(key, ReadInteger(*source_, Value(key), Path(key), out, lo, hi));
 }
 
 Status MapFields::Bool(const std::string& key, bool* out) const {

@@ -1,6 +1,7 @@
 // monofrontier: one dispatcher binary; each subcommand parses its flags into
 // an options struct and calls the matching tools::RunXxx.
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -8,6 +9,9 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
+
+#include "core/text.h"
 
 #include "harness/harness.h"
 #include "scoring/methods.h"
@@ -42,18 +46,63 @@ mf::Result<std::map<std::string, double>> ParseSets(const std::vector<std::strin
   return out;
 }
 
+// Unsigned flags (seeds): CLI11 would wrap "-1" to 2^64 - 1.
+CLI::Validator NonNegativeInteger() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        return digits ? "" : "must be a whole number >= 0, got " + text;
+      },
+      "UINT");
+}
+
 void AddGlFlag(CLI::App* cmd, std::string* gl) {
   cmd->add_option("--gl", *gl, "OpenGL backend: osmesa (default) or egl (surfaceless)")
       ->check(CLI::IsMember({"osmesa", "egl"}))
       ->capture_default_str();
 }
 
+// The subcommand being run, for errors that escape it: "render", "bench detect".
+std::string CommandName(const CLI::App& app) {
+  std::string name;
+  const CLI::App* at = &app;
+  while (true) {
+    const auto used = at->get_subcommands();
+    if (used.empty()) break;
+    at = used.front();
+    name += (name.empty() ? "" : " ") + at->get_name();
+  }
+  return name.empty() ? "monofrontier" : name;
+}
+
+int Main(int argc, char** argv, CLI::App& app);
+
 }  // namespace
 
+// The command boundary (DESIGN §8.3): every exception that escapes a command
+// (OpenCV, yaml-cpp, assimp, std allocation) becomes "error: <command>:
+// <what>" and exit status 1, never an abort.
 int main(int argc, char** argv) {
   CLI::App app{
       "MonoFrontier: monocular CRF frontier detection and its simulation harness.\n"
       "Run 'monofrontier <command> --help' for a command's flags."};
+  try {
+    return Main(argc, argv, app);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: " << CommandName(app) << ": out of memory\n";
+  } catch (const cv::Exception& e) {
+    std::cerr << "error: " << CommandName(app) << ": OpenCV: " << e.err << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << CommandName(app) << ": " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "error: " << CommandName(app) << ": unknown exception\n";
+  }
+  return 1;
+}
+
+namespace {
+
+int Main(int argc, char** argv, CLI::App& app) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(MONOFRONTIER_VERSION));
 
@@ -77,6 +126,7 @@ int main(int argc, char** argv) {
                          "Output directory (with --topdown: the PNG file)")
       ->capture_default_str();
   render_cmd->add_option("--seed", render.seed, "Seed of the procedural materials")
+      ->check(NonNegativeInteger())
       ->capture_default_str();
   render_cmd->add_flag("--topdown", render.topdown, "Write the floor plan picture to --out");
   render_cmd->add_option("--pixels-per-metre", render.pixels_per_metre,
@@ -112,6 +162,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   AddGlFlag(bench_render_cmd, &bench_gl);
   bench_render_cmd->add_option("--seed", bench_render.seed, "Seed of the procedural materials")
+      ->check(NonNegativeInteger())
       ->capture_default_str();
 
   // export
@@ -164,7 +215,7 @@ int main(int argc, char** argv) {
   CLI::App* oracle_cmd = app.add_subcommand(
       "oracle", "Top-down picture of the ground-truth frontiers at one frame of a scenario");
   oracle_cmd->add_option("scenario", oracle_opts.scenario, "Scenario YAML file")->required();
-  oracle_cmd->add_option("--frame", oracle_opts.frame, "Frame to draw (default: the last)");
+  oracle_cmd->add_option("--frame", oracle_opts.frame, "Frame to draw, >= 0 (default: the last)");
   oracle_cmd->add_option("--out", oracle_opts.out, "Output PNG file")->required();
 
   // detect
@@ -337,6 +388,17 @@ int main(int argc, char** argv) {
   score_cmd->add_option("--name", score_opts.name, "The method's name in the results")
       ->capture_default_str();
 
+  mf::tools::BenchSoakOptions bench_soak;
+  CLI::App* bench_soak_cmd = bench->add_subcommand(
+      "soak", "Many frames through one detector: resident memory and open file descriptors at "
+              "the start, every 5000 frames and at the end (both must stay flat)");
+  bench_soak_cmd->add_option("dataset", bench_soak.dataset, "Dataset folder")->required();
+  bench_soak_cmd->add_option("--frames", bench_soak.frames, "Frames in all (the dataset repeats)")
+      ->capture_default_str();
+  bench_soak_cmd->add_option("--flow", bench_soak.flow, "Optical flow method")
+      ->capture_default_str();
+  bench_soak_cmd->add_option("--model", bench_soak.model, "CRF model YAML");
+
   CLI::App* bench_detect_cmd = bench->add_subcommand(
       "detect", "Detector per-stage timing on a dataset, one thread; last line ms_per_frame=<n>");
   bench_detect_cmd->add_option("dataset", bench_detect.dataset, "Dataset folder")->required();
@@ -348,6 +410,20 @@ int main(int argc, char** argv) {
                                "Play the frames N times (long-stream memory check)")
       ->capture_default_str();
 
+  // A first word that is no command: name it ("unknown command 'rendr'"),
+  // not CLI11's "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const std::string suggestion = mf::DidYouMean(argv[1], names);
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      return Fail(mf::Error{"unknown command '" + std::string(argv[1]) + "'" +
+                            (suggestion.empty() ? " (commands: " + list + ")"
+                                                : " (did you mean '" + suggestion + "'?)")});
+    }
+  }
   CLI11_PARSE(app, argc, argv);
 
   if (detect_cmd->parsed()) {
@@ -364,6 +440,10 @@ int main(int argc, char** argv) {
     if (!r.ok()) return Fail(r.error());
     mf::tools::PrintResultTables(*r, std::cout);
     return 0;
+  }
+  if (bench_soak_cmd->parsed()) {
+    auto r = mf::tools::RunBenchSoak(bench_soak, std::cout);
+    return r.ok() ? 0 : Fail(r.error());
   }
   if (bench_detect_cmd->parsed()) {
     auto r = mf::tools::RunBenchDetect(bench_detect, std::cout);
@@ -481,3 +561,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace
