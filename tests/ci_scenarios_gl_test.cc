@@ -115,7 +115,9 @@ TEST_P(CiScenario, CrfStaysWithinItsMeasuredBounds) {
   // Every ci scene but the closed door is approached towards a frontier:
   // some track must follow one. Every scene holds non-frontier edges.
   const scoring::CellCounts& cell = crf->cells[0].counts;
-  if (run.find("door_closed") == std::string::npos) EXPECT_GT(cell.tracks_pos, 0);
+  if (run.find("door_closed") == std::string::npos) {
+    EXPECT_GT(cell.tracks_pos, 0);
+  }
   EXPECT_GT(cell.tracks_neg, 0);
 }
 
