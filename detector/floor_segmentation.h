@@ -5,7 +5,7 @@
 // Adaptive Floor Segmentation with Homography and Appearance Cues",
 // ICVGIP 2012.
 //
-// Algorithm, per Update() (all image work at `working_scale`, e.g. 160×120
+// Algorithm, per Update() (all image work at `working_scale`, e.g. 320×240
 // for 640×480; probabilities are upsampled to full size at the end):
 //  0. Motion gate. Steps 1-6 run only once the camera has moved by
 //     min_update_translation / min_update_rotation since the last updated
@@ -82,8 +82,10 @@ namespace monofrontier::detector {
 
 struct FloorSegmentationOptions {
   // Fraction of the full image size at which the segmenter works, (0, 1].
-  // Default 0.25: 640×480 -> 160×120.
-  double working_scale = 0.25;
+  // Default 0.5: 640×480 -> 320×240 (chosen on the train suite's validation
+  // runs: per-track FP 8.8 % -> 7.9 %, FN 54.5 % -> 46.4 % against 0.25; the
+  // options below in working-scale pixels were kept as they were).
+  double working_scale = 0.5;
 
   // --- Seeds (sparse points tracked previous -> current) ---
   // Maximum number of Shi–Tomasi corners below the horizon, >= 1. Default 150.

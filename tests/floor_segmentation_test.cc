@@ -175,7 +175,7 @@ RunResult RunForward(Scene& scene, int frames, const FloorSegmentationOptions& o
   std::printf("[ floor ] fastest update: seeds %.2f ms, segmentation %.2f ms, total %.2f ms\n",
               min_seeds, min_segmentation, min_total);
   std::printf("[ floor ] IoU %.3f, wall P %.3f (below horizon %.3f), seeds %d floor / %d non-floor "
-              "of %d tracked, %d segments, %.2f ms/update (640x480, working 160x120)\n",
+              "of %d tracked, %d segments, %.2f ms/update (640x480, default working scale)\n",
               r.iou, r.wall_mean, r.wall_below_horizon_mean, st.floor_seeds, st.nonfloor_points,
               st.tracked_points, st.segments, r.ms_per_update);
   return r;
@@ -368,7 +368,7 @@ TEST(FloorSegmenter, PrintsTimings) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  std::printf("[ floor ] median ms per update at 640x480 (working 160x120): seeds %.2f, "
+  std::printf("[ floor ] median ms per update at 640x480 (default working scale): seeds %.2f, "
               "segmentation %.2f, total %.2f\n",
               median(seeds), median(segmentation), median(total));
 }
