@@ -87,11 +87,17 @@ Status FloorSegmentationOptions::Check() const {
       .Ge("appearance_log_odds", appearance_log_odds, 0)
       .Gt("appearance_llr_scale", appearance_llr_scale, 0)
       .Gt("appearance_prior_samples", appearance_prior_samples, 0)
+      .In("footprint_rows", footprint_rows, 0.5, 1, kOpen)
+      .In("footprint_cols", footprint_cols, 0, 1, kOpenClosed)
       .Ge("min_update_translation", min_update_translation, 0, "metres")
       .Ge("min_update_rotation", min_update_rotation, 0, "radians")
       .In("retention", retention, 0, 1, kOpenClosed)
       .That(max_log_odds > 0.0 && std::isfinite(max_log_odds), "max_log_odds", "> 0 and finite",
             max_log_odds)
+      .Ge("column_log_odds", column_log_odds, 0)
+      .Ge("column_edge_weight", column_edge_weight, 0)
+      .Ge("column_smoothness", column_smoothness, 0)
+      .AtLeast("column_jump_px", column_jump_px, 1, "pixel")
       .In("prior_below_horizon", prior_below_horizon, 0, 1, kOpen)
       .In("prior_above_horizon", prior_above_horizon, 0, 1, kOpen);
 }
@@ -108,7 +114,7 @@ FloorSegmenter::FloorSegmenter(const FloorSegmentationOptions& options,
   ComputePrior(WorldFromCamera(Pose2{}, mount), &prior_, &below_, &horizon_);
   log_odds_ = prior_.clone();
   appearance_ = cv::Mat::zeros(small_size_, CV_32FC1);
-  PublishProbability();
+  PublishProbability(cv::Mat());
   prob_prev_ = prob_cur_.clone();
 }
 
@@ -257,6 +263,7 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     appearance_.setTo(0.0f);
   } else if (moved) {
     stats_.updated = true;
+    has_evidence_ = true;
     const Eigen::Matrix3d H_ref =
         GroundHomographyFromPoses(intrinsics_, reference_pose_, world_from_camera);
     const Eigen::Matrix3d Hs = ScaleHomography(H_ref, scale_x_, scale_y_);
@@ -383,13 +390,37 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     appearance_.setTo(0.0f);
     if (options_.appearance_log_odds > 0.0) {
       std::vector<float> appearance(segments, 0.0f);
-      AppearanceEvidence(small_color, below_cur, interior_floor_seeds_, interior_nonfloor_points_,
+      cv::Mat colour = small_color;
+      if (options_.appearance_lab && small_color.channels() == 3) {
+        cv::cvtColor(small_color, colour, cv::COLOR_BGR2Lab);
+      }
+      AppearanceEvidence(colour, below_cur, interior_floor_seeds_, interior_nonfloor_points_,
                          segments, &appearance);
+      if (options_.appearance_per_pixel) {
+        cv::Mat llr(small_size_, CV_32FC1);
+        for (int y = 0; y < small_size_.height; ++y) {
+          const uint16_t* b = bin_image_.ptr<uint16_t>(y);
+          float* o = llr.ptr<float>(y);
+          for (int x = 0; x < small_size_.width; ++x) o[x] = llr_[b[x]];
+        }
+        cv::blur(llr, llr, cv::Size(3, 3));
+        const float gain = static_cast<float>(options_.appearance_log_odds);
+        const float inv_scale = static_cast<float>(1.0 / options_.appearance_llr_scale);
+        for (int y = 0; y < small_size_.height; ++y) {
+          const uchar* b = below_cur.ptr<uchar>(y);
+          const float* l = llr.ptr<float>(y);
+          float* A = appearance_.ptr<float>(y);
+          for (int x = 0; x < small_size_.width; ++x) {
+            A[x] = b[x] ? gain * std::clamp(l[x] * inv_scale, -1.0f, 1.0f) : 0.0f;
+          }
+        }
+      } else {
       for (int y = 0; y < small_size_.height; ++y) {
         const int* l = labels_.ptr<int>(y);
         const uchar* b = below_cur.ptr<uchar>(y);
         float* A = appearance_.ptr<float>(y);
         for (int x = 0; x < small_size_.width; ++x) A[x] = b[x] ? appearance[l[x]] : 0.0f;
+      }
       }
     }
     const int r = options_.seed_radius;
@@ -435,7 +466,7 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     has_reference_ = true;
   }
   std::swap(prob_prev_, prob_cur_);
-  PublishProbability();
+  PublishProbability(small_gray);
   stats_.total_ms = MsSince(start);
   return Status::Ok();
 }
@@ -452,7 +483,8 @@ void FloorSegmenter::AppearanceEvidence(const cv::Mat& small_color, const cv::Ma
     hist_non_floor_.assign(total_bins, 0.0f);
     samples_floor_ = samples_non_floor_ = 0.0;
   }
-  cv::Mat bin_image(small_size_, CV_16UC1);
+  bin_image_.create(small_size_, CV_16UC1);
+  cv::Mat& bin_image = bin_image_;
   for (int y = 0; y < small_size_.height; ++y) {
     const uchar* c = small_color.ptr<uchar>(y);
     uint16_t* b = bin_image.ptr<uint16_t>(y);
@@ -502,6 +534,21 @@ void FloorSegmenter::AppearanceEvidence(const cv::Mat& small_color, const cv::Ma
     }
   };
   add(floor_seeds, &hist_floor_, &samples_floor_);
+  if (options_.footprint_reference) {
+    const int y0 = static_cast<int>(options_.footprint_rows * small_size_.height);
+    const int half = static_cast<int>(0.5 * options_.footprint_cols * small_size_.width);
+    const int x0 = std::max(0, small_size_.width / 2 - half);
+    const int x1 = std::min(small_size_.width, small_size_.width / 2 + half);
+    for (int y = y0; y < small_size_.height; ++y) {
+      const uchar* m = below.ptr<uchar>(y);
+      const uint16_t* b = bin_image.ptr<uint16_t>(y);
+      for (int x = x0; x < x1; ++x) {
+        if (!m[x]) continue;
+        hist_floor_[b[x]] += 1.0f;
+        samples_floor_ += 1.0;
+      }
+    }
+  }
   add(nonfloor_points, &hist_non_floor_, &samples_non_floor_);
   // Log-likelihood ratio per bin under uniform Dirichlet priors: a model
   // without samples is uniform (a floor never seen yet is "anything not
@@ -544,14 +591,91 @@ int FloorSegmenter::InteriorLabel(const cv::Point2f& p) const {
   return label;
 }
 
-void FloorSegmenter::PublishProbability() {
+void FloorSegmenter::PublishProbability(const cv::Mat& small_gray) {
   cv::Mat small_prob = log_odds_ + appearance_;
+  if (options_.column_log_odds > 0.0 && has_evidence_ && !small_gray.empty()) {
+    AddColumnBoundary(small_gray, &small_prob);
+  }
   const double limit = options_.max_log_odds;
   cv::min(cv::max(small_prob, -limit), limit, small_prob);
   cv::exp(-small_prob, small_prob);
   small_prob = 1.0 / (1.0 + small_prob);
   cv::resize(small_prob, prob_cur_, cv::Size(intrinsics_.width, intrinsics_.height), 0, 0,
              cv::INTER_LINEAR);
+}
+
+void FloorSegmenter::AddColumnBoundary(const cv::Mat& small_gray, cv::Mat* L) {
+  const int w = small_size_.width, h = small_size_.height;
+  // First row below the horizon per column (h = none).
+  std::vector<int>& top = column_top_;
+  top.assign(w, h);
+  for (int y = h - 1; y >= 0; --y) {
+    const uchar* b = below_.ptr<uchar>(y);
+    for (int x = 0; x < w; ++x) {
+      if (b[x] && top[x] == y + 1) top[x] = y;
+    }
+  }
+  // Scores per column and candidate boundary row b in [0, h] (h = no floor
+  // in the column); rows above top[x] are never floor.
+  const int rows = h + 1;
+  std::vector<float>& score = column_score_;
+  score.assign(static_cast<size_t>(w) * rows, -1e30f);
+  const float edge_w = static_cast<float>(options_.column_edge_weight);
+  for (int x = 0; x < w; ++x) {
+    float* sc = score.data() + static_cast<size_t>(x) * rows;
+    // below_sum(b) = Σ_{v >= b} e, above_sum(b) = Σ_{top <= v < b} e.
+    float total = 0.0f;
+    for (int y = top[x]; y < h; ++y) total += L->at<float>(y, x) - prior_.at<float>(y, x);
+    float above = 0.0f;
+    for (int b = top[x]; b <= h; ++b) {
+      float g = 0.0f;
+      if (b >= 2 && b < h) {
+        g = std::min(1.0f, std::abs(static_cast<float>(small_gray.at<uchar>(b, x)) -
+                                    static_cast<float>(small_gray.at<uchar>(b - 2, x))) /
+                               16.0f);
+      }
+      sc[b] = (total - above) - above + edge_w * g;
+      if (b < h) above += L->at<float>(b, x) - prior_.at<float>(b, x);
+    }
+  }
+  // Viterbi over the columns with a truncated-L1 transition cost.
+  const float lambda = static_cast<float>(options_.column_smoothness);
+  const int jump = options_.column_jump_px;
+  std::vector<float> best(score.begin(), score.begin() + rows), next(rows), dt(rows);
+  std::vector<int>& back = column_back_;
+  back.assign(static_cast<size_t>(w) * rows, 0);
+  for (int x = 1; x < w; ++x) {
+    // dt(b) = max_b' best(b') − λ·min(|b − b'|, jump): the untruncated part by
+    // a two-pass distance transform, then the truncation against the maximum.
+    int* bk = back.data() + static_cast<size_t>(x) * rows;
+    for (int b = 0; b < rows; ++b) dt[b] = best[b], bk[b] = b;
+    for (int b = 1; b < rows; ++b) {
+      if (dt[b - 1] - lambda > dt[b]) dt[b] = dt[b - 1] - lambda, bk[b] = bk[b - 1];
+    }
+    for (int b = rows - 2; b >= 0; --b) {
+      if (dt[b + 1] - lambda > dt[b]) dt[b] = dt[b + 1] - lambda, bk[b] = bk[b + 1];
+    }
+    int arg = 0;
+    for (int b = 1; b < rows; ++b) {
+      if (best[b] > best[arg]) arg = b;
+    }
+    const float far = best[arg] - lambda * static_cast<float>(jump);
+    const float* sc = score.data() + static_cast<size_t>(x) * rows;
+    for (int b = 0; b < rows; ++b) {
+      if (far > dt[b]) dt[b] = far, bk[b] = arg;
+      next[b] = dt[b] + sc[b];
+    }
+    best.swap(next);
+  }
+  int b = 0;
+  for (int r = 1; r < rows; ++r) {
+    if (best[r] > best[b]) b = r;
+  }
+  const float gain = static_cast<float>(options_.column_log_odds);
+  for (int x = w - 1; x >= 0; --x) {
+    for (int y = top[x]; y < h; ++y) L->at<float>(y, x) += y >= b ? gain : -gain;
+    b = back[static_cast<size_t>(x) * rows + b];
+  }
 }
 
 // Felzenszwalb & Huttenlocher (IJCV 2004) on the 4-connected pixel grid with

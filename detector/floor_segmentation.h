@@ -46,7 +46,16 @@
 //     evidence: appearance_log_odds ·
 //     clamp(mean LLR / appearance_llr_scale, −1, 1). This is what rejects a
 //     wall below the horizon where motion parallax is too small to tell
-//     (e.g. a wall straight ahead near its floor contact).
+//     (e.g. a wall straight ahead near its floor contact). By default
+//     (appearance_lab, footprint_reference, appearance_per_pixel) the
+//     histograms are of CIE Lab colours, the floor model also learns from
+//     the strip of floor just ahead of the robot, and the evidence is the
+//     LLR per pixel (3×3 mean) rather than per segment: a plain wall and a
+//     grey tiled floor of one brightness differ only in hue, and
+//     Felzenszwalb segments of the two leak into each other.
+//  7. Column boundary (column_log_odds > 0, published belief only): per
+//     column the floor is one run from the image bottom up to a boundary
+//     row chosen by dynamic programming over the columns (see the options).
 //  6. Update (recursive Bayes in log-odds). Every pixel of a segment with
 //     n_f floor and n_n non-floor seeds inside it (a point on a segment
 //     boundary votes for no segment) gets
@@ -141,8 +150,9 @@ struct FloorSegmentationOptions {
   double segment_support_log_odds = 1.0;
 
   // --- Appearance cue (colour models learned online) ---
-  // Histogram bins per colour channel, 2..32 (8 -> 512 BGR bins). Default 8.
-  int appearance_bins = 8;
+  // Histogram bins per colour channel, 2..32 (32 -> 32768 colour bins).
+  // Default 32 (8 until the Lab per-pixel model; see appearance_lab).
+  int appearance_bins = 32;
   // Per-frame decay of both colour histograms, (0, 1]. Default 0.9.
   double appearance_forgetting = 0.9;
   // Magnitude of the appearance evidence per frame, log-odds, >= 0
@@ -153,6 +163,61 @@ struct FloorSegmentationOptions {
   // Strength of the uniform Dirichlet prior of each colour model, samples,
   // > 0. Default 50.
   double appearance_prior_samples = 50.0;
+  // Colour space of the histograms: false = BGR, true = CIE Lab (OpenCV's
+  // 8-bit Lab: lightness and the two colour axes apart, so that a slightly
+  // warmer wall and a grey floor of one brightness fall in different bins).
+  //
+  // Default true, with footprint_reference, appearance_per_pixel and 32
+  // bins, chosen on the train suite's validation runs (56-run subset,
+  // `monofrontier train`, models refitted): floor_beyond AUC 0.613 -> 0.694,
+  // floor_spread 0.580 -> 0.620; per track FP 15/269 -> 22/239, FN 31/71 ->
+  // 25/70 (the BGR per-segment model with 8 bins before). Pixel AUC of
+  // P(floor) below the horizon on train/corridor_a10_d2_s10000 0.63 -> 0.90.
+  bool appearance_lab = true;
+  // Also train the floor model on the strip of floor just ahead of the
+  // robot: rows from footprint_rows (fraction of the image height) to the
+  // bottom, columns within the middle footprint_cols of the width, below the
+  // horizon (the floor the robot is about to drive onto, 0.66-0.75 m ahead for
+  // the default camera; the assumption of appearance-based obstacle detection,
+  // Ulrich & Nourbakhsh, AAAI 2000). False = seeds only.
+  bool footprint_reference = true;
+  // First row of the footprint strip, fraction of the height, (0.5, 1).
+  double footprint_rows = 0.88;
+  // Width of the footprint strip, fraction of the width, (0, 1].
+  double footprint_cols = 0.4;
+  // Appearance evidence per pixel (mean LLR of its 3×3 neighbourhood) instead
+  // of per Felzenszwalb segment: segments of a floor and a wall of one
+  // brightness leak into each other.
+  bool appearance_per_pixel = true;
+  // --- Column boundary (the floor is one run from the image bottom up) ---
+  // Indoors, each image column below the horizon shows floor from the bottom
+  // up to the contact line of whatever stands on it, and no floor above it
+  // (floor seen again beyond an occluding corner lies in other columns). Per
+  // published frame a boundary row b(u) per working-scale column is chosen
+  // by dynamic programming over the columns, maximising
+  //   Σ_u [ Σ_{v >= b(u)} e(u, v) − Σ_{horizon <= v < b(u)} e(u, v)
+  //         + column_edge_weight · g(u, b(u)) ]
+  //   − column_smoothness · Σ_u min(|b(u) − b(u−1)|, column_jump_px)
+  // where e is the belief's deviation from the prior (log-odds, the
+  // appearance cue included) and g the vertical grey-level step at the row,
+  // |I(v) − I(v−2)| / 16 clamped to 1 (a contact line is a horizontal edge).
+  // The published log-odds then gain +column_log_odds below the boundary and
+  // −column_log_odds between the horizon and the boundary. The state that is
+  // warped from frame to frame is not changed. 0 disables it. Default 0:
+  // with 1.5 (edge weight 2) the pixel AUC below the horizon rose further
+  // (corridor 0.90 -> 0.95) but the smoothness erases the narrow strips of
+  // floor first seen beside an occluding corner, which the floor cues read:
+  // floor_beyond AUC 0.671 against 0.694 without it, on the same runs.
+  double column_log_odds = 0.0;
+  // Weight of the grey-level step at the boundary, log-odds units, >= 0.
+  double column_edge_weight = 1.0;
+  // Cost per working-scale pixel of boundary change between neighbouring
+  // columns, log-odds units, >= 0.
+  double column_smoothness = 0.5;
+  // Largest change that is charged (an occluding corner lets the boundary
+  // jump), working-scale pixels, >= 1.
+  int column_jump_px = 6;
+
   // The belief is updated only once the camera has moved this far since the
   // last updated frame (the reference for tracking and prediction); until
   // then P(floor) is held. Metres, >= 0. Default 0.005.
@@ -237,7 +302,9 @@ class FloorSegmenter {
                     cv::Mat* below, Eigen::Vector3d* horizon) const;
   // Felzenszwalb segmentation into labels_; returns the number of segments.
   int Segment(const cv::Mat& small_color);
-  void PublishProbability();
+  void PublishProbability(const cv::Mat& small_gray);
+  // Adds the column-boundary evidence (see FloorSegmentationOptions) to `L`.
+  void AddColumnBoundary(const cv::Mat& small_gray, cv::Mat* L);
   // The segment holding p's whole 3×3 neighbourhood, or -1 (a boundary).
   int InteriorLabel(const cv::Point2f& p) const;
   // Learns the colour models from this frame and adds each segment's
@@ -256,6 +323,7 @@ class FloorSegmenter {
 
   bool has_previous_ = false;
   bool has_reference_ = false;
+  bool has_evidence_ = false;    // some update has run (the column step needs evidence)
   bool warned_height_ = false;
   Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();   // last frame
   Eigen::Isometry3d reference_pose_ = Eigen::Isometry3d::Identity();  // last updated frame
@@ -271,6 +339,9 @@ class FloorSegmenter {
   std::vector<Keyframe> history_;
   cv::Mat log_odds_;             // CV_32FC1 working scale
   cv::Mat appearance_;           // CV_32FC1 working scale, last appearance evidence
+  std::vector<int> column_top_, column_back_;  // AddColumnBoundary scratch
+  std::vector<float> column_score_;
+  cv::Mat bin_image_;            // CV_16UC1 working scale: colour bin per pixel
   cv::Mat prior_;                // CV_32FC1 working scale, current frame
   cv::Mat below_;                // CV_8UC1 working scale, 255 below the horizon
   Eigen::Vector3d horizon_{0, 0, 0};

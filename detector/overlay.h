@@ -17,4 +17,11 @@ namespace monofrontier::detector {
 void DrawTracks(cv::Mat* image, const std::vector<TrackState>& tracks, int thickness = 3,
                 double font_scale = 0.4);
 
+// Tints `image` (CV_8UC3 BGR) blue by the floor segmenter's P(floor)
+// (`p_floor`: CV_32FC1 of the image's size, values in [0, 1]): a pixel
+// becomes (1 − a·P)·pixel + a·P·blue, a = `strength` in [0, 1]. Shows what
+// the segmenter believes, as `monofrontier detect --show-floor` draws it.
+// Returns false (image untouched) when `p_floor` has another size or type.
+bool DrawFloor(cv::Mat* image, const cv::Mat& p_floor, double strength = 0.6);
+
 }  // namespace monofrontier::detector

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "detector/crf_model.h"
+#include "detector/overlay.h"
 #include "tests/test_util.h"
 #include "tools/dataset_command.h"
 
@@ -98,6 +100,51 @@ TEST_F(DetectGlTest, WritesTracksOverlaysAndVideo) {
   EXPECT_EQ(overlays, 20);
   EXPECT_GT(fs::file_size(out + "/overlay.avi"), 1000u);
   EXPECT_FALSE(fs::exists(out + "/overlay.tmp.avi"));
+}
+
+// --show-floor: one P(floor) image per frame, 255 = floor, of the frame's
+// size: above the horizon the segmenter's prior 0.02 (5/255), the floor
+// ahead of the robot well above it; the overlays are tinted blue there.
+TEST_F(DetectGlTest, ShowFloorWritesTheFloorProbability) {
+  const std::string out = root_ + "/out_floor";
+  std::ostringstream log;
+  DetectCommandOptions o = Options(Run(), out);
+  o.show_floor = true;
+  auto summary = RunDetect(o, log);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out + "/floor")) {
+    if (e.is_regular_file()) names.push_back(e.path().filename().string());
+  }
+  ASSERT_EQ(names.size(), 20u);
+  std::sort(names.begin(), names.end());
+  const std::string last = names.back();  // 0.633333.png at 30 frames/s
+  const cv::Mat p = cv::imread(out + "/floor/" + last, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(p.empty());
+  EXPECT_EQ(p.type(), CV_8UC1);
+  EXPECT_EQ(p.size(), cv::Size(640, 480));
+  EXPECT_GT(cv::mean(p(cv::Rect(0, 400, 640, 80)))[0], 100.0);  // floor ahead: 144 measured
+  EXPECT_NEAR(cv::mean(p(cv::Rect(0, 0, 640, 100)))[0], 5.0, 0.6);  // above the horizon
+  const cv::Mat tinted = cv::imread(out + "/overlay/" + last);
+  const cv::Mat plain = cv::imread(root_ + "/out/overlay/" + last);
+  ASSERT_FALSE(tinted.empty());
+  if (!plain.empty()) {
+    // Blue rises where P(floor) is high.
+    EXPECT_GT(cv::mean(tinted(cv::Rect(280, 440, 80, 40)))[0],
+              cv::mean(plain(cv::Rect(280, 440, 80, 40)))[0] + 30.0);
+  }
+}
+
+TEST(DrawFloor, TintsByTheProbabilityAndRefusesOtherSizes) {
+  cv::Mat image(2, 2, CV_8UC3, cv::Scalar(100, 100, 100));
+  cv::Mat p(2, 2, CV_32FC1, cv::Scalar(0.0f));
+  p.at<float>(0, 1) = 1.0f;
+  ASSERT_TRUE(detector::DrawFloor(&image, p, 0.5));
+  EXPECT_EQ(image.at<cv::Vec3b>(0, 0), cv::Vec3b(100, 100, 100));
+  // 0.5·100 + 0.5·(255, 60, 0)
+  EXPECT_EQ(image.at<cv::Vec3b>(0, 1), cv::Vec3b(178, 80, 50));
+  EXPECT_FALSE(detector::DrawFloor(&image, cv::Mat(3, 2, CV_32FC1, cv::Scalar(1.0f))));
+  EXPECT_EQ(image.at<cv::Vec3b>(1, 1), cv::Vec3b(100, 100, 100));
 }
 
 TEST_F(DetectGlTest, ImagesGlobWithOdometryAndCalibration) {

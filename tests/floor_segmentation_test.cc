@@ -1,6 +1,7 @@
 #include "detector/floor_segmentation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +24,10 @@ constexpr double kFrontWall = 3.0;  // metres
 struct Scene {
   cv::Mat floor_texture, wall_texture;  // CV_32FC1 in [0, 1], 1 texel = 1 cm, tiled
   bool textured_floor = true;
+  // Plain walls of almost the floor's colour (a grey floor of tiles, a
+  // slightly warmer grey paint of the same brightness), as in the corridor
+  // world: only the hue and the floor's geometry tell them apart.
+  bool similar_walls = false;
 
   // Gaussian blur of a tiling texture that stays seamless (OpenCV filters
   // have no BORDER_WRAP).
@@ -85,7 +90,16 @@ struct Scene {
         }
         const Eigen::Vector3d p = c + best * d;
         cv::Vec3f colour(0, 0, 0);
-        if (what == 0) {
+        if (similar_walls) {
+          if (what == 0) {
+            // 50 cm tiles with 2 cm darker grout lines.
+            const double gx = std::fmod(std::abs(p.x()), 0.5), gy = std::fmod(std::abs(p.y()), 0.5);
+            const bool grout = gx < 0.02 || gy < 0.02;
+            colour = grout ? cv::Vec3f(118, 120, 122) : cv::Vec3f(150, 152, 152);
+          } else {
+            colour = cv::Vec3f(140, 152, 160);
+          }
+        } else if (what == 0) {
           const float n = textured_floor ? Sample(floor_texture, p.x(), p.y()) : 0.5f;
           colour = cv::Vec3f(70, 110, 150) * (0.5f + n);
         } else if (what == 1) {
@@ -207,6 +221,35 @@ TEST(FloorSegmenter, LowTextureFloorCarriedByPriorAndSegments) {
   EXPECT_LT(r.wall_mean, 0.2);
 }
 
+// Plain walls of the floor's brightness (they differ only in hue): the walls
+// below the horizon are rejected and the floor found.
+TEST(FloorSegmenter, WallsOfTheFloorsBrightnessAreRejected) {
+  Scene scene(7);
+  scene.similar_walls = true;
+  const RunResult r = RunForward(scene, 12, FloorSegmentationOptions{});
+  EXPECT_GT(r.iou, 0.8);
+  EXPECT_LT(r.wall_below_horizon_mean, 0.25);  // measured 0.17
+}
+
+// The column boundary alone (the floor is one run from the image bottom up,
+// off by default): on the same scene, with everything else as defaults, it
+// lowers P(floor) on the walls below the horizon.
+TEST(FloorSegmenter, ColumnBoundaryLowersWallsBelowTheHorizon) {
+  Scene scene(8);
+  scene.similar_walls = true;
+  FloorSegmentationOptions on;
+  on.column_log_odds = 1.5;
+  on.column_edge_weight = 2.0;
+  const RunResult with = RunForward(scene, 12, on);
+  FloorSegmentationOptions off;
+  off.column_log_odds = 0.0;
+  Scene scene_off(8);
+  scene_off.similar_walls = true;
+  const RunResult without = RunForward(scene_off, 12, off);
+  EXPECT_LT(with.wall_below_horizon_mean, without.wall_below_horizon_mean - 0.05);
+  EXPECT_GE(with.iou, without.iou - 0.02);
+}
+
 TEST(FloorSegmenter, StationaryCameraKeepsThePrior) {
   const CameraIntrinsics K;
   const CameraMount mount;
@@ -323,6 +366,14 @@ TEST(FloorSegmentationOptions, CheckMessagesNameTheField) {
             "floor_segmentation.retention: must be in (0, 1], got 1.5");
   EXPECT_EQ(message([](auto& o) { o.prior_below_horizon = 1.0; }),
             "floor_segmentation.prior_below_horizon: must be in (0, 1), got 1");
+  EXPECT_EQ(message([](auto& o) { o.footprint_rows = 0.4; }),
+            "floor_segmentation.footprint_rows: must be in (0.5, 1), got 0.4");
+  EXPECT_EQ(message([](auto& o) { o.footprint_cols = 0.0; }),
+            "floor_segmentation.footprint_cols: must be in (0, 1], got 0");
+  EXPECT_EQ(message([](auto& o) { o.column_log_odds = -1.0; }),
+            "floor_segmentation.column_log_odds: must be >= 0, got -1");
+  EXPECT_EQ(message([](auto& o) { o.column_jump_px = 0; }),
+            "floor_segmentation.column_jump_px: must be >= 1 pixel, got 0");
   FloorSegmentationOptions bad;
   bad.max_log_odds = 0.0;
   auto seg = FloorSegmenter::Create(bad, CameraIntrinsics{}, CameraMount{});

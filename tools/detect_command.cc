@@ -282,6 +282,9 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
                                                  frames.calibration.mount));
   MF_RETURN_IF_ERROR(MakeDirs(options.out));
   if (options.overlays) MF_RETURN_IF_ERROR(MakeDirs((fs::path(options.out) / "overlay").string()));
+  if (options.overlays && options.show_floor) {
+    MF_RETURN_IF_ERROR(MakeDirs((fs::path(options.out) / "floor").string()));
+  }
 
   const size_t n = options.max_frames > 0 ? std::min<size_t>(frames.size(), options.max_frames)
                                           : frames.size();
@@ -311,6 +314,16 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
     record_ended(result->ended);
     if (options.overlays) {
       cv::Mat overlay = image.clone();
+      if (options.show_floor) {
+        const cv::Mat& p_floor = detector->FloorProbability();
+        detector::DrawFloor(&overlay, p_floor);
+        cv::Mat p8;
+        p_floor.convertTo(p8, CV_8U, 255.0);
+        MF_RETURN_IF_ERROR(WriteImageAtomic(
+            (fs::path(options.out) / "floor" / (dataset::TimestampName(frames.timestamp(i)) + ".png"))
+                .string(),
+            p8));
+      }
       detector::DrawTracks(&overlay, result->tracks);
       MF_RETURN_IF_ERROR(WriteImageAtomic(
           (fs::path(options.out) / "overlay" / (dataset::TimestampName(frames.timestamp(i)) + ".png"))

@@ -26,6 +26,7 @@ struct DetectCommandOptions {
   std::string out = "out/detect";
   std::string flow = "dis";      // dis | deepflow | dualtvl1 | farneback
   bool overlays = true;          // overlay PNGs and overlay.avi
+  bool show_floor = false;       // tint the overlays by the segmenter's P(floor)
   int max_frames = 0;            // > 0: stop after N frames
   // OpenCV threads: 1 (default) gives the same tracks on every host, as the
   // harness's crf (so `detect` as an external method matches it, DESIGN

@@ -245,6 +245,9 @@ int Main(int argc, char** argv, CLI::App& app) {
       ->capture_default_str();
   detect_cmd->add_flag("--no-overlays{false}", detect_opts.overlays,
                        "Skip overlay images and overlay.avi");
+  detect_cmd->add_flag("--show-floor", detect_opts.show_floor,
+                       "Tint the overlays blue by the floor segmenter's P(floor) and write it as "
+                       "floor/<timestamp>.png (255 = floor)");
   detect_cmd->add_option("--max-frames", detect_opts.max_frames, "Stop after N frames (0 = all)");
   detect_cmd->add_option("--threads", detect_opts.opencv_threads,
                          "OpenCV threads: 1 gives the same tracks on every host (as the "
