@@ -1,6 +1,7 @@
 #include "detector/detector.h"
 
 #include <chrono>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
@@ -22,11 +23,31 @@ std::unique_ptr<T> Own(T value) {
 
 // Per-track state the facade keeps while the track lives.
 struct Detector::Live {
-  int id = 0;
+  int id = 0;          // the id reported (the tracker's id of its first line)
+  int tracker_id = 0;  // the tracker's id of its current line
+  int lost_at = -1;    // frame it was lost (kept for re-identification), -1 = alive
+  Eigen::Vector3d base_in_world{NAN, NAN, NAN};  // floor point under its line
   CrfFilter filter;
   TrackHistory history;
   explicit Live(const CrfModel& model) : filter(model) {}
 };
+
+namespace {
+
+// The floor point (world z = 0) on the ray through pixel `p`, or NaN when the
+// ray points above the horizon or meets the floor beyond 30 m.
+Eigen::Vector3d FloorPointUnder(const Eigen::Vector2d& p, const CameraIntrinsics& K,
+                                const Eigen::Isometry3d& world_from_camera) {
+  const Eigen::Vector3d ray =
+      world_from_camera.linear() * Eigen::Vector3d((p.x() - K.cx) / K.fx, (p.y() - K.cy) / K.fy, 1.0);
+  const Eigen::Vector3d c = world_from_camera.translation();
+  if (!(ray.z() < -1e-9)) return Eigen::Vector3d::Constant(NAN);
+  const double t = -c.z() / ray.z();
+  if (!(t > 0.0) || t * ray.norm() > 30.0) return Eigen::Vector3d::Constant(NAN);
+  return c + t * ray;
+}
+
+}  // namespace
 
 Status DetectorOptions::Check() const {
   MF_RETURN_IF_ERROR(lines.Check());
@@ -36,7 +57,10 @@ Status DetectorOptions::Check() const {
   MF_RETURN_IF_ERROR(observations.Check());
   return OptionCheck("detector")
       .In("frontier_threshold", frontier_threshold, 0, 1, OptionCheck::kOpen)
-      .AtLeast("min_track_frames", min_track_frames, 1);
+      .AtLeast("min_track_frames", min_track_frames, 1)
+      .AtLeast("revive_frames", revive_frames, 0)
+      .Gt("revive_distance_m", revive_distance_m, 0, "metres")
+      .Gt("revive_px", revive_px, 0, "pixels");
 }
 
 Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& options,
@@ -148,37 +172,77 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   result.times.observations = MsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  // Tracks that died this frame end (smoothed); alive ones step their filter.
+  // Tracks that died this frame end (smoothed), or are kept for
+  // re-identification; alive ones step their filter.
+  const bool revive = options_.revive_frames > 0 && given == nullptr;
+  auto emit = [&](Live* live) {
+    TrackHistory h = End(live);
+    if (static_cast<int>(h.frames.size()) >= options_.min_track_frames) {
+      result.ended.push_back(std::move(h));
+    }
+  };
   for (const Track& dead : tracker_->TakeDead()) {
     for (auto it = live_.begin(); it != live_.end(); ++it) {
-      if ((*it)->id != dead.id) continue;
-      TrackHistory h = End(it->get());
-      if (static_cast<int>(h.frames.size()) >= options_.min_track_frames) {
-        result.ended.push_back(std::move(h));
+      if ((*it)->lost_at >= 0 || (*it)->tracker_id != dead.id) continue;
+      if (revive && (*it)->base_in_world.allFinite()) {
+        (*it)->lost_at = frame_;
+      } else {
+        emit(it->get());
+        live_.erase(it);
       }
-      live_.erase(it);
       break;
     }
   }
+  for (auto it = live_.begin(); it != live_.end();) {
+    if ((*it)->lost_at >= 0 && frame_ - (*it)->lost_at > options_.revive_frames) {
+      emit(it->get());
+      it = live_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  const Eigen::Isometry3d cam_from_world = world_from_camera.inverse();
   for (size_t i = 0; i < tracks.size(); ++i) {
     const Track& t = tracks[i];
     Live* live = nullptr;
     for (auto& l : live_) {
-      if (l->id == t.id) live = l.get();
+      if (l->lost_at < 0 && l->tracker_id == t.id) live = l.get();
+    }
+    const Eigen::Vector3d base = revive ? FloorPointUnder(t.line.bottom, intrinsics_, world_from_camera)
+                                        : Eigen::Vector3d::Constant(NAN);
+    if (live == nullptr && revive && base.allFinite()) {
+      // A new line: does it continue a lost track?
+      double best = options_.revive_distance_m;
+      for (auto& l : live_) {
+        if (l->lost_at < 0) continue;
+        const double d = (l->base_in_world.head<2>() - base.head<2>()).norm();
+        const Eigen::Vector3d c = cam_from_world * l->base_in_world;
+        if (!(c.z() > 0.05)) continue;
+        const double u = intrinsics_.fx * c.x() / c.z() + intrinsics_.cx;
+        if (std::abs(u - t.line.bottom.x()) > options_.revive_px || !(d <= best)) continue;
+        best = d;
+        live = l.get();
+      }
+      if (live != nullptr) {
+        live->lost_at = -1;
+        live->tracker_id = t.id;
+      }
     }
     if (live == nullptr) {
       live_.push_back(std::make_unique<Live>(model_));
       live = live_.back().get();
       live->id = t.id;
+      live->tracker_id = t.id;
       live->history.id = t.id;
     }
+    if (base.allFinite()) live->base_in_world = base;
     const double p = live->filter.Step(zs[i]);
     live->history.frames.push_back(frame_);
     live->history.lines.push_back(t.line);
     live->history.observations.push_back(zs[i]);
     live->history.p_filtered.push_back(p);
     TrackState state;
-    state.id = t.id;
+    state.id = live->id;
     state.line = t.line;
     state.observation = zs[i];
     state.p_frontier = p;

@@ -37,6 +37,25 @@ struct DetectorOptions {
   double frontier_threshold = 0.5;      // label = P(frontier) >= this; (0, 1)
   int min_track_frames = 3;             // tracks shorter than this are not reported as ended
 
+  // Re-identification of lost tracks (DESIGN §2.2). The base of a vertical
+  // edge lies on the floor, so the ray through a track's lower end meets the
+  // floor plane (from odometry) at a point fixed in the world. A track the
+  // tracker loses (no detection for its max_missed_frames) is kept for
+  // `revive_frames` frames with that point and its CRF state; a line born
+  // in that time whose base lies within `revive_distance_m` of it (on the
+  // floor) and whose lower end is within `revive_px` of the point's
+  // projection (image columns) continues the lost track: same id, its
+  // history and filter carried on, so that the evidence gathered before a
+  // line detection gap is not thrown away. Tracks given by the caller
+  // (ProcessWithLines) keep the caller's ids and are never re-identified.
+  // 0 = off. >= 0. Default 30 (2 s at 15 frames/s), chosen on the train
+  // suite's validation runs (56-run subset, models refitted): per track FN
+  // 25/70 -> 23/67 (training runs 81/188 -> 64/171), FP 22/239 -> 20/224;
+  // 60 frames within 0.3 m gave 22/66 and 20/216.
+  int revive_frames = 30;
+  double revive_distance_m = 0.2;       // > 0
+  double revive_px = 10.0;              // > 0
+
   Status Check() const;  // checks every nested options struct too
 };
 

@@ -131,7 +131,9 @@ void AddRun(const MethodRecord& m, bool smoothing, Counts* c) {
     }
     c->labels_differ += t.truth != t.truth_alt ? 1 : 0;
     c->purity_matched += t.matched_frames;
-    c->purity_frames += t.last_frame - t.first_frame + 1;
+    // The track's own frames: a re-identified track has a gap.
+    c->purity_frames += t.frames.empty() ? t.last_frame - t.first_frame + 1
+                                         : static_cast<int>(t.frames.size());
     const TrackRecord::FrameCounts& f = smoothing ? t.frames_smoothing : t.frames_filtering;
     c->frames_pos += f.pos;
     c->frames_neg += f.neg;
