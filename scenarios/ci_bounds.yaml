@@ -4,11 +4,12 @@
 # crf to them, and show that labellers which know nothing break them.
 #
 # Measured 2026-12-17 with the shipped model (six named features, DIS at
-# full resolution, floor segmented at 320x240, oracle labels version 2) at
-# 15 frames/s, filtering decisions:
+# full resolution, floor segmented at 320x240 with the Lab per-pixel colour
+# model, lost tracks re-identified, oracle labels version 2) at 15 frames/s,
+# filtering decisions:
 #   monofrontier suite scenarios/ci.yaml --out out/ci --methods crf,always_frontier,random_labels
-# pooled FP 4/65, FN 26/35; always-frontier FP 65/65; random labels FP
-# 34/65, FN 10/35. Each cell's bound is one more error than measured over the
+# pooled FP 6/69, FN 14/27; always-frontier FP 69/69; random labels FP
+# 38/69, FN 12/27. Each cell's bound is one more error than measured over the
 # measured denominator, (errors + 1) / tracks, at most 1; pooled: two more.
 # The margin absorbs a decision flipping on another machine. A cell whose
 # bound is 1 (every track already wrong, or one track) checks nothing by
@@ -16,12 +17,12 @@
 # detector, its model or the oracle's labels change.
 methods:
   crf:
-    pooled: {max_fp_rate: 6/65, max_fn_rate: 28/35}      # measured 4/65, 26/35
+    pooled: {max_fp_rate: 8/69, max_fn_rate: 16/27}      # measured 6/69, 14/27
     cells:
-      - {frontier_type: corridor, angle_deg: 0, distance_m: 2, max_fp_rate: 1/6, max_fn_rate: 1}       # FP 0/6, FN 1/1
+      - {frontier_type: corridor, angle_deg: 0, distance_m: 2, max_fp_rate: 1/8, max_fn_rate: 1}       # FP 0/8, FN 1/1
       - {frontier_type: corridor, angle_deg: 30, distance_m: 2, max_fp_rate: 1/5, max_fn_rate: 1}      # FP 0/5, FN 1/1
-      - {frontier_type: door, angle_deg: 0, distance_m: 2, max_fp_rate: 4/19, max_fn_rate: 1}          # FP 3/19, FN 2/3
-      - {frontier_type: door, angle_deg: 30, distance_m: 2, max_fp_rate: 1/6, max_fn_rate: 1}          # FP 0/6, FN 8/9
-      - {frontier_type: desk, angle_deg: 0, distance_m: 2, max_fp_rate: 1/3, max_fn_rate: 2/5}         # FP 0/3, FN 1/5
-      - {frontier_type: desk, angle_deg: 30, distance_m: 2, max_fp_rate: 2/5, max_fn_rate: 14/16}      # FP 1/5, FN 13/16
-      - {frontier_type: door_closed, angle_deg: 15, distance_m: 2, max_fp_rate: 1/21, max_fn_rate: 1}  # FP 0/21, FN 0/0
+      - {frontier_type: door, angle_deg: 0, distance_m: 2, max_fp_rate: 4/19, max_fn_rate: 2/3}        # FP 3/19, FN 1/3
+      - {frontier_type: door, angle_deg: 30, distance_m: 2, max_fp_rate: 2/7, max_fn_rate: 2/4}        # FP 1/7, FN 1/4
+      - {frontier_type: desk, angle_deg: 0, distance_m: 2, max_fp_rate: 1/3, max_fn_rate: 3/5}         # FP 0/3, FN 2/5
+      - {frontier_type: desk, angle_deg: 30, distance_m: 2, max_fp_rate: 2/4, max_fn_rate: 9/13}       # FP 1/4, FN 8/13
+      - {frontier_type: door_closed, angle_deg: 15, distance_m: 2, max_fp_rate: 2/23, max_fn_rate: 1}  # FP 1/23, FN 0/0
