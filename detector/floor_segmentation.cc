@@ -553,12 +553,26 @@ void FloorSegmenter::AppearanceEvidence(const cv::Mat& small_color, const cv::Ma
   // Log-likelihood ratio per bin under uniform Dirichlet priors: a model
   // without samples is uniform (a floor never seen yet is "anything not
   // looking like what stands above the horizon").
+  // Only the bins that occur in this frame are needed (a few thousand of
+  // 32768 at 32 bins per channel; the logarithms dominated the cost).
   std::vector<float>& llr = llr_;
   llr.resize(total_bins);
+  llr_stamp_.resize(total_bins, 0);
+  if (++llr_generation_ == 0) {  // wrapped: forget every stamp
+    std::fill(llr_stamp_.begin(), llr_stamp_.end(), 0u);
+    llr_generation_ = 1;
+  }
   const double prior = options_.appearance_prior_samples, per_bin = prior / total_bins;
-  for (int i = 0; i < total_bins; ++i) {
-    llr[i] = static_cast<float>(std::log((hist_floor_[i] + per_bin) / (samples_floor_ + prior)) -
-                                std::log((hist_non_floor_[i] + per_bin) / (samples_non_floor_ + prior)));
+  for (int y = 0; y < small_size_.height; ++y) {
+    const uint16_t* b = bin_image.ptr<uint16_t>(y);
+    for (int x = 0; x < small_size_.width; ++x) {
+      const int i = b[x];
+      if (llr_stamp_[i] == llr_generation_) continue;
+      llr_stamp_[i] = llr_generation_;
+      llr[i] = static_cast<float>(
+          std::log((hist_floor_[i] + per_bin) / (samples_floor_ + prior)) -
+          std::log((hist_non_floor_[i] + per_bin) / (samples_non_floor_ + prior)));
+    }
   }
   std::vector<double> sum(segments, 0.0);
   std::vector<int> count(segments, 0);

@@ -78,6 +78,7 @@
 // segmenter ignores the images and reports the mask given by SetOracleMask()
 // as P(floor) = 0.98 (mask >= 128) or 0.02. The homography is still computed.
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -366,6 +367,8 @@ class FloorSegmenter {
   std::vector<float> hist_floor_, hist_non_floor_;
   double samples_floor_ = 0.0, samples_non_floor_ = 0.0;
   std::vector<float> llr_;
+  std::vector<uint32_t> llr_stamp_;  // llr_[i] is this frame's when llr_stamp_[i] == llr_generation_
+  uint32_t llr_generation_ = 0;
   std::vector<cv::Point2f> interior_floor_seeds_, interior_nonfloor_points_;
 };
 
