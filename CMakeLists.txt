@@ -12,6 +12,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
 
 option(MONOFRONTIER_BUILD_TESTS "Build the GoogleTest suites" ON)
+# `make python`: the pybind11 module `monofrontier` (python/, README "Python").
+option(MONOFRONTIER_PYTHON "Build the Python module (pybind11)" ON)
 # `make sanitize`: AddressSanitizer + UndefinedBehaviorSanitizer, any
 # undefined behaviour is fatal. `make fuzz`: the libFuzzer targets of fuzz/
 # (clang only), every library instrumented for them.
@@ -54,6 +56,13 @@ add_subdirectory(baseline)
 add_subdirectory(report)
 add_subdirectory(harness)
 add_subdirectory(tools)
+
+# `cmake --install`: libraries, headers, monofrontierConfig.cmake (cmake/).
+include(cmake/install.cmake)
+
+if(MONOFRONTIER_PYTHON AND NOT MONOFRONTIER_FUZZ)
+  add_subdirectory(python)
+endif()
 
 if(MONOFRONTIER_FUZZ)
   add_subdirectory(fuzz)

@@ -11,7 +11,7 @@ PACKAGES := build-essential cmake ninja-build pkg-config \
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglm-dev \
   libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev libceres-dev chromium \
-  python3-numpy python3-opencv \
+  python3-numpy python3-opencv pybind11-dev python3-pytest python3-matplotlib \
   clang-14 libfuzzer-14-dev
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -28,7 +28,7 @@ SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_check
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps build test demo overview bench soak sanitize fuzz clean
+.PHONY: all deps build python test demo overview bench soak sanitize fuzz clean
 
 all: build
 
@@ -50,6 +50,11 @@ $(BUILD_DIR)/build.ninja:
 
 build: deps $(BUILD_DIR)/build.ninja
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The Python module `monofrontier` (python/, README "Python") into
+# $(BUILD_DIR)/python; `make build` builds it too.
+python: deps $(BUILD_DIR)/build.ninja
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target monofrontier_python
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

@@ -44,6 +44,18 @@ oracle::OracleOptions OracleOptionsFor(const scenarios::Scenario& scenario, int 
   return o;
 }
 
+renderer::RendererOptions RendererOptionsFor(const scenarios::Scenario& scenario) {
+  renderer::RendererOptions options;
+  options.camera = scenario.camera;
+  options.seed = scenarios::DeriveSeed(scenario.seed, "textures");
+  return options;
+}
+
+scenarios::OdometryModel OdometryModelFor(const scenarios::Scenario& scenario) {
+  return scenarios::OdometryModel(scenario.odometry,
+                                  scenarios::DeriveSeed(scenario.seed, "odometry"));
+}
+
 Result<std::unique_ptr<SimulatedRun>> SimulatedRun::Create(renderer::GlContext* context,
                                                            const scenarios::Scenario& scenario,
                                                            const SimulationOptions& options) {
@@ -57,15 +69,11 @@ Result<std::unique_ptr<SimulatedRun>> SimulatedRun::Create(renderer::GlContext* 
                       oracle::Oracle::Create(resolved.world, s.camera, s.mount,
                                              OracleOptionsFor(s, options.label_version)));
   renderer::SensorSimulator sensor(profile, scenarios::DeriveSeed(s.seed, "sensor"));
-  scenarios::OdometryModel odometry(s.odometry, scenarios::DeriveSeed(s.seed, "odometry"));
   std::unique_ptr<SimulatedRun> run(new SimulatedRun(std::move(resolved), std::move(oracle),
-                                                     std::move(sensor), std::move(odometry)));
+                                                     std::move(sensor), OdometryModelFor(s)));
   MF_ASSIGN_OR_RETURN(auto mesh, worlds::BuildSceneMesh(run->resolved_.world));
-  renderer::RendererOptions ropts;
-  ropts.camera = s.camera;
-  ropts.seed = scenarios::DeriveSeed(s.seed, "textures");
-  MF_ASSIGN_OR_RETURN(auto renderer,
-                      renderer::SceneRenderer::Create(context, run->resolved_.world, mesh, ropts));
+  MF_ASSIGN_OR_RETURN(auto renderer, renderer::SceneRenderer::Create(context, run->resolved_.world,
+                                                                     mesh, RendererOptionsFor(s)));
   run->renderer_ = std::move(renderer);
   const size_t all = run->resolved_.poses.size();
   run->frames_ = static_cast<int>(options.max_frames > 0

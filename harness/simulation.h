@@ -89,4 +89,11 @@ std::vector<dataset::EdgeRecord> EdgeRecords(const oracle::FrameTruth& truth);
 // The oracle options a scenario implies (robot radius and height).
 oracle::OracleOptions OracleOptionsFor(const scenarios::Scenario& scenario, int label_version = 2);
 
+// The renderer options of a scenario's run: its camera, the material
+// textures seeded from its seed.
+renderer::RendererOptions RendererOptionsFor(const scenarios::Scenario& scenario);
+
+// The odometry a scenario's run reports: its noise, seeded from its seed.
+scenarios::OdometryModel OdometryModelFor(const scenarios::Scenario& scenario);
+
 }  // namespace monofrontier::harness
