@@ -1,7 +1,9 @@
 // monofrontier.World, load_world and monofrontier.Renderer.
 
 #include <memory>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 #include <pybind11/stl.h>
 
@@ -21,12 +23,46 @@ using WorldPtr = std::shared_ptr<const worlds::World>;
 // keeps rendering with one does not pay for it every frame.
 thread_local const renderer::GlContext* current_context = nullptr;
 
+// Buffers of frames Python no longer holds, kept for the next frames of
+// the same renderer: a stream of frames reuses its memory, as `bench
+// render` does, instead of faulting in fresh pages every frame.
+struct BufferPool {
+  static constexpr size_t kMaxFree = 2;
+  std::mutex mutex;
+  std::vector<std::unique_ptr<renderer::RenderBuffers>> free;
+
+  std::unique_ptr<renderer::RenderBuffers> Take() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (free.empty()) return std::make_unique<renderer::RenderBuffers>();
+    std::unique_ptr<renderer::RenderBuffers> b = std::move(free.back());
+    free.pop_back();
+    return b;
+  }
+  void Give(std::unique_ptr<renderer::RenderBuffers> b) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (free.size() < kMaxFree) free.push_back(std::move(b));
+  }
+};
+
+// What the arrays of one frame share: its buffers, back to the pool (if the
+// renderer still lives) when the last array goes.
+struct FrameOwner {
+  std::unique_ptr<renderer::RenderBuffers> buffers;
+  std::weak_ptr<BufferPool> pool;
+};
+
 // The four buffers of one frame as NumPy arrays sharing one owner: the
-// buffers the renderer read back into, moved into a capsule, never copied.
-// `rgb` is the RGB view (channel stride -1) of the renderer's BGR pixels.
-py::dict FrameArrays(std::unique_ptr<renderer::RenderBuffers> buffers) {
-  renderer::RenderBuffers* raw = buffers.release();
-  const py::capsule owner(raw, [](void* p) { delete static_cast<renderer::RenderBuffers*>(p); });
+// buffers the renderer read back into, never copied. `rgb` is the RGB view
+// (channel stride -1) of the renderer's BGR pixels.
+py::dict FrameArrays(std::unique_ptr<renderer::RenderBuffers> buffers,
+                     std::weak_ptr<BufferPool> pool) {
+  const renderer::RenderBuffers* raw = buffers.get();
+  const py::capsule owner(new FrameOwner{std::move(buffers), std::move(pool)}, [](void* p) {
+    std::unique_ptr<FrameOwner> frame(static_cast<FrameOwner*>(p));
+    if (std::shared_ptr<BufferPool> pool = frame->pool.lock()) {
+      pool->Give(std::move(frame->buffers));
+    }
+  });
   const py::ssize_t h = raw->rgb.rows, w = raw->rgb.cols;
   py::dict out;
   out["rgb"] = py::array(py::dtype::of<uint8_t>(), {h, w, py::ssize_t{3}},
@@ -80,7 +116,7 @@ class Renderer {
                   "renderer (make one Renderer per thread)"});
     }
     const Eigen::Isometry3d world_from_camera = CameraPoseArg(pose, mount_, "pose");
-    auto buffers = std::make_unique<renderer::RenderBuffers>();
+    std::unique_ptr<renderer::RenderBuffers> buffers = pool_->Take();
     Status status;
     {
       py::gil_scoped_release release;
@@ -91,7 +127,7 @@ class Renderer {
       if (status.ok()) status = renderer_->Render(world_from_camera, buffers.get());
     }
     Unwrap(status);
-    return FrameArrays(std::move(buffers));
+    return FrameArrays(std::move(buffers), pool_);
   }
 
   const CameraIntrinsics& camera() const { return renderer_->options().camera; }
@@ -117,6 +153,7 @@ class Renderer {
   std::unique_ptr<renderer::GlContext> context_;  // outlives renderer_
   std::unique_ptr<renderer::SceneRenderer> renderer_;
   std::vector<worlds::InstanceInfo> instances_;
+  std::shared_ptr<BufferPool> pool_ = std::make_shared<BufferPool>();
 };
 
 }  // namespace

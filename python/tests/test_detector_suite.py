@@ -92,7 +92,7 @@ def test_detector_errors(resolved, frames, tmp_path):
     missing = str(tmp_path / "model.yaml")
     with pytest.raises(mf.Error) as e:
         mf.Detector(model=missing)
-    assert str(e.value) == missing + ": No such file or directory"
+    assert str(e.value) == "cannot read " + missing + ": No such file or directory"
     with pytest.raises(mf.Error) as e:
         mf.Detector(flow="sift")
     assert str(e.value) == ("unknown flow method 'sift'; expected one of: dis, deepflow, "
@@ -128,7 +128,8 @@ def test_run_suite_returns_results_json(tmp_path):
         assert results == json.load(f)
     assert results["methods_requested"] == ["crf"]
     assert results["max_frames"] == FRAMES
-    assert [m["name"] for m in results["methods"]] == ["crf"]
+    assert [(m["name"], m["mode"]) for m in results["methods"]] == [("crf", "filtering"),
+                                                                    ("crf", "smoothing")]
     assert [(r["name"], r["frames"]) for r in results["runs"]] == [("corridor_30deg_2m", FRAMES)]
     assert (out / "runs" / "corridor_30deg_2m" / "run.json").exists()
 

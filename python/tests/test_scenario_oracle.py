@@ -59,7 +59,7 @@ def test_scenario_errors_are_the_cli_messages(tmp_path):
     missing = str(tmp_path / "none.yaml")
     with pytest.raises(mf.Error) as e:
         mf.load_scenario(missing)
-    assert str(e.value) == missing + ": No such file or directory"
+    assert str(e.value) == "cannot read " + missing + ": No such file or directory"
     assert str(e.value) == cli_error("oracle", missing, "--out", str(tmp_path / "o.png"))
 
     bad = tmp_path / "bad.yaml"
@@ -112,10 +112,10 @@ def test_oracle_matches_the_dataset_edges(resolved, dataset):
 def test_oracle_errors(resolved):
     with pytest.raises(mf.Error) as e:
         mf.Oracle(resolved.world, cell_m=0.0)
-    assert str(e.value) == "cell_m: must be > 0 metres, got 0"
+    assert str(e.value) == "oracle.cell_m: must be > 0 metres, got 0"
     with pytest.raises(mf.Error) as e:
         mf.Oracle(resolved.world, label_version=3)
-    assert "label_version" in str(e.value)
+    assert str(e.value) == "oracle.label_version: must be 1 or 2, got 3"
     oracle = mf.Oracle(resolved.world)
     with pytest.raises(mf.Error) as e:
         oracle.observe(np.eye(4))

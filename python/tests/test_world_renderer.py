@@ -37,7 +37,7 @@ def test_load_world_errors_are_the_cli_messages(tmp_path):
     missing = str(tmp_path / "missing.yaml")
     with pytest.raises(mf.Error) as e:
         mf.load_world(missing)
-    assert str(e.value) == missing + ": No such file or directory"
+    assert str(e.value) == "cannot read " + missing + ": No such file or directory"
     assert str(e.value) == cli_error("render", missing, "--out", str(tmp_path / "r"))
 
     with pytest.raises(mf.Error) as e:
@@ -79,6 +79,14 @@ def test_render_shares_one_buffer_without_copies(renderer):
     # RGB is a view of the renderer's BGR pixels: channel stride -1.
     assert frame["rgb"].strides == (640 * 3, 3, -1)
     assert frame["depth"].flags["C_CONTIGUOUS"]
+    # Buffers are reused only once no array of their frame is left.
+    kept = frame["rgb"].copy()
+    other = renderer.render((1.5, 0.2, -20.0))
+    assert not np.shares_memory(frame["rgb"], other["rgb"])
+    assert np.array_equal(frame["rgb"], kept) and not np.array_equal(other["rgb"], kept)
+    del frame, owner
+    again = renderer.render(POSE)
+    assert np.array_equal(again["rgb"], kept)
 
 
 def test_render_matches_render_command(renderer, tmp_path):
