@@ -43,9 +43,13 @@ add_test(NAME example_external_detector_ci
 # The installed C++ package (cmake/install.cmake): `cmake --install` into
 # the build folder, an out-of-tree consumer built with
 # find_package(monofrontier) linking monofrontier::detector alone, checked
-# to link and load no OpenGL library, and run (DESIGN §1.1).
-add_test(NAME package_consumer_detector
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-    -DWORK=${CMAKE_BINARY_DIR}/package_consumer
-    -DMODEL=${CMAKE_SOURCE_DIR}/detector/models/default.yaml
-    -P ${CMAKE_SOURCE_DIR}/tests/package_consumer/run.cmake)
+# to link and load no OpenGL library of its own, and run (DESIGN §1.1). Not
+# under the sanitizers: the installed libraries would be instrumented and
+# the consumer not.
+if(NOT MONOFRONTIER_SANITIZE)
+  add_test(NAME package_consumer_detector
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+      -DWORK=${CMAKE_BINARY_DIR}/package_consumer
+      -DMODEL=${CMAKE_SOURCE_DIR}/detector/models/default.yaml
+      -P ${CMAKE_SOURCE_DIR}/tests/package_consumer/run.cmake)
+endif()

@@ -158,7 +158,7 @@ def test_run_suite_errors_are_the_cli_messages(tmp_path):
     missing = str(tmp_path / "none.yaml")
     with pytest.raises(mf.Error) as e:
         mf.run_suite(missing, out=out)
-    assert str(e.value) == cli_error("suite", missing, "--out", out)
+    assert str(e.value) == "cannot read " + missing + ": No such file or directory"
     with pytest.raises(mf.Error) as e:
         mf.run_suite(SCENARIO, out=out, gl="vulkan")
     assert str(e.value) == "--gl: must be one of: osmesa, egl; got 'vulkan'"

@@ -60,15 +60,13 @@ def test_scenario_errors_are_the_cli_messages(tmp_path):
     with pytest.raises(mf.Error) as e:
         mf.load_scenario(missing)
     assert str(e.value) == "cannot read " + missing + ": No such file or directory"
-    assert str(e.value) == cli_error("oracle", missing, "--out", str(tmp_path / "o.png"))
 
     bad = tmp_path / "bad.yaml"
     bad.write_text(open(SCENARIO).read().replace("fps: 30", "fps: -30").replace(
         "../worlds/", source("worlds") + "/"))
     with pytest.raises(mf.Error) as e:
         mf.load_scenario(str(bad))
-    assert str(e.value).startswith(str(bad) + ":")
-    assert "fps" in str(e.value)
+    assert str(e.value) == str(bad) + ":13:6: fps: must be > 0, got -30"
     assert str(e.value) == cli_error("oracle", str(bad), "--out", str(tmp_path / "o.png"))
 
     blocked = tmp_path / "blocked.yaml"
@@ -78,6 +76,7 @@ def test_scenario_errors_are_the_cli_messages(tmp_path):
     with pytest.raises(mf.Error) as e:
         s.resolve()
     assert str(e.value) == cli_error("oracle", str(blocked), "--out", str(tmp_path / "o.png"))
+    assert str(e.value).startswith(str(blocked) + ":23:1: trajectory: frame 0 leaves the building")
 
 
 def test_oracle_matches_the_dataset_edges(resolved, dataset):

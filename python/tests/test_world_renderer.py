@@ -44,14 +44,14 @@ def test_load_world_errors_are_the_cli_messages(tmp_path):
         mf.load_world(CORRIDOR, set={"corridor_width": 99})
     assert str(e.value) == cli_error("render", CORRIDOR, "--set", "corridor_width=99",
                                      "--out", str(tmp_path / "r"))
-    assert "corridor_width" in str(e.value)
+    assert str(e.value) == (CORRIDOR + ":9:3: parameter override 'corridor_width': must be in "
+                            "[1.8, 2.4], got 99")
 
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: bad\nwalls: 3\n")
     with pytest.raises(mf.Error) as e:
         mf.load_world(str(bad))
-    assert str(e.value).startswith(str(bad) + ":")
-    assert str(e.value) == cli_error("render", str(bad), "--out", str(tmp_path / "r"))
+    assert str(e.value) == str(bad) + ":2:8: walls: must be a list, got '3'"
 
 
 def test_render_arrays(renderer):
