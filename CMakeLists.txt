@@ -60,10 +60,6 @@ add_subdirectory(tools)
 # `cmake --install`: libraries, headers, monofrontierConfig.cmake (cmake/).
 include(cmake/install.cmake)
 
-if(MONOFRONTIER_PYTHON AND NOT MONOFRONTIER_FUZZ)
-  add_subdirectory(python)
-endif()
-
 if(MONOFRONTIER_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -71,4 +67,9 @@ endif()
 if(MONOFRONTIER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# After tests/: its ctest entries need enable_testing().
+if(MONOFRONTIER_PYTHON AND NOT MONOFRONTIER_FUZZ)
+  add_subdirectory(python)
 endif()
