@@ -20,6 +20,8 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 # backends, osmesa and egl) built with AddressSanitizer and
 # UndefinedBehaviorSanitizer in its own build folder; any report fails.
 SANITIZE_DIR ?= build-sanitize
+# Extra ctest arguments, e.g. SANITIZE_CTEST_ARGS='-E example_external' for a subset.
+SANITIZE_CTEST_ARGS ?=
 SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
@@ -89,9 +91,9 @@ soak: build
 
 sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=None \
-	  -DCMAKE_CXX_FLAGS="-O1 -g1 -DNDEBUG" -DMONOFRONTIER_SANITIZE=ON $(CMAKE_FLAGS)
+	  -DCMAKE_CXX_FLAGS="-O1 -g -fno-omit-frame-pointer -DNDEBUG" -DMONOFRONTIER_SANITIZE=ON $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
-	cd $(SANITIZE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
+	cd $(SANITIZE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
 
 fuzz: deps
 	cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -31,6 +31,8 @@ Status ForEachParallel(size_t items, int jobs, const std::function<Status(int wo
       return f();
     } catch (const std::exception& e) {
       return Error{std::string("unexpected exception: ") + e.what()};
+    } catch (...) {
+      return Error{"unexpected exception (not a std::exception)"};
     }
   };
   auto run = [&](int worker) {

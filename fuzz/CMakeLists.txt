@@ -1,13 +1,14 @@
 # libFuzzer targets (fuzz/README.md); configured only with
 # -DMONOFRONTIER_FUZZ=ON and clang (`make fuzz`). Every library is then built
 # with -fsanitize=fuzzer-no-link,address,undefined (top-level CMakeLists).
-set(MF_FUZZ_TARGETS world expression scenario suite crf_model dataset)
+set(MF_FUZZ_TARGETS world expression scenario suite crf_model dataset tracks)
 set(MF_FUZZ_LIBS_world monofrontier::worlds)
 set(MF_FUZZ_LIBS_expression monofrontier::worlds)
 set(MF_FUZZ_LIBS_scenario monofrontier::scenarios)
 set(MF_FUZZ_LIBS_suite monofrontier::scenarios)
 set(MF_FUZZ_LIBS_crf_model monofrontier::detector)
 set(MF_FUZZ_LIBS_dataset monofrontier::dataset)
+set(MF_FUZZ_LIBS_tracks monofrontier::scoring)
 add_custom_target(fuzzers)
 foreach(name ${MF_FUZZ_TARGETS})
   add_executable(${name}_fuzz ${name}_fuzz.cc)

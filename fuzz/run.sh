@@ -12,7 +12,7 @@ build=$1
 seconds=$2
 shift 2
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(world expression scenario suite crf_model dataset)
+[ ${#targets[@]} -gt 0 ] || targets=(world expression scenario suite crf_model dataset tracks)
 
 seed_dir() {  # seed_dir TARGET DIR: the shipped files that seed TARGET
   local t=$1 d=$2
@@ -23,6 +23,7 @@ seed_dir() {  # seed_dir TARGET DIR: the shipped files that seed TARGET
     scenario) for f in scenarios/*.yaml; do grep -q '^matrix:' "$f" || cp "$f" "$d"/; done ;;
     suite) cp scenarios/ci.yaml "$d"/ ;;  # the larger suites take seconds per input
     crf_model) cp detector/models/*.yaml "$d"/ ;;
+    tracks) cp fuzz/seeds/tracks/* "$d"/ ;;
     dataset)
       local real=tests/data/real/tum_fr1_xyz_24 i=0
       for f in calibration.yaml odometry.txt rgb.txt; do

@@ -2,6 +2,7 @@
 // prints "error: <where>: <what>" and exits 1, writes nothing outside --out
 // and leaves no report of other results behind.
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -52,6 +53,42 @@ TEST(HostileCli, ImagesGlobInAMissingFolder) {
   EXPECT_EQ(r.output, "error: --images /no/such/folder/*.png: no folder /no/such/folder\n");
 }
 
+// A dataset frame whose header claims 100000 x 100000 pixels: the located
+// error of that frame, before anything is decoded.
+TEST(HostileCli, DetectAtAHugeFrameIsALocatedError) {
+  TempDir tmp;
+  const std::string dir = tmp.File("data");
+  fs::create_directories(dir + "/rgb");
+  for (const char* f : {"calibration.yaml", "odometry.txt"}) {
+    fs::copy_file(SourcePath(kReal + f), dir + "/" + f);
+  }
+  std::ifstream in(SourcePath(kReal + "rgb.txt"));
+  std::ofstream rgb(dir + "/rgb.txt");
+  std::string line;
+  int frame = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      rgb << line << "\n";
+      continue;
+    }
+    const std::string stamp = line.substr(0, line.find(' '));
+    const std::string name = frame == 5 ? "rgb/huge.png" : line.substr(line.find(' ') + 1);
+    if (frame != 5) fs::copy_file(SourcePath(kReal + name), dir + "/" + name);
+    rgb << stamp << " " << name << "\n";
+    ++frame;
+  }
+  rgb.close();
+  Write(dir + "/rgb/huge.png", HugePng());
+  const RunResult r = RunProgram("detect --dataset " + dir + " --out " + tmp.File("o"));
+  EXPECT_EQ(r.exit_code, 1);
+  // After the progress lines of the frames before it.
+  const size_t error = r.output.find("error: ");
+  ASSERT_NE(error, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.substr(error), "error: " + dir +
+                                        "/rgb/huge.png: image of 100000 x 100000 pixels is too "
+                                        "large (at most 67108864 pixels)\n");
+}
+
 TEST(HostileCli, DetectFlagsOutOfRange) {
   TempDir tmp;
   const std::string dataset = " --dataset " + SourcePath(kReal) + " --out " + tmp.File("o");
@@ -71,6 +108,12 @@ TEST(HostileCli, NegativeOracleFrameAndSeed) {
                     " --frame -5 --out " + tmp.File("o.png"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.output, "error: oracle: --frame must be >= 0, got -5\n");
+  // -1 is no alias of the last frame (that is the flag left out).
+  r = RunProgram("oracle " + SourcePath("scenarios/corridor_30deg_2m.yaml") + " --frame -1 --out " +
+                 tmp.File("o.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: oracle: --frame must be >= 0, got -1\n");
+  EXPECT_FALSE(fs::exists(tmp.File("o.png")));
   r = RunProgram("render " + SourcePath("worlds/corridor_t.yaml") + " --seed -1 --out " + tmp.File("r"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(r.output.rfind("--seed: must be a whole number >= 0, got -1\n", 0), 0u) << r.output;
@@ -90,6 +133,39 @@ TEST(HostileCli, DatasetNeverWritesOutsideOut) {
                           "'-' (not '.' or '..'), got '../../escape'\n");
   EXPECT_FALSE(fs::exists(tmp.File("escape")));
   EXPECT_FALSE(fs::exists(tmp.File("a/escape")));
+}
+
+// An exception that escapes a command, from each kind of third-party call
+// (the MONOFRONTIER_TEST_THROW hook makes the library really throw), is
+// "error: <command>: <what>" and status 1 at the command boundary, never an
+// abort.
+TEST(HostileCli, NoExceptionEscapesTheCommandBoundary) {
+  TempDir tmp;
+  const std::string args = "oracle " + SourcePath("scenarios/corridor_30deg_2m.yaml") +
+                           " --frame 3 --out " + tmp.File("o.png");
+  const auto run = [&](const char* kind) {
+    ::setenv("MONOFRONTIER_TEST_THROW", kind, 1);
+    const RunResult r = RunProgram(args);
+    ::unsetenv("MONOFRONTIER_TEST_THROW");
+    EXPECT_EQ(r.exit_code, 1) << kind << ": " << r.output;
+    return r.output;
+  };
+  EXPECT_EQ(run("opencv"),
+            "error: oracle: OpenCV: could not find encoder for the specified extension\n");
+  EXPECT_EQ(run("yaml"),
+            "error: oracle: yaml-cpp: error at line 1, column 1: end of sequence flow not found\n");
+  EXPECT_EQ(run("json"),
+            "error: oracle: [json.exception.parse_error.101] parse error at line 1, column 7: "
+            "syntax error while parsing value - unexpected end of input; expected '[', '{', or "
+            "a literal\n");
+  EXPECT_EQ(run("bad_alloc"), "error: oracle: out of memory\n");
+  EXPECT_EQ(run("other"), "error: oracle: unknown exception\n");
+  EXPECT_EQ(run("nonsense"), "error: oracle: MONOFRONTIER_TEST_THROW: unknown kind 'nonsense'\n");
+  EXPECT_FALSE(fs::exists(tmp.File("o.png")));
+  // Unset, the same command draws its frame.
+  const RunResult r = RunProgram(args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(tmp.File("o.png")));
 }
 
 // A world whose only material is an image with a 100000 x 100000 header.

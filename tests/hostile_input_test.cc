@@ -303,6 +303,25 @@ TEST(FramesPerRun, TinySpeedIsAnErrorBeforeAnyPoseIsSampled) {
             "path)");
 }
 
+TEST(FramesPerRun, SlowApproachAndWaypointSpeedsAreErrors) {
+  // 1e-6 m/s once succeeded after 29 s at 1.5 GB of poses.
+  EXPECT_EQ(ResolveError("    speed: 1e-6\n").rfind("test.yaml:4:1: trajectory: takes ", 0), 0u);
+  EXPECT_NE(ResolveError("    speed: 1e-6\n").find("more than the limit of 100000 frames per run"),
+            std::string::npos);
+  const Result<scenarios::Scenario> s = scenarios::LoadScenarioFromString(
+      "name: slow\nworld: ../worlds/corridor_t.yaml\ntrajectory:\n  waypoints:\n"
+      "    segments: [{straight: 2.0, speed: 1e-9}]\n",
+      SourcePath("scenarios/test.yaml"));
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  const auto r = scenarios::ResolveScenario(*s);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message,
+            SourcePath("scenarios/test.yaml") +
+                ":3:1: trajectory: takes 2000000000 s, 60000000000 frames at 30 fps, more than the "
+                "limit of 100000 frames per run (raise the speeds and accelerations, or shorten "
+                "the path)");
+}
+
 TEST(FramesPerRun, TinyAccelerationIsAnError) {
   const std::string e = ResolveError("    accel: 1e-12\n");
   EXPECT_NE(e.find("more than the limit of 100000 frames per run"), std::string::npos) << e;
@@ -353,6 +372,36 @@ TEST(WorldLimits, AbsurdSizesAreLocatedErrors) {
   ASSERT_FALSE(prop.ok());
   EXPECT_EQ(prop.error().message, SourcePath("worlds/test.yaml") +
                                       ":6:39: props[0].scale: must be in (0, 100], got 1e+300");
+}
+
+// The world's bounding box (wall and floor points, desk centres, prop
+// positions) is at most kMaxWorldExtentM per side; the point that first
+// crosses it is the error.
+TEST(WorldLimits, ExtentPastTheLimitIsALocatedError) {
+  const std::string box = "  - {points: [[0, 0], [150, 0], [150, 3], [0, 3]], closed: true}\n";
+  EXPECT_EQ(WorldError(kHead + box), "<loaded>");
+  EXPECT_EQ(WorldError(kHead + "  - {points: [[0, 0], [150, 0], [150.5, 3], [0, 3]], closed: true}\n"),
+            "test.yaml:4:33: walls[0].points[2]: the world would span 150.5 x 3 m, more than the "
+            "limit of 150 m per side");
+  EXPECT_EQ(WorldError(kHead + box + "  - {points: [[20, -148], [20, 3]]}\n"),
+            "test.yaml:5:15: walls[1].points[0]: the world would span 150 x 151 m, more than the "
+            "limit of 150 m per side");
+  EXPECT_EQ(WorldError(kHead + box + "floor: {polygon: [[0, 0], [150, 0], [150, 300]]}\n"),
+            "test.yaml:5:37: floor.polygon[2]: the world would span 150 x 300 m, more than the "
+            "limit of 150 m per side");
+  EXPECT_EQ(WorldError(kHead + box + "desks:\n  - {center: [-1, 1]}\n"),
+            "test.yaml:6:14: desks[0].center: the world would span 151 x 3 m, more than the limit "
+            "of 150 m per side");
+  const std::string world = SourcePath("worlds/test.yaml");
+  const Result<worlds::World> prop = worlds::LoadWorldFromString(
+      kHead + box + "props:\n  - {mesh: meshes/cabinet.obj, position: [1, 200, 0]}\n", world);
+  ASSERT_FALSE(prop.ok());
+  EXPECT_EQ(prop.error().message, world + ":6:42: props[0].position: the world would span 150 x "
+                                          "200 m, more than the limit of 150 m per side");
+  // A prop with no position stands at the origin, inside the box.
+  EXPECT_TRUE(worlds::LoadWorldFromString(kHead + box + "props:\n  - {mesh: meshes/cabinet.obj}\n",
+                                          world)
+                  .ok());
 }
 
 // A prop of `mesh` (absolute path) at the origin, as the loader makes it.

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <new>
+#include <stdexcept>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -143,6 +145,37 @@ TEST(ScopedOpenCvThreads, SetsAndRestoresOpenCvsThreadCount) {
     EXPECT_EQ(cv::getNumThreads(), 1);
   }
   EXPECT_EQ(cv::getNumThreads(), before);
+}
+
+// An exception thrown on a worker thread (OpenCV, the allocator, anything)
+// is the batch's error, never std::terminate (DESIGN §8.3).
+TEST(ForEachParallel, ExceptionsOfWorkersBecomeTheError) {
+  for (const int jobs : {1, 2}) {
+    const auto throwing = [&](int kind) {
+      return ForEachParallel(
+          4, jobs, [](int) { return Status::Ok(); },
+          [&](int, size_t item) -> Status {
+            if (item != 2) return Status::Ok();
+            if (kind == 0) throw std::bad_alloc();
+            if (kind == 1) throw std::runtime_error("disk on fire");
+            throw 42;
+          });
+    };
+    Status s = throwing(0);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error().message, "unexpected exception: std::bad_alloc") << jobs;
+    s = throwing(1);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error().message, "unexpected exception: disk on fire") << jobs;
+    s = throwing(2);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error().message, "unexpected exception (not a std::exception)") << jobs;
+    const Status init = ForEachParallel(
+        3, jobs, [](int) -> Status { throw std::runtime_error("no context"); },
+        [](int, size_t) { return Status::Ok(); });
+    ASSERT_FALSE(init.ok());
+    EXPECT_EQ(init.error().message, "unexpected exception: no context") << jobs;
+  }
 }
 
 }  // namespace

@@ -9,12 +9,15 @@
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/version.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include "core/files.h"
 #include "tools/dataset_command.h"
@@ -170,6 +173,25 @@ cv::Mat Tile(const cv::Mat& image, int w, int h, const std::string& caption) {
 }
 
 }  // namespace
+
+void ThrowForTest(const char* kind) {
+  if (kind == nullptr || *kind == '\0') return;
+  const std::string k = kind;
+  if (k == "opencv") {
+    std::vector<uchar> bytes;
+    cv::imencode(".no_such_format", cv::Mat(1, 1, CV_8UC1, cv::Scalar(0)), bytes);
+  } else if (k == "yaml") {
+    YAML::Load("[1, 2");
+  } else if (k == "json") {
+    const nlohmann::json unclosed = nlohmann::json::parse("{\"a\": ");
+    (void)unclosed;
+  } else if (k == "bad_alloc") {
+    throw std::bad_alloc();
+  } else if (k == "other") {
+    throw 42;
+  }
+  throw std::invalid_argument("MONOFRONTIER_TEST_THROW: unknown kind '" + k + "'");
+}
 
 Result<Pose2> ParsePose(const std::string& text) {
   std::vector<std::string> parts;

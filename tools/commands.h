@@ -21,6 +21,16 @@
 
 namespace monofrontier::tools {
 
+// Test hook of the command boundary (DESIGN §8.3): `main` calls it with the
+// environment variable MONOFRONTIER_TEST_THROW once the flags are parsed.
+// "opencv", "yaml" and "json" make that library really throw (an image
+// encoder that does not exist, an unclosed YAML sequence, an unclosed JSON
+// object); "bad_alloc" throws std::bad_alloc and "other" an int, so that a
+// test sees the boundary turn each into "error: <command>: <what>" and exit
+// status 1. Null or empty: nothing. Any other value throws
+// std::invalid_argument naming it.
+void ThrowForTest(const char* kind);
+
 // Parses "X,Y,YAW_DEG" (metres, metres, degrees) into a pose.
 Result<Pose2> ParsePose(const std::string& text);
 // Parses "FX,FY,CX,CY,WIDTH,HEIGHT" (pixels) into pinhole intrinsics.

@@ -142,8 +142,8 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
 Status OracleCommandOptions::Check() const {
   if (scenario.empty()) return Error{"oracle: a SCENARIO file is required"};
   if (out.empty()) return Error{"oracle: --out FILE.png is required"};
-  if (frame < 0 && frame != kLastFrame) {
-    return Error{"oracle: --frame must be >= 0, got " + std::to_string(frame)};
+  if (frame.has_value() && *frame < 0) {
+    return Error{"oracle: --frame must be >= 0, got " + std::to_string(*frame)};
   }
   return Status::Ok();
 }
@@ -153,7 +153,7 @@ Status RunOracle(const OracleCommandOptions& options, std::ostream& log) {
   MF_ASSIGN_OR_RETURN(auto scenario, scenarios::LoadScenario(options.scenario));
   MF_ASSIGN_OR_RETURN(auto resolved, scenarios::ResolveScenario(scenario));
   const int last = static_cast<int>(resolved.poses.size()) - 1;
-  const int frame = options.frame == OracleCommandOptions::kLastFrame ? last : options.frame;
+  const int frame = options.frame.value_or(last);
   if (frame > last) {
     return Error{"oracle: --frame " + std::to_string(frame) + " is past the last frame (" +
                  std::to_string(last) + ") of " + options.scenario};

@@ -4,6 +4,7 @@
 // sensed, labelled by the oracle and written in the dataset layout
 // (dataset/dataset.h).
 
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -33,8 +34,7 @@ Result<DatasetCommandResult> RunDataset(const DatasetCommandOptions& options, st
 
 struct OracleCommandOptions {
   std::string scenario;              // a scenario YAML file
-  int frame = kLastFrame;            // frame to draw, >= 0, or kLastFrame
-  static constexpr int kLastFrame = -1;
+  std::optional<int> frame;          // frame to draw, >= 0; none: the last
   std::string out;                   // PNG file
 
   Status Check() const;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -425,6 +426,7 @@ int Main(int argc, char** argv, CLI::App& app) {
     }
   }
   CLI11_PARSE(app, argc, argv);
+  mf::tools::ThrowForTest(std::getenv("MONOFRONTIER_TEST_THROW"));
 
   if (detect_cmd->parsed()) {
     auto r = mf::tools::RunDetect(detect_opts, std::cout);

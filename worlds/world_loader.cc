@@ -316,7 +316,24 @@ class Loader {
     return Status::Ok();
   }
 
-  // A list of [x, y] points, counted against the total point budget.
+  // Grows the world's bounding box by `p` (a wall or floor point, a desk
+  // centre, a prop position); the point that first makes it wider or deeper
+  // than kMaxWorldExtentM is the error.
+  Status Extend(const Eigen::Vector2d& p, const YAML::Mark& mark, const std::string& path) {
+    extent_lo_ = extent_lo_.cwiseMin(p);
+    extent_hi_ = extent_hi_.cwiseMax(p);
+    const Eigen::Vector2d size = extent_hi_ - extent_lo_;
+    if (size.maxCoeff() > kMaxWorldExtentM) {
+      return MakeError(source_, mark, path,
+                       "the world would span " + FormatNumber(size.x()) + " x " +
+                           FormatNumber(size.y()) + " m, more than the limit of " +
+                           FormatNumber(kMaxWorldExtentM) + " m per side");
+    }
+    return Status::Ok();
+  }
+
+  // A list of [x, y] points, counted against the total point budget and
+  // the world extent.
   Status ReadPolyline(const MapFields& fields, const std::string& key,
                       std::vector<Eigen::Vector2d>* out) {
     const YAML::Node& list = fields.Value(key);
@@ -333,6 +350,7 @@ class Loader {
       Eigen::Vector2d point;
       MF_RETURN_IF_ERROR(
           yaml_fields::ReadVec2(source_, list[i], Indexed(path, i), &point, kCoordinate));
+      MF_RETURN_IF_ERROR(Extend(point, list[i].Mark(), Indexed(path, i)));
       out->push_back(point);
     }
     return Status::Ok();
@@ -536,6 +554,7 @@ class Loader {
       desk.name = path;
       MF_RETURN_IF_ERROR(fields.String("name", &desk.name));
       MF_RETURN_IF_ERROR(fields.Vec2("center", &desk.center, /*required=*/true, kCoordinate));
+      MF_RETURN_IF_ERROR(Extend(desk.center, fields.MarkOf("center"), fields.Path("center")));
       MF_RETURN_IF_ERROR(fields.Degrees("yaw_deg", &desk.yaw));
       MF_RETURN_IF_ERROR(fields.Number("width", &desk.width, kSize));
       MF_RETURN_IF_ERROR(fields.Number("depth", &desk.depth, kSize));
@@ -572,6 +591,8 @@ class Loader {
       MF_RETURN_IF_ERROR(ResolveFile(fields, "mesh", &prop.mesh_path));
       prop.mesh_where = yaml_fields::Position(source_, fields.MarkOf("mesh"));
       MF_RETURN_IF_ERROR(fields.Vec3("position", "[x, y, z]", &prop.position, kCoordinate));
+      MF_RETURN_IF_ERROR(
+          Extend(prop.position.head<2>(), fields.MarkOf("position"), fields.Path("position")));
       MF_RETURN_IF_ERROR(fields.Degrees("yaw_deg", &prop.yaw));
       if (fields.Has("scale")) {
         const YAML::Node& scale = fields.Value("scale");
@@ -768,6 +789,9 @@ class Loader {
   World world_;
   std::vector<OpeningExtent> openings_;
   size_t total_points_ = 0;
+  // Bounding box of the points given to Extend().
+  Eigen::Vector2d extent_lo_ = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d extent_hi_ = -extent_lo_;
 };
 
 }  // namespace

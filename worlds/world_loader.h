@@ -13,10 +13,15 @@ namespace monofrontier::worlds {
 // Physical limits of an indoor world (DESIGN §8.3), checked by the loader
 // with the field's located message ("walls[0].thickness: must be in (0, 10],
 // got 1000000"): coordinates (wall points, offsets, positions, poses) in
-// [-500, 500] m, so the world fits in 1 km per side; wall and door
+// [-500, 500] m; the world's extent (the bounding box of wall and floor
+// points, desk centres and prop positions) at most 150 m per side, so that
+// the oracle's grid at its default 5 cm cells and the plan image at 50
+// pixels per metre fit their limits ("walls[1].points[0]: the world would
+// span 300 x 4 m, more than the limit of 150 m per side"); wall and door
 // thicknesses, desk tops and frame widths at most 10 m; heights, widths and
 // lengths at most 100 m; prop scales at most 100.
 constexpr double kMaxWorldCoordinate = 500.0;
+constexpr double kMaxWorldExtentM = 150.0;
 constexpr double kMaxThicknessM = 10.0;
 constexpr double kMaxSizeM = 100.0;
 constexpr double kMaxPropScale = 100.0;
