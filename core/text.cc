@@ -1,10 +1,9 @@
 #include "core/text.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
-
-#include <algorithm>
 
 namespace monofrontier {
 
@@ -60,6 +59,35 @@ bool ParseDecimal(const std::string& text, double* out) {
   if (ec != std::errc() || ptr != end || !std::isfinite(value)) return false;
   *out = value;
   return true;
+}
+
+int JsonNestingDepth(const std::string& text, int limit) {
+  int depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return limit + 1;
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+  return deepest;
+}
+
+Status CheckJsonDepth(const std::string& text, const std::string& where) {
+  if (JsonNestingDepth(text) <= kMaxJsonDepth) return Status::Ok();
+  return Error{where + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"};
 }
 
 }  // namespace monofrontier

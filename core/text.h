@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/status.h"
+
 namespace monofrontier {
 
 // Levenshtein edit distance (insert, delete, substitute; cost 1 each).
@@ -20,5 +22,15 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
 // "+7"); false for anything else: hexadecimal ("0x10"), "inf", "nan",
 // trailing characters ("1.5s"), an out-of-range value ("1e999").
 bool ParseDecimal(const std::string& text, double* out);
+
+// JSON nested deeper than this is refused before it is parsed (DESIGN §8.3):
+// nlohmann-json copies and prints values recursively, so a line of 200 000
+// '[' would overflow the stack.
+constexpr int kMaxJsonDepth = 64;
+// Deepest nesting of arrays and objects in JSON `text` ('[' and '{' outside
+// strings), counted without parsing; stops at limit + 1.
+int JsonNestingDepth(const std::string& text, int limit = kMaxJsonDepth);
+// "<where>: JSON nested deeper than 64 levels" when `text` is, else Ok.
+Status CheckJsonDepth(const std::string& text, const std::string& where);
 
 }  // namespace monofrontier

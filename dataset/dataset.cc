@@ -407,6 +407,8 @@ Result<DatasetReader> DatasetReader::Open(const std::string& dir, const ReaderOp
     while (std::getline(in, line)) {
       ++number;
       if (line.empty()) continue;
+      MF_RETURN_IF_ERROR(
+          CheckJsonDepth(line, (root / "edges.jsonl").string() + ":" + std::to_string(number)));
       const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
       if (j.is_discarded() || !j.contains("edges") || !j["edges"].is_array()) {
         return Error{(root / "edges.jsonl").string() + ":" + std::to_string(number) +

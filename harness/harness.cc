@@ -17,6 +17,7 @@
 #include "core/files.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/text.h"
 #include "core/yaml_fields.h"
 #include "detector/detector.h"
 #include "harness/method_runner.h"
@@ -452,6 +453,7 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
     const std::string path = (fs::path(input) / "results.json").string();
     auto text = ReadFile(path);
     if (!text.ok()) return Error{text.error().message + " (run `monofrontier suite` first)"};
+    MF_RETURN_IF_ERROR(CheckJsonDepth(*text, path));
     json results = json::parse(*text, nullptr, false);
     if (results.is_discarded() || !results.is_object()) {
       return Error{path + ": not valid JSON"};
@@ -511,6 +513,7 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
       owner[name] = input;
       const std::string run_json = (fs::path(input) / dir / "run.json").string();
       MF_ASSIGN_OR_RETURN(auto run_text, ReadFile(run_json));
+      MF_RETURN_IF_ERROR(CheckJsonDepth(run_text, run_json));
       json j = json::parse(run_text, nullptr, false);
       if (j.is_discarded()) return Error{run_json + ": not valid JSON"};
       MF_ASSIGN_OR_RETURN(auto record, scoring::RunRecordFromJson(j, run_json));

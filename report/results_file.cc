@@ -4,6 +4,7 @@
 #include <tuple>
 #include <utility>
 
+#include "core/text.h"
 #include "scoring/run_score.h"
 
 namespace monofrontier::report {
@@ -182,6 +183,7 @@ Result<RunFile> ParseRun(const nlohmann::json& run) {
 }
 
 Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& path) {
+  MF_RETURN_IF_ERROR(CheckJsonDepth(text, path));
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

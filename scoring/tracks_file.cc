@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/files.h"
+#include "core/text.h"
 #include "scoring/json_fields.h"
 
 namespace monofrontier::scoring {
@@ -111,6 +112,7 @@ Result<TracksFile> ReadTracksFile(const std::string& path, int frames) {
     ++number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = path + ":" + std::to_string(number) + ": ";
+    MF_RETURN_IF_ERROR(CheckJsonDepth(line, path + ":" + std::to_string(number)));
     const json j = json::parse(line, nullptr, false);
     if (j.is_discarded()) return Error{where + "not valid JSON"};
     if (!j.is_object()) return Error{where + "expected a JSON object"};

@@ -4,6 +4,7 @@
 // outside the output folder.
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "renderer/material_textures.h"
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
+#include "scoring/tracks_file.h"
 #include "tests/test_util.h"
 #include "worlds/expression.h"
 #include "worlds/props.h"
@@ -532,6 +534,52 @@ TEST(FuzzRegressions, EndlessYamlDocumentsAreOneLocatedError) {
   ASSERT_FALSE(w.ok());
   EXPECT_EQ(w.error().message,
             path + ":5:82: more than one YAML document (a world file holds exactly one)");
+}
+
+// nlohmann-json copies and prints values recursively: a tracks.jsonl line
+// nested 200 000 deep overflowed the stack (a segmentation fault in
+// `score` and in the harness scoring an external method).
+TEST(FuzzRegressions, DeeplyNestedJsonIsALocatedError) {
+  EXPECT_EQ(JsonNestingDepth("{\"a\": [1, {\"b\": \"[[[{{\\\"\"}], 2]}"), 3);
+  EXPECT_EQ(JsonNestingDepth(std::string(1000, '[')), kMaxJsonDepth + 1);
+  const int n = 200000;
+  const std::string deep = std::string(n, '[') + std::string(n, ']');
+  const std::string header = "{\"format\": \"monofrontier-tracks\", \"version\": 1}\n";
+  TempDir tmp;
+  const std::string path = tmp.File("tracks.jsonl");
+  for (const std::string& text :
+       {"{\"format\": \"monofrontier-tracks\", \"version\": " + deep + "}\n",
+        header + "{\"frame\": 0, \"id\": 1, \"line\": [[1, 2], " + deep + "], \"p\": 0.5}\n",
+        header + "{\"track\": 1, \"frames\": [0], \"p_filtered\": [" + deep + "]}\n"}) {
+    Write(path, text);
+    const auto r = scoring::ReadTracksFile(path, 24);
+    ASSERT_FALSE(r.ok());
+    const int line = text.rfind(header, 0) == 0 ? 2 : 1;
+    EXPECT_EQ(r.error().message,
+              path + ":" + std::to_string(line) + ": JSON nested deeper than 64 levels");
+  }
+  // 64 levels still read (as the field's own error here).
+  Write(path, header + "{\"frame\": 0, \"id\": 1, \"line\": [[1, 2], [3, 4]], \"p\": " +
+                  std::string(62, '[') + std::string(62, ']') + "}\n");
+  const auto ok_depth = scoring::ReadTracksFile(path, 24);
+  ASSERT_FALSE(ok_depth.ok());
+  EXPECT_EQ(ok_depth.error().message.find("nested deeper"), std::string::npos)
+      << ok_depth.error().message;
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(SourcePath("fuzz/regressions/tracks"))) {
+    const auto read = scoring::ReadTracksFile(entry.path().string(), 24);
+    ASSERT_FALSE(read.ok()) << entry.path();
+    EXPECT_NE(read.error().message.find(": JSON nested deeper than 64 levels"), std::string::npos)
+        << read.error().message;
+    ++files;
+  }
+  EXPECT_EQ(files, 3);
+  // The seeds read.
+  for (const auto& entry : std::filesystem::directory_iterator(SourcePath("fuzz/seeds/tracks"))) {
+    const auto read = scoring::ReadTracksFile(entry.path().string(), 24);
+    EXPECT_TRUE(read.ok()) << entry.path() << ": " << read.error().message;
+  }
 }
 
 TEST(FuzzRegressions, EveryWorldAndExpressionInputIsAnError) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/files.h"
+#include "core/text.h"
 #include "scoring/json_fields.h"
 
 namespace monofrontier::training {
@@ -60,6 +61,7 @@ Result<std::vector<detector::TrainingSequence>> ParseSequences(const std::string
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = path + ":" + std::to_string(number);
+    MF_RETURN_IF_ERROR(CheckJsonDepth(line, where));
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(line);
