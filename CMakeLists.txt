@@ -38,6 +38,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(assimp 5.2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+# Intel Embree 3 (Debian libembree-dev): the CPU ray tracer that bakes the
+# lightmaps of the baked lighting model (renderer/lightmap_bake.h).
+find_package(embree 3.13 REQUIRED)
 
 include_directories(${CMAKE_SOURCE_DIR})
 

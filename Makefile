@@ -9,7 +9,7 @@ DEMO_METHODS ?= crf,sparse_map
 PACKAGES := build-essential cmake ninja-build pkg-config \
   libopencv-dev libopencv-contrib-dev libeigen3-dev \
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libglm-dev \
-  libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
+  libassimp-dev libembree-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev libceres-dev chromium \
   python3-numpy python3-opencv \
   clang-14 libfuzzer-14-dev

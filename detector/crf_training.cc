@@ -1,5 +1,7 @@
 #include "detector/crf_training.h"
 
+#include "core/hash.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -216,14 +218,7 @@ double CueAuc(const std::vector<TrainingSequence>& sequences, int cue, long* ste
          (static_cast<double>(pos) * static_cast<double>(neg));
 }
 
-uint64_t Fnv1a64(const std::string& text) {
-  uint64_t hash = 14695981039346656037ull;
-  for (const char c : text) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
+uint64_t Fnv1a64(const std::string& text) { return monofrontier::Fnv1a64(text); }
 
 bool IsValidationRun(const std::string& name, double fraction) {
   if (!(fraction > 0.0)) return false;

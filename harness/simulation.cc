@@ -64,6 +64,7 @@ Result<std::unique_ptr<SimulatedRun>> SimulatedRun::Create(renderer::GlContext* 
   renderer::RendererOptions ropts;
   ropts.camera = s.camera;
   ropts.seed = scenarios::DeriveSeed(s.seed, "textures");
+  ropts.lightmap_cache_dir = renderer::DefaultLightmapCacheDir();
   MF_ASSIGN_OR_RETURN(auto renderer,
                       renderer::SceneRenderer::Create(context, run->resolved_.world, mesh, ropts));
   run->renderer_ = std::move(renderer);

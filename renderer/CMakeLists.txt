@@ -4,4 +4,4 @@ add_library(monofrontier_renderer ${RENDERER_SOURCES})
 add_library(monofrontier::renderer ALIAS monofrontier_renderer)
 target_link_libraries(monofrontier_renderer
   PUBLIC monofrontier::core monofrontier::worlds opencv_core
-  PRIVATE PkgConfig::OSMESA PkgConfig::EGL opencv_imgproc opencv_imgcodecs)
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL opencv_imgproc opencv_imgcodecs embree)

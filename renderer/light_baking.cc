@@ -82,6 +82,12 @@ LitVertex Lit(const Vertex& v, const worlds::Lighting& lighting) {
 
 }  // namespace
 
+double PointLightFalloff(const worlds::Light& light, double d2) {
+  const double r2 = d2 / (light.range * light.range);
+  const double window = std::clamp(1.0 - r2 * r2, 0.0, 1.0);
+  return window * window / std::max(d2, 1.0);
+}
+
 Eigen::Vector3d DiffuseLight(const worlds::Lighting& lighting, const Eigen::Vector3d& point,
                              const Eigen::Vector3d& normal) {
   Eigen::Vector3d light = Eigen::Vector3d::Constant(
@@ -94,14 +100,9 @@ Eigen::Vector3d DiffuseLight(const worlds::Lighting& lighting, const Eigen::Vect
       light += radiance * std::max(normal.dot(to_light), 0.0);
       continue;
     }
-    // Point light: inverse-square falloff (clamped inside 1 m, so a ceiling
-    // light does not blow out the ceiling around it) with a
-    // smooth window that reaches 0 at the light's range.
     const Eigen::Vector3d to_light = l.position - point;
     const double d2 = std::max(to_light.squaredNorm(), 1e-12);
-    const double r2 = d2 / (l.range * l.range);
-    const double window = std::clamp(1.0 - r2 * r2, 0.0, 1.0);
-    const double attenuation = window * window / std::max(d2, 1.0);
+    const double attenuation = PointLightFalloff(l, d2);
     light += radiance * (attenuation * std::max(normal.dot(to_light) / std::sqrt(d2), 0.0));
   }
   return light;

@@ -26,6 +26,12 @@ struct LitVertex {
   float light_back[3];   // ... on the other side (thin surfaces seen from behind)
 };
 
+// A point light's attenuation at squared distance d2 (>= 1e-12): inverse
+// square, clamped inside 1 m (a ceiling light does not blow out the ceiling
+// around it), with a smooth window reaching 0 at the light's range. Shared
+// by the vertex lighting and the lightmap bake.
+double PointLightFalloff(const worlds::Light& light, double d2);
+
 // Diffuse light factor (ambient + lights) at `point` on a surface facing
 // `normal`: the same model the renderer uses for every pixel.
 Eigen::Vector3d DiffuseLight(const worlds::Lighting& lighting, const Eigen::Vector3d& point,

@@ -61,6 +61,93 @@ void main() {
 }
 )";
 
+// Baked lighting (DESIGN §3.6): the lightmap gives the diffuse light; glossy
+// materials add a Blinn-Phong highlight of each point light (GLOSSY).
+const char* kBakedVertexShader = R"(
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec2 a_luv;
+uniform mat4 u_cam_from_world;
+uniform vec4 u_projection;
+uniform vec2 u_depth_coeffs;
+out vec2 v_uv;
+out vec2 v_luv;
+#ifdef GLOSSY
+out vec3 v_position;
+out vec3 v_normal;
+#endif
+void main() {
+  vec4 p = u_cam_from_world * vec4(a_position, 1.0);
+  v_uv = a_uv;
+  v_luv = a_luv;
+#ifdef GLOSSY
+  v_position = a_position;
+  v_normal = a_normal;
+#endif
+  gl_Position = vec4(u_projection.x * p.x + u_projection.z * p.z,
+                     u_projection.y * p.y + u_projection.w * p.z,
+                     u_depth_coeffs.x * p.z + u_depth_coeffs.y, p.z);
+}
+)";
+
+const char* kBakedFragmentShader = R"(
+in vec2 v_uv;
+in vec2 v_luv;
+#ifdef GLOSSY
+in vec3 v_position;
+in vec3 v_normal;
+uniform vec3 u_camera_position;
+uniform int u_num_lights;
+uniform vec4 u_light_position[MAX_LIGHTS];  // xyz, range
+uniform vec3 u_light_radiance[MAX_LIGHTS];
+uniform float u_specular;
+uniform float u_shininess;
+#endif
+layout(location = 0) out uvec2 o_packed;
+uniform sampler2D u_texture;
+uniform sampler2D u_lightmap;
+uniform float u_uv_scale;
+uniform vec3 u_base_color;
+uniform vec3 u_emission;
+uniform uint u_class;
+uniform uint u_instance;
+void main() {
+  vec3 albedo = texture(u_texture, v_uv * u_uv_scale).rgb * u_base_color;
+  vec3 colour = albedo * (texture(u_lightmap, v_luv).rgb + u_emission);
+#ifdef GLOSSY
+  vec3 n = normalize(v_normal);
+  vec3 view = normalize(u_camera_position - v_position);
+  if (dot(n, view) < 0.0) n = -n;
+  vec3 highlight = vec3(0.0);
+  for (int i = 0; i < u_num_lights; ++i) {
+    vec3 to_light = u_light_position[i].xyz - v_position;
+    float d2 = max(dot(to_light, to_light), 1e-12);
+    float r2 = d2 / (u_light_position[i].w * u_light_position[i].w);
+    float window = clamp(1.0 - r2 * r2, 0.0, 1.0);
+    vec3 l = to_light * inversesqrt(d2);
+    float facing = step(0.0, dot(n, l));
+    vec3 h = normalize(l + view);
+    highlight += u_light_radiance[i] *
+                 (facing * window * window / max(d2, 1.0) * pow(max(dot(n, h), 0.0), u_shininess));
+  }
+  // Normalised Blinn-Phong: the highlight's energy does not grow with shininess.
+  colour += u_specular * (u_shininess + 8.0) / 8.0 * highlight;
+#endif
+  uvec3 q = uvec3(sqrt(clamp(colour, 0.0, 1.0)) * 255.0 + 0.5);
+  o_packed = uvec2(q.b | (q.g << 8) | (q.r << 16) | (u_class << 24), u_instance);
+}
+)";
+constexpr int kMaxSpecularLights = 16;
+
+// One corner of a triangle in the baked model (non-indexed).
+struct BakedVertex {
+  float position[3];
+  float normal[3];
+  float uv[2];
+  float luv[2];  // lightmap atlas coordinates
+};
+
 // A spatial chunk of a batch's triangles: a contiguous vertex range with its
 // bounds, culled against the view frustum and depth-sorted on its own.
 struct Chunk {
@@ -78,12 +165,17 @@ struct GpuBatch {
   GLuint class_id = 0;
   GLuint instance_id = 0;
   bool background = false;     // floor / ceiling: drawn after everything else
+  // Baked model only.
+  Eigen::Vector3f emission{0, 0, 0};
+  bool glossy = false;
+  float specular = 0.0f, shininess = 1.0f;
 };
 
 // Groups triangles by the kChunkMetres square (in x, y) holding their
 // centroid; returns the reordered vertices and fills `chunks`.
 constexpr double kChunkMetres = 6.0;
-std::vector<LitVertex> ChunkTriangles(const std::vector<LitVertex>& lit, std::vector<Chunk>* chunks) {
+template <typename Vertex>
+std::vector<Vertex> ChunkTriangles(const std::vector<Vertex>& lit, std::vector<Chunk>* chunks) {
   std::map<std::pair<long, long>, std::vector<size_t>> cells;  // ordered: deterministic
   for (size_t t = 0; t + 2 < lit.size(); t += 3) {
     double cx = 0, cy = 0;
@@ -94,14 +186,14 @@ std::vector<LitVertex> ChunkTriangles(const std::vector<LitVertex>& lit, std::ve
     cells[{std::lround(std::floor(cx / kChunkMetres)), std::lround(std::floor(cy / kChunkMetres))}]
         .push_back(t);
   }
-  std::vector<LitVertex> out;
+  std::vector<Vertex> out;
   out.reserve(lit.size());
   for (const auto& [cell, triangles] : cells) {
     Chunk chunk;
     chunk.first = static_cast<GLint>(out.size());
     for (size_t t : triangles) {
       for (size_t k = 0; k < 3; ++k) {
-        const LitVertex& v = lit[t + k];
+        const Vertex& v = lit[t + k];
         chunk.bounds.extend(Eigen::Vector3f(v.position[0], v.position[1], v.position[2]));
         out.push_back(v);
       }
@@ -129,8 +221,26 @@ Result<GLuint> CompileShader(const GlApi& gl, GLenum type, const char* source) {
 
 }  // namespace
 
+const char* LightingChoiceName(LightingChoice choice) {
+  switch (choice) {
+    case LightingChoice::kWorld: return "world";
+    case LightingChoice::kVertex: return "vertex";
+    case LightingChoice::kBaked: return "baked";
+  }
+  return "?";
+}
+
+Result<LightingChoice> ParseLightingChoice(const std::string& text) {
+  for (const LightingChoice c :
+       {LightingChoice::kWorld, LightingChoice::kVertex, LightingChoice::kBaked}) {
+    if (text == LightingChoiceName(c)) return c;
+  }
+  return Error{"lighting: must be one of world, vertex, baked, got '" + text + "'"};
+}
+
 Status RendererOptions::Check() const {
   MF_RETURN_IF_ERROR(camera.Check());
+  MF_RETURN_IF_ERROR(bake.Check());
   return OptionCheck("renderer")
       .InRange("texture_size", texture_size, 4, 4096)
       .That(near_m > 0.0 && far_m > near_m, "near_m, far_m", "0 < near_m < far_m",
@@ -161,7 +271,18 @@ struct SceneRenderer::Impl {
     }
   };
   std::vector<Draw> draw_order;  // per frame
+  std::vector<float> light_position, light_radiance;  // baked: point lights for highlights
   std::vector<GLuint> textures;
+  // Baked model: its two programs (plain, glossy) and the lightmap.
+  bool baked = false;
+  LightmapLoad lightmap;
+  GLuint baked_programs[2] = {0, 0};
+  GLuint lightmap_texture = 0;
+  struct BakedLocations {
+    GLint cam_from_world, projection, depth_coeffs, texture, lightmap, uv_scale, base_color,
+        emission, class_id, instance_id, camera_position, num_lights, light_position,
+        light_radiance, specular, shininess;
+  } baked_loc[2]{};
 
   // Virtual pinhole camera actually rendered (== the real one without
   // distortion).
@@ -187,24 +308,64 @@ struct SceneRenderer::Impl {
     gl->DeleteBuffers(2, pack_buffers);
     gl->DeleteFramebuffers(1, &fbo);
     gl->DeleteProgram(program);
+    for (const GLuint p : baked_programs) {
+      if (p != 0) gl->DeleteProgram(p);
+    }
+    if (lightmap_texture != 0) gl->DeleteTextures(1, &lightmap_texture);
   }
 
-  Status BuildProgram() {
-    MF_ASSIGN_OR_RETURN(auto vs, CompileShader(*gl, GL_VERTEX_SHADER, kVertexShader));
-    MF_ASSIGN_OR_RETURN(auto fs, CompileShader(*gl, GL_FRAGMENT_SHADER, kFragmentShader));
-    program = gl->CreateProgram();
-    gl->AttachShader(program, vs);
-    gl->AttachShader(program, fs);
-    gl->LinkProgram(program);
+  Result<GLuint> LinkProgram(const char* vertex, const char* fragment) {
+    MF_ASSIGN_OR_RETURN(auto vs, CompileShader(*gl, GL_VERTEX_SHADER, vertex));
+    MF_ASSIGN_OR_RETURN(auto fs, CompileShader(*gl, GL_FRAGMENT_SHADER, fragment));
+    const GLuint p = gl->CreateProgram();
+    gl->AttachShader(p, vs);
+    gl->AttachShader(p, fs);
+    gl->LinkProgram(p);
     gl->DeleteShader(vs);
     gl->DeleteShader(fs);
     GLint ok = 0;
-    gl->GetProgramiv(program, GL_LINK_STATUS, &ok);
+    gl->GetProgramiv(p, GL_LINK_STATUS, &ok);
     if (!ok) {
       char log[4096] = {0};
-      gl->GetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
+      gl->GetProgramInfoLog(p, sizeof(log) - 1, nullptr, log);
+      gl->DeleteProgram(p);
       return Error{std::string("renderer: shader link failed: ") + log};
     }
+    return p;
+  }
+
+  Status BuildBakedPrograms() {
+    for (int glossy = 0; glossy < 2; ++glossy) {
+      const std::string header = std::string("#version 330 core\n") +
+                                 (glossy ? "#define GLOSSY 1\n" : "") + "#define MAX_LIGHTS " +
+                                 std::to_string(kMaxSpecularLights) + "\n";
+      const std::string vs = header + kBakedVertexShader, fs = header + kBakedFragmentShader;
+      MF_ASSIGN_OR_RETURN(baked_programs[glossy], LinkProgram(vs.c_str(), fs.c_str()));
+      const GLuint p = baked_programs[glossy];
+      auto u = [&](const char* name) { return gl->GetUniformLocation(p, name); };
+      BakedLocations& l = baked_loc[glossy];
+      l.cam_from_world = u("u_cam_from_world");
+      l.projection = u("u_projection");
+      l.depth_coeffs = u("u_depth_coeffs");
+      l.texture = u("u_texture");
+      l.lightmap = u("u_lightmap");
+      l.uv_scale = u("u_uv_scale");
+      l.base_color = u("u_base_color");
+      l.emission = u("u_emission");
+      l.class_id = u("u_class");
+      l.instance_id = u("u_instance");
+      l.camera_position = u("u_camera_position");
+      l.num_lights = u("u_num_lights");
+      l.light_position = u("u_light_position");
+      l.light_radiance = u("u_light_radiance");
+      l.specular = u("u_specular");
+      l.shininess = u("u_shininess");
+    }
+    return Status::Ok();
+  }
+
+  Status BuildProgram() {
+    MF_ASSIGN_OR_RETURN(program, LinkProgram(kVertexShader, kFragmentShader));
     auto u = [&](const char* name) { return gl->GetUniformLocation(program, name); };
     loc.cam_from_world = u("u_cam_from_world");
     loc.projection = u("u_projection");
@@ -267,6 +428,89 @@ struct SceneRenderer::Impl {
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, outdoor ? GL_CLAMP_TO_EDGE : GL_REPEAT);
     return tex;
+  }
+
+  Status UploadLightmap(const Lightmap& lightmap) {
+    gl->GenTextures(1, &lightmap_texture);
+    gl->BindTexture(GL_TEXTURE_2D, lightmap_texture);
+    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, lightmap.layout.width, lightmap.layout.height, 0,
+                   GL_RGB, GL_FLOAT, lightmap.texels.data());
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return Status::Ok();
+  }
+
+  // The baked model: original triangles (no light tessellation), each corner
+  // with its lightmap coordinates.
+  Status UploadBakedMesh(const worlds::World& world, const worlds::SceneMesh& mesh,
+                         const RendererOptions& options) {
+    MF_ASSIGN_OR_RETURN(lightmap, LoadOrBakeLightmap(world, mesh, options.bake,
+                                                     options.lightmap_cache_dir));
+    MF_RETURN_IF_ERROR(UploadLightmap(lightmap.lightmap));
+    std::map<std::string, GLuint> texture_of;
+    for (size_t bi = 0; bi < mesh.batches.size(); ++bi) {
+      const worlds::MeshBatch& b = mesh.batches[bi];
+      if (b.indices.empty()) continue;
+      GpuBatch g;
+      const worlds::Material& material = world.MaterialOrDefault(b.material);
+      auto it = texture_of.find(b.material);
+      if (it == texture_of.end()) {
+        MF_ASSIGN_OR_RETURN(auto tex, UploadTexture(material, options.seed, options.texture_size));
+        it = texture_of.emplace(b.material, tex).first;
+      }
+      g.texture = it->second;
+      g.uv_scale = b.uv_in_metres ? static_cast<float>(1.0 / TextureRepeatMetres(material)) : 1.0f;
+      g.base_color = b.base_color;
+      g.class_id = static_cast<GLuint>(b.class_id);
+      g.instance_id = b.instance_id;
+      g.emission = material.emission.cast<float>() + b.emission;
+      g.glossy = material.specular > 0;
+      g.specular = static_cast<float>(material.specular);
+      g.shininess = static_cast<float>(material.shininess);
+      const std::vector<float>& luv = lightmap.lightmap.layout.corner_uv[bi];
+      std::vector<BakedVertex> corners;
+      corners.reserve(b.indices.size());
+      for (size_t k = 0; k + 2 < b.indices.size(); k += 3) {
+        for (size_t c = 0; c < 3; ++c) {
+          const worlds::MeshVertex& m = b.vertices[b.indices[k + c]];
+          BakedVertex v{};
+          std::copy(m.position, m.position + 3, v.position);
+          std::copy(m.normal, m.normal + 3, v.normal);
+          std::copy(m.uv, m.uv + 2, v.uv);
+          v.luv[0] = luv[2 * (k + c)];
+          v.luv[1] = luv[2 * (k + c) + 1];
+          corners.push_back(v);
+        }
+      }
+      const std::vector<BakedVertex> chunked = ChunkTriangles(corners, &g.chunks);
+      if (chunked.empty()) continue;
+      g.background = b.class_id == worlds::ClassId::kFloor || b.class_id == worlds::ClassId::kCeiling;
+      gl->GenVertexArrays(1, &g.vao);
+      gl->BindVertexArray(g.vao);
+      gl->GenBuffers(1, &g.vbo);
+      gl->BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+      gl->BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(chunked.size() * sizeof(BakedVertex)),
+                     chunked.data(), GL_STATIC_DRAW);
+      const struct {
+        GLuint location;
+        GLint size;
+        size_t offset;
+      } attributes[] = {{0, 3, offsetof(BakedVertex, position)},
+                        {1, 3, offsetof(BakedVertex, normal)},
+                        {2, 2, offsetof(BakedVertex, uv)},
+                        {3, 2, offsetof(BakedVertex, luv)}};
+      for (const auto& a : attributes) {
+        gl->EnableVertexAttribArray(a.location);
+        gl->VertexAttribPointer(a.location, a.size, GL_FLOAT, GL_FALSE, sizeof(BakedVertex),
+                                reinterpret_cast<void*>(a.offset));
+      }
+      batches.push_back(g);
+    }
+    gl->BindVertexArray(0);
+    return Status::Ok();
   }
 
   Status UploadMesh(const worlds::World& world, const worlds::SceneMesh& mesh,
@@ -452,6 +696,9 @@ struct SceneRenderer::Impl {
 SceneRenderer::SceneRenderer(std::unique_ptr<Impl> impl, const RendererOptions& options)
     : impl_(std::move(impl)), options_(options) {}
 
+bool SceneRenderer::baked() const { return impl_->baked; }
+const LightmapLoad& SceneRenderer::lightmap() const { return impl_->lightmap; }
+
 SceneRenderer::~SceneRenderer() {
   if (impl_ && impl_->context) (void)impl_->context->MakeCurrent();
 }
@@ -467,9 +714,28 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::Create(GlContext* context,
   impl->context = context;
   impl->gl = &context->gl();
   MF_RETURN_IF_ERROR(impl->PrepareDistortion(options));
-  MF_RETURN_IF_ERROR(impl->BuildProgram());
   MF_RETURN_IF_ERROR(impl->BuildFramebuffer());
-  MF_RETURN_IF_ERROR(impl->UploadMesh(world, mesh, options));
+  impl->baked = options.lighting == LightingChoice::kBaked ||
+                (options.lighting == LightingChoice::kWorld &&
+                 world.lighting.model == worlds::Lighting::Model::kBaked);
+  if (impl->baked) {
+    MF_RETURN_IF_ERROR(impl->BuildBakedPrograms());
+    MF_RETURN_IF_ERROR(impl->UploadBakedMesh(world, mesh, options));
+    for (const worlds::Light& l : world.lighting.lights) {
+      if (l.type != worlds::Light::Type::kPoint ||
+          static_cast<int>(impl->light_position.size()) == 4 * kMaxSpecularLights) {
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) impl->light_position.push_back(static_cast<float>(l.position[k]));
+      impl->light_position.push_back(static_cast<float>(l.range));
+      for (int k = 0; k < 3; ++k) {
+        impl->light_radiance.push_back(static_cast<float>(l.color[k] * l.intensity));
+      }
+    }
+  } else {
+    MF_RETURN_IF_ERROR(impl->BuildProgram());
+    MF_RETURN_IF_ERROR(impl->UploadMesh(world, mesh, options));
+  }
   if (const GLenum e = impl->gl->GetError(); e != GL_NO_ERROR) {
     return Error{"renderer: OpenGL error " + std::to_string(e) + " while uploading the scene"};
   }
@@ -512,19 +778,44 @@ Status SceneRenderer::RenderRows(const Eigen::Isometry3d& world_from_camera, int
   gl.ClearBufferuiv(GL_COLOR, 0, background);
   gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
 
-  gl.UseProgram(s.program);
   const Eigen::Matrix4f cam_from_world = world_from_camera.inverse().matrix().cast<float>();
-  gl.UniformMatrix4fv(s.loc.cam_from_world, 1, GL_FALSE, cam_from_world.data());
-  gl.Uniform4f(s.loc.projection, static_cast<float>(2.0 * cam.fx / cam.width),
-               static_cast<float>(2.0 * cam.fy / cam.height),
-               static_cast<float>(2.0 * (cam.cx + 0.5) / cam.width - 1.0),
-               static_cast<float>(2.0 * (cam.cy + 0.5) / cam.height - 1.0));
   const double n = options_.near_m, f = options_.far_m;
-  gl.Uniform2f(s.loc.depth_coeffs, static_cast<float>((f + n) / (f - n)),
-               static_cast<float>(-2.0 * f * n / (f - n)));
   const Eigen::Vector3f eye = world_from_camera.translation().cast<float>();
-  gl.Uniform3f(s.loc.camera_position, eye.x(), eye.y(), eye.z());
-  gl.Uniform1i(s.loc.texture, 0);
+  // The per-frame uniforms of a program (its locations in `l`).
+  const auto frame_uniforms = [&](GLint l_cam, GLint l_projection, GLint l_depth, GLint l_eye,
+                                  GLint l_texture) {
+    gl.UniformMatrix4fv(l_cam, 1, GL_FALSE, cam_from_world.data());
+    gl.Uniform4f(l_projection, static_cast<float>(2.0 * cam.fx / cam.width),
+                 static_cast<float>(2.0 * cam.fy / cam.height),
+                 static_cast<float>(2.0 * (cam.cx + 0.5) / cam.width - 1.0),
+                 static_cast<float>(2.0 * (cam.cy + 0.5) / cam.height - 1.0));
+    gl.Uniform2f(l_depth, static_cast<float>((f + n) / (f - n)),
+                 static_cast<float>(-2.0 * f * n / (f - n)));
+    gl.Uniform3f(l_eye, eye.x(), eye.y(), eye.z());
+    gl.Uniform1i(l_texture, 0);
+  };
+  if (!s.baked) {
+    gl.UseProgram(s.program);
+    frame_uniforms(s.loc.cam_from_world, s.loc.projection, s.loc.depth_coeffs,
+                   s.loc.camera_position, s.loc.texture);
+  } else {
+    for (int glossy = 1; glossy >= 0; --glossy) {  // ends with the plain program in use
+      const Impl::BakedLocations& l = s.baked_loc[glossy];
+      gl.UseProgram(s.baked_programs[glossy]);
+      frame_uniforms(l.cam_from_world, l.projection, l.depth_coeffs, l.camera_position, l.texture);
+      gl.Uniform1i(l.lightmap, 1);
+      if (glossy) {
+        const GLsizei lights = static_cast<GLsizei>(s.light_position.size() / 4);
+        gl.Uniform1i(l.num_lights, lights);
+        if (lights > 0) {
+          gl.Uniform4fv(l.light_position, lights, s.light_position.data());
+          gl.Uniform3fv(l.light_radiance, lights, s.light_radiance.data());
+        }
+      }
+    }
+    gl.ActiveTexture(GL_TEXTURE1);
+    gl.BindTexture(GL_TEXTURE_2D, s.lightmap_texture);
+  }
   gl.ActiveTexture(GL_TEXTURE0);
   // Chunks outside the view frustum are skipped; the rest are drawn front
   // to back, floor and ceiling last: llvmpipe tests depth before shading,
@@ -563,6 +854,7 @@ Status SceneRenderer::RenderRows(const Eigen::Isometry3d& world_from_camera, int
   std::sort(s.draw_order.begin(), s.draw_order.end());
   GLuint bound = 0;
   int last_batch = -1;
+  int program_glossy = 0;
   for (const Impl::Draw& draw : s.draw_order) {
     const GpuBatch& b = s.batches[draw.batch];
     const Chunk& chunk = b.chunks[draw.chunk];
@@ -574,6 +866,25 @@ Status SceneRenderer::RenderRows(const Eigen::Isometry3d& world_from_camera, int
     if (b.texture != bound) {
       gl.BindTexture(GL_TEXTURE_2D, b.texture);
       bound = b.texture;
+    }
+    if (s.baked) {
+      if (static_cast<int>(b.glossy) != program_glossy) {
+        program_glossy = b.glossy;
+        gl.UseProgram(s.baked_programs[program_glossy]);
+      }
+      const Impl::BakedLocations& l = s.baked_loc[program_glossy];
+      gl.Uniform1f(l.uv_scale, b.uv_scale);
+      gl.Uniform3f(l.base_color, b.base_color.x(), b.base_color.y(), b.base_color.z());
+      gl.Uniform3f(l.emission, b.emission.x(), b.emission.y(), b.emission.z());
+      gl.Uniform1ui(l.class_id, b.class_id);
+      gl.Uniform1ui(l.instance_id, b.instance_id);
+      if (b.glossy) {
+        gl.Uniform1f(l.specular, b.specular);
+        gl.Uniform1f(l.shininess, b.shininess);
+      }
+      gl.BindVertexArray(b.vao);
+      gl.DrawArrays(GL_TRIANGLES, chunk.first, chunk.count);
+      continue;
     }
     gl.Uniform1f(s.loc.uv_scale, b.uv_scale);
     gl.Uniform3f(s.loc.base_color, b.base_color.x(), b.base_color.y(), b.base_color.z());

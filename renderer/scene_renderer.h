@@ -24,13 +24,26 @@
 #include "core/camera.h"
 #include "core/status.h"
 #include "renderer/gl_context.h"
+#include "renderer/lightmap_cache.h"
 #include "worlds/scene_mesh.h"
 #include "worlds/world.h"
 
 namespace monofrontier::renderer {
 
+// Which lighting model renders: the world's `lighting.model`, or either one
+// whatever the world says.
+enum class LightingChoice { kWorld, kVertex, kBaked };
+// "world", "vertex", "baked"; ParseLightingChoice's errors list them.
+const char* LightingChoiceName(LightingChoice choice);
+Result<LightingChoice> ParseLightingChoice(const std::string& text);
+
 struct RendererOptions {
   CameraIntrinsics camera;   // default Kinect v1 RGB, 640x480
+  LightingChoice lighting = LightingChoice::kWorld;
+  // Baked lighting (renderer/lightmap_bake.h): the bake and its cache
+  // folder ("" = no cache: baked at every Create).
+  BakeSettings bake;
+  std::string lightmap_cache_dir;
   uint64_t seed = 0;         // seeds the procedural material textures
   int texture_size = 256;    // pixels per side of each material texture
   double light_cell_m = 1.0;  // metres, grid spacing of the baked vertex lighting
@@ -80,6 +93,10 @@ class SceneRenderer {
                     RenderBuffers* out);
 
   const RendererOptions& options() const { return options_; }
+  // True when the baked lighting model renders; then lightmap() says where
+  // the lightmap came from and how long it took.
+  bool baked() const;
+  const LightmapLoad& lightmap() const;
 
  private:
   struct Impl;

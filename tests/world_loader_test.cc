@@ -364,7 +364,8 @@ TEST(LoadWorld, UnknownKey) {
             "test.yaml:12:5: doors[0].widht: unknown key (did you mean 'width'?)");
   EXPECT_EQ(LoadError(kRoom + "colour: red\n"),
             "test.yaml:9:1: colour: unknown key (expected one of: name, parameters, materials, "
-            "walls, doors, windows, desks, props, lighting, floor, ceiling, start, poses)");
+            "walls, doors, windows, desks, props, lighting, floor, ceiling, start, poses, skirting, "
+            "architrave)");
   EXPECT_EQ(LoadError(kRoom + "wals: []\n"), "test.yaml:9:1: wals: unknown key (did you mean 'walls'?)");
   EXPECT_EQ(LoadError(kRoom +
                       "lighting:\n"

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -255,6 +256,8 @@ Status RunRender(const RenderCommandOptions& options, std::ostream& log) {
   renderer::RendererOptions ropts;
   ropts.camera = options.camera;
   ropts.seed = options.seed;
+  ropts.lighting = options.lighting;
+  ropts.lightmap_cache_dir = options.lightmap_cache_dir;
   worlds::SceneMesh mesh;
   MF_ASSIGN_OR_RETURN(auto live, MakeRenderer(world, options.gl, ropts, &mesh));
   const Pose2 pose = options.pose.value_or(world.start);
@@ -295,7 +298,15 @@ Result<BenchRenderResult> RunBenchRender(const BenchRenderOptions& options, std:
   MF_ASSIGN_OR_RETURN(auto world, Load(options.world_path, {}));
   renderer::RendererOptions ropts;
   ropts.seed = options.seed;
+  ropts.lighting = options.lighting;
+  ropts.lightmap_cache_dir = options.lightmap_cache_dir;
   MF_ASSIGN_OR_RETURN(auto live, MakeRenderer(world, options.gl, ropts));
+  if (live.renderer->baked()) {
+    const renderer::LightmapLoad& lm = live.renderer->lightmap();
+    log << "lightmap: " << lm.lightmap.layout.width << "x" << lm.lightmap.layout.height
+        << " texels, " << renderer::LightmapSourceName(lm.source) << " in " << std::fixed
+        << std::setprecision(3) << lm.seconds << " s\n";
+  }
   const CameraMount mount;
   renderer::RenderBuffers buffers;
   // One warm-up frame (shader compilation, first allocation).
@@ -315,9 +326,55 @@ Result<BenchRenderResult> RunBenchRender(const BenchRenderOptions& options, std:
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.frames_per_s = options.frames / result.seconds;
   log << "world=" << world.name << " gl=" << renderer::GlBackendName(options.gl)
+      << " lighting=" << (live.renderer->baked() ? "baked" : "vertex")
       << " size=" << ropts.camera.width << "x" << ropts.camera.height
       << " buffers=rgb,depth,class,instance\n";
   log << "frames_per_s=" << std::fixed << std::setprecision(1) << result.frames_per_s << "\n";
+  return result;
+}
+
+Status BenchBakeOptions::Check() const {
+  if (world_paths.empty()) return Error{"bench bake: at least one WORLD file is required"};
+  return bake.Check();
+}
+
+Result<BenchBakeResult> RunBenchBake(const BenchBakeOptions& options, std::ostream& log) {
+  MF_RETURN_IF_ERROR(options.Check());
+  BenchBakeResult result;
+  const int threads = options.bake.threads > 0
+                          ? options.bake.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  for (const std::string& path : options.world_paths) {
+    // Overrides a world does not declare are skipped for it.
+    MF_ASSIGN_OR_RETURN(auto plain, Load(path, {}));
+    std::map<std::string, double> params;
+    for (const auto& [name, value] : options.parameters) {
+      for (const worlds::Parameter& p : plain.parameters) {
+        if (p.name == name) params[name] = value;
+      }
+    }
+    MF_ASSIGN_OR_RETURN(auto world, Load(path, params));
+    MF_ASSIGN_OR_RETURN(auto mesh, worlds::BuildSceneMesh(world));
+    size_t triangles = 0;
+    for (const worlds::MeshBatch& b : mesh.batches) triangles += b.indices.size() / 3;
+    const auto t0 = std::chrono::steady_clock::now();
+    MF_ASSIGN_OR_RETURN(auto lightmap, renderer::BakeLightmap(world, mesh, options.bake));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    size_t lit = 0;
+    for (size_t k = 0; k + 2 < lightmap.texels.size(); k += 3) {
+      lit += lightmap.texels[k] != 0.0f || lightmap.texels[k + 1] != 0.0f ||
+             lightmap.texels[k + 2] != 0.0f;
+    }
+    log << "world=" << world.name << " triangles=" << triangles
+        << " atlas=" << lightmap.layout.width << "x" << lightmap.layout.height
+        << " lit_texels=" << lit << " texel_m=" << options.bake.texel_m << " threads=" << threads
+        << " bake_s=" << std::fixed << std::setprecision(3) << seconds << "\n"
+        << std::defaultfloat;
+    result.seconds.push_back(seconds);
+    result.max_seconds = std::max(result.max_seconds, seconds);
+  }
+  log << "bake_s_max=" << std::fixed << std::setprecision(3) << result.max_seconds << "\n";
   return result;
 }
 

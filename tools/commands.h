@@ -18,6 +18,7 @@
 #include "core/camera.h"
 #include "core/status.h"
 #include "renderer/gl_context.h"
+#include "renderer/scene_renderer.h"
 
 namespace monofrontier::tools {
 
@@ -41,6 +42,10 @@ struct RenderCommandOptions {
   double pixels_per_metre = 50.0;               // plan image scale
   CameraIntrinsics camera;                      // default Kinect v1 RGB
   CameraMount mount;                            // default TurtleBot 1 Kinect
+  // The world's lighting model, or either one (--lighting), and where baked
+  // lightmaps are cached.
+  renderer::LightingChoice lighting = renderer::LightingChoice::kWorld;
+  std::string lightmap_cache_dir = renderer::DefaultLightmapCacheDir();
 
   Status Check() const;
 };
@@ -53,6 +58,8 @@ struct BenchRenderOptions {
   int frames = 300;                             // rendered frames, >= 1
   renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
   uint64_t seed = 0;
+  renderer::LightingChoice lighting = renderer::LightingChoice::kWorld;
+  std::string lightmap_cache_dir = renderer::DefaultLightmapCacheDir();
 
   Status Check() const;
 };
@@ -65,6 +72,22 @@ struct BenchRenderResult {
 // +-15 degrees so no two consecutive frames are identical, every buffer read
 // back; prints progress and, last, "frames_per_s=<number>".
 Result<BenchRenderResult> RunBenchRender(const BenchRenderOptions& options, std::ostream& log);
+
+struct BenchBakeOptions {
+  std::vector<std::string> world_paths;         // >= 1
+  renderer::BakeSettings bake;                  // texel_m, threads, samples
+  std::map<std::string, double> parameters;     // applied to every world that has them
+
+  Status Check() const;
+};
+struct BenchBakeResult {
+  std::vector<double> seconds;  // per world, wall time of BakeLightmap
+  double max_seconds = 0.0;
+};
+// Bakes every world's lightmap (never from the cache) and prints per world
+// its triangles, atlas size, used texels and seconds; last line
+// "bake_s_max=<seconds>".
+Result<BenchBakeResult> RunBenchBake(const BenchBakeOptions& options, std::ostream& log);
 
 struct ExportCommandOptions {
   std::string world_path;

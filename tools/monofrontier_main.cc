@@ -62,6 +62,14 @@ void AddGlFlag(CLI::App* cmd, std::string* gl) {
       ->capture_default_str();
 }
 
+// --lighting world|vertex|baked: the lighting model (DESIGN §3.6).
+void AddLightingFlag(CLI::App* cmd, std::string* lighting) {
+  cmd->add_option("--lighting", *lighting,
+                  "Lighting model: world (the world's lighting.model), vertex or baked")
+      ->check(CLI::IsMember({"world", "vertex", "baked"}))
+      ->capture_default_str();
+}
+
 // The subcommand being run, for errors that escape it: "render", "bench detect".
 std::string CommandName(const CLI::App& app) {
   std::string name;
@@ -133,6 +141,8 @@ int Main(int argc, char** argv, CLI::App& app) {
                          "Scale of the --topdown plan")
       ->capture_default_str();
   AddParameterFlag(render_cmd, &render_sets);
+  std::string render_lighting = "world";
+  AddLightingFlag(render_cmd, &render_lighting);
   std::string render_intrinsics, render_distortion;
   render_cmd->add_option("--intrinsics", render_intrinsics,
                          "Pinhole camera FX,FY,CX,CY,WIDTH,HEIGHT in pixels; default "
@@ -164,6 +174,27 @@ int Main(int argc, char** argv, CLI::App& app) {
   bench_render_cmd->add_option("--seed", bench_render.seed, "Seed of the procedural materials")
       ->check(NonNegativeInteger())
       ->capture_default_str();
+  std::string bench_lighting = "world";
+  AddLightingFlag(bench_render_cmd, &bench_lighting);
+
+  // bench bake
+  mf::tools::BenchBakeOptions bench_bake;
+  std::vector<std::string> bake_sets;
+  CLI::App* bench_bake_cmd = bench->add_subcommand(
+      "bake", "Bake the lightmaps of worlds (no cache); last line bake_s_max=<seconds>");
+  bench_bake_cmd->add_option("worlds", bench_bake.world_paths, "World YAML files")->required();
+  bench_bake_cmd->add_option("--texel-m", bench_bake.bake.texel_m, "Texel size, metres")
+      ->capture_default_str();
+  bench_bake_cmd->add_option("--threads", bench_bake.bake.threads,
+                             "Bake threads (0 = every core)")
+      ->capture_default_str();
+  bench_bake_cmd->add_option("--light-samples", bench_bake.bake.light_samples,
+                             "Shadow rays per light with a radius")
+      ->capture_default_str();
+  bench_bake_cmd->add_option("--gather-samples", bench_bake.bake.gather_samples,
+                             "Bounce and occlusion rays per texel")
+      ->capture_default_str();
+  AddParameterFlag(bench_bake_cmd, &bake_sets);
 
   // export
   mf::tools::ExportCommandOptions export_opts;
@@ -539,12 +570,21 @@ int Main(int argc, char** argv, CLI::App& app) {
       render.camera.distortion = *d;
     }
     render.mount.pitch = render_pitch_deg * M_PI / 180.0;
+    render.lighting = *mf::renderer::ParseLightingChoice(render_lighting);
     const mf::Status s = mf::tools::RunRender(render, std::cout);
     return s.ok() ? 0 : Fail(s.error());
   }
   if (bench_render_cmd->parsed()) {
     bench_render.gl = *mf::renderer::ParseGlBackend(bench_gl);
+    bench_render.lighting = *mf::renderer::ParseLightingChoice(bench_lighting);
     auto r = mf::tools::RunBenchRender(bench_render, std::cout);
+    return r.ok() ? 0 : Fail(r.error());
+  }
+  if (bench_bake_cmd->parsed()) {
+    auto sets = ParseSets(bake_sets);
+    if (!sets.ok()) return Fail(sets.error());
+    bench_bake.parameters = *sets;
+    auto r = mf::tools::RunBenchBake(bench_bake, std::cout);
     return r.ok() ? 0 : Fail(r.error());
   }
   if (export_cmd->parsed()) {

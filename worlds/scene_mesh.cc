@@ -147,8 +147,9 @@ class Builder {
   void Wall(int index) {
     const worlds::Wall& wall = world_.walls[index];
     if (wall.points.size() < 2) return;
-    MeshBatch* batch = NewBatch(wall.material, ClassId::kWall,
-                                NewInstance(ClassId::kWall, "walls[" + std::to_string(index) + "]"));
+    wall_instances_.resize(world_.walls.size(), 0);
+    wall_instances_[index] = NewInstance(ClassId::kWall, "walls[" + std::to_string(index) + "]");
+    MeshBatch* batch = NewBatch(wall.material, ClassId::kWall, wall_instances_[index]);
     const WallOutline outline = ComputeWallOutline(wall);
     const double h = 0.5 * wall.thickness;
     const double H = wall.height;
@@ -295,10 +296,154 @@ class Builder {
         NewBatch(door.material, ClassId::kDoor, NewInstance(ClassId::kDoor, name + ".leaf"));
     AddBox(leaf, DoorLeafBox(world_, index));
     const std::vector<PlanBox> frame = DoorFrameBoxes(world_, index);
+    door_frame_instances_.resize(world_.doors.size(), 0);
     if (frame.empty()) return;
+    door_frame_instances_[index] = NewInstance(ClassId::kDoorFrame, name + ".frame");
     MeshBatch* batch = NewBatch(door.frame_material, ClassId::kDoorFrame,
-                                NewInstance(ClassId::kDoorFrame, name + ".frame"));
+                                door_frame_instances_[index]);
     for (const PlanBox& box : frame) AddBox(batch, box);
+  }
+
+  // Skirting boards of wall `index` (both faces of every segment), in the
+  // wall's instance; stops at door casings and architraves.
+  void Skirting(int index) {
+    const worlds::Wall& wall = world_.walls[index];
+    const worlds::Skirting& sk = wall.skirting;
+    if (sk.height <= 0 || wall.points.size() < 2) return;
+    MeshBatch* batch = NewBatch(sk.material.empty() ? wall.material : sk.material,
+                                ClassId::kWall, wall_instances_[index]);
+    const WallOutline outline = ComputeWallOutline(wall);
+    const double h = 0.5 * wall.thickness;
+    const double top = std::min(sk.height, wall.height);
+    const int segments = wall.NumSegments();
+    for (int s = 0; s < segments; ++s) {
+      const Vector2d p = SegmentStart(wall, s);
+      const Vector2d d = SegmentDirection(wall, s);
+      const size_t a = static_cast<size_t>(s), b = (a + 1) % wall.points.size();
+      // Gaps: door openings with their casing and architrave.
+      std::vector<std::pair<double, double>> gaps;
+      for (const WallOpening& o : SegmentOpenings(world_, index, s)) {
+        if (o.kind != WallOpening::Kind::kDoor || o.z0 > kEps) continue;
+        const double aw = world_.doors[o.index].architrave.width;
+        gaps.push_back({o.s0 - o.frame_width - aw, o.s1 + o.frame_width + aw});
+      }
+      const bool free_start = !wall.closed && s == 0;
+      const bool free_end = !wall.closed && s == segments - 1;
+      for (const double side : {1.0, -1.0}) {
+        const std::vector<Vector2d>& line = side > 0 ? outline.left : outline.right;
+        // Each end reaches `depth` past the face so that strips meeting at
+        // a convex corner close it.
+        double lo = (line[a] - p).dot(d) - sk.depth;
+        const double end = (line[b] - p).dot(d) + sk.depth;
+        PlanBox box = SegmentBox(wall, s);
+        box.y0 = side > 0 ? h : -h - sk.depth;
+        box.y1 = side > 0 ? h + sk.depth : -h;
+        box.z0 = 0.0;
+        box.z1 = top;
+        for (size_t g = 0; g <= gaps.size(); ++g) {
+          const double hi = g < gaps.size() ? gaps[g].first : end;
+          if (hi - lo > kEps) {
+            box.x0 = lo;
+            box.x1 = hi;
+            AddBox(batch, box);
+          }
+          if (g < gaps.size()) lo = std::max(lo, gaps[g].second);
+        }
+      }
+      // A free end: the strip runs across the end cap too.
+      for (const bool at_start : {true, false}) {
+        if (!(at_start ? free_start : free_end)) continue;
+        const double u = at_start ? (outline.left[a] - p).dot(d) : (outline.left[b] - p).dot(d);
+        PlanBox cap = SegmentBox(wall, s);
+        cap.x0 = at_start ? u - sk.depth : u;
+        cap.x1 = at_start ? u : u + sk.depth;
+        cap.y0 = -h;
+        cap.y1 = h;
+        cap.z0 = 0.0;
+        cap.z1 = top;
+        AddBox(batch, cap);
+      }
+    }
+  }
+
+  // Architrave of door `index`: side strips and head on both wall faces,
+  // outside the casing, in the frame's instance.
+  void Architrave(int index) {
+    const worlds::Door& door = world_.doors[index];
+    const worlds::Architrave& ar = door.architrave;
+    if (ar.width <= 0) return;
+    const worlds::Wall& wall = world_.walls[door.at.wall];
+    door_frame_instances_.resize(world_.doors.size(), 0);
+    uint16_t instance = door_frame_instances_[index];
+    if (instance == 0) {
+      instance = NewInstance(ClassId::kDoorFrame, "doors[" + std::to_string(index) + "].architrave");
+    }
+    MeshBatch* batch = NewBatch(ar.material.empty() ? door.frame_material : ar.material,
+                                ClassId::kDoorFrame, instance);
+    const double fw = door.frame_width, aw = ar.width, h = 0.5 * wall.thickness;
+    const double s0 = door.at.offset - 0.5 * door.at.width - fw;
+    const double s1 = door.at.offset + 0.5 * door.at.width + fw;
+    const double z1 = std::min(door.height + fw, wall.height);
+    const double top = std::min(z1 + aw, wall.height);
+    for (const double side : {1.0, -1.0}) {
+      PlanBox box = SegmentBox(wall, door.at.segment);
+      box.y0 = side > 0 ? h : -h - ar.depth;
+      box.y1 = side > 0 ? h + ar.depth : -h;
+      box.z0 = 0.0;
+      box.z1 = top;
+      box.x0 = s0 - aw;
+      box.x1 = s0;
+      AddBox(batch, box);
+      box.x0 = s1;
+      box.x1 = s1 + aw;
+      AddBox(batch, box);
+      if (top - z1 > kEps) {
+        box.x0 = s0;
+        box.x1 = s1;
+        box.z0 = z1;
+        AddBox(batch, box);
+      }
+    }
+  }
+
+  // The fixture of point light `index`: a housing box under the ceiling
+  // and its emitting bottom face (the diffuser), both tied to the light.
+  void Fixture(int index) {
+    const worlds::Light& light = world_.lighting.lights[index];
+    if (light.type != worlds::Light::Type::kPoint || light.fixture_size.x() <= 0 ||
+        light.fixture_size.y() <= 0) {
+      return;
+    }
+    const uint16_t instance =
+        NewInstance(ClassId::kCeiling, "lighting.lights[" + std::to_string(index) + "].fixture");
+    const double z1 = world_.ceiling.enabled ? world_.ceiling.height : light.position.z();
+    PlanBox box;
+    box.origin = light.position.head<2>();
+    box.x0 = -0.5 * light.fixture_size.x();
+    box.x1 = 0.5 * light.fixture_size.x();
+    box.y0 = -0.5 * light.fixture_size.y();
+    box.y1 = 0.5 * light.fixture_size.y();
+    box.z0 = z1 - light.fixture_depth;
+    box.z1 = z1;
+    const double zb = box.z0;
+    const auto c = box.Corners();  // counter-clockwise
+    MeshBatch* housing = NewBatch(light.fixture_material, ClassId::kCeiling, instance);
+    housing->light = index;
+    // The sides (the top is in the ceiling, the bottom is the diffuser).
+    for (size_t i = 0; i < 4; ++i) {
+      const Vector2d& p = c[i];
+      const Vector2d& q = c[(i + 1) % 4];
+      const Vector2d e = (q - p).normalized();
+      const double u0 = p.dot(e), u1 = q.dot(e);
+      AddQuad(housing, {p.x(), p.y(), zb}, {q.x(), q.y(), zb}, {q.x(), q.y(), z1},
+              {p.x(), p.y(), z1}, {e.y(), -e.x(), 0}, {u0, zb}, {u1, zb}, {u1, z1}, {u0, z1});
+    }
+    MeshBatch* diffuser = NewBatch(light.fixture_material, ClassId::kCeiling, instance);
+    diffuser->light = index;
+    diffuser->emission = (light.color * light.intensity).cast<float>();
+    AddQuad(diffuser, {c[0].x(), c[0].y(), zb}, {c[1].x(), c[1].y(), zb},
+            {c[2].x(), c[2].y(), zb}, {c[3].x(), c[3].y(), zb}, {0, 0, -1}, c[0], c[1], c[2],
+            c[3]);
   }
 
   void Window(int index) {
@@ -398,6 +543,8 @@ class Builder {
  private:
   const World& world_;
   SceneMesh mesh_;
+  std::vector<uint16_t> wall_instances_;        // per wall
+  std::vector<uint16_t> door_frame_instances_;  // per door, 0 = no casing
 };
 
 }  // namespace
@@ -413,6 +560,9 @@ Result<SceneMesh> BuildSceneMesh(const World& world) {
   for (size_t i = 0; i < world.props.size(); ++i) {
     MF_RETURN_IF_ERROR(builder.Prop(static_cast<int>(i)));
   }
+  for (size_t i = 0; i < world.walls.size(); ++i) builder.Skirting(static_cast<int>(i));
+  for (size_t i = 0; i < world.doors.size(); ++i) builder.Architrave(static_cast<int>(i));
+  for (size_t i = 0; i < world.lighting.lights.size(); ++i) builder.Fixture(static_cast<int>(i));
   return builder.Take();
 }
 

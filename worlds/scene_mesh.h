@@ -27,6 +27,12 @@ struct MeshBatch {
   bool uv_in_metres = true;      // false: uv are the mesh file's [0,1] UVs
   Eigen::Vector3f base_color{1, 1, 1};  // multiplies the material (props' own
                                         // diffuse colour when no material)
+  // Baked lighting only: light emitted besides the material's own emission
+  // (a fixture's diffuser), and the index into Lighting::lights of the light
+  // the batch belongs to (-1: none). A light's fixture is left out of the
+  // ray-traced scene: the light itself stands for it.
+  Eigen::Vector3f emission{0, 0, 0};
+  int light = -1;
   std::vector<MeshVertex> vertices;
   std::vector<uint32_t> indices;  // triangles, counter-clockwise seen from
                                   // the side the normal points to
@@ -45,7 +51,10 @@ struct SceneMesh {
 
 // Builds the triangles of every wall (with door and window openings cut
 // out), door leaf and frame, window frame and outside backdrop, desk, prop
-// (loaded through assimp), the floor polygon and the ceiling.
+// (loaded through assimp), the floor polygon and the ceiling; then the
+// architectural detail the world asks for (skirting boards, door
+// architraves, light fixtures), after everything else so that the other
+// instance ids do not depend on it.
 // Fails only on unreadable prop meshes; the error names the file.
 Result<SceneMesh> BuildSceneMesh(const World& world);
 

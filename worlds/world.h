@@ -52,6 +52,30 @@ struct Material {
   double contrast = 0.05;   // amplitude of the procedural variation, [0,1]
   std::string image_path;   // absolute path, kind == kImage only
   std::string image_where;  // "<file>:<line>:<col>" of `image`, for load-time errors
+  // Baked lighting only (Lighting::Model::kBaked; vertex lighting ignores
+  // them): light the surface emits, linear RGB added to the texture's
+  // colour times it (light panels, a bright outdoors), and a Blinn-Phong
+  // highlight of every point light for glossy surfaces (floor tiles).
+  Eigen::Vector3d emission{0, 0, 0};  // >= 0 per channel
+  double specular = 0.0;              // [0, 1], highlight strength
+  double shininess = 50.0;            // [1, 1000], Blinn-Phong exponent
+};
+
+// A skirting board at the foot of a wall face: a strip `height` tall
+// standing `depth` out of the face, along both faces of every segment,
+// stopping at door casings and architraves. height 0 = none.
+struct Skirting {
+  double height = 0.0;  // metres, [0, 1]
+  double depth = 0.015; // metres, (0, 0.2]
+  std::string material;
+};
+
+// Door architrave: trim around the opening on both wall faces, outside the
+// casing (frame_width): two side strips and a head. width 0 = none.
+struct Architrave {
+  double width = 0.0;   // metres, [0, 0.5]
+  double depth = 0.012; // metres out of the wall face, (0, 0.2]
+  std::string material;
 };
 
 // A wall: a polyline extruded to `height`, `thickness` wide centred on it.
@@ -62,6 +86,7 @@ struct Wall {
   double thickness = 0.1;               // metres, > 0
   double height = 2.5;                  // metres, > 0
   std::string material;                 // key into World::materials
+  Skirting skirting;                    // the world's default unless given
   int NumSegments() const {
     return static_cast<int>(points.size()) - (closed ? 0 : 1);
   }
@@ -89,6 +114,7 @@ struct Door {
   double frame_width = 0.05;     // metres, casing visible around the opening
   std::string material;          // leaf
   std::string frame_material;    // jambs and head
+  Architrave architrave;         // the world's default unless given
 };
 
 struct Window {
@@ -136,9 +162,24 @@ struct Light {
   Eigen::Vector3d color{1, 1, 1};         // linear RGB
   double intensity = 1.0;                 // point: radiant scale at 1 m
   double range = 10.0;                    // metres, point-light falloff radius
+  // Baked lighting only: the light is a sphere of this radius (soft
+  // shadows); 0 = a point (hard shadows).
+  double radius = 0.0;                    // metres, [0, 2]
+  // A ceiling fixture drawn at the light's (x, y), hanging from the
+  // ceiling: a box `size` wide, `depth` deep, its bottom face emitting the
+  // light's colour * intensity (baked lighting). size 0 = no fixture.
+  Eigen::Vector2d fixture_size{0, 0};     // metres, [0, 5] each
+  double fixture_depth = 0.04;            // metres, (0, 0.5]
+  std::string fixture_material;           // the housing; "" = default
 };
 
 struct Lighting {
+  // kVertex: today's model, DiffuseLight at the vertices of a 1 m grid, no
+  // shadows. kBaked: lightmaps per surface texel baked with a ray tracer
+  // (renderer/lightmap_bake.h): soft shadows, ambient occlusion, a diffuse
+  // bounce, emissive surfaces; glossy highlights at run time.
+  enum class Model { kVertex, kBaked };
+  Model model = Model::kVertex;
   double ambient = 0.35;  // ambient term, multiplies albedo
   // Indirect light is not isotropic indoors: the ambient term is scaled by
   // 1 + ambient_anisotropy * dot(normal, ambient_direction), so faces of a

@@ -42,10 +42,14 @@ const Bound kCoordinate = Bound::Closed(-kMaxWorldCoordinate, kMaxWorldCoordinat
 const Bound kThickness = Bound::PositiveAtMost(kMaxThicknessM);
 const Bound kSize = Bound::PositiveAtMost(kMaxSizeM);
 const Bound kPropScale = Bound::PositiveAtMost(kMaxPropScale);
+// Emitted light per channel, in the units of the light factor (1 = as
+// bright as a white surface lit by an intensity-1 light at 1 m).
+constexpr double kMaxEmission = 100.0;
 
 const std::vector<std::string> kRootKeys = {
     "name",     "parameters", "materials", "walls", "doors", "windows", "desks",
-    "props",    "lighting",   "floor",     "ceiling", "start", "poses"};
+    "props",    "lighting",   "floor",     "ceiling", "start", "poses",
+    "skirting", "architrave"};
 const std::vector<std::string> kMaterialKinds = {"painted", "tiles",   "wood",
                                                  "carpet",  "outdoor", "image"};
 
@@ -79,6 +83,12 @@ class Loader {
     }
     MF_RETURN_IF_ERROR(ReadParameters());
     MF_RETURN_IF_ERROR(ReadMaterials());
+    if (root_.Has("skirting")) {
+      MF_RETURN_IF_ERROR(ReadSkirting(root_, "skirting", &default_skirting_));
+    }
+    if (root_.Has("architrave")) {
+      MF_RETURN_IF_ERROR(ReadArchitrave(root_, "architrave", &default_architrave_));
+    }
     MF_RETURN_IF_ERROR(ReadWalls());
     MF_RETURN_IF_ERROR(ReadDoors());
     MF_RETURN_IF_ERROR(ReadWindows());
@@ -187,7 +197,8 @@ class Loader {
       const std::string path = materials.Path(entry.key);
       MapFields fields;
       MF_RETURN_IF_ERROR(MapFields::Open(source_, entry.value, path,
-                                         {"kind", "color", "color2", "scale", "contrast", "image"},
+                                         {"kind", "color", "color2", "scale", "contrast", "image",
+                                          "emission", "specular", "shininess"},
                                          &fields, entry.key_node.Mark()));
       Material material;
       material.name = entry.key;
@@ -199,6 +210,11 @@ class Loader {
       MF_RETURN_IF_ERROR(fields.Vec3("color2", "[r, g, b]", &material.color2, unit));
       MF_RETURN_IF_ERROR(fields.Number("scale", &material.scale_m, Bound::Positive()));
       MF_RETURN_IF_ERROR(fields.Number("contrast", &material.contrast, unit));
+      MF_RETURN_IF_ERROR(fields.Vec3("emission", "[r, g, b]", &material.emission,
+                                     Bound::Closed(0.0, kMaxEmission)));
+      MF_RETURN_IF_ERROR(fields.Number("specular", &material.specular, unit));
+      MF_RETURN_IF_ERROR(
+          fields.Number("shininess", &material.shininess, Bound::Closed(1.0, 1000.0)));
       if (material.kind == Material::Kind::kImage) {
         if (!fields.Has("image")) return fields.Missing("image", " for kind 'image'");
         MF_RETURN_IF_ERROR(ResolveFile(fields, "image", &material.image_path));
@@ -232,6 +248,41 @@ class Loader {
     }
     *out = name;
     return Status::Ok();
+  }
+
+  // ---- architectural detail ------------------------------------------------
+
+  // `key` of `parent` as a skirting map; keys it leaves out keep *out's
+  // values (the world's default for a wall).
+  Status ReadSkirting(const MapFields& parent, const std::string& key, Skirting* out) {
+    MapFields fields;
+    MF_RETURN_IF_ERROR(MapFields::Open(source_, parent.Value(key), parent.Path(key),
+                                       {"height", "depth", "material"}, &fields,
+                                       parent.MarkOf(key)));
+    MF_RETURN_IF_ERROR(fields.Number("height", &out->height, Bound::Closed(0.0, 1.0)));
+    MF_RETURN_IF_ERROR(fields.Number("depth", &out->depth, Bound::PositiveAtMost(0.2)));
+    return ReadMaterialRef(fields, "material", &out->material);
+  }
+
+  Status ReadArchitrave(const MapFields& parent, const std::string& key, Architrave* out) {
+    MapFields fields;
+    MF_RETURN_IF_ERROR(MapFields::Open(source_, parent.Value(key), parent.Path(key),
+                                       {"width", "depth", "material"}, &fields,
+                                       parent.MarkOf(key)));
+    MF_RETURN_IF_ERROR(fields.Number("width", &out->width, Bound::Closed(0.0, 0.5)));
+    MF_RETURN_IF_ERROR(fields.Number("depth", &out->depth, Bound::PositiveAtMost(0.2)));
+    return ReadMaterialRef(fields, "material", &out->material);
+  }
+
+  Status ReadFixture(const MapFields& parent, Light* light) {
+    MapFields fields;
+    MF_RETURN_IF_ERROR(MapFields::Open(source_, parent.Value("fixture"), parent.Path("fixture"),
+                                       {"size", "depth", "material"}, &fields,
+                                       parent.MarkOf("fixture")));
+    MF_RETURN_IF_ERROR(
+        fields.Vec2("size", &light->fixture_size, /*required=*/true, Bound::Closed(0.0, 5.0)));
+    MF_RETURN_IF_ERROR(fields.Number("depth", &light->fixture_depth, Bound::PositiveAtMost(0.5)));
+    return ReadMaterialRef(fields, "material", &light->fixture_material);
   }
 
   // A file path relative to the world file's directory; must exist.
@@ -271,9 +322,10 @@ class Loader {
       const std::string path = Indexed("walls", i);
       MapFields fields;
       MF_RETURN_IF_ERROR(MapFields::Open(
-          source_, list[i], path, {"name", "points", "closed", "thickness", "height", "material"},
-          &fields));
+          source_, list[i], path,
+          {"name", "points", "closed", "thickness", "height", "material", "skirting"}, &fields));
       Wall wall;
+      wall.skirting = default_skirting_;
       wall.name = path;
       MF_RETURN_IF_ERROR(fields.String("name", &wall.name));
       if (wall.name.empty()) {
@@ -311,6 +363,7 @@ class Loader {
       MF_RETURN_IF_ERROR(fields.Number("thickness", &wall.thickness, kThickness));
       MF_RETURN_IF_ERROR(fields.Number("height", &wall.height, kSize));
       MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &wall.material));
+      if (fields.Has("skirting")) MF_RETURN_IF_ERROR(ReadSkirting(fields, "skirting", &wall.skirting));
       world_.walls.push_back(wall);
     }
     return Status::Ok();
@@ -459,9 +512,10 @@ class Loader {
     return ReadList(
         "doors",
         {"name", "wall", "segment", "offset", "width", "height", "open_deg", "hinge", "swing",
-         "leaf_thickness", "frame_width", "material", "frame_material"},
+         "leaf_thickness", "frame_width", "material", "frame_material", "architrave"},
         [this](const std::string& path, const MapFields& fields) -> Status {
           Door door;
+          door.architrave = default_architrave_;
           door.name = path;
           MF_RETURN_IF_ERROR(fields.String("name", &door.name));
           MF_RETURN_IF_ERROR(ReadPlacement(fields, &door.at));
@@ -479,6 +533,9 @@ class Loader {
               fields.Number("frame_width", &door.frame_width, Bound::Closed(0.0, kMaxThicknessM)));
           MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "material", &door.material));
           MF_RETURN_IF_ERROR(ReadMaterialRef(fields, "frame_material", &door.frame_material));
+          if (fields.Has("architrave")) {
+            MF_RETURN_IF_ERROR(ReadArchitrave(fields, "architrave", &door.architrave));
+          }
           MF_RETURN_IF_ERROR(CheckOpening(fields, path, door.at, door.frame_width));
           MF_RETURN_IF_ERROR(CheckTopFits(fields, "door", "height + frame_width",
                                           door.height + door.frame_width, door.at.wall));
@@ -597,8 +654,11 @@ class Loader {
     if (!root_.Has("lighting")) return Status::Ok();
     MapFields lighting;
     MF_RETURN_IF_ERROR(
-        MapFields::Open(source_, root_.Value("lighting"), "lighting", {"ambient", "lights"},
-                        &lighting, root_.MarkOf("lighting")));
+        MapFields::Open(source_, root_.Value("lighting"), "lighting",
+                        {"model", "ambient", "lights"}, &lighting, root_.MarkOf("lighting")));
+    int model = 0;
+    MF_RETURN_IF_ERROR(lighting.Enum("model", {"vertex", "baked"}, &model));
+    world_.lighting.model = static_cast<Lighting::Model>(model);
     MF_RETURN_IF_ERROR(
         lighting.Number("ambient", &world_.lighting.ambient, Bound::NonNegative()));
     if (!lighting.Has("lights")) return Status::Ok();
@@ -624,7 +684,8 @@ class Loader {
       MapFields fields;
       MF_RETURN_IF_ERROR(MapFields::Open(
           source_, list[i], path,
-          point ? std::vector<std::string>{"type", "position", "color", "intensity", "range"}
+          point ? std::vector<std::string>{"type", "position", "color", "intensity", "range",
+                                           "radius", "fixture"}
                 : std::vector<std::string>{"type", "direction", "color", "intensity"},
           &fields));
       MF_RETURN_IF_ERROR(fields.Vec3("color", "[r, g, b]", &light.color, Bound::NonNegative()));
@@ -632,6 +693,8 @@ class Loader {
       if (point) {
         MF_RETURN_IF_ERROR(fields.Vec3("position", "[x, y, z]", &light.position));
         MF_RETURN_IF_ERROR(fields.Number("range", &light.range, Bound::Positive()));
+        MF_RETURN_IF_ERROR(fields.Number("radius", &light.radius, Bound::Closed(0.0, 2.0)));
+        if (fields.Has("fixture")) MF_RETURN_IF_ERROR(ReadFixture(fields, &light));
       } else {
         MF_RETURN_IF_ERROR(fields.Vec3("direction", "[x, y, z]", &light.direction));
         if (light.direction.norm() < 1e-9) {
@@ -768,6 +831,8 @@ class Loader {
   World world_;
   std::vector<OpeningExtent> openings_;
   size_t total_points_ = 0;
+  Skirting default_skirting_;
+  Architrave default_architrave_;
 };
 
 }  // namespace

@@ -1,0 +1,411 @@
+// The lightmap bake (renderer/lightmap_bake.h) and its cache
+// (renderer/lightmap_cache.h) on tiny worlds at coarse texels.
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "core/files.h"
+#include "core/hash.h"
+#include "renderer/light_baking.h"
+#include "renderer/lightmap_bake.h"
+#include "renderer/lightmap_cache.h"
+#include "tests/test_util.h"
+#include "worlds/scene_mesh.h"
+#include "worlds/world_loader.h"
+
+namespace monofrontier::renderer {
+namespace {
+
+using monofrontier::testing::TempDir;
+using worlds::ClassId;
+
+struct Baked {
+  worlds::World world;
+  worlds::SceneMesh mesh;
+  Lightmap lightmap;
+};
+
+worlds::World Load(const std::string& yaml) {
+  auto world = worlds::LoadWorldFromString(yaml, "test.yaml");
+  EXPECT_TRUE(world.ok()) << world.error().message;
+  return world.ok() ? *world : worlds::World{};
+}
+
+BakeSettings Coarse() {
+  BakeSettings s;
+  s.texel_m = 0.1;
+  s.light_samples = 8;
+  s.gather_samples = 16;
+  s.threads = 2;
+  return s;
+}
+
+Baked Bake(const std::string& yaml, const BakeSettings& settings = Coarse()) {
+  Baked b;
+  b.world = Load(yaml);
+  auto mesh = worlds::BuildSceneMesh(b.world);
+  EXPECT_TRUE(mesh.ok());
+  if (mesh.ok()) b.mesh = *mesh;
+  auto lightmap = BakeLightmap(b.world, b.mesh, settings);
+  EXPECT_TRUE(lightmap.ok()) << lightmap.error().message;
+  if (lightmap.ok()) b.lightmap = *lightmap;
+  return b;
+}
+
+// The baked light at plan point (x, y) of the first batch of class `id`
+// facing `normal_z` (floor: +1), read as the renderer does: the corner uvs
+// of the triangle holding the point, interpolated, nearest texel.
+Eigen::Vector3d LightAt(const Baked& b, ClassId id, double x, double y) {
+  for (size_t bi = 0; bi < b.mesh.batches.size(); ++bi) {
+    const worlds::MeshBatch& batch = b.mesh.batches[bi];
+    if (batch.class_id != id) continue;
+    for (size_t t = 0; t + 2 < batch.indices.size(); t += 3) {
+      Eigen::Vector2d p[3];
+      for (int k = 0; k < 3; ++k) {
+        const float* q = batch.vertices[batch.indices[t + k]].position;
+        p[k] = {q[0], q[1]};
+      }
+      const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+        return u.x() * v.y() - u.y() * v.x();
+      };
+      const double area = cross(p[1] - p[0], p[2] - p[0]);
+      if (std::abs(area) < 1e-12) continue;
+      const Eigen::Vector2d q(x, y);
+      const double w1 = cross(q - p[0], p[2] - p[0]) / area;
+      const double w2 = cross(p[1] - p[0], q - p[0]) / area;
+      const double w0 = 1 - w1 - w2;
+      if (w0 < -1e-9 || w1 < -1e-9 || w2 < -1e-9) continue;
+      const std::vector<float>& uv = b.lightmap.layout.corner_uv[bi];
+      const size_t c = t / 3 * 6;
+      const double u = w0 * uv[c] + w1 * uv[c + 2] + w2 * uv[c + 4];
+      const double v = w0 * uv[c + 1] + w1 * uv[c + 3] + w2 * uv[c + 5];
+      const int i = std::clamp(static_cast<int>(u * b.lightmap.layout.width), 0,
+                               b.lightmap.layout.width - 1);
+      const int j = std::clamp(static_cast<int>(v * b.lightmap.layout.height), 0,
+                               b.lightmap.layout.height - 1);
+      const float* texel = &b.lightmap.texels[3 * (static_cast<size_t>(j) * b.lightmap.layout.width + i)];
+      return {texel[0], texel[1], texel[2]};
+    }
+  }
+  ADD_FAILURE() << "no " << worlds::ClassName(id) << " at (" << x << ", " << y << ")";
+  return Eigen::Vector3d::Zero();
+}
+
+// A 3 x 2 m room, 2.5 m high, closed by four walls and a ceiling.
+std::string Room(const std::string& extra, const std::string& lighting,
+                 const std::string& ceiling_material = "paint") {
+  return "name: room\n"
+         "materials:\n"
+         "  paint: {kind: painted, color: [0.8, 0.8, 0.8]}\n"
+         "  red: {kind: painted, color: [0.9, 0.1, 0.1]}\n"
+         "  black: {kind: painted, color: [0, 0, 0]}\n"
+         "  panel: {kind: painted, color: [0.8, 0.8, 0.8], emission: [1, 1, 1]}\n"
+         "walls:\n"
+         "  - {name: box, points: [[0, 0], [3, 0], [3, 2], [0, 2]], closed: true,\n"
+         "     thickness: 0.1, height: 2.5, material: paint}\n" +
+         extra + "lighting:\n" + lighting + "floor: {material: paint}\n" +
+         "ceiling: {height: 2.5, material: " + ceiling_material + "}\n" +
+         "start: {x: 1, y: 1}\n";
+}
+
+TEST(LightmapBake, EveryCornerLandsInTheAtlas) {
+  const Baked b = Bake(Room("", "  lights: [{type: point, position: [1.5, 1, 2.3]}]\n"));
+  ASSERT_EQ(b.lightmap.layout.corner_uv.size(), b.mesh.batches.size());
+  EXPECT_EQ(b.lightmap.texels.size(),
+            3u * b.lightmap.layout.width * b.lightmap.layout.height);
+  for (size_t bi = 0; bi < b.mesh.batches.size(); ++bi) {
+    const std::vector<float>& uv = b.lightmap.layout.corner_uv[bi];
+    EXPECT_EQ(uv.size(), b.mesh.batches[bi].indices.size() * 2);
+    for (const float x : uv) {
+      EXPECT_GT(x, 0.0f);
+      EXPECT_LT(x, 1.0f);
+    }
+  }
+}
+
+TEST(LightmapBake, SameBytesForAnyThreadCount) {
+  const std::string yaml =
+      Room("desks: [{center: [1.5, 1], width: 0.8, depth: 0.5, material: red}]\n",
+           "  ambient: 0.1\n"
+           "  lights: [{type: point, position: [1.5, 1, 2.3], radius: 0.2}]\n");
+  BakeSettings one = Coarse(), three = Coarse();
+  one.threads = 1;
+  three.threads = 3;
+  const Baked a = Bake(yaml, one), b = Bake(yaml, three);
+  ASSERT_EQ(a.lightmap.texels.size(), b.lightmap.texels.size());
+  EXPECT_EQ(std::memcmp(a.lightmap.texels.data(), b.lightmap.texels.data(),
+                        a.lightmap.texels.size() * sizeof(float)),
+            0);
+  EXPECT_EQ(a.lightmap.layout.corner_uv, b.lightmap.layout.corner_uv);
+}
+
+// Floor and a black desk (nothing bounces, no ambient): the floor's light
+// is the direct light alone. Along a line out of the desk's shadow, the
+// share of the unshadowed light goes from 0 to 1 in one texel with a point
+// light and over several with a light of 0.4 m radius.
+TEST(LightmapBake, LightRadiusMakesSoftShadows) {
+  const auto world = [](const std::string& desk, double radius) {
+    return "name: open\n"
+           "materials:\n"
+           "  black: {kind: painted, color: [0, 0, 0]}\n" +
+           desk +
+           "lighting:\n"
+           "  ambient: 0\n"
+           "  lights: [{type: point, position: [0, 0, 2.0], range: 20, radius: " +
+           std::to_string(radius) +
+           "}]\n"
+           "floor: {polygon: [[-3, -3], [3, -3], [3, 3], [-3, 3]]}\n"
+           "ceiling: {enabled: false}\n"
+           "start: {x: 2.5, y: 2.5}\n";
+  };
+  const std::string desk =
+      "desks: [{center: [0, 0], width: 1.0, depth: 1.0, height: 1.0, style: panels, "
+      "material: black}]\n";
+  BakeSettings settings = Coarse();
+  settings.light_samples = 64;
+  const Baked hard = Bake(world(desk, 0.0), settings);
+  const Baked soft = Bake(world(desk, 0.4), settings);
+  const Baked open = Bake(world("", 0.4), settings);
+  int hard_partial = 0, soft_partial = 0;
+  for (double x = 0.05; x < 2.9; x += 0.1) {
+    const double full = LightAt(open, ClassId::kFloor, x, 0.05).x();
+    ASSERT_GT(full, 0.0);
+    const double h = LightAt(hard, ClassId::kFloor, x, 0.05).x() / full;
+    const double s = LightAt(soft, ClassId::kFloor, x, 0.05).x() / full;
+    hard_partial += h > 0.05 && h < 0.95;
+    soft_partial += s > 0.05 && s < 0.95;
+  }
+  EXPECT_EQ(LightAt(hard, ClassId::kFloor, 0.05, 0.05).x(), 0.0);  // under the desk
+  EXPECT_LE(hard_partial, 1);
+  EXPECT_GE(soft_partial, 3);
+}
+
+// No lights, ambient 1: the light is the share of rays that travel farther
+// than ao_distance_m, lowest in the corners.
+TEST(LightmapBake, AmbientOcclusionDarkensCorners) {
+  const Baked b = Bake(Room("", "  ambient: 1.0\n  lights: []\n"));
+  const double centre = LightAt(b, ClassId::kFloor, 1.5, 1.0).x();
+  const double edge = LightAt(b, ClassId::kFloor, 1.5, 0.1).x();
+  const double corner = LightAt(b, ClassId::kFloor, 0.1, 0.1).x();
+  EXPECT_GT(centre, 0.9);
+  EXPECT_LE(centre, 1.0 + 1e-6);
+  EXPECT_LT(edge, centre - 0.1);
+  EXPECT_LT(corner, edge - 0.05);
+}
+
+// No lights, no ambient: an emissive ceiling lights the floor through the
+// bounce; a plain one leaves it black.
+TEST(LightmapBake, EmissiveSurfacesAreSources) {
+  const Baked lit = Bake(Room("", "  ambient: 0\n  lights: []\n", "panel"));
+  const Baked dark = Bake(Room("", "  ambient: 0\n  lights: []\n", "paint"));
+  EXPECT_GT(LightAt(lit, ClassId::kFloor, 1.5, 1.0).x(), 0.3);
+  EXPECT_EQ(LightAt(dark, ClassId::kFloor, 1.5, 1.0), Eigen::Vector3d::Zero());
+}
+
+// A red wall tints the floor beside it through the bounce.
+TEST(LightmapBake, DiffuseBounceBleedsColour) {
+  const std::string red_wall =
+      "  - {name: red, points: [[0.1, 0.06], [2.9, 0.06]], thickness: 0.02, height: 2.5,\n"
+      "     material: red}\n";
+  std::string yaml = Room("", "  ambient: 0\n  lights: [{type: point, position: [1.5, 1, 2.3]}]\n");
+  yaml.insert(yaml.find("lighting:"), "");
+  yaml.replace(yaml.find("     thickness: 0.1, height: 2.5, material: paint}\n"),
+               std::string("     thickness: 0.1, height: 2.5, material: paint}\n").size(),
+               "     thickness: 0.1, height: 2.5, material: paint}\n" + red_wall);
+  const Baked b = Bake(yaml);
+  const Eigen::Vector3d near_red = LightAt(b, ClassId::kFloor, 1.5, 0.25);
+  const Eigen::Vector3d near_grey = LightAt(b, ClassId::kFloor, 1.5, 1.75);
+  EXPECT_GT(near_red.x() / near_red.y(), 1.05);
+  EXPECT_NEAR(near_grey.x() / near_grey.y(), 1.0, 0.03);
+}
+
+// A light inside its own fixture still lights the room: fixtures are left
+// out of the ray-traced scene.
+TEST(LightmapBake, FixturesDoNotShadowTheirLight) {
+  const Baked b = Bake(Room("",
+                            "  ambient: 0\n"
+                            "  lights:\n"
+                            "    - {type: point, position: [1.5, 1, 2.4], radius: 0.05,\n"
+                            "       fixture: {size: [0.6, 0.6], depth: 0.2}}\n"));
+  const Eigen::Vector3d floor = LightAt(b, ClassId::kFloor, 1.5, 1.0);
+  worlds::Light light = b.world.lighting.lights[0];
+  // Directly below: about the unshadowed direct light (plus a small bounce).
+  const double direct = PointLightFalloff(light, 2.4 * 2.4);
+  EXPECT_GT(floor.x(), 0.9 * direct);
+}
+
+TEST(BakeSettings, Check) {
+  BakeSettings s;
+  EXPECT_TRUE(s.Check().ok());
+  s.texel_m = 0.001;
+  EXPECT_EQ(s.Check().error().message, "bake.texel_m: must be in [0.01, 1], got 0.001");
+  s = BakeSettings{};
+  s.gather_samples = 0;
+  EXPECT_EQ(s.Check().error().message, "bake.gather_samples: must be in [1, 1024], got 0");
+}
+
+TEST(LightmapBake, TexelLimitIsAnError) {
+  BakeSettings s = Coarse();
+  s.max_texels = 100;
+  const worlds::World world = Load(Room("", "  lights: []\n"));
+  auto mesh = worlds::BuildSceneMesh(world);
+  ASSERT_TRUE(mesh.ok());
+  auto r = BakeLightmap(world, *mesh, s);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("lightmap: "), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("raise bake.texel_m"), std::string::npos);
+}
+
+// ---- cache -----------------------------------------------------------------
+
+const std::string kCacheWorld = Room("", "  lights: [{type: point, position: [1.5, 1, 2.3]}]\n");
+
+struct Cached {
+  worlds::World world;
+  worlds::SceneMesh mesh;
+};
+
+Cached CacheInputs(const std::string& yaml = kCacheWorld) {
+  Cached c;
+  c.world = Load(yaml);
+  c.mesh = *worlds::BuildSceneMesh(c.world);
+  return c;
+}
+
+TEST(LightmapCache, SecondLoadComesFromTheCache) {
+  TempDir dir;
+  const Cached c = CacheInputs();
+  auto first = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_EQ(first->source, LightmapSource::kBaked);
+  EXPECT_TRUE(std::filesystem::exists(first->path));
+  auto second = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second->source, LightmapSource::kCache);
+  EXPECT_EQ(second->path, first->path);
+  EXPECT_EQ(second->lightmap.texels, first->lightmap.texels);
+  EXPECT_EQ(second->lightmap.layout.corner_uv, first->lightmap.layout.corner_uv);
+}
+
+TEST(LightmapCache, CorruptEntryIsRebuilt) {
+  TempDir dir;
+  const Cached c = CacheInputs();
+  auto first = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(first.ok());
+  std::string bytes = *ReadFile(first->path);
+  bytes[bytes.size() / 2] ^= 0x55;
+  ASSERT_TRUE(WriteFileAtomic(first->path, bytes).ok());
+  auto second = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second->source, LightmapSource::kRebuiltCorrupt);
+  EXPECT_EQ(second->reason, "corrupt: checksum mismatch");
+  EXPECT_EQ(second->lightmap.texels, first->lightmap.texels);
+  // Truncated.
+  ASSERT_TRUE(WriteFileAtomic(first->path, bytes.substr(0, 12)).ok());
+  auto third = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(third.ok());
+  EXPECT_EQ(third->source, LightmapSource::kRebuiltCorrupt);
+  EXPECT_EQ(third->reason, "corrupt: not a lightmap file or truncated");
+  // The rebuilt entry is whole again.
+  auto fourth = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(fourth.ok());
+  EXPECT_EQ(fourth->source, LightmapSource::kCache);
+}
+
+TEST(LightmapCache, StaleEntryIsRebuilt) {
+  TempDir dir;
+  const Cached c = CacheInputs();
+  auto first = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(first.ok());
+  const uint64_t key = LightmapKey(c.world, c.mesh, Coarse());
+  // Another key's bytes under this key's name.
+  ASSERT_TRUE(WriteFileAtomic(first->path, EncodeLightmap(first->lightmap, key ^ 1)).ok());
+  auto second = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second->source, LightmapSource::kRebuiltStale);
+  EXPECT_EQ(second->reason, "stale: another key");
+  // An older format version (with a valid checksum).
+  std::string bytes = EncodeLightmap(first->lightmap, key);
+  bytes.resize(bytes.size() - 8);
+  const uint32_t old_version = 0;
+  std::memcpy(&bytes[10], &old_version, 4);
+  Fnv1a h;
+  h.Add(bytes.data(), bytes.size());
+  const uint64_t sum = h.value();
+  bytes.append(reinterpret_cast<const char*>(&sum), 8);
+  ASSERT_TRUE(WriteFileAtomic(first->path, bytes).ok());
+  auto third = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(third.ok());
+  EXPECT_EQ(third->source, LightmapSource::kRebuiltStale);
+  EXPECT_EQ(third->reason, "stale: format version 0, expected 1");
+  // An atlas of another size.
+  Lightmap other = first->lightmap;
+  other.layout.width += 1;
+  other.texels.resize(other.texels.size() + 3 * other.layout.height);
+  EXPECT_EQ(DecodeLightmap(EncodeLightmap(other, key), key, first->lightmap.layout).error().message,
+            "stale: atlas " + std::to_string(other.layout.width) + " x " +
+                std::to_string(other.layout.height) + ", the mesh gives " +
+                std::to_string(first->lightmap.layout.width) + " x " +
+                std::to_string(first->lightmap.layout.height));
+}
+
+TEST(LightmapCache, KeyFollowsWhatTheBakeReads) {
+  const Cached c = CacheInputs();
+  const uint64_t key = LightmapKey(c.world, c.mesh, Coarse());
+  BakeSettings threads = Coarse();
+  threads.threads = 7;
+  EXPECT_EQ(LightmapKey(c.world, c.mesh, threads), key);
+  BakeSettings texel = Coarse();
+  texel.texel_m = 0.2;
+  EXPECT_NE(LightmapKey(c.world, c.mesh, texel), key);
+  BakeSettings gather = Coarse();
+  gather.gather_samples += 1;
+  EXPECT_NE(LightmapKey(c.world, c.mesh, gather), key);
+  worlds::World brighter = c.world;
+  brighter.lighting.lights[0].intensity = 2.0;
+  EXPECT_NE(LightmapKey(brighter, c.mesh, Coarse()), key);
+  worlds::World radius = c.world;
+  radius.lighting.lights[0].radius = 0.1;
+  EXPECT_NE(LightmapKey(radius, c.mesh, Coarse()), key);
+  // Geometry: a wider room (a parameter or jitter changes the triangles).
+  const Cached wider = CacheInputs(
+      Room("", "  lights: [{type: point, position: [1.5, 1, 2.3]}]\n").replace(
+          kCacheWorld.find("[3, 0], [3, 2]"), 14, "[3.1, 0], [3.1, 2]"));
+  EXPECT_NE(LightmapKey(wider.world, wider.mesh, Coarse()), key);
+}
+
+TEST(LightmapCache, ParallelWorkersShareOneEntry) {
+  TempDir dir;
+  const Cached c = CacheInputs();
+  std::vector<Result<LightmapLoad>> results(4, Error{"not run"});
+  std::vector<std::thread> workers;
+  for (size_t i = 0; i < results.size(); ++i) {
+    workers.emplace_back([&, i] {
+      BakeSettings s = Coarse();
+      s.threads = 1;
+      results[i] = LoadOrBakeLightmap(c.world, c.mesh, s, dir.path());
+    });
+  }
+  for (std::thread& t : workers) t.join();
+  for (const auto& r : results) {
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->lightmap.texels, results[0]->lightmap.texels);
+  }
+  // One complete entry, no temporary files left behind.
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    files.push_back(e.path().filename().string());
+  }
+  ASSERT_EQ(files.size(), 1u);
+  auto again = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->source, LightmapSource::kCache);
+}
+
+}  // namespace
+}  // namespace monofrontier::renderer
