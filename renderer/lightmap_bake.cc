@@ -27,6 +27,8 @@ constexpr double kRayOffset = 1e-3;
 // A texel whose gather rays hit back faces this often lies inside other
 // geometry (a floor texel under a wall, a wall end inside its neighbour).
 constexpr double kInsideBackFraction = 0.25;
+// Texel size of window backdrops, in texels of the rest.
+constexpr double kBackdropTexelScale = 10.0;
 // Largest atlas side (llvmpipe's GL_MAX_TEXTURE_SIZE is 16384).
 constexpr int kMaxAtlasSide = 16384;
 
@@ -35,6 +37,7 @@ struct Chart {
   std::vector<int> triangles;  // triangle indices t (indices[3t..3t+2])
   Vector3d normal, u_axis, v_axis;
   double offset = 0;           // plane: normal . p = offset
+  double texel = 0;            // metres per texel side
   double u0 = 0, v0 = 0;       // plane coordinates of texel (0, 0)'s corner
   int w = 0, h = 0;            // texels
   int x = 0, y = 0;            // atlas position
@@ -66,6 +69,9 @@ struct UnionFind {
 // Charts of one batch: coplanar triangles connected through shared corner
 // positions, in order of their first triangle.
 void ChartBatch(const worlds::MeshBatch& b, int batch, double texel, std::vector<Chart>* out) {
+  // Window backdrops are large (they fill every view through the opening)
+  // and seen only through it: a tenth of the resolution.
+  if (b.class_id == worlds::ClassId::kWindow) texel *= kBackdropTexelScale;
   const size_t n = b.indices.size() / 3;
   if (n == 0) return;
   std::vector<Vector3d> normals(n);
@@ -110,6 +116,7 @@ void ChartBatch(const worlds::MeshBatch& b, int batch, double texel, std::vector
       it = chart_of_root.emplace(root, out->size()).first;
       Chart chart;
       chart.batch = batch;
+      chart.texel = texel;
       chart.normal = normals[root];
       chart.offset = offsets[root];
       const Vector3d& nn = chart.normal;
@@ -198,7 +205,7 @@ Result<Atlas> Layout(const worlds::SceneMesh& mesh, const BakeSettings& settings
   return atlas;
 }
 
-LightmapLayout CornerUvs(const worlds::SceneMesh& mesh, const Atlas& atlas, double texel) {
+LightmapLayout CornerUvs(const worlds::SceneMesh& mesh, const Atlas& atlas) {
   LightmapLayout layout;
   layout.width = atlas.width;
   layout.height = atlas.height;
@@ -212,8 +219,8 @@ LightmapLayout CornerUvs(const worlds::SceneMesh& mesh, const Atlas& atlas, doub
     for (const int t : c.triangles) {
       for (int k = 0; k < 3; ++k) {
         const Vector3d p = Position(b, b.indices[3 * t + k]);
-        const double x = c.x + (p.dot(c.u_axis) - c.u0) / texel;
-        const double y = c.y + (p.dot(c.v_axis) - c.v0) / texel;
+        const double x = c.x + (p.dot(c.u_axis) - c.u0) / c.texel;
+        const double y = c.y + (p.dot(c.v_axis) - c.v0) / c.texel;
         uv[6 * t + 2 * k] = static_cast<float>(x / atlas.width);
         uv[6 * t + 2 * k + 1] = static_cast<float>(y / atlas.height);
       }
@@ -421,7 +428,7 @@ class Baker {
   // Sample point and normal of every texel the chart's triangles reach.
   void Prepare(const Chart& c) {
     const worlds::MeshBatch& b = mesh_.batches[c.batch];
-    const double texel = settings_.texel_m;
+    const double texel = c.texel;
     std::vector<std::array<Vector2d, 3>> tri2(c.triangles.size());
     for (size_t k = 0; k < c.triangles.size(); ++k) {
       for (int a = 0; a < 3; ++a) {
@@ -571,10 +578,10 @@ class Baker {
           }
           const Vector3d p = org + static_cast<double>(hit.ray.tfar) * dir;
           const int hi = std::clamp(
-              static_cast<int>(std::floor((p.dot(hc.u_axis) - hc.u0) / settings_.texel_m)), 0,
+              static_cast<int>(std::floor((p.dot(hc.u_axis) - hc.u0) / hc.texel)), 0,
               hc.w - 1);
           const int hj = std::clamp(
-              static_cast<int>(std::floor((p.dot(hc.v_axis) - hc.v0) / settings_.texel_m)), 0,
+              static_cast<int>(std::floor((p.dot(hc.v_axis) - hc.v0) / hc.texel)), 0,
               hc.h - 1);
           bounce += albedo_[batch].cwiseProduct(direct_[Index(hc, hi, hj)] + emission_[batch]);
         }
@@ -688,7 +695,7 @@ Result<LightmapLayout> BuildLightmapLayout(const worlds::SceneMesh& mesh,
                                            const BakeSettings& settings) {
   MF_RETURN_IF_ERROR(settings.Check());
   MF_ASSIGN_OR_RETURN(auto atlas, Layout(mesh, settings));
-  return CornerUvs(mesh, atlas, settings.texel_m);
+  return CornerUvs(mesh, atlas);
 }
 
 Result<Lightmap> BakeLightmap(const worlds::World& world, const worlds::SceneMesh& mesh,
@@ -696,7 +703,7 @@ Result<Lightmap> BakeLightmap(const worlds::World& world, const worlds::SceneMes
   MF_RETURN_IF_ERROR(settings.Check());
   MF_ASSIGN_OR_RETURN(auto atlas, Layout(mesh, settings));
   Lightmap out;
-  out.layout = CornerUvs(mesh, atlas, settings.texel_m);
+  out.layout = CornerUvs(mesh, atlas);
   Baker baker(world, mesh, settings, std::move(atlas));
   MF_RETURN_IF_ERROR(baker.Run(&out));
   return out;
