@@ -597,24 +597,32 @@ class Baker {
   void Finish(const Chart& c, std::vector<float>* texels) {
     std::vector<Vector3d> total(static_cast<size_t>(c.w) * c.h, Vector3d::Zero());
     std::vector<uint8_t> state(total.size(), kUnused);
+    // Mean of value(a, b) over the 3 x 3 texels around (i, j) in the chart
+    // for which use(a, b); false when there is none.
+    const auto mean_around = [&c](int i, int j, const auto& use, const auto& value,
+                                  Vector3d* mean) {
+      Vector3d sum = Vector3d::Zero();
+      int count = 0;
+      for (int b = std::max(0, j - 1); b <= std::min(c.h - 1, j + 1); ++b) {
+        for (int a = std::max(0, i - 1); a <= std::min(c.w - 1, i + 1); ++a) {
+          if (!use(a, b)) continue;
+          sum += value(a, b);
+          ++count;
+        }
+      }
+      if (count > 0) *mean = sum / count;
+      return count > 0;
+    };
     for (int j = 0; j < c.h; ++j) {
       for (int i = 0; i < c.w; ++i) {
         const size_t index = Index(c, i, j);
         state[static_cast<size_t>(j) * c.w + i] = state_[index];
         if (state_[index] != kValid) continue;
-        Vector3d sum = Vector3d::Zero();
-        int count = 0;
-        for (int dj = -1; dj <= 1; ++dj) {
-          for (int di = -1; di <= 1; ++di) {
-            const int a = i + di, b = j + dj;
-            if (a < 0 || b < 0 || a >= c.w || b >= c.h) continue;
-            const size_t other = Index(c, a, b);
-            if (state_[other] != kValid) continue;
-            sum += indirect_[other];
-            ++count;
-          }
-        }
-        total[static_cast<size_t>(j) * c.w + i] = direct_[index] + sum / count;
+        Vector3d indirect = Vector3d::Zero();
+        mean_around(
+            i, j, [&](int a, int b) { return state_[Index(c, a, b)] == kValid; },
+            [&](int a, int b) { return indirect_[Index(c, a, b)]; }, &indirect);
+        total[static_cast<size_t>(j) * c.w + i] = direct_[index] + indirect;
       }
     }
     // Fill texels inside geometry from valid neighbours, a ring at a time.
@@ -625,20 +633,12 @@ class Baker {
         for (int i = 0; i < c.w; ++i) {
           const size_t k = static_cast<size_t>(j) * c.w + i;
           if (state[k] != kInside) continue;
-          Vector3d sum = Vector3d::Zero();
-          int count = 0;
-          for (int dj = -1; dj <= 1; ++dj) {
-            for (int di = -1; di <= 1; ++di) {
-              const int a = i + di, b = j + dj;
-              if (a < 0 || b < 0 || a >= c.w || b >= c.h) continue;
-              const size_t o = static_cast<size_t>(b) * c.w + a;
-              if (state[o] != kValid) continue;
-              sum += total[o];
-              ++count;
-            }
+          const auto local = [&c](int a, int b) { return static_cast<size_t>(b) * c.w + a; };
+          if (!mean_around(
+                  i, j, [&](int a, int b) { return state[local(a, b)] == kValid; },
+                  [&](int a, int b) { return total[local(a, b)]; }, &total[k])) {
+            continue;
           }
-          if (count == 0) continue;
-          total[k] = sum / count;
           next[k] = kValid;
           changed = true;
         }

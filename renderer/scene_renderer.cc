@@ -430,6 +430,49 @@ struct SceneRenderer::Impl {
     return tex;
   }
 
+  // The material, texture and ids of batch `b`: what both lighting models
+  // draw it with.
+  Result<GpuBatch> BatchBase(const worlds::World& world, const worlds::MeshBatch& b,
+                             const RendererOptions& options,
+                             std::map<std::string, GLuint>* texture_of) {
+    GpuBatch g;
+    const worlds::Material& material = world.MaterialOrDefault(b.material);
+    auto it = texture_of->find(b.material);
+    if (it == texture_of->end()) {
+      MF_ASSIGN_OR_RETURN(auto tex, UploadTexture(material, options.seed, options.texture_size));
+      it = texture_of->emplace(b.material, tex).first;
+    }
+    g.texture = it->second;
+    g.uv_scale = b.uv_in_metres ? static_cast<float>(1.0 / TextureRepeatMetres(material)) : 1.0f;
+    g.base_color = b.base_color;
+    g.class_id = static_cast<GLuint>(b.class_id);
+    g.instance_id = b.instance_id;
+    g.background = b.class_id == worlds::ClassId::kFloor || b.class_id == worlds::ClassId::kCeiling;
+    return g;
+  }
+
+  struct Attribute {
+    GLuint location;
+    GLint size;  // floats
+    size_t offset;
+  };
+  // `vertices` into a new VAO/VBO of `g`, one float attribute per entry.
+  template <typename Vertex>
+  void UploadVertices(const std::vector<Vertex>& vertices,
+                      std::initializer_list<Attribute> attributes, GpuBatch* g) {
+    gl->GenVertexArrays(1, &g->vao);
+    gl->BindVertexArray(g->vao);
+    gl->GenBuffers(1, &g->vbo);
+    gl->BindBuffer(GL_ARRAY_BUFFER, g->vbo);
+    gl->BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
+                   vertices.data(), GL_STATIC_DRAW);
+    for (const Attribute& a : attributes) {
+      gl->EnableVertexAttribArray(a.location);
+      gl->VertexAttribPointer(a.location, a.size, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                              reinterpret_cast<void*>(a.offset));
+    }
+  }
+
   Status UploadLightmap(const Lightmap& lightmap) {
     gl->GenTextures(1, &lightmap_texture);
     gl->BindTexture(GL_TEXTURE_2D, lightmap_texture);
@@ -454,18 +497,8 @@ struct SceneRenderer::Impl {
     for (size_t bi = 0; bi < mesh.batches.size(); ++bi) {
       const worlds::MeshBatch& b = mesh.batches[bi];
       if (b.indices.empty()) continue;
-      GpuBatch g;
+      MF_ASSIGN_OR_RETURN(GpuBatch g, BatchBase(world, b, options, &texture_of));
       const worlds::Material& material = world.MaterialOrDefault(b.material);
-      auto it = texture_of.find(b.material);
-      if (it == texture_of.end()) {
-        MF_ASSIGN_OR_RETURN(auto tex, UploadTexture(material, options.seed, options.texture_size));
-        it = texture_of.emplace(b.material, tex).first;
-      }
-      g.texture = it->second;
-      g.uv_scale = b.uv_in_metres ? static_cast<float>(1.0 / TextureRepeatMetres(material)) : 1.0f;
-      g.base_color = b.base_color;
-      g.class_id = static_cast<GLuint>(b.class_id);
-      g.instance_id = b.instance_id;
       g.emission = material.emission.cast<float>() + b.emission;
       g.glossy = material.specular > 0;
       g.specular = static_cast<float>(material.specular);
@@ -487,26 +520,12 @@ struct SceneRenderer::Impl {
       }
       const std::vector<BakedVertex> chunked = ChunkTriangles(corners, &g.chunks);
       if (chunked.empty()) continue;
-      g.background = b.class_id == worlds::ClassId::kFloor || b.class_id == worlds::ClassId::kCeiling;
-      gl->GenVertexArrays(1, &g.vao);
-      gl->BindVertexArray(g.vao);
-      gl->GenBuffers(1, &g.vbo);
-      gl->BindBuffer(GL_ARRAY_BUFFER, g.vbo);
-      gl->BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(chunked.size() * sizeof(BakedVertex)),
-                     chunked.data(), GL_STATIC_DRAW);
-      const struct {
-        GLuint location;
-        GLint size;
-        size_t offset;
-      } attributes[] = {{0, 3, offsetof(BakedVertex, position)},
-                        {1, 3, offsetof(BakedVertex, normal)},
-                        {2, 2, offsetof(BakedVertex, uv)},
-                        {3, 2, offsetof(BakedVertex, luv)}};
-      for (const auto& a : attributes) {
-        gl->EnableVertexAttribArray(a.location);
-        gl->VertexAttribPointer(a.location, a.size, GL_FLOAT, GL_FALSE, sizeof(BakedVertex),
-                                reinterpret_cast<void*>(a.offset));
-      }
+      UploadVertices(chunked,
+                     {{0, 3, offsetof(BakedVertex, position)},
+                      {1, 3, offsetof(BakedVertex, normal)},
+                      {2, 2, offsetof(BakedVertex, uv)},
+                      {3, 2, offsetof(BakedVertex, luv)}},
+                     &g);
       batches.push_back(g);
     }
     gl->BindVertexArray(0);
@@ -528,43 +547,17 @@ struct SceneRenderer::Impl {
     std::map<std::string, GLuint> texture_of;
     for (const worlds::MeshBatch& b : mesh.batches) {
       if (b.indices.empty()) continue;
-      GpuBatch g;
-      const worlds::Material& material = world.MaterialOrDefault(b.material);
-      auto it = texture_of.find(b.material);
-      if (it == texture_of.end()) {
-        MF_ASSIGN_OR_RETURN(auto tex, UploadTexture(material, options.seed, options.texture_size));
-        it = texture_of.emplace(b.material, tex).first;
-      }
-      g.texture = it->second;
-      g.uv_scale = b.uv_in_metres ? static_cast<float>(1.0 / TextureRepeatMetres(material)) : 1.0f;
-      g.base_color = b.base_color;
-      g.class_id = static_cast<GLuint>(b.class_id);
-      g.instance_id = b.instance_id;
+      MF_ASSIGN_OR_RETURN(GpuBatch g, BatchBase(world, b, options, &texture_of));
       const std::vector<LitVertex> lit =
           ChunkTriangles(TessellateAndLight(b, world.lighting, options.light_cell_m), &g.chunks);
       if (lit.empty()) continue;
-      g.background = b.class_id == worlds::ClassId::kFloor || b.class_id == worlds::ClassId::kCeiling;
-      gl->GenVertexArrays(1, &g.vao);
-      gl->BindVertexArray(g.vao);
-      gl->GenBuffers(1, &g.vbo);
-      gl->BindBuffer(GL_ARRAY_BUFFER, g.vbo);
-      gl->BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lit.size() * sizeof(LitVertex)),
-                     lit.data(), GL_STATIC_DRAW);
-      const GLsizei stride = sizeof(LitVertex);
-      const struct {
-        GLuint location;
-        GLint size;
-        size_t offset;
-      } attributes[] = {{0, 3, offsetof(LitVertex, position)},
-                        {1, 3, offsetof(LitVertex, normal)},
-                        {2, 2, offsetof(LitVertex, uv)},
-                        {3, 3, offsetof(LitVertex, light_front)},
-                        {4, 3, offsetof(LitVertex, light_back)}};
-      for (const auto& a : attributes) {
-        gl->EnableVertexAttribArray(a.location);
-        gl->VertexAttribPointer(a.location, a.size, GL_FLOAT, GL_FALSE, stride,
-                                reinterpret_cast<void*>(a.offset));
-      }
+      UploadVertices(lit,
+                     {{0, 3, offsetof(LitVertex, position)},
+                      {1, 3, offsetof(LitVertex, normal)},
+                      {2, 2, offsetof(LitVertex, uv)},
+                      {3, 3, offsetof(LitVertex, light_front)},
+                      {4, 3, offsetof(LitVertex, light_back)}},
+                     &g);
       batches.push_back(g);
     }
     gl->BindVertexArray(0);

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/camera.h"
 #include "renderer/scene_renderer.h"
@@ -57,8 +58,9 @@ class LightmapGlTest : public ::testing::TestWithParam<GlBackend> {
     context_ = std::move(*ctx);
   }
 
+  // `pitch`: camera pitch, radians, positive looks down.
   RenderBuffers Render(const std::string& yaml, LightingChoice lighting, int bake_threads,
-                       const Pose2& pose) {
+                       const Pose2& pose, double pitch = 0.0) {
     auto world = worlds::LoadWorldFromString(yaml, "room.yaml");
     EXPECT_TRUE(world.ok()) << world.error().message;
     auto mesh = worlds::BuildSceneMesh(*world);
@@ -80,7 +82,9 @@ class LightmapGlTest : public ::testing::TestWithParam<GlBackend> {
     RenderBuffers out;
     if (!renderer.ok()) return out;
     EXPECT_EQ((*renderer)->baked(), lighting != LightingChoice::kVertex);
-    EXPECT_TRUE((*renderer)->Render(WorldFromCamera(pose, CameraMount{}), &out).ok());
+    CameraMount mount;
+    mount.pitch = pitch;
+    EXPECT_TRUE((*renderer)->Render(WorldFromCamera(pose, mount), &out).ok());
     return out;
   }
 
@@ -96,18 +100,23 @@ TEST_P(LightmapGlTest, FramesAreTheSameBytesForAnyBakeThreads) {
   const RenderBuffers one = Render(Room(0.3), LightingChoice::kWorld, 1, pose);
   const RenderBuffers two = Render(Room(0.3), LightingChoice::kWorld, 2, pose);
   EXPECT_TRUE(Same(one.rgb, two.rgb));
-  // Geometry is the vertex model's: depth, classes and instances agree.
+  EXPECT_TRUE(Same(one.depth, two.depth));
+  // Geometry is the vertex model's (drawn untessellated, so depth may differ
+  // in the last bits and an edge pixel may flip).
   const RenderBuffers vertex = Render(Room(0.3), LightingChoice::kVertex, 1, pose);
-  EXPECT_TRUE(Same(one.depth, vertex.depth));
-  EXPECT_TRUE(Same(one.class_mask, vertex.class_mask));
-  EXPECT_TRUE(Same(one.instance, vertex.instance));
+  EXPECT_LT(cv::norm(one.depth, vertex.depth, cv::NORM_INF), 1e-4);
+  EXPECT_LE(cv::countNonZero(one.class_mask != vertex.class_mask), one.class_mask.total() / 1000);
+  EXPECT_LE(cv::countNonZero(one.instance != vertex.instance), one.instance.total() / 1000);
   EXPECT_FALSE(Same(one.rgb, vertex.rgb));
 }
 
 TEST_P(LightmapGlTest, GlossyFloorAddsAViewDependentHighlight) {
+  // Looking down at the floor between the camera and the light, where the
+  // light's mirror image falls.
   const Pose2 pose{0.4, 1.0, 0.0};
-  const RenderBuffers glossy = Render(Room(0.5), LightingChoice::kWorld, 2, pose);
-  const RenderBuffers matte = Render(Room(0.0), LightingChoice::kWorld, 2, pose);
+  const double down = 45.0 * M_PI / 180.0;
+  const RenderBuffers glossy = Render(Room(0.5), LightingChoice::kWorld, 2, pose, down);
+  const RenderBuffers matte = Render(Room(0.0), LightingChoice::kWorld, 2, pose, down);
   cv::Mat diff;
   cv::absdiff(glossy.rgb, matte.rgb, diff);
   cv::Mat grey;
@@ -125,8 +134,8 @@ TEST_P(LightmapGlTest, GlossyFloorAddsAViewDependentHighlight) {
   // The highlight moves with the camera: the glossy-minus-matte difference
   // is not the same from another pose.
   const Pose2 other{1.2, 0.6, 20.0 * M_PI / 180.0};
-  const RenderBuffers g2 = Render(Room(0.5), LightingChoice::kWorld, 2, other);
-  const RenderBuffers m2 = Render(Room(0.0), LightingChoice::kWorld, 2, other);
+  const RenderBuffers g2 = Render(Room(0.5), LightingChoice::kWorld, 2, other, down);
+  const RenderBuffers m2 = Render(Room(0.0), LightingChoice::kWorld, 2, other, down);
   cv::Mat diff2;
   cv::absdiff(g2.rgb, m2.rgb, diff2);
   EXPECT_FALSE(Same(diff, diff2));
