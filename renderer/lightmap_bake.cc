@@ -483,17 +483,26 @@ class Baker {
     }
   }
 
-  Random TexelRandom(size_t index, uint64_t stream) const {
-    return Random{index * 0x9e3779b97f4a7c15ull ^ (stream << 56)};
-  }
-
-  void Direct(const Chart& c) {
+  // fn(atlas index, sample, ray origin) for every texel of chart `c` that
+  // its triangles reach.
+  template <typename Fn>
+  void ForEachUsedTexel(const Chart& c, Fn fn) {
     for (int j = 0; j < c.h; ++j) {
       for (int i = 0; i < c.w; ++i) {
         const size_t index = Index(c, i, j);
         if (state_[index] == kUnused) continue;
         const TexelSample& s = samples_[index];
-        const Vector3d org = s.p + kRayOffset * s.n;
+        fn(index, s, Vector3d(s.p + kRayOffset * s.n));
+      }
+    }
+  }
+
+  Random TexelRandom(size_t index, uint64_t stream) const {
+    return Random{index * 0x9e3779b97f4a7c15ull ^ (stream << 56)};
+  }
+
+  void Direct(const Chart& c) {
+    ForEachUsedTexel(c, [&](size_t index, const TexelSample& s, const Vector3d& org) {
         Random rng = TexelRandom(index, 1);
         Vector3d light = Vector3d::Zero();
         for (const worlds::Light& l : world_.lighting.lights) {
@@ -529,18 +538,12 @@ class Baker {
           light += radiance * (sum / count);
         }
         direct_[index] = light;
-      }
-    }
+    });
   }
 
   void Gather(const Chart& c) {
     const int n = settings_.gather_samples;
-    for (int j = 0; j < c.h; ++j) {
-      for (int i = 0; i < c.w; ++i) {
-        const size_t index = Index(c, i, j);
-        if (state_[index] == kUnused) continue;
-        const TexelSample& s = samples_[index];
-        const Vector3d org = s.p + kRayOffset * s.n;
+    ForEachUsedTexel(c, [&](size_t index, const TexelSample& s, const Vector3d& org) {
         Vector3d t, bt;
         Basis(s.n, &t, &bt);
         Random rng = TexelRandom(index, 2);
@@ -588,8 +591,7 @@ class Baker {
         if (back > kInsideBackFraction * n) state_[index] = kInside;
         const double open = 1.0 - static_cast<double>(occluded) / n;
         indirect_[index] = bounce / n + Vector3d::Constant(world_.lighting.ambient * open);
-      }
-    }
+    });
   }
 
   // Indirect light smoothed over 3 x 3 valid texels (it is the noisy part),
