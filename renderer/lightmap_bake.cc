@@ -676,7 +676,7 @@ class Baker {
 
 Status BakeSettings::Check() const {
   return OptionCheck("bake")
-      .InRange("texel_m", texel_m, 0.01, 1.0)
+      .In("texel_m", texel_m, 0.01, 1.0, OptionCheck::kClosed, "m")
       .InRange("light_samples", light_samples, 1, 256)
       .InRange("gather_samples", gather_samples, 1, 1024)
       .That(ao_distance_m > 0, "ao_distance_m", "> 0", FormatOptionValue(ao_distance_m))

@@ -17,8 +17,9 @@
 // factor), with the same point-light falloff (PointLightFalloff).
 //
 // Layout: the triangles of each batch are grouped into charts (connected,
-// coplanar), each chart a rectangle of texels of texel_m in the plane with
-// one texel of border, packed into one atlas. Texels whose centre lies off
+// coplanar), each chart a rectangle of texels of texel_m in the plane (ten
+// times coarser for window backdrops, which are large and seen only through
+// the opening) with one texel of border, packed into one atlas. Texels whose centre lies off
 // the chart's triangles are evaluated at the nearest point on them (so
 // bilinear filtering never reads an unlit texel); texels that lie inside
 // other geometry (most gather rays hit back faces) take their neighbours'

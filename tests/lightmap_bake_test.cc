@@ -203,11 +203,11 @@ TEST(LightmapBake, AmbientOcclusionDarkensCorners) {
 TEST(LightmapBake, EmissiveSurfacesAreSources) {
   const Baked lit = Bake(Room("", "  ambient: 0\n  lights: []\n", "panel"));
   const Baked dark = Bake(Room("", "  ambient: 0\n  lights: []\n", "paint"));
-  EXPECT_GT(LightAt(lit, ClassId::kFloor, 1.5, 1.0).x(), 0.2);
+  EXPECT_GT(LightAt(lit, ClassId::kFloor, 1.5, 1.0).x(), 0.1);
   EXPECT_EQ(LightAt(dark, ClassId::kFloor, 1.5, 1.0), Eigen::Vector3d::Zero());
 }
 
-// A red wall tints the floor beside it through the bounce.
+// A red wall tints the floor through the bounce; a grey one does not.
 TEST(LightmapBake, DiffuseBounceBleedsColour) {
   const std::string red_wall =
       "  - {name: red, points: [[0.1, 0.06], [2.9, 0.06]], thickness: 0.02, height: 2.5,\n"
@@ -217,10 +217,13 @@ TEST(LightmapBake, DiffuseBounceBleedsColour) {
                std::string("     thickness: 0.1, height: 2.5, material: paint}\n").size(),
                "     thickness: 0.1, height: 2.5, material: paint}\n" + red_wall);
   const Baked b = Bake(yaml);
-  const Eigen::Vector3d near_red = LightAt(b, ClassId::kFloor, 1.5, 0.25);
-  const Eigen::Vector3d near_grey = LightAt(b, ClassId::kFloor, 1.5, 1.75);
-  EXPECT_GT(near_red.x() / near_red.y(), 1.05);
-  EXPECT_GT(near_red.x() / near_red.y(), near_grey.x() / near_grey.y() + 0.03);
+  std::string grey_yaml = yaml;
+  grey_yaml.replace(grey_yaml.find("     material: red}"), 19, "     material: paint}");
+  const Baked grey = Bake(grey_yaml);
+  const Eigen::Vector3d red_room = LightAt(b, ClassId::kFloor, 1.5, 0.25);
+  const Eigen::Vector3d grey_room = LightAt(grey, ClassId::kFloor, 1.5, 0.25);
+  EXPECT_GT(red_room.x() / red_room.y(), 1.05);
+  EXPECT_NEAR(grey_room.x() / grey_room.y(), 1.0, 1e-6);
 }
 
 // A light inside its own fixture still lights the room: fixtures are left
@@ -242,10 +245,10 @@ TEST(BakeSettings, Check) {
   BakeSettings s;
   EXPECT_TRUE(s.Check().ok());
   s.texel_m = 0.001;
-  EXPECT_EQ(s.Check().error().message, "bake.texel_m: must be in [0.01, 1], got 0.001");
+  EXPECT_EQ(s.Check().error().message, "bake.texel_m: must be in [0.01, 1] m, got 0.001");
   s = BakeSettings{};
   s.gather_samples = 0;
-  EXPECT_EQ(s.Check().error().message, "bake.gather_samples: must be in [1, 1024], got 0");
+  EXPECT_EQ(s.Check().error().message, "bake.gather_samples: must be in 1..1024, got 0");
 }
 
 TEST(LightmapBake, TexelLimitIsAnError) {

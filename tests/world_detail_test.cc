@@ -127,11 +127,11 @@ TEST(WorldDetail, KeysAreRead) {
 TEST(WorldDetail, LocatedErrors) {
   const std::string base = kWallWithDoor;
   EXPECT_EQ(LoadError(base + "skirting: {height: 2}\n"),
-            "test.yaml:14:19: skirting.height: must be in [0, 1], got 2");
+            "test.yaml:14:20: skirting.height: must be in [0, 1], got 2");
   EXPECT_EQ(LoadError(base + "skirting: {height: 0.1, depth: 0}\n"),
-            "test.yaml:14:31: skirting.depth: must be in (0, 0.2], got 0");
+            "test.yaml:14:32: skirting.depth: must be in (0, 0.2], got 0");
   EXPECT_EQ(LoadError(base + "skirting: {height: 0.1, material: gold}\n"),
-            "test.yaml:14:34: skirting.material: unknown material 'gold'");
+            "test.yaml:14:35: skirting.material: unknown material 'gold'");
   EXPECT_EQ(LoadError(base + "skirting: {hieght: 0.1}\n"),
             "test.yaml:14:12: skirting.hieght: unknown key (did you mean 'height'?)");
   EXPECT_EQ(LoadError(base + "architrave: {width: 0.6}\n"),
@@ -152,7 +152,7 @@ TEST(WorldDetail, LocatedErrors) {
                       "lighting:\n"
                       "  lights:\n"
                       "    - {type: directional, radius: 0.1}\n"),
-            "test.yaml:16:28: lighting.lights[0].radius: unknown key (expected one of: type, "
+            "test.yaml:16:27: lighting.lights[0].radius: unknown key (expected one of: type, "
             "direction, color, intensity)");
   EXPECT_EQ(LoadError("name: t\n"
                       "materials:\n"
@@ -165,7 +165,7 @@ TEST(WorldDetail, LocatedErrors) {
                       "  m: {kind: painted, emission: [1, -1, 1]}\n"
                       "start: {x: 0, y: 0}\n"
                       "floor: {polygon: [[-1, -1], [1, -1], [1, 1]]}\n"),
-            "test.yaml:3:37: materials.m.emission[1]: must be in [0, 100], got -1");
+            "test.yaml:3:36: materials.m.emission[1]: must be in [0, 100], got -1");
   // Per-wall and per-door keys are located where they stand.
   std::string yaml = kWallWithDoor;
   yaml.replace(yaml.find("    material: paint\n"), 20, "    skirting: {depth: 0.5}\n");
