@@ -48,6 +48,7 @@ renderer::RendererOptions RendererOptionsFor(const scenarios::Scenario& scenario
   renderer::RendererOptions options;
   options.camera = scenario.camera;
   options.seed = scenarios::DeriveSeed(scenario.seed, "textures");
+  options.lightmap_cache_dir = renderer::DefaultLightmapCacheDir();
   return options;
 }
 
