@@ -5,6 +5,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -30,6 +31,13 @@ std::string FormatDouble(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
   return buf;
+}
+
+// One value as PoseLine writes it and the reader parses it back.
+double StoredValue(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.9f", v);
+  return std::strtod(buf, nullptr);
 }
 
 std::string PoseLine(const StampedPose& p) {
@@ -196,6 +204,17 @@ Result<Calibration> ReadCalibration(const std::string& path) {
   }
   MF_RETURN_IF_ERROR(top.Number("fps", &c.fps, yaml_fields::Bound::Positive()));
   return c;
+}
+
+Eigen::Isometry3d AsStored(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
+  const Eigen::Vector3d t = pose.translation();
+  const Eigen::Quaterniond stored(StoredValue(q.w()), StoredValue(q.x()), StoredValue(q.y()),
+                                  StoredValue(q.z()));
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translation() = Eigen::Vector3d(StoredValue(t.x()), StoredValue(t.y()), StoredValue(t.z()));
+  out.linear() = stored.normalized().toRotationMatrix();
+  return out;
 }
 
 std::string TumTrajectoryText(const std::vector<StampedPose>& poses) {

@@ -50,6 +50,12 @@ struct StampedPose {
 };
 // TUM trajectory text, one "t tx ty tz qx qy qz qw" line per pose.
 std::string TumTrajectoryText(const std::vector<StampedPose>& poses);
+// `pose` as a TUM trajectory file stores and ReadTumTrajectory reads it back
+// (translation and quaternion to 9 decimals, the quaternion normalised): what
+// a program reading the written odometry sees. The harness feeds its methods
+// this, so that a method run on the exported dataset (`detect`, an external
+// method) sees the very poses the built-in one did.
+Eigen::Isometry3d AsStored(const Eigen::Isometry3d& pose);
 // Parses a TUM trajectory file; errors name "<path>:<line>"; timestamps must
 // increase strictly.
 Result<std::vector<StampedPose>> ReadTumTrajectory(const std::string& path);

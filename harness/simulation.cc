@@ -111,7 +111,9 @@ Result<bool> SimulatedRun::Next(SimulatedFrame* frame) {
   frame->truth_pose = truth.pose;
   frame->odometry_pose = odom;
   frame->world_from_camera_truth = WorldFromCamera(truth.pose, mount);
-  frame->world_from_camera_odometry = WorldFromCamera(odom, mount);
+  // As the exported odometry.txt stores it (dataset::AsStored), so that a
+  // method run on the export sees the same poses as a built-in one.
+  frame->world_from_camera_odometry = dataset::AsStored(WorldFromCamera(odom, mount));
   frame->buffers = &buffers_;
   frame->truth = &truth_;
   frame->path_m = path_m_;
