@@ -574,6 +574,8 @@ void FloorSegmenter::AppearanceEvidence(const cv::Mat& small_color, const cv::Ma
           std::log((hist_non_floor_[i] + per_bin) / (samples_non_floor_ + prior)));
     }
   }
+  // Per-pixel evidence reads llr_ directly; the segment means are not needed.
+  if (options_.appearance_per_pixel) return;
   std::vector<double> sum(segments, 0.0);
   std::vector<int> count(segments, 0);
   for (int y = 0; y < small_size_.height; ++y) {

@@ -308,7 +308,8 @@ class FloorSegmenter {
   void AddColumnBoundary(const cv::Mat& small_gray, cv::Mat* L);
   // The segment holding p's whole 3×3 neighbourhood, or -1 (a boundary).
   int InteriorLabel(const cv::Point2f& p) const;
-  // Learns the colour models from this frame and adds each segment's
+  // Learns the colour models from this frame and fills llr_ for the bins
+  // present in it; unless appearance_per_pixel, also adds each segment's
   // appearance evidence to `delta` (log-odds per segment).
   void AppearanceEvidence(const cv::Mat& small_color, const cv::Mat& below,
                           const std::vector<cv::Point2f>& floor_seeds,

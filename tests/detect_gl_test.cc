@@ -125,14 +125,27 @@ TEST_F(DetectGlTest, ShowFloorWritesTheFloorProbability) {
   EXPECT_EQ(p.size(), cv::Size(640, 480));
   EXPECT_GT(cv::mean(p(cv::Rect(0, 400, 640, 80)))[0], 100.0);  // floor ahead: 144 measured
   EXPECT_NEAR(cv::mean(p(cv::Rect(0, 0, 640, 100)))[0], 5.0, 0.6);  // above the horizon
+  // Blue rises where P(floor) is high: the tinted overlay against the frame
+  // itself (rows 400-479, P(floor) 0.56 there; +0.6·P·(255 − blue) expected).
   const cv::Mat tinted = cv::imread(out + "/overlay/" + last);
-  const cv::Mat plain = cv::imread(root_ + "/out/overlay/" + last);
+  const cv::Mat frame = cv::imread(Run() + "/rgb/" + last);
   ASSERT_FALSE(tinted.empty());
-  if (!plain.empty()) {
-    // Blue rises where P(floor) is high.
-    EXPECT_GT(cv::mean(tinted(cv::Rect(280, 440, 80, 40)))[0],
-              cv::mean(plain(cv::Rect(280, 440, 80, 40)))[0] + 30.0);
-  }
+  ASSERT_FALSE(frame.empty());
+  const cv::Rect band(0, 400, 640, 80);
+  EXPECT_GT(cv::mean(tinted(band))[0], cv::mean(frame(band))[0] + 15.0);
+}
+
+TEST_F(DetectGlTest, ShowFloorWithoutOverlaysStillWritesTheFloor) {
+  const std::string out = root_ + "/out_floor_only";
+  std::ostringstream log;
+  DetectCommandOptions o = Options(Run(), out);
+  o.show_floor = true;
+  o.overlays = false;
+  ASSERT_TRUE(RunDetect(o, log).ok());
+  int images = 0;
+  for (const auto& e : fs::directory_iterator(out + "/floor")) images += e.is_regular_file();
+  EXPECT_EQ(images, 20);
+  EXPECT_FALSE(fs::exists(out + "/overlay"));
 }
 
 TEST(DrawFloor, TintsByTheProbabilityAndRefusesOtherSizes) {

@@ -282,7 +282,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
                                                  frames.calibration.mount));
   MF_RETURN_IF_ERROR(MakeDirs(options.out));
   if (options.overlays) MF_RETURN_IF_ERROR(MakeDirs((fs::path(options.out) / "overlay").string()));
-  if (options.overlays && options.show_floor) {
+  if (options.show_floor) {
     MF_RETURN_IF_ERROR(MakeDirs((fs::path(options.out) / "floor").string()));
   }
 
@@ -312,18 +312,17 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
       jsonl += scoring::FrameTrackJson(static_cast<int>(i), frames.timestamp(i), t).dump() + "\n";
     }
     record_ended(result->ended);
+    if (options.show_floor) {  // written with or without the overlays
+      cv::Mat p8;
+      detector->FloorProbability().convertTo(p8, CV_8U, 255.0);
+      MF_RETURN_IF_ERROR(WriteImageAtomic(
+          (fs::path(options.out) / "floor" / (dataset::TimestampName(frames.timestamp(i)) + ".png"))
+              .string(),
+          p8));
+    }
     if (options.overlays) {
       cv::Mat overlay = image.clone();
-      if (options.show_floor) {
-        const cv::Mat& p_floor = detector->FloorProbability();
-        detector::DrawFloor(&overlay, p_floor);
-        cv::Mat p8;
-        p_floor.convertTo(p8, CV_8U, 255.0);
-        MF_RETURN_IF_ERROR(WriteImageAtomic(
-            (fs::path(options.out) / "floor" / (dataset::TimestampName(frames.timestamp(i)) + ".png"))
-                .string(),
-            p8));
-      }
+      if (options.show_floor) detector::DrawFloor(&overlay, detector->FloorProbability());
       detector::DrawTracks(&overlay, result->tracks);
       MF_RETURN_IF_ERROR(WriteImageAtomic(
           (fs::path(options.out) / "overlay" / (dataset::TimestampName(frames.timestamp(i)) + ".png"))
