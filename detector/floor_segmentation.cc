@@ -113,6 +113,8 @@ Status FloorSegmentationOptions::Check() const {
       .That(max_log_odds > 0.0 && std::isfinite(max_log_odds), "max_log_odds", "> 0 and finite",
             max_log_odds)
       .In("appearance_floor_cap", appearance_floor_cap, 0, 1, OptionCheck::kClosed)
+      .In("shading_normalisation_sigma", shading_normalisation_sigma, 0, 50, OptionCheck::kClosed,
+          "pixels")
       .Ge("ground_consistency_log_odds", ground_consistency_log_odds, 0)
       .Ge("ground_consistency_baseline", ground_consistency_baseline, 0, "metres")
       .Gt("ground_consistency_min_gradient", ground_consistency_min_gradient, 0)
@@ -273,6 +275,18 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
   } else {
     small_gray = small_color;
   }
+  // Step 1b: what the seeds and the dense cue compare across the baseline.
+  cv::Mat matching_gray;  // a buffer of its own: convertTo would write into small_gray
+  if (options_.shading_normalisation_sigma > 0.0) {
+    small_gray.convertTo(norm_f_, CV_32F);
+    cv::GaussianBlur(norm_f_, norm_mean_, cv::Size(0, 0), options_.shading_normalisation_sigma);
+    norm_f_ += 4.0f;
+    norm_mean_ += 4.0f;
+    cv::divide(norm_f_, norm_mean_, norm_f_, 128.0);
+    norm_f_.convertTo(matching_gray, CV_8U);
+  } else {
+    matching_gray = small_gray;
+  }
 
   cv::Mat prior_cur, below_cur;
   Eigen::Vector3d horizon_cur;
@@ -314,6 +328,7 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     const Eigen::Matrix3d Hb_inf =
         ScaleHomography(InfiniteHomography(intrinsics_, cur_from_base), scale_x_, scale_y_);
     const cv::Mat& base_gray = base->gray_small;
+    const cv::Mat& base_match = base->matching_small;
     const Eigen::Vector3d& base_horizon = base->horizon;
     cv::Mat seed_mask(small_size_, CV_8UC1);
     const double margin = options_.horizon_margin_px;
@@ -334,11 +349,11 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
         const Eigen::Vector2d p(corners[i].x, corners[i].y);
         tracked[i] = ApplyHomography(Hb, p, &q) ? cv::Point2f(q.x(), q.y()) : corners[i];
       }
-      cv::calcOpticalFlowPyrLK(base_gray, small_gray, corners, tracked, status, error,
+      cv::calcOpticalFlowPyrLK(base_match, matching_gray, corners, tracked, status, error,
                                window, options_.lk_levels, criteria,
                                cv::OPTFLOW_USE_INITIAL_FLOW);
       back = corners;
-      cv::calcOpticalFlowPyrLK(small_gray, base_gray, tracked, back, status_back,
+      cv::calcOpticalFlowPyrLK(matching_gray, base_match, tracked, back, status_back,
                                error, window, options_.lk_levels, criteria,
                                cv::OPTFLOW_USE_INITIAL_FLOW);
       const double fb_limit = options_.forward_backward_px * scale_;
@@ -377,7 +392,8 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
       const Keyframe* gc_base =
           BaselineKeyframe(world_from_camera, options_.ground_consistency_baseline);
       if (gc_base == base) {
-        GroundConsistencyEvidence(base_gray, seed_mask, small_gray, below_cur, Hb, Hb_inf);
+        GroundConsistencyEvidence(base_gray, base_match, seed_mask, small_gray, matching_gray,
+                                  below_cur, Hb, Hb_inf);
       } else {
         const Eigen::Isometry3d cur_from_gc =
             world_from_camera.inverse() * gc_base->world_from_camera;
@@ -388,7 +404,8 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
             ScaleHomography(InfiniteHomography(intrinsics_, cur_from_gc), scale_x_, scale_y_);
         cv::Mat gc_mask(small_size_, CV_8UC1);
         BelowHorizonMask(gc_base->horizon, margin, &gc_mask);
-        GroundConsistencyEvidence(gc_base->gray_small, gc_mask, small_gray, below_cur, Hg, Hg_inf);
+        GroundConsistencyEvidence(gc_base->gray_small, gc_base->matching_small, gc_mask,
+                                  small_gray, matching_gray, below_cur, Hg, Hg_inf);
       }
     }
 
@@ -495,12 +512,16 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     prior_ = prior_cur;
     below_ = below_cur;
     horizon_ = horizon_cur;
-    reference_gray_small_ = small_gray.clone();
+
     reference_pose_ = world_from_camera;
     if (static_cast<int>(history_.size()) >= options_.seed_history) {
       history_.erase(history_.begin());
     }
-    history_.push_back(Keyframe{reference_gray_small_, world_from_camera, horizon_cur});
+    const cv::Mat gray_copy = small_gray.clone();
+    history_.push_back(Keyframe{gray_copy,
+                                options_.shading_normalisation_sigma > 0.0 ? matching_gray.clone()
+                                                                           : gray_copy,
+                                world_from_camera, horizon_cur});
     has_reference_ = true;
   }
   std::swap(prob_prev_, prob_cur_);
@@ -656,36 +677,53 @@ void FloorSegmenter::BelowHorizonMask(const Eigen::Vector3d& horizon, double mar
   }
 }
 
-void FloorSegmenter::GroundConsistencyEvidence(const cv::Mat& base_gray, const cv::Mat& base_below,
-                                               const cv::Mat& small_gray, const cv::Mat& below,
+void FloorSegmenter::GroundConsistencyEvidence(const cv::Mat& base_gray, const cv::Mat& base_match,
+                                               const cv::Mat& base_below, const cv::Mat& cur_gray,
+                                               const cv::Mat& cur_match, const cv::Mat& below,
                                                const Eigen::Matrix3d& Hb,
                                                const Eigen::Matrix3d& Hb_inf) {
-  // The baseline frame as the floor hypothesis predicts it here, and where
-  // that prediction comes from below the baseline frame's horizon.
-  cv::warpPerspective(base_gray, gc_warped_, ToCv(Hb), small_size_, cv::INTER_LINEAR,
-                      cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::warpPerspective(base_below, gc_valid_, ToCv(Hb), small_size_, cv::INTER_NEAREST,
-                      cv::BORDER_CONSTANT, cv::Scalar(0));
-  small_gray.convertTo(gc_a_, CV_32F);
-  gc_warped_.convertTo(gc_b_, CV_32F);
-  cv::GaussianBlur(gc_a_, gc_a_, cv::Size(3, 3), 0.8);
-  cv::GaussianBlur(gc_b_, gc_b_, cv::Size(3, 3), 0.8);
-  // An exposure change between the two frames is a gain: match the means.
-  const double mean_a = cv::mean(gc_a_, gc_valid_)[0], mean_b = cv::mean(gc_b_, gc_valid_)[0];
-  if (mean_b > 1.0) gc_b_ *= mean_a / mean_b;
   // Texture: the larger Sobel gradient magnitude (grey levels per pixel) of
-  // the two images; the residual |a − b|; both as 3×3 means.
+  // the two images, as a 3×3 mean; the residual |a − b| as a 3×3 mean.
   auto gradient = [&](const cv::Mat& img, cv::Mat* mag) {
     cv::Sobel(img, gc_gx_, CV_32F, 1, 0, 3, 0.125);
     cv::Sobel(img, gc_gy_, CV_32F, 0, 1, 3, 0.125);
     cv::magnitude(gc_gx_, gc_gy_, *mag);
   };
+  // The baseline frame as the floor hypothesis predicts it here (blurred,
+  // gain-matched to the current frame's mean, as float), and where that
+  // prediction comes from below the baseline frame's horizon.
+  cv::warpPerspective(base_below, gc_valid_, ToCv(Hb), small_size_, cv::INTER_NEAREST,
+                      cv::BORDER_CONSTANT, cv::Scalar(0));
+  auto prepare = [&](const cv::Mat& base, const cv::Mat& cur, cv::Mat* a, cv::Mat* b) {
+    cv::warpPerspective(base, gc_warped_, ToCv(Hb), small_size_, cv::INTER_LINEAR,
+                        cv::BORDER_CONSTANT, cv::Scalar(0));
+    cur.convertTo(*a, CV_32F);
+    gc_warped_.convertTo(*b, CV_32F);
+    cv::GaussianBlur(*a, *a, cv::Size(3, 3), 0.8);
+    cv::GaussianBlur(*b, *b, cv::Size(3, 3), 0.8);
+    // An exposure change between the two frames is a gain: match the means.
+    const double mean_a = cv::mean(*a, gc_valid_)[0], mean_b = cv::mean(*b, gc_valid_)[0];
+    if (mean_b > 1.0) *b *= mean_a / mean_b;
+  };
+  prepare(base_match, cur_match, &gc_a_, &gc_b_);
   gradient(gc_a_, &gc_ta_);
   gradient(gc_b_, &gc_tb_);
   cv::max(gc_ta_, gc_tb_, gc_ta_);
   cv::blur(gc_ta_, gc_ta_, cv::Size(3, 3));
   cv::absdiff(gc_a_, gc_b_, gc_r_);
   cv::blur(gc_r_, gc_r_, cv::Size(3, 3));
+  // The gate: the grey images' own texture (step 1b's images have texture
+  // on a plain surface beside any edge).
+  const bool same = base_match.data == base_gray.data && cur_match.data == cur_gray.data;
+  if (same) {
+    gc_gate_ = gc_ta_;
+  } else {
+    prepare(base_gray, cur_gray, &gc_ga_, &gc_gb_);
+    gradient(gc_ga_, &gc_gate_);
+    gradient(gc_gb_, &gc_tb_);
+    cv::max(gc_gate_, gc_tb_, gc_gate_);
+    cv::blur(gc_gate_, gc_gate_, cv::Size(3, 3));
+  }
   const Eigen::Matrix3d Hb_inv = Hb.inverse();
   const double min_parallax = options_.min_parallax_px * scale_;
   const double agree = options_.ground_consistency_agree;
@@ -697,9 +735,10 @@ void FloorSegmenter::GroundConsistencyEvidence(const cv::Mat& base_gray, const c
     const uchar* b = below.ptr<uchar>(y);
     const float* r = gc_r_.ptr<float>(y);
     const float* t = gc_ta_.ptr<float>(y);
+    const float* g = gc_gate_.ptr<float>(y);
     float* L = log_odds_.ptr<float>(y);
     for (int x = 0; x < small_size_.width; ++x) {
-      if (!valid[x] || !b[x] || !(t[x] >= min_gradient)) continue;
+      if (!valid[x] || !b[x] || !(g[x] >= min_gradient) || !(t[x] > 0.0f)) continue;
       // Where the floor and the plane at infinity predict the same pixel,
       // the residual cannot tell floor from anything else.
       Eigen::Vector2d base_p, at_infinity;

@@ -22,6 +22,13 @@
 //     Precisely, the deviation from the prior, L − L0, is warped and scaled
 //     by `retention` (forgetting, so the belief adapts); pixels entering the
 //     view get the prior L0 (P = prior_below_horizon / prior_above_horizon).
+//  1b. Shading normalisation (shading_normalisation_sigma > 0, default on).
+//     The images that steps 3 and 3b compare across the baseline are the
+//     grey image divided by its local mean. Vignetting, light falling off
+//     with distance and a glossy floor's highlight are smooth multiplicative
+//     fields fixed to the image or to the view, not to the floor, so a floor
+//     point changes brightness as it moves across the image; Lucas–Kanade
+//     and the dense residual assume it does not.
 //  3. Seeds. Shi–Tomasi corners below the horizon of a baseline frame are
 //     tracked into the current frame with pyramidal Lucas–Kanade (with a
 //     forward-backward check). The baseline frame is the newest of the last
@@ -211,6 +218,21 @@ struct FloorSegmentationOptions {
   // wall of the floor's grey gains no floor belief from its colour.
   double appearance_floor_cap = 1.0;
 
+  // --- Shading normalisation (step 1b) ---
+  // The seeds (step 3) and the dense ground consistency (step 3b) work on
+  //   N = 128 · (I + 4) / (G_σ * I + 4)
+  // (I the working-scale grey image, G_σ a Gaussian of this σ, rounded to
+  // 8 bits) instead of I: the texture relative to its neighbourhood, which
+  // a smooth gain field (vignetting, light fall-off, a moving highlight)
+  // and low-contrast shading leave alone. The corners are still found, and
+  // the dense cue still gated by texture, in I: N has a ramp of width ~2σ on
+  // either side of any edge, also on a plain wall's foot beside its floor
+  // contact line, which moves with the floor. Working-scale pixels, [0, 50] (0 = off: I itself).
+  // Default 3, chosen on train runs (floor pixel AUC below the horizon on a
+  // rendered kinect_v1 desk run 0.37 -> 0.92, on six ideal-sensor runs
+  // 0.88 -> 0.92; σ 2: 0.88, σ 4: 0.84, σ 8: 0.69 on the kinect run).
+  double shading_normalisation_sigma = 3.0;
+
   // --- Dense ground consistency (the homography cue of [5], per pixel) ---
   // The seed baseline frame is warped into the current one by the ground
   // homography Hb. Per working-scale pixel below both frames' horizons whose
@@ -375,8 +397,13 @@ class FloorSegmenter {
   // base_gray / base_below: the baseline frame and its below-horizon mask,
   // Hb its ground homography to this frame, Hb_inf that of the plane at
   // infinity (working-scale pixels).
-  void GroundConsistencyEvidence(const cv::Mat& base_gray, const cv::Mat& base_below,
-                                 const cv::Mat& small_gray, const cv::Mat& below,
+  // base_match / cur_match: step 1b's images (residual and texture);
+  // base_gray / cur_gray: the grey images, whose texture gates the evidence
+  // (step 1b turns a plain wall's foot into a ramp beside the contact line,
+  // which moves with the floor).
+  void GroundConsistencyEvidence(const cv::Mat& base_gray, const cv::Mat& base_match,
+                                 const cv::Mat& base_below, const cv::Mat& cur_gray,
+                                 const cv::Mat& cur_match, const cv::Mat& below,
                                  const Eigen::Matrix3d& Hb, const Eigen::Matrix3d& Hb_inf);
   // The segment holding p's whole 3×3 neighbourhood, or -1 (a boundary).
   int InteriorLabel(const cv::Point2f& p) const;
@@ -402,11 +429,12 @@ class FloorSegmenter {
   Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();   // last frame
   Eigen::Isometry3d reference_pose_ = Eigen::Isometry3d::Identity();  // last updated frame
   Eigen::Matrix3d homography_ = Eigen::Matrix3d::Identity();
-  cv::Mat reference_gray_small_;  // CV_8UC1 working scale, last updated frame
+  cv::Mat norm_f_, norm_mean_;  // step 1b scratch (CV_32FC1)
   // The last seed_history updated frames (oldest first), for the seed
   // baseline: working-scale gray image, pose, horizon coefficients.
   struct Keyframe {
-    cv::Mat gray_small;
+    cv::Mat gray_small;      // the grey image
+    cv::Mat matching_small;  // step 1b's N (gray_small itself when off)
     Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
     Eigen::Vector3d horizon{0, 0, 0};
   };
@@ -416,6 +444,7 @@ class FloorSegmenter {
   std::vector<int> column_top_, column_back_;  // AddColumnBoundary scratch
   // GroundConsistencyEvidence scratch.
   cv::Mat gc_warped_, gc_valid_, gc_a_, gc_b_, gc_gx_, gc_gy_, gc_ta_, gc_tb_, gc_r_;
+  cv::Mat gc_ga_, gc_gb_, gc_gate_;  // the gate of step 1b (grey images)
   std::vector<float> column_score_;
   cv::Mat bin_image_;            // CV_16UC1 working scale: colour bin per pixel
   cv::Mat prior_;                // CV_32FC1 working scale, current frame

@@ -475,6 +475,8 @@ TEST(FloorSegmentationOptions, CheckMessagesNameTheField) {
             "floor_segmentation.column_log_odds: must be >= 0, got -1");
   EXPECT_EQ(message([](auto& o) { o.appearance_floor_cap = 1.5; }),
             "floor_segmentation.appearance_floor_cap: must be in [0, 1], got 1.5");
+  EXPECT_EQ(message([](auto& o) { o.shading_normalisation_sigma = -1.0; }),
+            "floor_segmentation.shading_normalisation_sigma: must be in [0, 50] pixels, got -1");
   EXPECT_EQ(message([](auto& o) { o.ground_consistency_log_odds = -0.5; }),
             "floor_segmentation.ground_consistency_log_odds: must be >= 0, got -0.5");
   EXPECT_EQ(message([](auto& o) { o.ground_consistency_min_gradient = 0.0; }),
