@@ -408,10 +408,10 @@ TEST(CrfModel, ShippedModelIsVersion2WithItsTrainedFeatures) {
     EXPECT_GT(model->features[k].lambda, 0.0) << expected[k];
   }
   // The header says how to make it again and what it scored.
-  EXPECT_NE(model->header_comment.find("monofrontier train out/train_data --out "
+  EXPECT_NE(model->header_comment.find("monofrontier train out/train_data/train --out "
                                        "detector/models/default.yaml --features "),
             std::string::npos);
-  EXPECT_NE(model->header_comment.find("validation FP 104/1484"), std::string::npos);
+  EXPECT_NE(model->header_comment.find("validation FP 95/1472"), std::string::npos);
   // The file is in the writer's canonical layout.
   const Result<std::string> text = ReadFile(path);
   ASSERT_TRUE(text.ok());
