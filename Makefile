@@ -37,7 +37,7 @@ SANITIZE_CONFIGURE := cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=
 # replaying the inputs that once crashed (fuzz/README.md).
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps build python test demo overview bench soak sanitize fuzz fuzz-ci clean
+.PHONY: all deps build python test demo overview bench soak sanitize fuzz fuzz-ci fuzz-runs clean
 
 all: build
 
@@ -111,13 +111,20 @@ fuzz: deps
 	cmake --build $(SANITIZE_DIR) -j $(JOBS) --target fuzzers
 	fuzz/run.sh $(SANITIZE_DIR) $(FUZZ_SECONDS)
 
-# CI's fuzz step: the same targets and replays, then a search bounded by
-# executions: libFuzzer's -seed=1, a fixed number of executions per target
-# (fuzz/run.sh) from a fresh corpus of the seeds.
+# CI's fuzz step: the same targets and replays, then FUZZ_CI_SECONDS (60)
+# per target with libFuzzer's -seed=1 from a fresh corpus of the seeds.
+# `make fuzz-runs`: the same, bounded by a fixed number of executions per
+# target instead of time (fuzz/run.sh).
+FUZZ_CI_SECONDS ?= 60
 fuzz-ci: deps
 	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_DIR) -j $(JOBS) --target fuzzers
-	fuzz/run.sh $(SANITIZE_DIR) ci
+	FUZZ_CI_SECONDS=$(FUZZ_CI_SECONDS) fuzz/run.sh $(SANITIZE_DIR) ci
+
+fuzz-runs: deps
+	$(SANITIZE_CONFIGURE)
+	cmake --build $(SANITIZE_DIR) -j $(JOBS) --target fuzzers
+	fuzz/run.sh $(SANITIZE_DIR) runs
 
 clean:
 	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)

@@ -85,6 +85,16 @@ int JsonNestingDepth(const std::string& text, int limit) {
   return deepest;
 }
 
+Result<std::pair<std::string, std::string>> SplitNameValue(const std::string& text,
+                                                           const std::string& flag,
+                                                           const std::string& form) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    return Error{flag + ": expected " + form + ", got \"" + text + "\""};
+  }
+  return std::make_pair(text.substr(0, eq), text.substr(eq + 1));
+}
+
 Status CheckJsonDepth(const std::string& text, const std::string& where) {
   if (JsonNestingDepth(text) <= kMaxJsonDepth) return Status::Ok();
   return Error{where + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"};

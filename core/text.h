@@ -1,8 +1,10 @@
 #pragma once
 
-// Hints for misspelt names in messages ("did you mean 'width'?").
+// Hints for misspelt names in messages ("did you mean 'width'?"), and the
+// small text parsers that flags and files share.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -22,6 +24,14 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
 // "+7"); false for anything else: hexadecimal ("0x10"), "inf", "nan",
 // trailing characters ("1.5s"), an out-of-range value ("1e999").
 bool ParseDecimal(const std::string& text, double* out);
+
+// Splits a flag's "NAME=VALUE" at its first '=' (the value may hold more).
+// Error when there is no '=' or either side is empty:
+// `<flag>: expected <form>, got "<text>"`, e.g.
+// `--external: expected NAME=COMMAND, got "mine"`.
+Result<std::pair<std::string, std::string>> SplitNameValue(const std::string& text,
+                                                           const std::string& flag,
+                                                           const std::string& form);
 
 // JSON nested deeper than this is refused before it is parsed (DESIGN §8.3):
 // nlohmann-json copies and prints values recursively, so a line of 200 000

@@ -1,24 +1,26 @@
 #!/usr/bin/env bash
-# Runs every libFuzzer target of fuzz/ for SECONDS each: first every input of
+# Runs every libFuzzer target of fuzz/: first every input of
 # fuzz/regressions/<target>/ once (inputs that once crashed or hung), then
-# fuzzing from the seed corpus (the shipped files, fuzz/README.md) into
-# BUILD/fuzz-corpus/<target>/. Prints one summary line per target; exits 1
-# on the first crash, leak, timeout or out-of-memory (the input is kept in
-# BUILD/fuzz-artifacts/<target>/).
+# fuzzing from the seed corpus (the shipped files, fuzz/README.md). Prints
+# one summary line per target; exits 1 on any crash, leak, timeout or
+# out-of-memory (the input is kept in BUILD/fuzz-artifacts/<target>/).
 #   fuzz/run.sh BUILD SECONDS [TARGET...]   explore: SECONDS per target, a
-#       random libFuzzer seed (FUZZ_SEED=N fixes it), the corpus kept
-#   fuzz/run.sh BUILD ci [TARGET...]        the CI step: reproducible
-# The CI step: libFuzzer's -seed=1 (FUZZ_SEED), a fixed number of executions
-# per target (ci_runs below; measured at 15 to 37 CPU seconds each, README
-# "Hardening") and a fresh corpus of the seeds only. Its work is bounded by
-# executions, not by time: a slower CI machine takes longer but does not
-# search less. It is not bit-reproducible: two runs of expression_fuzz with
-# -seed=1 -runs=100000 from the same seeds kept 246 and 266 corpus inputs
-# (ft 1135 and 1188), so which inputs are tried can differ between runs;
-# every crash leaves its input in BUILD/fuzz-artifacts/<target>/, which
-# replays exactly. -max_total_time=600 is only a guard: a target stopped by
-# it (a machine far slower than expected) is a failure, never a pass with
-# fewer executions.
+#       random libFuzzer seed (FUZZ_SEED=N fixes it), the corpus kept in
+#       BUILD/fuzz-corpus/<target>/
+#   fuzz/run.sh BUILD ci [TARGET...]        the CI step: FUZZ_CI_SECONDS
+#       (default 60) per target, libFuzzer's -seed=1 (FUZZ_SEED), a fresh
+#       corpus of the seeds only (BUILD/fuzz-ci-corpus/<target>/)
+#   fuzz/run.sh BUILD runs [TARGET...]      the same, bounded by executions
+#       instead of time (ci_runs below, 15 to 37 CPU seconds each)
+# The CI step is bounded by time, as the hardening acceptance asks (60 s per
+# target on the seed corpus): a slower machine searches less, never fails
+# for being slow (the per-input -timeout aside). The `runs` mode searches as
+# much on any machine; there -max_total_time=600 is only a guard, and a
+# target stopped by it is a failure. Neither is bit-reproducible: two runs
+# of expression_fuzz with -seed=1 -runs=100000 from the same seeds kept 246
+# and 266 corpus inputs (ft 1135 and 1188), so which inputs are tried can
+# differ between runs; every crash leaves its input in
+# BUILD/fuzz-artifacts/<target>/, which replays exactly.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=$1
@@ -27,12 +29,13 @@ shift 2
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(world expression scenario suite crf_model dataset tracks)
 
-# Executions per target in the CI step (-runs=), the seed corpus included.
+# Executions per target in the `runs` mode (-runs=), the seed corpus included.
 declare -A ci_runs=(
   [world]=20000 [expression]=1000000 [scenario]=15000
   [suite]=100000 [crf_model]=40000 [dataset]=10000 [tracks]=20000
 )
 ci_guard_seconds=600
+ci_seconds=${FUZZ_CI_SECONDS:-60}
 
 seed_dir() {  # seed_dir TARGET DIR: the shipped files that seed TARGET
   local t=$1 d=$2
@@ -58,7 +61,7 @@ for t in "${targets[@]}"; do
   bin=$build/bin/${t}_fuzz
   seeds=$build/fuzz-seeds/$t
   corpus=$build/fuzz-corpus/$t
-  [ "$seconds" = ci ] && corpus=$build/fuzz-ci-corpus/$t && rm -rf "$corpus"
+  case $seconds in ci|runs) corpus=$build/fuzz-ci-corpus/$t && rm -rf "$corpus" ;; esac
   artifacts=$build/fuzz-artifacts/$t/
   seed_dir "$t" "$seeds"
   mkdir -p "$corpus" "$artifacts"
@@ -70,6 +73,9 @@ for t in "${targets[@]}"; do
   fi
   log=$build/fuzz-$t.log
   if [ "$seconds" = ci ]; then
+    bound=(-seed="${FUZZ_SEED:-1}" -max_total_time="$ci_seconds")
+    what="seed ${FUZZ_SEED:-1}, ${ci_seconds} s"
+  elif [ "$seconds" = runs ]; then
     bound=(-seed="${FUZZ_SEED:-1}" -runs="${ci_runs[$t]}" -max_total_time="$ci_guard_seconds")
     what="seed ${FUZZ_SEED:-1}, ${ci_runs[$t]} runs"
   else
@@ -83,7 +89,7 @@ for t in "${targets[@]}"; do
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
     # libFuzzer's last status line: "cov:" edges covered, "ft:" features.
     cov=$(grep -E '^#[0-9]+' "$log" | tail -n 1 | grep -oE 'cov: [0-9]+ ft: [0-9]+' || echo 'cov: ? ft: ?')
-    if [ "$seconds" = ci ] && [ "$runs" != "${ci_runs[$t]}" ]; then
+    if [ "$seconds" = runs ] && [ "$runs" != "${ci_runs[$t]}" ]; then
       echo "fuzz $t: FAILED: stopped by the ${ci_guard_seconds} s guard after $runs of" \
            "${ci_runs[$t]} runs (this machine is far slower than expected; see $log)"
       status=1

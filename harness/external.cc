@@ -5,6 +5,7 @@
 
 #include "core/files.h"
 #include "core/process.h"
+#include "core/text.h"
 #include "dataset/dataset.h"
 #include "scoring/methods.h"
 #include "scoring/track_scorer.h"
@@ -100,11 +101,8 @@ class ExternalRunner : public MethodRunner {
 }  // namespace
 
 Result<ExternalMethod> ParseExternalMethod(const std::string& flag) {
-  const size_t eq = flag.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == flag.size()) {
-    return Error{"--external: expected NAME=COMMAND, got \"" + flag + "\""};
-  }
-  ExternalMethod m{flag.substr(0, eq), flag.substr(eq + 1)};
+  MF_ASSIGN_OR_RETURN(auto name_command, SplitNameValue(flag, "--external", "NAME=COMMAND"));
+  ExternalMethod m{std::move(name_command.first), std::move(name_command.second)};
   for (const char c : m.name) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
       return Error{"--external " + m.name + ": name must be letters, digits, '_', '-' or '.'"};

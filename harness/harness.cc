@@ -86,7 +86,7 @@ class Worker {
       const auto own = method_models.find(name);
       MF_ASSIGN_OR_RETURN(auto runner,
                           CreateMethodRunner(name, own != method_models.end() ? own->second : model,
-                                             s, sim->oracle()));
+                                             s, sim->oracle(), !options.sequences_out.empty()));
       runners.push_back(std::move(runner));
     }
     MF_ASSIGN_OR_RETURN(const std::string dir, OutputPath(options.out, scoring::RunDirName(run.name)));
@@ -453,11 +453,8 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
     const std::string path = (fs::path(input) / "results.json").string();
     auto text = ReadFile(path);
     if (!text.ok()) return Error{text.error().message + " (run `monofrontier suite` first)"};
-    MF_RETURN_IF_ERROR(CheckJsonDepth(*text, path));
-    json results = json::parse(*text, nullptr, false);
-    if (results.is_discarded() || !results.is_object()) {
-      return Error{path + ": not valid JSON"};
-    }
+    MF_ASSIGN_OR_RETURN(json results, scoring::ParseJsonText(*text, path));
+    if (!results.is_object()) return Error{path + ": expected a JSON object"};
     const std::string suite = results.value("suite", "");
     const json shard = results.value("shard", json{{"index", 1}, {"count", 1}});
     const int k = shard.value("index", 1), n = shard.value("count", 1);
@@ -512,11 +509,7 @@ Result<nlohmann::json> MergeResults(const MergeOptions& options, std::ostream& l
       }
       owner[name] = input;
       const std::string run_json = (fs::path(input) / dir / "run.json").string();
-      MF_ASSIGN_OR_RETURN(auto run_text, ReadFile(run_json));
-      MF_RETURN_IF_ERROR(CheckJsonDepth(run_text, run_json));
-      json j = json::parse(run_text, nullptr, false);
-      if (j.is_discarded()) return Error{run_json + ": not valid JSON"};
-      MF_ASSIGN_OR_RETURN(auto record, scoring::RunRecordFromJson(j, run_json));
+      MF_ASSIGN_OR_RETURN(auto record, scoring::ReadRunRecordFile(run_json));
       const fs::path from = fs::path(input) / dir;
       MF_ASSIGN_OR_RETURN(const std::string to_dir, OutputPath(options.out, dir));
       const fs::path to(to_dir);

@@ -76,14 +76,17 @@ class CrfRunner : public MethodRunner {
   // the scoring's sanity checks (every label frontier, random labels).
   enum class Labels { kCrf, kAlwaysFrontier, kRandom };
 
+  // `keep_sequences`: keep every ended track as a training sequence
+  // (Sequences()); off, Sequences() is null and nothing is kept.
   CrfRunner(std::string name, std::unique_ptr<detector::Detector> detector, OracleStages stages,
-            Labels labels, uint64_t seed, const oracle::Oracle& oracle)
+            Labels labels, uint64_t seed, const oracle::Oracle& oracle, bool keep_sequences)
       : MethodRunner(std::move(name)),
         detector_(std::move(detector)),
         oracle_floor_(stages.floor),
         stages_(stages),
         intrinsics_(oracle.intrinsics()),
         labels_(labels),
+        keep_sequences_(keep_sequences),
         rng_(seed),
         scorer_(scoring::MatchOptionsForWidth(oracle.intrinsics().width), EdgeKinds(oracle),
                 detector_->options().frontier_threshold) {}
@@ -148,8 +151,12 @@ class CrfRunner : public MethodRunner {
   }
 
   const std::vector<detector::TrackState>* LastTracks() const override { return &last_tracks_; }
-  const std::vector<detector::TrainingSequence>* Sequences() const override { return &sequences_; }
-  const std::vector<int>* SequenceIds() const override { return &sequence_ids_; }
+  const std::vector<detector::TrainingSequence>* Sequences() const override {
+    return keep_sequences_ ? &sequences_ : nullptr;
+  }
+  const std::vector<int>* SequenceIds() const override {
+    return keep_sequences_ ? &sequence_ids_ : nullptr;
+  }
 
  private:
   void Collect(const std::vector<detector::TrackHistory>& ended) {
@@ -165,6 +172,7 @@ class CrfRunner : public MethodRunner {
       cues.reserve(h.observations.size());
       for (const detector::Observation& z : h.observations) cues.push_back(detector::CueValues(z));
       const scoring::TrackRecord& r = scorer_.AddEnded(h, cues);
+      if (!keep_sequences_) continue;
       detector::TrainingSequence seq;
       seq.observations = h.observations;
       seq.labels = r.labels;
@@ -182,6 +190,7 @@ class CrfRunner : public MethodRunner {
   cv::Mat prev_depth_;  // the rendered depth of the previous frame (oracle flow)
   Eigen::Isometry3d prev_pose_truth_ = Eigen::Isometry3d::Identity();
   Labels labels_;
+  bool keep_sequences_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   scoring::TrackScorer scorer_;
@@ -364,6 +373,7 @@ struct MethodContext {
   const detector::CrfModel& model;  // the crf methods' model
   const scenarios::Scenario& scenario;
   const oracle::Oracle& oracle;     // the map methods' grid layout
+  bool keep_sequences;              // track methods keep their training sequences
 };
 using MethodBuilder = std::function<Result<std::unique_ptr<MethodRunner>>(
     const std::string& name, const MethodContext& context)>;
@@ -387,7 +397,8 @@ MethodBuilder Crf(void (*change)(CrfSetup*)) {
                                                    c.scenario.mount));
     return std::unique_ptr<MethodRunner>(
         new CrfRunner(name, std::move(detector), setup.stages, setup.labels,
-                      scenarios::DeriveSeed(c.scenario.seed, "random_labels"), c.oracle));
+                      scenarios::DeriveSeed(c.scenario.seed, "random_labels"), c.oracle,
+                      c.keep_sequences));
   };
 }
 
@@ -447,12 +458,13 @@ std::vector<std::string> BuiltMethods() {
 Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name,
                                                          const detector::CrfModel& model,
                                                          const scenarios::Scenario& scenario,
-                                                         const oracle::Oracle& oracle) {
+                                                         const oracle::Oracle& oracle,
+                                                         bool keep_sequences) {
   const auto it = Builders().find(name);
   if (it == Builders().end() || scoring::FindMethod(name) == nullptr) {
     return Error{"unknown method \"" + name + "\""};
   }
-  return it->second(name, MethodContext{model, scenario, oracle});
+  return it->second(name, MethodContext{model, scenario, oracle, keep_sequences});
 }
 
 }  // namespace monofrontier::harness

@@ -39,7 +39,8 @@ class MethodRunner {
   // The tracks alive after the last Frame() (track methods only).
   virtual const std::vector<detector::TrackState>* LastTracks() const { return nullptr; }
   // What the method's ended tracks observed, with the label carried to each
-  // frame, and their ids (track methods only; complete after Finish()).
+  // frame, and their ids (track methods built with keep_sequences only;
+  // complete after Finish()); null otherwise.
   virtual const std::vector<detector::TrainingSequence>* Sequences() const { return nullptr; }
   virtual const std::vector<int>* SequenceIds() const { return nullptr; }
   // A picture of the method's own map for the report (map methods only).
@@ -69,11 +70,15 @@ cv::Mat ExactFlow(const cv::Mat& prev_depth, const Eigen::Isometry3d& world_from
 std::map<int, EdgeKind> EdgeKinds(const oracle::Oracle& oracle);
 
 // Builds the scoring::Methods() method `name`. `model` is the CRF model of
-// the crf methods; `oracle` gives the grid the map methods use.
+// the crf methods; `oracle` gives the grid the map methods use;
+// `keep_sequences`: the track methods keep their ended tracks as training
+// sequences (MethodRunner::Sequences(), for `--sequences-out`), which
+// otherwise they do not hold.
 Result<std::unique_ptr<MethodRunner>> CreateMethodRunner(const std::string& name,
                                                          const detector::CrfModel& model,
                                                          const scenarios::Scenario& scenario,
-                                                         const oracle::Oracle& oracle);
+                                                         const oracle::Oracle& oracle,
+                                                         bool keep_sequences);
 // The names CreateMethodRunner can build (sorted): every scoring::Methods()
 // name (tested).
 std::vector<std::string> BuiltMethods();

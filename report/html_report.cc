@@ -363,11 +363,7 @@ Result<RunFile> LoadRun(const fs::path& path, size_t index, const std::string& r
     return Error{path.string() + ": no such file (listed as runs[" + std::to_string(index) +
                  "] in " + results_path + ")"};
   }
-  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(path.string()));
-  MF_ASSIGN_OR_RETURN(nlohmann::json json, ParseJsonText(text, path.string()));
-  Result<RunFile> run = ParseRun(json);
-  if (!run.ok()) return Error{path.string() + ": " + run.error().message};
-  return run;
+  return ReadRunFile(path.string());
 }
 
 // The runs list and, with include_run_pages, one <details> per run.

@@ -4,6 +4,7 @@
 
 #include "core/files.h"
 #include "report/results_file.h"
+#include "scoring/run_score.h"
 
 namespace monofrontier::report {
 
@@ -26,8 +27,7 @@ Status WriteReports(const std::string& out_dir, const ReportOptions& options, st
   if (!fs::exists(results_path, ec)) {
     return Error{results_path + ": no such file (run `monofrontier suite` first)"};
   }
-  MF_ASSIGN_OR_RETURN(std::string text, ReadFile(results_path));
-  MF_ASSIGN_OR_RETURN(nlohmann::json results, ParseJsonText(text, results_path));
+  MF_ASSIGN_OR_RETURN(nlohmann::json results, scoring::ReadJsonFile(results_path));
 
   Result<std::string> markdown = RenderTableMarkdown(results);
   if (!markdown.ok()) return Error{results_path + ": " + markdown.error().message};

@@ -4,7 +4,6 @@
 #include <tuple>
 #include <utility>
 
-#include "core/text.h"
 #include "scoring/run_score.h"
 
 namespace monofrontier::report {
@@ -180,24 +179,9 @@ Result<ResultsFile> ParseResults(const nlohmann::json& results) {
   return View(parsed);
 }
 
-Result<RunFile> ParseRun(const nlohmann::json& run) {
-  MF_ASSIGN_OR_RETURN(const scoring::RunRecord parsed, scoring::RunRecordFromJson(run, ""));
+Result<RunFile> ReadRunFile(const std::string& path) {
+  MF_ASSIGN_OR_RETURN(const scoring::RunRecord parsed, scoring::ReadRunRecordFile(path));
   return View(parsed);
-}
-
-Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& path) {
-  MF_RETURN_IF_ERROR(CheckJsonDepth(text, path));
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    // Drop nlohmann's "[json.exception.parse_error.101] " tag.
-    const size_t tag_end = what.find("] ");
-    if (what.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos) {
-      what = what.substr(tag_end + 2);
-    }
-    return Error{path + ": " + what};
-  }
 }
 
 }  // namespace monofrontier::report

@@ -2,8 +2,8 @@
 
 // The report's views of the harness outputs (contract: the harness output
 // format of harness/README.md): OUT/results.json and OUT/<run dir>/run.json,
-// read through the one definition of each format (scoring/run_score.h) and
-// shaped for the tables and the HTML report.
+// read through the one definition and the one reader of each format
+// (scoring/run_score.h) and shaped for the tables and the HTML report.
 // results.json's optional fields that are absent or null become nullopt
 // (shown as "–"); run.json is read as the harness writes it. Extra fields
 // are ignored. Errors name the field path and what was expected, e.g.
@@ -171,12 +171,8 @@ struct RunFile {
   std::vector<RunMethod> methods;
 };
 
-// Parses run.json (scoring::RunRecord); per-step arrays must be empty or as
-// long as `frames`.
-Result<RunFile> ParseRun(const nlohmann::json& run);
-
-// Parses JSON text; the error names `path` and the position, e.g.
-// "out/results.json: parse error at line 3, column 1: ...".
-Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& path);
+// Reads run.json at `path` (scoring::ReadRunRecordFile); per-step arrays
+// must be empty or as long as `frames`. Errors start with `path`.
+Result<RunFile> ReadRunFile(const std::string& path);
 
 }  // namespace monofrontier::report

@@ -6,6 +6,8 @@
 #include <set>
 #include <tuple>
 
+#include "core/files.h"
+#include "core/text.h"
 #include "scoring/json_fields.h"
 
 namespace monofrontier::scoring {
@@ -581,6 +583,31 @@ nlohmann::json RunRecordToJson(const RunRecord& run) { return run; }
 
 Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& where) {
   return json_fields::Parse<RunRecord>(j, where);
+}
+
+Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& path) {
+  MF_RETURN_IF_ERROR(CheckJsonDepth(text, path));
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    // Drop nlohmann's "[json.exception.parse_error.101] " tag.
+    const size_t tag_end = what.find("] ");
+    if (what.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos) {
+      what = what.substr(tag_end + 2);
+    }
+    return Error{path + ": " + what};
+  }
+}
+
+Result<nlohmann::json> ReadJsonFile(const std::string& path) {
+  MF_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
+  return ParseJsonText(text, path);
+}
+
+Result<RunRecord> ReadRunRecordFile(const std::string& path) {
+  MF_ASSIGN_OR_RETURN(const nlohmann::json j, ReadJsonFile(path));
+  return RunRecordFromJson(j, path);
 }
 
 void StripSeries(RunRecord* run) {

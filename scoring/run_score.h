@@ -172,6 +172,18 @@ void StripSeries(RunRecord* run);
 // missing (required)"); empty: the message starts with the field.
 Result<RunRecord> RunRecordFromJson(const nlohmann::json& j, const std::string& where);
 
+// The one reader of the harness's JSON files (results.json, run.json) for
+// every program that reads them back (report, merge). ParseJsonText parses
+// `text` read from `path`: nesting deeper than kMaxJsonDepth is refused
+// before parsing (DESIGN §8.3), and a syntax error names the file and the
+// position ("out/results.json: parse error at line 3, column 1: ...").
+Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& path);
+// The file at `path` (ReadFile: its size limit and the system's reason)
+// through ParseJsonText.
+Result<nlohmann::json> ReadJsonFile(const std::string& path);
+// run.json at `path`: ReadJsonFile, then RunRecordFromJson(j, path).
+Result<RunRecord> ReadRunRecordFile(const std::string& path);
+
 // results.json is defined once, by the structs and to_json/from_json pairs
 // below: AggregateResults writes it and the report reads it. Readers need
 // only methods[i].name and .cells, each cell's frontier_type, angle_deg,

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -81,8 +84,58 @@ TEST(CliRender, BadPoseIsAClearError) {
 
 TEST(CliRender, UnknownBackendIsRejectedByTheParser) {
   const RunResult r = RunProgram("render " + testing::SourcePath("worlds/desk.yaml") + " --gl glx");
-  EXPECT_EQ(r.exit_code, 105);  // CLI11's validation error code
-  EXPECT_NE(r.output.find("--gl: glx not in {osmesa,egl}"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: render: --gl: glx not in {osmesa,egl}\n");
+}
+
+// Flag errors found by the parser are errors as every other (DESIGN §8.3):
+// "error: <command>: <what>", status 1; --help and --version still succeed.
+TEST(CliFlags, ParseErrorsNameTheCommandAndExitWithStatus1) {
+  const std::string world = testing::SourcePath("worlds/desk.yaml");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"detect --max-frames abc", "detect: Could not convert: --max-frames = abc"},
+      {"detect --dataset x --bogus", "detect: The following argument was not expected: --bogus"},
+      {"render " + world + " extra", "render: The following argument was not expected: extra"},
+      {"score --tracks t.jsonl", "score: --dataset is required"},
+      {"score --dataset", "score: --dataset: 1 required TEXT missing"},
+      {"suite x.yaml --labels 3", "suite: --labels: 3 not in {1,2}"},
+      {"bench soak", "bench soak: dataset is required"},
+      {"bench", "bench: A subcommand is required"},
+      {"", "monofrontier: A subcommand is required"},
+      {"--bogus", "monofrontier: A subcommand is required"},
+  };
+  for (const auto& [args, what] : cases) {
+    const RunResult r = RunProgram(args);
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_EQ(r.output, "error: " + what + "\n") << args;
+  }
+  const RunResult help = RunProgram("render --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("--pixels-per-metre"), std::string::npos) << help.output;
+  const RunResult version = RunProgram("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.output, std::string(MONOFRONTIER_VERSION) + "\n");
+}
+
+// NAME=VALUE flags: one form and message for --set, --method-model and
+// --external, checked before anything runs.
+TEST(CliFlags, NameValueFlagsNeedBothSides) {
+  const std::string world = testing::SourcePath("worlds/desk.yaml");
+  const std::string suite = testing::SourcePath("scenarios/ci.yaml");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"render " + world + " --set a=", "--set: expected NAME=VALUE, got \"a=\""},
+      {"render " + world + " --set =1", "--set: expected NAME=VALUE, got \"=1\""},
+      {"suite " + suite + " --method-model crf", "--method-model: expected NAME=FILE, got \"crf\""},
+      {"suite " + suite + " --method-model crf=", "--method-model: expected NAME=FILE, got \"crf=\""},
+      {"suite " + suite + " --method-model crf=a.yaml --method-model crf=b.yaml",
+       "--method-model: \"crf\" is given twice"},
+      {"suite " + suite + " --external mine", "--external: expected NAME=COMMAND, got \"mine\""},
+  };
+  for (const auto& [args, what] : cases) {
+    const RunResult r = RunProgram(args);
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_EQ(r.output, "error: " + what + "\n") << args;
+  }
 }
 
 TEST(CliBench, LastLineIsFramesPerSecond) {
@@ -125,7 +178,7 @@ TEST(CliSet, ParameterOverrideChangesTheRender) {
   const cv::Mat b = cv::imread(tmp.File("b/class.png"), cv::IMREAD_UNCHANGED);
   EXPECT_GT(cv::countNonZero(a != b), 100);
   const RunResult bad = RunProgram("render " + world + " --set corridor_width");
-  EXPECT_EQ(bad.output, "error: --set: expected NAME=VALUE, got 'corridor_width'\n");
+  EXPECT_EQ(bad.output, "error: --set: expected NAME=VALUE, got \"corridor_width\"\n");
 }
 
 TEST(CliInfo, ListsBothBackends) {

@@ -2,11 +2,13 @@
 // word for word. No GL: these fail before any run starts.
 #include "harness/harness.h"
 
+#include <filesystem>
 #include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "core/files.h"
 #include "tests/test_util.h"
 
 namespace monofrontier::harness {
@@ -103,6 +105,35 @@ TEST(MergeResults, MissingInputSaysWhatToRun) {
   EXPECT_NE(r.error().message.find("nothing/results.json"), std::string::npos)
       << r.error().message;
   EXPECT_NE(r.error().message.find("(run `monofrontier suite` first)"), std::string::npos);
+}
+
+// merge reads results.json and run.json with the report's reader
+// (scoring::ReadJsonFile): the file, the line and column of a syntax error.
+TEST(MergeResults, BrokenJsonIsALocatedError) {
+  testing::TempDir dir;
+  MergeOptions o;
+  o.inputs = {dir.File("shard")};
+  o.out = dir.File("merged");
+  const std::string results = dir.File("shard/results.json");
+  std::ostringstream log;
+  ASSERT_TRUE(WriteFileAtomic(results, "{\"suite\": \"ci\",\n").ok());
+  EXPECT_EQ(MergeResults(o, log).error().message,
+            results + ": parse error at line 2, column 1: syntax error while parsing object key - "
+                      "unexpected end of input; expected string literal");
+  ASSERT_TRUE(WriteFileAtomic(results, "[1, 2]").ok());
+  EXPECT_EQ(MergeResults(o, log).error().message, results + ": expected a JSON object");
+  ASSERT_TRUE(WriteFileAtomic(results, "{\"suite\": \"ci\", \"runs\": [{\"name\": \"ci/a\", "
+                                       "\"dir\": \"runs/ci/a\"}]}").ok());
+  const std::string run = dir.File("shard/runs/ci/a/run.json");
+  ASSERT_TRUE(WriteFileAtomic(run, "{\"name\": ").ok());
+  EXPECT_EQ(MergeResults(o, log).error().message,
+            run + ": parse error at line 1, column 10: syntax error while parsing value - "
+                  "unexpected end of input; expected '[', '{', or a literal");
+  ASSERT_TRUE(WriteFileAtomic(run, std::string(65, '[') + std::string(65, ']')).ok());
+  EXPECT_EQ(MergeResults(o, log).error().message, run + ": JSON nested deeper than 64 levels");
+  ASSERT_TRUE(WriteFileAtomic(run, "{}").ok());
+  EXPECT_EQ(MergeResults(o, log).error().message, run + ": name: missing (required)");
+  EXPECT_FALSE(std::filesystem::exists(o.out + "/results.json"));
 }
 
 TEST(ExternalMethods, ParseAndCheck) {

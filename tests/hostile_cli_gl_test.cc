@@ -115,9 +115,8 @@ TEST(HostileCli, NegativeOracleFrameAndSeed) {
   EXPECT_EQ(r.output, "error: oracle: --frame must be >= 0, got -1\n");
   EXPECT_FALSE(fs::exists(tmp.File("o.png")));
   r = RunProgram("render " + SourcePath("worlds/corridor_t.yaml") + " --seed -1 --out " + tmp.File("r"));
-  EXPECT_EQ(r.exit_code, 105);  // CLI11's validation error code, as every flag check
-  EXPECT_EQ(r.output,
-            "--seed: must be a whole number >= 0, got -1\nRun with --help for more information.\n");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "error: render: --seed: must be a whole number >= 0, got -1\n");
   EXPECT_FALSE(fs::exists(tmp.File("r")));
 }
 
@@ -301,7 +300,16 @@ TEST(HostileCli, LoadTimeErrorsAreLocated) {
   EXPECT_EQ(plan.exit_code, 1);
   EXPECT_EQ(plan.output, "error: " + SourcePath("worlds/corridor_t.yaml") +
                              ": plan image: 121780 x 81580 pixels is too large (at most 16384 per "
-                             "side): lower pixels_per_metre\n");
+                             "side): lower --pixels-per-metre\n");
+  EXPECT_FALSE(fs::exists(tmp.File("p.png")));
+  for (const std::string bad : {"0", "-3", "inf", "nan"}) {
+    const RunResult r = RunProgram("render " + SourcePath("worlds/corridor_t.yaml") +
+                                   " --topdown --pixels-per-metre " + bad + " --out " +
+                                   tmp.File("p.png"));
+    EXPECT_EQ(r.exit_code, 1) << bad;
+    EXPECT_EQ(r.output, "error: render: --pixels-per-metre must be a finite number > 0, got " +
+                            bad + "\n");
+  }
   EXPECT_FALSE(fs::exists(tmp.File("p.png")));
 }
 

@@ -134,5 +134,20 @@ TEST(PlanImage, EmptyWorldAndHugeImageAreErrors) {
             "pixels_per_metre");
 }
 
+// A caller that took the scale from its user by another name (a command's
+// flag) has the errors say that name.
+TEST(PlanImage, ErrorsNameTheScaleAsTheCallerGaveIt) {
+  PlanImageOptions options;
+  options.pixels_per_metre_name = "--pixels-per-metre";
+  options.pixels_per_metre = 0;
+  EXPECT_EQ(options.Check().error().message, "--pixels-per-metre: must be > 0, got 0");
+  options.pixels_per_metre = 10000;
+  const auto huge = RenderPlanImage(PlanWorld(), options);
+  ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.error().message,
+            "plan image: 40280 x 30080 pixels is too large (at most 16384 per side): lower "
+            "--pixels-per-metre");
+}
+
 }  // namespace
 }  // namespace monofrontier::worlds

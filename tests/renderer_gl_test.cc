@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "renderer/gl_context.h"
+#include "renderer/light_baking.h"
 #include "renderer/scene_renderer.h"
 #include "tests/test_scenes.h"
 #include "tests/test_util.h"
@@ -225,6 +226,23 @@ INSTANTIATE_TEST_SUITE_P(Backends, RendererGlTest,
                          [](const ::testing::TestParamInfo<GlBackend>& info) {
                            return std::string(GlBackendName(info.param));
                          });
+
+// The triangle limit is checked from the estimate, before anything is
+// tessellated: a 40 m floor at 1 m light cells is 3200 triangles.
+TEST_P(RendererGlTest, TrianglesPastTheLimitAreAnErrorBeforeTessellating) {
+  SceneMesh mesh;
+  mesh.batches.push_back(FloorBatch());
+  ASSERT_EQ(TessellatedTrianglesEstimate(mesh.batches[0], 1.0), 3200.0);
+  RendererOptions options;
+  options.max_triangles = 3199;
+  auto r = SceneRenderer::Create(context_.get(), BareWorld(), mesh, options);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message,
+            "world 'bare': about 3200 triangles after light tessellation, more than "
+            "renderer.max_triangles (3199): make the world smaller or raise renderer.light_cell_m");
+  options.max_triangles = 3200;
+  EXPECT_NE(MakeRenderer(mesh, options), nullptr);
+}
 
 TEST(ParseGlBackend, RejectsUnknownName) {
   auto r = ParseGlBackend("glx");

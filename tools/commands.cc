@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/files.h"
+#include "core/text.h"
 #include "tools/dataset_command.h"
 #include "tools/detect_command.h"
 #include "dataset/dataset.h"
@@ -112,6 +113,7 @@ Status WritePlan(const worlds::World& world, double pixels_per_metre, const std:
                  std::ostream& log) {
   worlds::PlanImageOptions plan;
   plan.pixels_per_metre = pixels_per_metre;
+  plan.pixels_per_metre_name = "--pixels-per-metre";
   MF_ASSIGN_OR_RETURN(auto image, worlds::RenderPlanImage(world, plan));
   MF_RETURN_IF_ERROR(WriteImageAtomic(path, image));
   log << "wrote " << path << "\n";
@@ -255,19 +257,17 @@ Result<Distortion> ParseDistortion(const std::string& text) {
 }
 
 Result<std::pair<std::string, double>> ParseParameterOverride(const std::string& text) {
-  const size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    return Error{"--set: expected NAME=VALUE, got '" + text + "'"};
-  }
-  MF_ASSIGN_OR_RETURN(auto value, ParseNumber(text.substr(eq + 1), "--set " + text.substr(0, eq)));
-  return std::make_pair(text.substr(0, eq), value);
+  MF_ASSIGN_OR_RETURN(const auto name_value, SplitNameValue(text, "--set", "NAME=VALUE"));
+  MF_ASSIGN_OR_RETURN(auto value, ParseNumber(name_value.second, "--set " + name_value.first));
+  return std::make_pair(name_value.first, value);
 }
 
 Status RenderCommandOptions::Check() const {
   if (world_path.empty()) return Error{"render: a WORLD file is required"};
   if (out.empty()) return Error{"render: --out must not be empty"};
-  if (!(pixels_per_metre > 0.0)) {
-    return Error{"render: --pixels-per-metre must be > 0"};
+  if (!(pixels_per_metre > 0.0 && std::isfinite(pixels_per_metre))) {
+    return Error{"render: --pixels-per-metre must be a finite number > 0, got " +
+                 FormatOptionValue(pixels_per_metre)};
   }
   if (sensor_frames < 1) {
     return Error{"render: --sensor-frames must be >= 1, got " + std::to_string(sensor_frames)};

@@ -38,7 +38,8 @@ Result<Pose2> ParsePose(const std::string& text);
 Status ParseIntrinsics(const std::string& text, CameraIntrinsics* camera);
 // Parses "K1,K2,P1,P2,K3" (OpenCV's Brown order) into a distortion model.
 Result<Distortion> ParseDistortion(const std::string& text);
-// Parses "name=value" parameter overrides.
+// Parses a "--set NAME=VALUE" parameter override. Errors:
+// `--set: expected NAME=VALUE, got "x"`, `--set NAME: ...` (the number).
 Result<std::pair<std::string, double>> ParseParameterOverride(const std::string& text);
 
 struct RenderCommandOptions {

@@ -467,7 +467,15 @@ int Main(int argc, char** argv, CLI::App& app) {
                                                 : " (did you mean '" + suggestion + "'?)")});
     }
   }
-  CLI11_PARSE(app, argc, argv);
+  // Flag errors are errors like any other (DESIGN §8.3): "error: <command>:
+  // <what>" and status 1, not CLI11's own exit codes. --help and --version
+  // are "errors" with status 0 that CLI11 prints itself.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    return Fail(mf::Error{CommandName(app) + ": " + e.what()});
+  }
   mf::tools::ThrowForTest(std::getenv("MONOFRONTIER_TEST_THROW"));
 
   if (detect_cmd->parsed()) {
@@ -500,15 +508,13 @@ int Main(int argc, char** argv, CLI::App& app) {
     harness_opts.methods = mf::tools::SplitList(harness_methods);
     harness_opts.runs = mf::tools::SplitList(harness_runs);
     for (const std::string& item : harness_method_models) {
-      const size_t eq = item.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) {
-        return Fail(mf::Error{"--method-model: expected NAME=FILE, got \"" + item + "\""});
-      }
-      const std::string name = item.substr(0, eq);
+      auto name_file = mf::SplitNameValue(item, "--method-model", "NAME=FILE");
+      if (!name_file.ok()) return Fail(name_file.error());
+      const auto& [name, file] = *name_file;
       if (harness_opts.method_models.count(name)) {
         return Fail(mf::Error{"--method-model: \"" + name + "\" is given twice"});
       }
-      harness_opts.method_models[name] = item.substr(eq + 1);
+      harness_opts.method_models[name] = file;
     }
     harness_opts.reports = !harness_no_reports;
     harness_opts.progress = !harness_quiet;

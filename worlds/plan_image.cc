@@ -118,7 +118,7 @@ void DrawPose(Painter* painter, const Pose2& pose, double length, const cv::Scal
 
 Status PlanImageOptions::Check() const {
   return OptionCheck("")
-      .That(pixels_per_metre > 0 && std::isfinite(pixels_per_metre), "pixels_per_metre", "> 0",
+      .That(pixels_per_metre > 0 && std::isfinite(pixels_per_metre), pixels_per_metre_name, "> 0",
             pixels_per_metre)
       .AtLeast("margin_px", margin_px, 0);
 }
@@ -157,7 +157,7 @@ Result<PlanLayout> ComputePlanLayout(const World& world, const PlanImageOptions&
     const std::string where = world.source_path.empty() ? "" : world.source_path + ": ";
     return Error{where + "plan image: " + Number(cols) + " x " + Number(rows) +
                  " pixels is too large (at most " + std::to_string(kPlanMaxSidePx) +
-                 " per side): lower pixels_per_metre"};
+                 " per side): lower " + options.pixels_per_metre_name};
   }
   layout.cols = std::max(1, static_cast<int>(cols));
   layout.rows = std::max(1, static_cast<int>(rows));

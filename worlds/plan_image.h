@@ -24,6 +24,10 @@ struct PlanImageOptions {
   bool draw_legend = true;         // legend panel of kPlanLegendWidthPx on the
                                    // right (and at least kPlanLegendMinRows
                                    // rows); default true
+  // What errors call pixels_per_metre: the name the caller's user gave the
+  // value by, e.g. a command's flag "--pixels-per-metre"; default
+  // "pixels_per_metre".
+  std::string pixels_per_metre_name = "pixels_per_metre";
 
   // Errors: "pixels_per_metre: must be > 0, got 0",
   //         "margin_px: must be >= 0, got -1".
