@@ -324,9 +324,10 @@ TEST(FramesPerRun, TinySpeedIsAnErrorBeforeAnyPoseIsSampled) {
 
 TEST(FramesPerRun, SlowApproachAndWaypointSpeedsAreErrors) {
   // 1e-6 m/s once succeeded after 29 s at 1.5 GB of poses.
-  EXPECT_EQ(ResolveError("    speed: 1e-6\n").rfind("test.yaml:4:1: trajectory: takes ", 0), 0u);
-  EXPECT_NE(ResolveError("    speed: 1e-6\n").find("more than the limit of 100000 frames per run"),
-            std::string::npos);
+  EXPECT_EQ(ResolveError("    speed: 1e-6\n"),
+            "test.yaml:4:1: trajectory: takes 1905911.85526 s, 57177356 frames at 30 fps, more "
+            "than the limit of 100000 frames per run (raise the speeds and accelerations, or "
+            "shorten the path)");
   const Result<scenarios::Scenario> s = scenarios::LoadScenarioFromString(
       "name: slow\nworld: ../worlds/corridor_t.yaml\ntrajectory:\n  waypoints:\n"
       "    segments: [{straight: 2.0, speed: 1e-9}]\n",
@@ -342,10 +343,10 @@ TEST(FramesPerRun, SlowApproachAndWaypointSpeedsAreErrors) {
 }
 
 TEST(FramesPerRun, TinyAccelerationIsAnError) {
-  const std::string e = ResolveError("    accel: 1e-12\n");
-  EXPECT_NE(e.find("more than the limit of 100000 frames per run"), std::string::npos) << e;
-  EXPECT_EQ(e.rfind("test.yaml:4:1: trajectory: takes 2761095.32994 s, 82832860 frames", 0), 0u)
-      << e;
+  EXPECT_EQ(ResolveError("    accel: 1e-12\n"),
+            "test.yaml:4:1: trajectory: takes 2761095.32994 s, 82832860 frames at 30 fps, more "
+            "than the limit of 100000 frames per run (raise the speeds and accelerations, or "
+            "shorten the path)");
 }
 
 TEST(FramesPerRun, ExplicitLimitAndNominalRun) {

@@ -228,19 +228,20 @@ INSTANTIATE_TEST_SUITE_P(Backends, RendererGlTest,
                          });
 
 // The triangle limit is checked from the estimate, before anything is
-// tessellated: a 40 m floor at 1 m light cells is 3200 triangles.
+// tessellated: the estimate for a 40 m floor at 1 m light cells is 7052
+// triangles (an estimate from above, from each triangle's bounding box).
 TEST_P(RendererGlTest, TrianglesPastTheLimitAreAnErrorBeforeTessellating) {
   SceneMesh mesh;
   mesh.batches.push_back(FloorBatch());
-  ASSERT_EQ(TessellatedTrianglesEstimate(mesh.batches[0], 1.0), 3200.0);
+  ASSERT_EQ(TessellatedTrianglesEstimate(mesh.batches[0], 1.0), 7052.0);
   RendererOptions options;
-  options.max_triangles = 3199;
+  options.max_triangles = 7051;
   auto r = SceneRenderer::Create(context_.get(), BareWorld(), mesh, options);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message,
-            "world 'bare': about 3200 triangles after light tessellation, more than "
-            "renderer.max_triangles (3199): make the world smaller or raise renderer.light_cell_m");
-  options.max_triangles = 3200;
+            "world 'bare': about 7052 triangles after light tessellation, more than "
+            "renderer.max_triangles (7051): make the world smaller or raise renderer.light_cell_m");
+  options.max_triangles = 7052;
   EXPECT_NE(MakeRenderer(mesh, options), nullptr);
 }
 
