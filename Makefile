@@ -37,7 +37,7 @@ SANITIZE_CONFIGURE := cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=
 # replaying the inputs that once crashed (fuzz/README.md).
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps build python test demo overview bench soak sanitize fuzz fuzz-ci clean
+.PHONY: all deps blender build python test demo overview bench soak sanitize fuzz fuzz-ci realism clean
 
 all: build
 
@@ -118,6 +118,32 @@ fuzz-ci: deps
 	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_DIR) -j $(JOBS) --target fuzzers
 	fuzz/run.sh $(SANITIZE_DIR) ci
+
+# Blender (Cycles), the path-traced reference of `make realism`; only that
+# target installs it, never `make deps` (it is ~300 MB with its dependencies).
+blender:
+	@if command -v blender >/dev/null; then echo "blender: present"; exit 0; fi; \
+	echo "blender: installing Debian's blender"; \
+	if [ "$$(id -u)" != 0 ] && ! command -v sudo >/dev/null; then \
+	  echo "blender: not root and no sudo; run as root:"; \
+	  echo "  apt-get update && apt-get install -y blender"; exit 1; fi; \
+	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends blender || \
+	{ echo "blender: apt failed; install by hand:"; echo "  apt-get install -y blender"; exit 1; }
+
+# Every canonical world (realistic variant) at its start pose and two more,
+# ours against Blender Cycles (README "Checked against a path tracer"): a
+# reference missing from tests/data/realism/ or stale is rendered (niced)
+# and cached there; the figures of each pose end with luminance_error=.
+REALISM_WORLDS ?= corridor_t corridor_l door_open door_closed desk window office
+REALISM_ARGS ?=
+realism: build blender
+	@for w in $(REALISM_WORLDS); do \
+	  for p in $$($(BUILD_DIR)/bin/monofrontier bench realism worlds/realistic/$$w.yaml --list-poses); do \
+	    echo "== $$w $$p"; \
+	    $(BUILD_DIR)/bin/monofrontier bench realism worlds/realistic/$$w.yaml --pose $$p $(REALISM_ARGS) || exit 1; \
+	  done; \
+	done
 
 clean:
 	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)

@@ -26,6 +26,7 @@
 #include "tools/dataset_command.h"
 #include "tools/detect_command.h"
 #include "dataset/dataset.h"
+#include "renderer/material_textures.h"
 #include "renderer/scene_renderer.h"
 #include "renderer/sensor_model.h"
 #include "worlds/mesh_export.h"
@@ -435,14 +436,39 @@ Result<BenchBakeResult> RunBenchBake(const BenchBakeOptions& options, std::ostre
 Status ExportCommandOptions::Check() const {
   if (world_path.empty()) return Error{"export: a WORLD file is required"};
   if (out.empty()) return Error{"export: --out FILE is required (.glb, .gltf, .obj or .ply)"};
+  if (texture_size < 1 || texture_size > 4096) {
+    return Error{"export: --texture-size must be in [1, 4096], got " +
+                 std::to_string(texture_size)};
+  }
   return Status::Ok();
+}
+
+Result<worlds::MeshExportOptions> RendererTextures(const worlds::World& world,
+                                                   const worlds::SceneMesh& mesh, uint64_t seed,
+                                                   int texture_size) {
+  worlds::MeshExportOptions out;
+  for (const worlds::MeshBatch& batch : mesh.batches) {
+    if (out.textures.count(batch.material)) continue;
+    const worlds::Material& material = world.MaterialOrDefault(batch.material);
+    worlds::ExportTexture texture;
+    MF_ASSIGN_OR_RETURN(texture.rgb, renderer::MakeMaterialTexture(material, seed, texture_size));
+    texture.repeat_m = renderer::TextureRepeatMetres(material);
+    texture.clamp_v = material.kind == worlds::Material::Kind::kOutdoor;
+    out.textures[batch.material] = std::move(texture);
+  }
+  return out;
 }
 
 Status RunExport(const ExportCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
   MF_ASSIGN_OR_RETURN(auto world, Load(options.world_path, options.parameters));
   MF_ASSIGN_OR_RETURN(auto mesh, worlds::BuildSceneMesh(world));
-  MF_RETURN_IF_ERROR(worlds::ExportSceneMesh(world, mesh, options.out));
+  worlds::MeshExportOptions export_options;
+  if (options.textures) {
+    MF_ASSIGN_OR_RETURN(export_options,
+                        RendererTextures(world, mesh, options.seed, options.texture_size));
+  }
+  MF_RETURN_IF_ERROR(worlds::ExportSceneMesh(world, mesh, options.out, export_options));
   log << "wrote " << options.out << "\n";
   return Status::Ok();
 }

@@ -19,6 +19,7 @@
 #include "core/status.h"
 #include "renderer/gl_context.h"
 #include "renderer/scene_renderer.h"
+#include "worlds/mesh_export.h"
 
 namespace monofrontier::tools {
 
@@ -114,10 +115,21 @@ struct ExportCommandOptions {
   std::string world_path;
   std::string out;                              // .glb, .gltf, .obj or .ply
   std::map<std::string, double> parameters;
+  // glTF: embed every material's texture (the renderer's, from `seed` at
+  // texture_size pixels) as an image; false = base colours only.
+  bool textures = true;
+  uint64_t seed = 0;
+  int texture_size = 256;                       // [1, 4096]
 
   Status Check() const;
 };
 Status RunExport(const ExportCommandOptions& options, std::ostream& log);
+
+// The textures the renderer would make for every material key `mesh` uses
+// (renderer/material_textures.h, same seed and size), for ExportSceneMesh.
+Result<worlds::MeshExportOptions> RendererTextures(const worlds::World& world,
+                                                   const worlds::SceneMesh& mesh, uint64_t seed,
+                                                   int texture_size);
 
 // GL vendor/renderer/version of each backend that works, library versions.
 Status RunInfo(std::ostream& log);

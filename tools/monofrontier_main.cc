@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <optional>
@@ -19,7 +20,9 @@
 #include "tools/commands.h"
 #include "tools/dataset_command.h"
 #include "tools/detect_command.h"
+#include "tools/realism_command.h"
 #include "tools/score_command.h"
+#include "worlds/world_loader.h"
 
 namespace mf = monofrontier;
 
@@ -205,6 +208,44 @@ int Main(int argc, char** argv, CLI::App& app) {
       ->capture_default_str();
   AddParameterFlag(bench_bake_cmd, &bake_sets);
 
+  // bench realism
+  mf::tools::BenchRealismOptions bench_realism;
+  std::string realism_gl = "osmesa";
+  bool realism_list_poses = false;
+  std::string realism_size = "160x120";
+  CLI::App* bench_realism_cmd = bench->add_subcommand(
+      "realism",
+      "The realistic render against a Blender Cycles reference of the same scene (cached); last "
+      "line luminance_error=<n>");
+  bench_realism_cmd->add_option("world", bench_realism.world_path, "World YAML file")->required();
+  bench_realism_cmd->add_option("--pose", bench_realism.pose,
+                                "start, a named pose of the world, start_left35 or start_right35")
+      ->capture_default_str();
+  bench_realism_cmd->add_option("--samples", bench_realism.samples,
+                                "Cycles samples per pixel of each render")
+      ->capture_default_str();
+  bench_realism_cmd->add_option("--renders", bench_realism.renders,
+                                "Independent Cycles renders averaged (their halves give the noise)")
+      ->capture_default_str();
+  bench_realism_cmd->add_option("--size", realism_size, "Image size WxH")->capture_default_str();
+  bench_realism_cmd->add_option("--reference-dir", bench_realism.reference_dir,
+                                "Cache of the Cycles references")
+      ->capture_default_str();
+  bench_realism_cmd->add_option("--out", bench_realism.out,
+                                "Output folder (side-by-side images, Blender's scene files)")
+      ->capture_default_str();
+  bench_realism_cmd->add_option("--blender", bench_realism.blender,
+                                "Blender executable (\"\" = never run it: cached references only)")
+      ->capture_default_str();
+  bench_realism_cmd->add_flag("--render", bench_realism.force_render,
+                              "Render the reference again even when the cached one matches");
+  bench_realism_cmd->add_option("--blender-threads", bench_realism.blender_threads,
+                                "Cycles render threads")
+      ->capture_default_str();
+  bench_realism_cmd->add_flag("--list-poses", realism_list_poses,
+                              "Print the three standard pose names of the world and exit");
+  AddGlFlag(bench_realism_cmd, &realism_gl);
+
   // export
   mf::tools::ExportCommandOptions export_opts;
   std::vector<std::string> export_sets;
@@ -214,6 +255,16 @@ int Main(int argc, char** argv, CLI::App& app) {
   export_cmd->add_option("--out", export_opts.out, "Output mesh: .glb, .gltf, .obj or .ply")
       ->required();
   AddParameterFlag(export_cmd, &export_sets);
+  bool export_no_textures = false;
+  export_cmd->add_flag("--no-textures", export_no_textures,
+                       "glTF: base colours only, no embedded texture images");
+  export_cmd->add_option("--seed", export_opts.seed,
+                         "Seed of the procedural textures (as render --seed)")
+      ->check(NonNegativeInteger())
+      ->capture_default_str();
+  export_cmd->add_option("--texture-size", export_opts.texture_size,
+                         "Pixels per side of each embedded texture")
+      ->capture_default_str();
 
   // demo
   mf::tools::DemoOptions demo;
@@ -593,6 +644,25 @@ int Main(int argc, char** argv, CLI::App& app) {
     auto r = mf::tools::RunBenchRender(bench_render, std::cout);
     return r.ok() ? 0 : Fail(r.error());
   }
+  if (bench_realism_cmd->parsed()) {
+    if (realism_list_poses) {
+      auto world = mf::worlds::LoadWorld(bench_realism.world_path);
+      if (!world.ok()) return Fail(world.error());
+      for (const auto& [name, pose] : mf::tools::RealismPoses(*world)) std::cout << name << "\n";
+      return 0;
+    }
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(realism_size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x') {
+      return Fail(mf::Error{"bench realism: --size: expected WxH, e.g. 320x240, got '" +
+                            realism_size + "'"});
+    }
+    bench_realism.width = w;
+    bench_realism.height = h;
+    bench_realism.gl = *mf::renderer::ParseGlBackend(realism_gl);
+    auto r = mf::tools::RunBenchRealism(bench_realism, std::cout);
+    return r.ok() ? 0 : Fail(r.error());
+  }
   if (bench_bake_cmd->parsed()) {
     auto sets = ParseSets(bake_sets);
     if (!sets.ok()) return Fail(sets.error());
@@ -604,6 +674,7 @@ int Main(int argc, char** argv, CLI::App& app) {
     auto sets = ParseSets(export_sets);
     if (!sets.ok()) return Fail(sets.error());
     export_opts.parameters = *sets;
+    export_opts.textures = !export_no_textures;
     const mf::Status s = mf::tools::RunExport(export_opts, std::cout);
     return s.ok() ? 0 : Fail(s.error());
   }

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstring>
 #include <cctype>
 #include <filesystem>
 #include <map>
@@ -13,6 +15,8 @@
 #include <assimp/Exporter.hpp>
 #include <assimp/material.h>
 #include <assimp/scene.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/files.h"
 
@@ -30,11 +34,36 @@ aiString AiString(const std::string& s) {
 // The aiScene owns everything below it (its destructor delete[]s the arrays
 // and deletes the meshes, materials and nodes), so every array here is
 // allocated with new[] and handed over at once.
-std::unique_ptr<aiScene> MakeScene(const World& world, const SceneMesh& mesh, bool y_up) {
-  std::vector<const MeshBatch*> batches;
-  for (const MeshBatch& batch : mesh.batches) {
-    if (batch.indices.size() >= 3 && !batch.vertices.empty()) batches.push_back(&batch);
+bool Exported(const MeshBatch& batch) {
+  return batch.indices.size() >= 3 && !batch.vertices.empty();
+}
+
+// `texture` as PNG bytes (BGR for OpenCV's encoder; the file holds RGB).
+Result<std::vector<unsigned char>> EncodePng(const std::string& key, const cv::Mat& rgb) {
+  if (rgb.empty() || rgb.type() != CV_8UC3) {
+    return Error{"texture of material \"" + key + "\" is not an 8-bit RGB image"};
   }
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", bgr, png)) {
+    return Error{"texture of material \"" + key + "\" could not be encoded as PNG"};
+  }
+  return png;
+}
+
+Result<std::unique_ptr<aiScene>> MakeScene(const World& world, const SceneMesh& mesh, bool y_up,
+                                           const std::map<std::string, ExportTexture>& textures) {
+  std::vector<const MeshBatch*> batches;
+  std::vector<size_t> batch_index;
+  for (size_t b = 0; b < mesh.batches.size(); ++b) {
+    const MeshBatch& batch = mesh.batches[b];
+    if (Exported(batch)) {
+      batches.push_back(&batch);
+      batch_index.push_back(b);
+    }
+  }
+  const std::vector<std::string> names = ExportedMaterialNames(world, mesh);
   std::map<uint16_t, std::string> instance_names;
   for (const InstanceInfo& info : mesh.instances) instance_names[info.id] = info.name;
 
@@ -48,7 +77,37 @@ std::unique_ptr<aiScene> MakeScene(const World& world, const SceneMesh& mesh, bo
   scene->mNumMaterials = count;
   scene->mMaterials = new aiMaterial*[count];
 
-  std::map<std::string, std::vector<Eigen::Vector3f>> colours_by_name;
+  // Embedded textures, one per material key used, in key order.
+  std::map<std::string, unsigned> texture_index;
+  std::vector<std::vector<unsigned char>> pngs;
+  for (const MeshBatch* batch : batches) {
+    if (textures.count(batch->material) == 0 || texture_index.count(batch->material)) continue;
+    texture_index[batch->material] = 0;
+  }
+  for (auto& [key, index] : texture_index) {
+    MF_ASSIGN_OR_RETURN(auto png, EncodePng(key, textures.at(key).rgb));
+    index = static_cast<unsigned>(pngs.size());
+    pngs.push_back(std::move(png));
+  }
+  if (!pngs.empty()) {
+    scene->mNumTextures = static_cast<unsigned>(pngs.size());
+    scene->mTextures = new aiTexture*[pngs.size()];
+    unsigned k = 0;
+    for (const auto& [key, index] : texture_index) {
+      auto* texture = new aiTexture();
+      const std::vector<unsigned char>& png = pngs[index];
+      texture->mWidth = static_cast<unsigned>(png.size());  // compressed: byte count
+      texture->mHeight = 0;
+      std::copy_n("png", 4, texture->achFormatHint);
+      // aiTexture's destructor delete[]s pcData as aiTexel[].
+      const size_t texels = (png.size() + sizeof(aiTexel) - 1) / sizeof(aiTexel);
+      texture->pcData = new aiTexel[texels];
+      std::memcpy(texture->pcData, png.data(), png.size());
+      texture->mFilename = AiString(key.empty() ? std::string("default") : key);
+      scene->mTextures[k++] = texture;
+    }
+  }
+
   const auto convert = [y_up](const float* v) {
     return y_up ? aiVector3D(v[0], v[2], -v[1]) : aiVector3D(v[0], v[1], v[2]);
   };
@@ -62,27 +121,35 @@ std::unique_ptr<aiScene> MakeScene(const World& world, const SceneMesh& mesh, bo
     // Material.
     const Eigen::Vector3f colour =
         world.MaterialOrDefault(batch.material).color.cast<float>().cwiseProduct(batch.base_color);
-    std::string material_name = batch.material.empty() ? ClassName(batch.class_id) : batch.material;
-    {
-      std::vector<Eigen::Vector3f>& seen = colours_by_name[material_name];
-      auto found = std::find_if(seen.begin(), seen.end(), [&](const Eigen::Vector3f& c) {
-        return (c - colour).cwiseAbs().maxCoeff() < 1e-6f;
-      });
-      if (found == seen.end()) {
-        seen.push_back(colour);
-        found = seen.end() - 1;
-      }
-      const long variant = found - seen.begin();
-      if (variant > 0) material_name += "_" + std::to_string(variant + 1);
-    }
+    const std::string& material_name = names[batch_index[k]];
     auto* material = new aiMaterial();
     const aiString ai_name = AiString(material_name);
     material->AddProperty(&ai_name, AI_MATKEY_NAME);
-    const aiColor3D diffuse(colour.x(), colour.y(), colour.z());
+    const auto textured = texture_index.find(batch.material);
+    const ExportTexture* texture =
+        textured != texture_index.end() ? &textures.at(batch.material) : nullptr;
+    // With a texture the image holds the material's colours; the factor is
+    // the batch's tint alone (the renderer's texture * base_color).
+    const Eigen::Vector3f factor = texture != nullptr ? batch.base_color : colour;
+    const aiColor3D diffuse(factor.x(), factor.y(), factor.z());
     material->AddProperty(&diffuse, 1, AI_MATKEY_COLOR_DIFFUSE);
-    const aiColor4D base(colour.x(), colour.y(), colour.z(), 1.0f);
+    const aiColor4D base(factor.x(), factor.y(), factor.z(), 1.0f);
     material->AddProperty(&base, 1, AI_MATKEY_BASE_COLOR);
+    if (texture != nullptr) {
+      const aiString path = AiString("*" + std::to_string(textured->second));
+      material->AddProperty(&path, AI_MATKEY_TEXTURE(aiTextureType_DIFFUSE, 0));
+      material->AddProperty(&path, AI_MATKEY_TEXTURE(aiTextureType_BASE_COLOR, 0));
+      const int wrap_u = aiTextureMapMode_Wrap;
+      const int wrap_v = texture->clamp_v ? aiTextureMapMode_Clamp : aiTextureMapMode_Wrap;
+      for (aiTextureType type : {aiTextureType_DIFFUSE, aiTextureType_BASE_COLOR}) {
+        material->AddProperty(&wrap_u, 1, AI_MATKEY_MAPPINGMODE_U(type, 0));
+        material->AddProperty(&wrap_v, 1, AI_MATKEY_MAPPINGMODE_V(type, 0));
+      }
+    }
     scene->mMaterials[k] = material;
+    const float uv_scale = texture != nullptr && batch.uv_in_metres
+                               ? static_cast<float>(1.0 / texture->repeat_m)
+                               : 1.0f;
 
     // Mesh.
     auto* ai_mesh = new aiMesh();
@@ -99,7 +166,11 @@ std::unique_ptr<aiScene> MakeScene(const World& world, const SceneMesh& mesh, bo
       const MeshVertex& vertex = batch.vertices[v];
       ai_mesh->mVertices[v] = convert(vertex.position);
       ai_mesh->mNormals[v] = convert(vertex.normal);
-      ai_mesh->mTextureCoords[0][v] = aiVector3D(vertex.uv[0], vertex.uv[1], 0.0f);
+      // assimp's glTF exporter writes v as 1 - v; with a texture, v is
+      // flipped here first so that the file's v is the renderer's.
+      const float tv = vertex.uv[1] * uv_scale;
+      ai_mesh->mTextureCoords[0][v] =
+          aiVector3D(vertex.uv[0] * uv_scale, texture != nullptr ? 1.0f - tv : tv, 0.0f);
     }
     const unsigned nf = static_cast<unsigned>(batch.indices.size() / 3);
     ai_mesh->mNumFaces = nf;
@@ -119,7 +190,7 @@ std::unique_ptr<aiScene> MakeScene(const World& world, const SceneMesh& mesh, bo
     node->mMeshes = new unsigned[1]{k};
     scene->mRootNode->mChildren[k] = node;
   }
-  return scene;
+  return std::move(scene);
 }
 
 std::string Lower(std::string s) {
@@ -130,7 +201,43 @@ std::string Lower(std::string s) {
 
 }  // namespace
 
+std::vector<std::string> ExportedMaterialNames(const World& world, const SceneMesh& mesh) {
+  struct Variant {
+    Eigen::Vector3f colour, emission;
+    bool fixture;
+  };
+  std::map<std::string, std::vector<Variant>> seen_by_name;
+  std::vector<std::string> names(mesh.batches.size());
+  for (size_t b = 0; b < mesh.batches.size(); ++b) {
+    const MeshBatch& batch = mesh.batches[b];
+    if (!Exported(batch)) continue;
+    const Material& material = world.MaterialOrDefault(batch.material);
+    const Variant variant{material.color.cast<float>().cwiseProduct(batch.base_color),
+                          material.emission.cast<float>() + batch.emission, batch.light >= 0};
+    std::string name = batch.material.empty() ? ClassName(batch.class_id) : batch.material;
+    std::vector<Variant>& seen = seen_by_name[name];
+    auto found = std::find_if(seen.begin(), seen.end(), [&](const Variant& v) {
+      return (v.colour - variant.colour).cwiseAbs().maxCoeff() < 1e-6f &&
+             (v.emission - variant.emission).cwiseAbs().maxCoeff() < 1e-6f &&
+             v.fixture == variant.fixture;
+    });
+    if (found == seen.end()) {
+      seen.push_back(variant);
+      found = seen.end() - 1;
+    }
+    const long index = found - seen.begin();
+    if (index > 0) name += "_" + std::to_string(index + 1);
+    names[b] = name;
+  }
+  return names;
+}
+
 Status ExportSceneMesh(const World& world, const SceneMesh& mesh, const std::string& out_path) {
+  return ExportSceneMesh(world, mesh, out_path, MeshExportOptions{});
+}
+
+Status ExportSceneMesh(const World& world, const SceneMesh& mesh, const std::string& out_path,
+                       const MeshExportOptions& options) {
   const fs::path target(out_path);
   const std::string extension = Lower(target.extension().string());
   const char* format = nullptr;
@@ -143,7 +250,16 @@ Status ExportSceneMesh(const World& world, const SceneMesh& mesh, const std::str
                  "\" (supported: .glb, .gltf, .obj, .ply)"};
   }
   const bool y_up = extension == ".glb" || extension == ".gltf";
-  std::unique_ptr<aiScene> scene = MakeScene(world, mesh, y_up);
+  for (const auto& [key, texture] : options.textures) {
+    if (!(texture.repeat_m > 0) || !std::isfinite(texture.repeat_m)) {
+      return Error{out_path + ": texture of material \"" + key + "\" has repeat_m " +
+                   std::to_string(texture.repeat_m) + ", expected > 0"};
+    }
+  }
+  static const std::map<std::string, ExportTexture> kNoTextures;
+  auto made = MakeScene(world, mesh, y_up, y_up ? options.textures : kNoTextures);
+  if (!made.ok()) return Error{out_path + ": " + made.error().message};
+  std::unique_ptr<aiScene> scene = std::move(*made);
   if (scene->mNumMeshes == 0) {
     return Error{out_path + ": nothing to export, the scene mesh has no triangles"};
   }
