@@ -240,7 +240,9 @@ TEST(MeshExport, GlbEmbedsTheRendererTexturesAndMapsThemAsTheRendererDoes) {
     found_tiles = true;
     const nlohmann::json& pbr = m["pbrMetallicRoughness"];
     // The image holds the colours; the factor is the batch tint (1, 1, 1).
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(pbr["baseColorFactor"][k].get<double>(), 1.0, 1e-6);
+    // (glTF's default factor, 1, is left out of the file.)
+    const nlohmann::json factor = pbr.value("baseColorFactor", nlohmann::json{1.0, 1.0, 1.0, 1.0});
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(factor[k].get<double>(), 1.0, 1e-6);
     const int texture = pbr["baseColorTexture"]["index"].get<int>();
     const int image = j["textures"][texture]["source"].get<int>();
     EXPECT_EQ(j["images"][image]["mimeType"], "image/png");

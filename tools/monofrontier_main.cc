@@ -239,12 +239,26 @@ int Main(int argc, char** argv, CLI::App& app) {
       ->capture_default_str();
   bench_realism_cmd->add_flag("--render", bench_realism.force_render,
                               "Render the reference again even when the cached one matches");
+  bench_realism_cmd->add_flag("--update-figures", bench_realism.update_figures,
+                              "Rewrite the cached reference's figures of the renderer from this "
+                              "run (after a deliberate change of the renderer's pixels)");
   bench_realism_cmd->add_option("--blender-threads", bench_realism.blender_threads,
                                 "Cycles render threads")
       ->capture_default_str();
   bench_realism_cmd->add_flag("--list-poses", realism_list_poses,
                               "Print the three standard pose names of the world and exit");
   AddGlFlag(bench_realism_cmd, &realism_gl);
+  mf::tools::RealismSheetOptions realism_sheet;
+  CLI::App* realism_sheet_cmd = bench->add_subcommand(
+      "realism-sheet",
+      "Contact sheet: every canonical world before (vertex), after (baked) and in Cycles");
+  realism_sheet_cmd->add_option("--worlds", realism_sheet.worlds_dir,
+                                "Folder of the plain worlds (realistic/ inside)")
+      ->capture_default_str();
+  realism_sheet_cmd->add_option("--out", realism_sheet.out, "Output PNG")->capture_default_str();
+  realism_sheet_cmd->add_option("--reference-dir", realism_sheet.bench.reference_dir,
+                                "Cache of the Cycles references")
+      ->capture_default_str();
 
   // export
   mf::tools::ExportCommandOptions export_opts;
@@ -662,6 +676,11 @@ int Main(int argc, char** argv, CLI::App& app) {
     bench_realism.gl = *mf::renderer::ParseGlBackend(realism_gl);
     auto r = mf::tools::RunBenchRealism(bench_realism, std::cout);
     return r.ok() ? 0 : Fail(r.error());
+  }
+  if (realism_sheet_cmd->parsed()) {
+    realism_sheet.bench.out = "out/realism";
+    const mf::Status s = mf::tools::RunRealismSheet(realism_sheet, std::cout);
+    return s.ok() ? 0 : Fail(s.error());
   }
   if (bench_bake_cmd->parsed()) {
     auto sets = ParseSets(bake_sets);

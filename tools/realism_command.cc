@@ -688,9 +688,43 @@ Result<BenchRealismResult> RunBenchRealism(const BenchRealismOptions& options, s
   result.reference_noise_pixels = ref.noise_pixels;
   const int min_rows = std::max(3, static_cast<int>(std::lround(kMinEdgeRows240 * options.height / 240.0)));
 
-  int within = 0;
+  // Where the light differs: per class, ours' mean luminance over the
+  // reference's (exposed), on the pixels of that class.
   log << std::fixed << std::setprecision(4);
+  {
+    std::vector<double> sum_ours(worlds::kNumClasses, 0.0), sum_ref(worlds::kNumClasses, 0.0);
+    std::vector<long> count(worlds::kNumClasses, 0);
+    for (int rr = 0; rr < ours_y.rows; ++rr) {
+      for (int c = 0; c < ours_y.cols; ++c) {
+        const int k = buffers.class_mask.at<uint8_t>(rr, c);
+        if (k >= worlds::kNumClasses) continue;
+        sum_ours[k] += ours_y.at<float>(rr, c);
+        sum_ref[k] += ref_y.at<float>(rr, c);
+        ++count[k];
+      }
+    }
+    for (int k = 0; k < worlds::kNumClasses; ++k) {
+      if (count[k] == 0 || sum_ref[k] <= 0) continue;
+      RealismClass rc;
+      rc.name = worlds::ClassName(static_cast<worlds::ClassId>(k));
+      rc.pixels = count[k];
+      rc.ours_over_reference = sum_ours[k] / sum_ref[k];
+      result.classes.push_back(rc);
+      log << "class=" << rc.name << " pixels=" << rc.pixels
+          << " ours_over_reference=" << rc.ours_over_reference << "\n";
+    }
+  }
+
+  int within = 0;
+  std::vector<Eigen::Vector2d> seen_bases;
   for (const oracle::EdgeTruth& e : truth.visible_edges) {
+    // One physical edge listed twice (e.g. two walls' caps at one corner)
+    // is compared once.
+    if (std::any_of(seen_bases.begin(), seen_bases.end(),
+                    [&](const Eigen::Vector2d& b) { return (b - e.base).norm() < 0.01; })) {
+      continue;
+    }
+    seen_bases.push_back(e.base);
     const Sides so = EdgeSides(ours_y, e.image_bottom, e.image_top);
     const Sides sr = EdgeSides(ref_y, e.image_bottom, e.image_top);
     if (so.rows < min_rows) continue;
@@ -738,6 +772,8 @@ Result<BenchRealismResult> RunBenchRealism(const BenchRealismOptions& options, s
   std::ostringstream title;
   title << std::fixed << std::setprecision(3) << "difference: edges within "
         << result.edge_contrast_within << ", lum. error " << result.luminance_error;
+  result.ours_bgr = buffers.rgb.clone();
+  result.reference_bgr = Display(ref.rgb, result.exposure);
   std::vector<cv::Mat> panels = {
       Labelled(buffers.rgb, "ours: " + world.name + " " + pose_name),
       Labelled(Display(ref.rgb, result.exposure),
@@ -749,18 +785,25 @@ Result<BenchRealismResult> RunBenchRealism(const BenchRealismOptions& options, s
   MF_RETURN_IF_ERROR(WriteImageAtomic(result.side_by_side_path, side));
   log << "wrote " << result.side_by_side_path << "\n";
 
-  if (rendered) {
-    // The cache entry, reference image first, its description last.
+  if (rendered || options.update_figures) {
+    // The cache entry, reference image first, its description last (with
+    // update_figures and a cached reference: the description only, its
+    // reference fields kept, the renderer's figures new).
     double scale = 0;
-    for (int rr = 0; rr < ref.rgb.rows; ++rr) {
-      for (int c = 0; c < ref.rgb.cols; ++c) {
-        const cv::Vec3f p = ref.rgb.at<cv::Vec3f>(rr, c);
-        scale = std::max({scale, static_cast<double>(p[0]), static_cast<double>(p[1]),
-                          static_cast<double>(p[2])});
+    if (rendered) {
+      for (int rr = 0; rr < ref.rgb.rows; ++rr) {
+        for (int c = 0; c < ref.rgb.cols; ++c) {
+          const cv::Vec3f p = ref.rgb.at<cv::Vec3f>(rr, c);
+          scale = std::max({scale, static_cast<double>(p[0]), static_cast<double>(p[1]),
+                            static_cast<double>(p[2])});
+        }
       }
+      scale = scale > 0 ? scale : 1.0;
+      MF_RETURN_IF_ERROR(WriteImageAtomic(cache.png_path, EncodeReference(ref.rgb, scale)));
+    } else {
+      scale = ref.recorded["scale"].as<double>();
+      ref.seconds = ref.recorded["render_seconds"].as<std::vector<double>>();
     }
-    scale = scale > 0 ? scale : 1.0;
-    MF_RETURN_IF_ERROR(WriteImageAtomic(cache.png_path, EncodeReference(ref.rgb, scale)));
     YAML::Emitter y;
     y.SetDoublePrecision(10);
     y << YAML::Comment(
@@ -817,6 +860,44 @@ Result<BenchRealismResult> RunBenchRealism(const BenchRealismOptions& options, s
   log << "edge_contrast_within=" << result.edge_contrast_within << "\n";
   log << "luminance_error=" << result.luminance_error << "\n";
   return result;
+}
+
+Status RunRealismSheet(const RealismSheetOptions& options, std::ostream& log) {
+  std::vector<cv::Mat> rows;
+  for (const std::string& name : CanonicalWorlds()) {
+    BenchRealismOptions bench = options.bench;
+    bench.world_path = (fs::path(options.worlds_dir) / "realistic" / (name + ".yaml")).string();
+    bench.pose = "start";
+    std::ostringstream quiet;
+    MF_ASSIGN_OR_RETURN(auto result, RunBenchRealism(bench, quiet));
+    // Before: the plain world, vertex lighting, same camera and pose.
+    const std::string plain_path = (fs::path(options.worlds_dir) / (name + ".yaml")).string();
+    MF_ASSIGN_OR_RETURN(auto plain, worlds::LoadWorld(plain_path));
+    MF_ASSIGN_OR_RETURN(auto mesh, worlds::BuildSceneMesh(plain));
+    renderer::RendererOptions ropts;
+    ropts.camera = RealismCamera(bench.width, bench.height);
+    ropts.seed = bench.seed;
+    ropts.lighting = renderer::LightingChoice::kVertex;
+    MF_ASSIGN_OR_RETURN(auto context, renderer::TryCreateGlContext(bench.gl));
+    MF_ASSIGN_OR_RETURN(auto r, renderer::SceneRenderer::Create(context.get(), plain, mesh, ropts));
+    renderer::RenderBuffers before;
+    MF_RETURN_IF_ERROR(r->Render(WorldFromCamera(plain.start, CameraMount{}), &before));
+    std::ostringstream figures;
+    figures << std::fixed << std::setprecision(2) << "Cycles; edges within "
+            << result.edge_contrast_within << ", lum. error " << result.luminance_error;
+    std::vector<cv::Mat> tiles = {Labelled(before.rgb, name + ": before (vertex)"),
+                                  Labelled(result.ours_bgr, "after (baked)"),
+                                  Labelled(result.reference_bgr, figures.str())};
+    cv::Mat row;
+    cv::hconcat(tiles, row);
+    rows.push_back(row);
+    log << "realism sheet: " << name << "\n";
+  }
+  cv::Mat sheet;
+  cv::vconcat(rows, sheet);
+  MF_RETURN_IF_ERROR(WriteImageAtomic(options.out, sheet));
+  log << "wrote " << options.out << "\n";
+  return Status::Ok();
 }
 
 }  // namespace monofrontier::tools

@@ -35,15 +35,18 @@
 //     across it: (R - L) / (R + L) of the mean luminance of the pixels 2 to
 //     6 px (at 320 px of width; 1 to 3 at 160) right (R) and left (L) of the
 //     edge's image line, over its visible rows (edges spanning fewer than
-//     height / 30 rows are left out); "within" when ours has the
-//     reference's sign and lies within [0.8, 1.25] of it.
+//     height / 30 rows are left out, and so is an edge whose base lies
+//     within 1 cm of one listed before: one corner listed by two walls);
+//     "within" when ours has the reference's sign and lies within
+//     [0.8, 1.25] of it.
 //  6. Residual noise of the reference: from the difference of the two
 //     halves of the renders, half their mean absolute difference relative to
 //     the mean luminance, over blocks (reference_noise, comparable with
 //     luminance_error) and per pixel (reference_noise_pixels), and per edge
 //     half the contrast difference of the halves (its largest over edges:
 //     reference_edge_noise).
-// Prints per edge a line, then reference_noise_pixels=,
+// Prints per class of pixels (floor, wall, ...) ours' mean luminance over the
+// reference's on its pixels, per edge a line, then reference_noise_pixels=,
 // luminance_error_pixels=, block=, reference_noise=, reference_edge_noise=,
 // exposure=, edges=, edge_contrast_within=, and last luminance_error=. Writes
 // out/<world>/<pose>/side_by_side.png: ours | reference | difference
@@ -54,6 +57,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "core/camera.h"
 #include "core/status.h"
@@ -78,6 +83,10 @@ struct BenchRealismOptions {
   // the cached one matches.
   std::string blender = "blender";
   bool force_render = false;
+  // With a matching cached reference: rewrite its yaml's figures of the
+  // renderer (ours, edges) from this run, the reference untouched (after a
+  // deliberate change of the renderer's pixels).
+  bool update_figures = false;
   int blender_threads = 2;
   double blender_timeout_s = 3600.0;
   renderer::GlBackend gl = renderer::GlBackend::kOsMesa;
@@ -96,8 +105,15 @@ struct RealismEdge {
   bool within = false;
 };
 
+struct RealismClass {
+  std::string name;                 // worlds::ClassName
+  long pixels = 0;
+  double ours_over_reference = 0;   // mean luminance ratio on the class's pixels
+};
+
 struct BenchRealismResult {
   std::string pose;
+  std::vector<RealismClass> classes;
   std::vector<RealismEdge> edges;
   double edge_contrast_within = 0.0;  // share of edges within; 0 without edges
   double luminance_error = 0.0;         // over block x block means
@@ -109,6 +125,7 @@ struct BenchRealismResult {
   double reference_edge_noise = 0.0;
   bool rendered = false;              // the reference was rendered now (not cached)
   std::string side_by_side_path;
+  cv::Mat ours_bgr, reference_bgr;    // the two images (reference exposed and clipped)
 };
 
 // The poses bench realism knows for a world: "start", then the world's named
@@ -117,6 +134,19 @@ struct BenchRealismResult {
 std::vector<std::pair<std::string, Pose2>> RealismPoses(const worlds::World& world);
 
 Result<BenchRealismResult> RunBenchRealism(const BenchRealismOptions& options, std::ostream& log);
+
+// The contact sheet: per canonical world (CanonicalWorlds) at its start pose
+// a row of the plain world (vertex lighting, "before"), its realistic
+// variant (baked, "after") and the Cycles reference of the realistic
+// variant, each at bench.width x bench.height (enlarged to 320 px wide),
+// the reference at its fitted exposure. References come from bench's cache
+// (or are rendered when stale and Blender may run).
+struct RealismSheetOptions {
+  std::string worlds_dir = "worlds";  // holds <name>.yaml and realistic/<name>.yaml
+  std::string out = "docs/realism_cycles_sheet.png";
+  BenchRealismOptions bench;          // world_path and pose are set per world
+};
+Status RunRealismSheet(const RealismSheetOptions& options, std::ostream& log);
 
 // The Cycles script (tools/cycles_reference.py), as compiled in.
 const std::string& CyclesReferenceScript();

@@ -67,17 +67,8 @@ Result<std::unique_ptr<aiScene>> MakeScene(const World& world, const SceneMesh& 
   std::map<uint16_t, std::string> instance_names;
   for (const InstanceInfo& info : mesh.instances) instance_names[info.id] = info.name;
 
-  auto scene = std::make_unique<aiScene>();
-  const unsigned count = static_cast<unsigned>(batches.size());
-  scene->mRootNode = new aiNode(world.name.empty() ? std::string("world") : world.name);
-  scene->mRootNode->mNumChildren = count;
-  scene->mRootNode->mChildren = new aiNode*[count];
-  scene->mNumMeshes = count;
-  scene->mMeshes = new aiMesh*[count];
-  scene->mNumMaterials = count;
-  scene->mMaterials = new aiMaterial*[count];
-
-  // Embedded textures, one per material key used, in key order.
+  // Embedded textures, one per material key used, in key order (encoded
+  // before the scene's arrays exist: an error must not leave them half set).
   std::map<std::string, unsigned> texture_index;
   std::vector<std::vector<unsigned char>> pngs;
   for (const MeshBatch* batch : batches) {
@@ -89,6 +80,16 @@ Result<std::unique_ptr<aiScene>> MakeScene(const World& world, const SceneMesh& 
     index = static_cast<unsigned>(pngs.size());
     pngs.push_back(std::move(png));
   }
+  auto scene = std::make_unique<aiScene>();
+  const unsigned count = static_cast<unsigned>(batches.size());
+  scene->mRootNode = new aiNode(world.name.empty() ? std::string("world") : world.name);
+  scene->mRootNode->mNumChildren = count;
+  scene->mRootNode->mChildren = new aiNode*[count];
+  scene->mNumMeshes = count;
+  scene->mMeshes = new aiMesh*[count];
+  scene->mNumMaterials = count;
+  scene->mMaterials = new aiMaterial*[count];
+
   if (!pngs.empty()) {
     scene->mNumTextures = static_cast<unsigned>(pngs.size());
     scene->mTextures = new aiTexture*[pngs.size()];
