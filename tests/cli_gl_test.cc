@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -113,6 +115,37 @@ TEST(CliExport, WritesGlbAndRejectsUnknownExtension) {
                             " --out " + tmp.File("door.stl"));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_FALSE(fs::exists(tmp.File("door.stl")));
+}
+
+TEST(CliExport, EmbedsTexturesUnlessAskedNot) {
+  testing::TempDir tmp;
+  const std::string world = testing::SourcePath("worlds/realistic/corridor_t.yaml");
+  ASSERT_EQ(RunProgram("export " + world + " --out " + tmp.File("a.glb")).exit_code, 0);
+  ASSERT_EQ(RunProgram("export " + world + " --no-textures --out " + tmp.File("b.glb")).exit_code, 0);
+  std::ifstream a(tmp.File("a.glb"), std::ios::binary), b(tmp.File("b.glb"), std::ios::binary);
+  const std::string with((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string without((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_NE(with.find("\"image/png\""), std::string::npos);
+  EXPECT_EQ(without.find("\"image/png\""), std::string::npos);
+  EXPECT_GT(with.size(), without.size() + 8 * 1000);  // eight materials' PNGs
+  const RunResult bad = RunProgram("export " + world + " --texture-size 0 --out " + tmp.File("c.glb"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.output, "error: export: --texture-size must be in [1, 4096], got 0\n");
+}
+
+TEST(CliBenchRealism, RejectsABadSizeAndListsPoses) {
+  const std::string world = testing::SourcePath("worlds/realistic/corridor_t.yaml");
+  const RunResult bad = RunProgram("bench realism " + world + " --size 170x120");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.output,
+            "error: bench realism: --size 170x120: both sides must be multiples of the 4-pixel "
+            "blocks of the luminance error (width / 40)\n");
+  const RunResult syntax = RunProgram("bench realism " + world + " --size 160");
+  EXPECT_EQ(syntax.exit_code, 1);
+  EXPECT_EQ(syntax.output, "error: bench realism: --size: expected WxH, e.g. 320x240, got '160'\n");
+  const RunResult poses = RunProgram("bench realism " + world + " --list-poses");
+  EXPECT_EQ(poses.exit_code, 0);
+  EXPECT_EQ(poses.output, "start\neast_end\njunction\n");
 }
 
 TEST(CliSet, ParameterOverrideChangesTheRender) {

@@ -129,7 +129,10 @@ TEST(Realism, AChangedWorldMakesItsReferenceStale) {
   auto r = RunBenchRealism(o, std::cout);
   ASSERT_FALSE(r.ok());
   const std::string& m = r.error().message;
-  EXPECT_NE(m.find("bench realism: scene_hash "), std::string::npos) << m;
+  EXPECT_NE(m.find("bench realism: " + testing::SourcePath("tests/data/realism") +
+                   "/corridor_t/start.yaml is stale: scene_hash "),
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find("(world, export, camera, lights or the Cycles script changed)"),
             std::string::npos)
       << m;
@@ -142,8 +145,9 @@ TEST(Realism, AChangedWorldMakesItsReferenceStale) {
   o.samples = 7;
   r = RunBenchRealism(o, std::cout);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("samples "), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find(", asked 7"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("/corridor_t/start.yaml is stale: samples 32, asked 7; "),
+            std::string::npos)
+      << r.error().message;
 }
 
 TEST(Realism, UnknownPoseIsAnError) {

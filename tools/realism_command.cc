@@ -371,9 +371,6 @@ std::string Staleness(const YAML::Node& y, uint64_t hash, const BenchRealismOpti
   const auto str = [&](const char* k) { return y[k] ? y[k].as<std::string>() : std::string("?"); };
   if (!y["version"] || y["version"].as<int>() != kCacheVersion) {
     why << "cache version " << str("version") << ", expected " << kCacheVersion;
-  } else if (str("scene_hash") != Hex(hash)) {
-    why << "scene_hash " << str("scene_hash") << ", the scene now hashes to " << Hex(hash)
-        << " (world, export, camera, lights or the Cycles script changed)";
   } else if (y["samples"].as<int>() != o.samples) {
     why << "samples " << str("samples") << ", asked " << o.samples;
   } else if (y["renders"].as<int>() != o.renders) {
@@ -385,6 +382,9 @@ std::string Staleness(const YAML::Node& y, uint64_t hash, const BenchRealismOpti
              std::abs(y["pose"]["y"].as<double>() - pose.y) > 1e-9 ||
              std::abs(y["pose"]["yaw_deg"].as<double>() - pose.yaw / kDegToRad) > 1e-9) {
     why << "pose differs";
+  } else if (str("scene_hash") != Hex(hash)) {
+    why << "scene_hash " << str("scene_hash") << ", the scene now hashes to " << Hex(hash)
+        << " (world, export, camera, lights or the Cycles script changed)";
   }
   return why.str();
 }
@@ -615,6 +615,7 @@ Result<BenchRealismResult> RunBenchRealism(const BenchRealismOptions& options, s
     try {
       y = YAML::LoadFile(cache.yaml_path);
       stale = Staleness(y, scene.hash, options, pose);
+      if (!stale.empty()) stale = cache.yaml_path + " is stale: " + stale;
     } catch (const YAML::Exception& e) {
       stale = cache.yaml_path + ": " + e.what();
     }
