@@ -4,6 +4,7 @@
 
 #include "tools/realism_command.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -83,8 +84,12 @@ TEST(Realism, CachedReferencesReproduceTheRecordedFigures) {
       EXPECT_NEAR(r->exposure, y["ours"]["exposure"].as<double>(),
                   0.01 * y["ours"]["exposure"].as<double>())
           << what;
-      EXPECT_NEAR(r->edge_contrast_within, y["ours"]["edge_contrast_within"].as<double>(), 1e-9)
-          << what;
+      if (y["edges"].size() == 0) {
+        EXPECT_TRUE(std::isnan(r->edge_contrast_within)) << what;  // no edge: no share
+      } else {
+        EXPECT_NEAR(r->edge_contrast_within, y["ours"]["edge_contrast_within"].as<double>(), 1e-9)
+            << what;
+      }
       ASSERT_EQ(r->edges.size(), y["edges"].size()) << what;
       int within = 0;
       for (size_t k = 0; k < r->edges.size(); ++k) {

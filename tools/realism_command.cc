@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -753,8 +754,9 @@ Result<BenchRealismResult> RunBenchRealism(const BenchRealismOptions& options, s
         << " within=" << (edge.within ? "yes" : "no") << "\n";
     result.edges.push_back(edge);
   }
-  result.edge_contrast_within =
-      result.edges.empty() ? 0.0 : static_cast<double>(within) / result.edges.size();
+  result.edge_contrast_within = result.edges.empty()
+                                    ? std::numeric_limits<double>::quiet_NaN()
+                                    : static_cast<double>(within) / result.edges.size();
 
   // Side by side.
   cv::Mat diff = DifferenceImage(ours_y, ref_y);

@@ -115,7 +115,7 @@ struct BenchRealismResult {
   std::string pose;
   std::vector<RealismClass> classes;
   std::vector<RealismEdge> edges;
-  double edge_contrast_within = 0.0;  // share of edges within; 0 without edges
+  double edge_contrast_within = 0.0;  // share of edges within; NaN without edges (printed nan)
   double luminance_error = 0.0;         // over block x block means
   double luminance_error_pixels = 0.0;  // the same per pixel (noise included)
   int block = 1;

@@ -18,10 +18,10 @@ reference_noise: 0.02759236759
 reference_noise_pixels: 0.1100942543
 reference_edge_noise: 0.01008907596
 ours:
-  exposure: 0.6979888629
+  exposure: 0.697988916
   edge_contrast_within: 0.5
-  luminance_error: 0.07379244455
-  luminance_error_pixels: 0.1379454398
+  luminance_error: 0.07379233754
+  luminance_error_pixels: 0.1379452744
 edges:
-  - {id: 24, ours: 0.3654729305, reference: 0.4098600024, noise: 0.003145708744}
-  - {id: 26, ours: -0.5157890556, reference: -0.3540490988, noise: 0.01008907596}
+  - {id: 24, ours: 0.3654729305, reference: 0.4098603579, noise: 0.003145708744}
+  - {id: 26, ours: -0.5157890556, reference: -0.3540480945, noise: 0.01008907596}

@@ -18,10 +18,9 @@ reference_noise: 0.02732480175
 reference_noise_pixels: 0.1093949534
 reference_edge_noise: 0.009074881653
 ours:
-  exposure: 0.7027057182
+  exposure: 0.7027085838
   edge_contrast_within: 1
-  luminance_error: 0.07095057471
-  luminance_error_pixels: 0.1332673392
+  luminance_error: 0.07095061199
+  luminance_error_pixels: 0.1332672992
 edges:
-  - {id: 2, ours: 0.1069596437, reference: 0.1159696713, noise: 0.009074881653}
-  - {id: 4, ours: 0.1069596437, reference: 0.1159696713, noise: 0.009074881653}
+  - {id: 2, ours: 0.1069596437, reference: 0.115969518, noise: 0.009074881653}

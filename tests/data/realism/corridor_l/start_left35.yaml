@@ -18,9 +18,9 @@ reference_noise: 0.02931792572
 reference_noise_pixels: 0.1175631075
 reference_edge_noise: 0
 ours:
-  exposure: 0.6870671833
-  edge_contrast_within: 0
-  luminance_error: 0.08200871211
-  luminance_error_pixels: 0.1438433566
+  exposure: 0.6870690404
+  edge_contrast_within: .nan
+  luminance_error: 0.08200865517
+  luminance_error_pixels: 0.1438432894
 edges:
   []

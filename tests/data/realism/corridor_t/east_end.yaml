@@ -18,9 +18,9 @@ reference_noise: 0.02200534687
 reference_noise_pixels: 0.08758724856
 reference_edge_noise: 0.003714515749
 ours:
-  exposure: 0.5099080942
+  exposure: 0.5099044756
   edge_contrast_within: 0
-  luminance_error: 0.1210836255
-  luminance_error_pixels: 0.1479792545
+  luminance_error: 0.1210835545
+  luminance_error_pixels: 0.1479792641
 edges:
-  - {id: 10, ours: 0.04820914934, reference: 0.02684887047, noise: 0.003714515749}
+  - {id: 10, ours: 0.04820914934, reference: 0.02684981334, noise: 0.003714515749}

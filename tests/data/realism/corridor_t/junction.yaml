@@ -18,9 +18,9 @@ reference_noise: 0.02456418672
 reference_noise_pixels: 0.09787431307
 reference_edge_noise: 0
 ours:
-  exposure: 0.4846481092
-  edge_contrast_within: 0
-  luminance_error: 0.09602223102
-  luminance_error_pixels: 0.1453722583
+  exposure: 0.4846497125
+  edge_contrast_within: .nan
+  luminance_error: 0.09602228977
+  luminance_error_pixels: 0.1453720853
 edges:
   []

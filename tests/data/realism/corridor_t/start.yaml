@@ -18,11 +18,11 @@ reference_noise: 0.02322695734
 reference_noise_pixels: 0.09314791531
 reference_edge_noise: 0.003857182436
 ours:
-  exposure: 0.5166078068
+  exposure: 0.516604398
   edge_contrast_within: 0.3333333333
-  luminance_error: 0.1133028549
-  luminance_error_pixels: 0.1486013345
+  luminance_error: 0.1133027869
+  luminance_error_pixels: 0.1486018668
 edges:
-  - {id: 20, ours: -0.05275521208, reference: -0.02807852694, noise: 0.0004196413566}
-  - {id: 26, ours: 0.4230979439, reference: 0.4466219435, noise: 0.001235631162}
-  - {id: 28, ours: -0.5358235731, reference: -0.3091536396, noise: 0.003857182436}
+  - {id: 20, ours: -0.05275521208, reference: -0.02807829948, noise: 0.0004196413566}
+  - {id: 26, ours: 0.4230979439, reference: 0.4466213896, noise: 0.001235631162}
+  - {id: 28, ours: -0.5358235731, reference: -0.3091540865, noise: 0.003857182436}

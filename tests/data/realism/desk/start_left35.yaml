@@ -18,16 +18,16 @@ reference_noise: 0.0179534301
 reference_noise_pixels: 0.07166350348
 reference_edge_noise: 0.008501668952
 ours:
-  exposure: 0.8732571728
+  exposure: 0.8732604572
   edge_contrast_within: 0.5
-  luminance_error: 0.05370595925
-  luminance_error_pixels: 0.09453377906
+  luminance_error: 0.05370578142
+  luminance_error_pixels: 0.09453383016
 edges:
-  - {id: 16, ours: -0.331295091, reference: -0.2875493519, noise: 0.001696677055}
-  - {id: 17, ours: -0.06578202474, reference: -0.03847524151, noise: 0.002612086554}
-  - {id: 18, ours: 0.326319578, reference: 0.2969040864, noise: 0.007193644757}
-  - {id: 20, ours: -0.2492835304, reference: -0.1869865579, noise: 0.0005619283401}
-  - {id: 21, ours: -0.2902190658, reference: -0.224849065, noise: 0.002582976979}
-  - {id: 28, ours: -0.3288743921, reference: -0.3164154237, noise: 0.008501668952}
-  - {id: 29, ours: 0.1159118473, reference: 0.05311535494, noise: 0.004509488536}
-  - {id: 30, ours: 0.2490048533, reference: 0.2895528792, noise: 0.004706962952}
+  - {id: 16, ours: -0.331295091, reference: -0.2875490252, noise: 0.001696677055}
+  - {id: 17, ours: -0.06578202474, reference: -0.0384758266, noise: 0.002612086554}
+  - {id: 18, ours: 0.326319578, reference: 0.2969047686, noise: 0.007193644757}
+  - {id: 20, ours: -0.2492835304, reference: -0.1869868139, noise: 0.0005619283401}
+  - {id: 21, ours: -0.2902190658, reference: -0.2248496757, noise: 0.002582976979}
+  - {id: 28, ours: -0.3288743921, reference: -0.3164147782, noise: 0.008501668952}
+  - {id: 29, ours: 0.1159118473, reference: 0.05311635171, noise: 0.004509488536}
+  - {id: 30, ours: 0.2490048533, reference: 0.2895525017, noise: 0.004706962952}

@@ -18,10 +18,10 @@ reference_noise: 0.01759071239
 reference_noise_pixels: 0.07076166342
 reference_edge_noise: 0.0009714675116
 ours:
-  exposure: 0.8022723925
+  exposure: 0.8022797731
   edge_contrast_within: 1
-  luminance_error: 0.07122120377
-  luminance_error_pixels: 0.1071295348
+  luminance_error: 0.07122128187
+  luminance_error_pixels: 0.1071298687
 edges:
-  - {id: 24, ours: 0.5039116756, reference: 0.4963274601, noise: 0.0009714675116}
-  - {id: 26, ours: -0.5045353691, reference: -0.4911878008, noise: 0.0004907756618}
+  - {id: 24, ours: 0.5039116756, reference: 0.4963269932, noise: 0.0009714675116}
+  - {id: 26, ours: -0.5045353691, reference: -0.491186987, noise: 0.0004907756618}

@@ -18,10 +18,10 @@ reference_noise: 0.03110311067
 reference_noise_pixels: 0.1206984364
 reference_edge_noise: 0.01522158822
 ours:
-  exposure: 0.522847879
+  exposure: 0.5228510356
   edge_contrast_within: 0.5
-  luminance_error: 0.1002019297
-  luminance_error_pixels: 0.1588592736
+  luminance_error: 0.1002019425
+  luminance_error_pixels: 0.1588594671
 edges:
-  - {id: 25, ours: -0.4603158822, reference: -0.3641182963, noise: 0.002508332002}
-  - {id: 27, ours: 0.512004287, reference: 0.4166076688, noise: 0.01522158822}
+  - {id: 25, ours: -0.4603158822, reference: -0.3641182805, noise: 0.002508332002}
+  - {id: 27, ours: 0.512004287, reference: 0.4166077313, noise: 0.01522158822}

@@ -18,12 +18,12 @@ reference_noise: 0.02383267424
 reference_noise_pixels: 0.09363658232
 reference_edge_noise: 0.006359101501
 ours:
-  exposure: 0.682445805
+  exposure: 0.6824458267
   edge_contrast_within: 0.25
-  luminance_error: 0.1510211665
-  luminance_error_pixels: 0.1772333942
+  luminance_error: 0.1510211493
+  luminance_error_pixels: 0.1772333804
 edges:
-  - {id: 26, ours: 0.08703901687, reference: 0.1931417639, noise: 0.001942237305}
-  - {id: 27, ours: 0.121897241, reference: 0.1993651719, noise: 0.006359101501}
-  - {id: 28, ours: 0.09036919794, reference: 0.03023066864, noise: 0.0036043977}
-  - {id: 29, ours: 0.2721247586, reference: 0.2488325949, noise: 0.004316783875}
+  - {id: 26, ours: 0.08703901687, reference: 0.193142058, noise: 0.001942237305}
+  - {id: 27, ours: 0.121897241, reference: 0.1993656762, noise: 0.006359101501}
+  - {id: 28, ours: 0.09036919794, reference: 0.03023051881, noise: 0.0036043977}
+  - {id: 29, ours: 0.2721247586, reference: 0.2488325814, noise: 0.004316783875}

@@ -18,12 +18,12 @@ reference_noise: 0.02567436093
 reference_noise_pixels: 0.09789300994
 reference_edge_noise: 0.01176094944
 ours:
-  exposure: 0.5471306991
+  exposure: 0.5471276169
   edge_contrast_within: 0.5
-  luminance_error: 0.1632887436
-  luminance_error_pixels: 0.2055074001
+  luminance_error: 0.1632887144
+  luminance_error_pixels: 0.2055083328
 edges:
-  - {id: 25, ours: -0.1532797882, reference: -0.188899547, noise: 0.001927033511}
-  - {id: 26, ours: 0.1117482896, reference: 0.1917629814, noise: 0.002209668081}
-  - {id: 27, ours: 0.0139503485, reference: 0.1566712062, noise: 0.01176094944}
-  - {id: 28, ours: 0.4699574935, reference: 0.4418019728, noise: 0.004933092323}
+  - {id: 25, ours: -0.1532797882, reference: -0.1888997315, noise: 0.001927033511}
+  - {id: 26, ours: 0.1117482896, reference: 0.1917628648, noise: 0.002209668081}
+  - {id: 27, ours: 0.0139503485, reference: 0.156671017, noise: 0.01176094944}
+  - {id: 28, ours: 0.4699574935, reference: 0.4418012047, noise: 0.004933092323}

@@ -18,11 +18,11 @@ reference_noise: 0.06956947176
 reference_noise_pixels: 0.2565146769
 reference_edge_noise: 0.03535691177
 ours:
-  exposure: 0.9512128629
+  exposure: 0.9512411472
   edge_contrast_within: 0.3333333333
-  luminance_error: 0.1010366052
-  luminance_error_pixels: 0.2877878363
+  luminance_error: 0.1010366275
+  luminance_error_pixels: 0.2877838875
 edges:
-  - {id: 40, ours: 0.5668873092, reference: 0.4700492336, noise: 0.004778126494}
-  - {id: 51, ours: -0.3763113004, reference: -0.1705472953, noise: 0.03535691177}
-  - {id: 53, ours: 0.1855856394, reference: 0.3081937093, noise: 0.006321040171}
+  - {id: 40, ours: 0.5668873092, reference: 0.4700508811, noise: 0.004778126494}
+  - {id: 51, ours: -0.3763113004, reference: -0.1705469002, noise: 0.03535691177}
+  - {id: 53, ours: 0.1855856394, reference: 0.3081931103, noise: 0.006321040171}

@@ -18,18 +18,18 @@ reference_noise: 0.02939278691
 reference_noise_pixels: 0.1142737863
 reference_edge_noise: 0.02473333729
 ours:
-  exposure: 1.267823594
+  exposure: 1.267818115
   edge_contrast_within: 0.4
-  luminance_error: 0.1625110635
-  luminance_error_pixels: 0.2255302821
+  luminance_error: 0.162510946
+  luminance_error_pixels: 0.22552984
 edges:
-  - {id: 70, ours: -0.3027193368, reference: -0.4071447907, noise: 0.002054450976}
-  - {id: 102, ours: -0.1868990118, reference: -0.1710764416, noise: 0.01202307536}
-  - {id: 103, ours: 0.2054762089, reference: 0.139644436, noise: 0.02139192699}
-  - {id: 104, ours: 0.1289969951, reference: 0.1047685219, noise: 0.01311374039}
-  - {id: 106, ours: -0.235547698, reference: -0.2103121257, noise: 0.0007435195586}
-  - {id: 107, ours: 0.2077012939, reference: 0.2626459221, noise: 0.02468035646}
-  - {id: 108, ours: 0.2038172206, reference: 0.2588669468, noise: 0.02473333729}
-  - {id: 114, ours: -0.2770656934, reference: -0.3414818213, noise: 0.000196901667}
-  - {id: 115, ours: -0.3427663282, reference: -0.5424128453, noise: 0.01336063326}
-  - {id: 117, ours: -0.08249087593, reference: -0.0409159941, noise: 0.006673548876}
+  - {id: 70, ours: -0.3027193368, reference: -0.4071451984, noise: 0.002054450976}
+  - {id: 102, ours: -0.1868990118, reference: -0.1710769693, noise: 0.01202307536}
+  - {id: 103, ours: 0.2054762089, reference: 0.1396423257, noise: 0.02139192699}
+  - {id: 104, ours: 0.1289969951, reference: 0.1047682591, noise: 0.01311374039}
+  - {id: 106, ours: -0.235547698, reference: -0.2103084048, noise: 0.0007435195586}
+  - {id: 107, ours: 0.2077012939, reference: 0.2626466443, noise: 0.02468035646}
+  - {id: 108, ours: 0.2038172206, reference: 0.2588681131, noise: 0.02473333729}
+  - {id: 114, ours: -0.2770656934, reference: -0.3414799765, noise: 0.000196901667}
+  - {id: 115, ours: -0.3427663282, reference: -0.5424133985, noise: 0.01336063326}
+  - {id: 117, ours: -0.08249087593, reference: -0.04091734731, noise: 0.006673548876}

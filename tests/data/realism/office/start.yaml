@@ -18,14 +18,14 @@ reference_noise: 0.06496736714
 reference_noise_pixels: 0.231249091
 reference_edge_noise: 0.01986140114
 ours:
-  exposure: 0.9930172574
+  exposure: 0.993012227
   edge_contrast_within: 0.1666666667
-  luminance_error: 0.1160725518
-  luminance_error_pixels: 0.2768608687
+  luminance_error: 0.1160727586
+  luminance_error_pixels: 0.2768619082
 edges:
-  - {id: 28, ours: 0.1230294894, reference: 0.2602696296, noise: 0.006358332964}
-  - {id: 30, ours: -0.2697797541, reference: -0.3607903531, noise: 0.00901034097}
-  - {id: 31, ours: -0.04851877938, reference: -0.04298918359, noise: 0.003831714663}
-  - {id: 45, ours: -0.2410539233, reference: -0.5601645657, noise: 0.008300936547}
-  - {id: 46, ours: 0.3417792446, reference: 0.5189609608, noise: 0.006591540391}
-  - {id: 47, ours: 0.08176035332, reference: 0.1260987728, noise: 0.01986140114}
+  - {id: 28, ours: 0.1230294894, reference: 0.2602705445, noise: 0.006358332964}
+  - {id: 30, ours: -0.2697797541, reference: -0.3607902513, noise: 0.00901034097}
+  - {id: 31, ours: -0.04851877938, reference: -0.04298819854, noise: 0.003831714663}
+  - {id: 45, ours: -0.2410539233, reference: -0.5601644196, noise: 0.008300936547}
+  - {id: 46, ours: 0.3417792446, reference: 0.5189601418, noise: 0.006591540391}
+  - {id: 47, ours: 0.08176035332, reference: 0.1260993637, noise: 0.01986140114}

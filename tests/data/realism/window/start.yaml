@@ -18,10 +18,10 @@ reference_noise: 0.0314109264
 reference_noise_pixels: 0.1186970562
 reference_edge_noise: 0.00333602464
 ours:
-  exposure: 0.5860469131
+  exposure: 0.5860430106
   edge_contrast_within: 0
-  luminance_error: 0.1221848062
-  luminance_error_pixels: 0.1821472748
+  luminance_error: 0.1221848475
+  luminance_error_pixels: 0.1821478048
 edges:
-  - {id: 26, ours: -0.01702435179, reference: -0.1216239645, noise: 0.00333602464}
-  - {id: 28, ours: -0.3322299495, reference: -0.09974983728, noise: 6.906712119e-05}
+  - {id: 26, ours: -0.01702435179, reference: -0.1216254054, noise: 0.00333602464}
+  - {id: 28, ours: -0.3322299495, reference: -0.09974926374, noise: 6.906712119e-05}

@@ -18,9 +18,9 @@ reference_noise: 0.03004893681
 reference_noise_pixels: 0.1193888048
 reference_edge_noise: 0.005883023107
 ours:
-  exposure: 0.6136038517
+  exposure: 0.6136029289
   edge_contrast_within: 0
-  luminance_error: 0.1209086547
-  luminance_error_pixels: 0.1741828867
+  luminance_error: 0.1209086185
+  luminance_error_pixels: 0.1741829456
 edges:
-  - {id: 28, ours: -0.3243097959, reference: -0.002789823806, noise: 0.005883023107}
+  - {id: 28, ours: -0.3243097959, reference: -0.002790806575, noise: 0.005883023107}
