@@ -592,6 +592,9 @@ Result<BenchRealismResult> RunBenchRealism(const BenchRealismOptions& options, s
   if (!IsSafeFileName(world.name)) {
     return Error{"bench realism: world name \"" + world.name + "\" cannot name a cache folder"};
   }
+  if (!IsSafeFileName(pose_name)) {
+    return Error{"bench realism: pose name \"" + pose_name + "\" cannot name a cache file"};
+  }
 
   const CameraIntrinsics camera = RealismCamera(options.width, options.height);
   const CameraMount mount;
