@@ -512,7 +512,6 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     prior_ = prior_cur;
     below_ = below_cur;
     horizon_ = horizon_cur;
-
     reference_pose_ = world_from_camera;
     if (static_cast<int>(history_.size()) >= options_.seed_history) {
       history_.erase(history_.begin());
