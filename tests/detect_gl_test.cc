@@ -14,10 +14,13 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/files.h"
 #include "detector/crf_model.h"
 #include "detector/overlay.h"
 #include "tests/test_util.h"
 #include "tools/dataset_command.h"
+#include "training/sequences_file.h"
+#include "training/training.h"
 
 namespace monofrontier::tools {
 namespace {
@@ -238,6 +241,43 @@ TEST_F(DetectGlTest, BenchPrintsMsPerFrameLast) {
   EXPECT_EQ(text.find('\n', last), text.size() - 1);
 }
 
+// The detector over several runs at once gives the sequences of one worker,
+// in run order, and --sequences-out writes each run's file so that it reads
+// back as the same sequences.
+TEST_F(DetectGlTest, TrainingSequencesAreTheSameForAnyJobsAndAreWritten) {
+  const std::vector<std::string> runs = {CopyRun("seq_a"), CopyRun("seq_b"), CopyRun("seq_c")};
+  const std::string out1 = root_ + "/seq_out1", out2 = root_ + "/seq_out2";
+  detector::DetectorOptions options;
+  auto one = training::CollectTrainingSequences(runs, options, 0, 1, out1);
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  auto two = training::CollectTrainingSequences(runs, options, 0, 2, out2);
+  ASSERT_TRUE(two.ok()) << two.error().message;
+  ASSERT_GT(one->size(), 3u);
+  EXPECT_EQ(training::FormatSequences(*one, {}), training::FormatSequences(*two, {}));
+  std::vector<detector::TrainingSequence> read;
+  for (const char* name : {"seq_a", "seq_b", "seq_c"}) {
+    const std::string f1 = out1 + "/" + name + ".jsonl", f2 = out2 + "/" + name + ".jsonl";
+    auto a = ReadFile(f1);
+    auto b = ReadFile(f2);
+    ASSERT_TRUE(a.ok()) << a.error().message;
+    ASSERT_TRUE(b.ok()) << b.error().message;
+    EXPECT_EQ(*a, *b) << name;
+    auto part = training::ReadSequencesFile(f1);
+    ASSERT_TRUE(part.ok()) << part.error().message;
+    for (auto& s : *part) read.push_back(std::move(s));
+  }
+  // The files hold every track of the three runs, in order, with its labels
+  // (the file format keeps a step's cues only where they were measured).
+  ASSERT_EQ(read.size(), one->size());
+  for (size_t i = 0; i < read.size(); ++i) {
+    EXPECT_EQ(read[i].labels, (*one)[i].labels) << i;
+    ASSERT_EQ(read[i].observations.size(), (*one)[i].observations.size()) << i;
+  }
+  auto bad = training::CollectTrainingSequences(runs, options, 0, 0, "");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message, "train: --jobs must be >= 1, got 0");
+}
+
 TEST(DetectCommandOptions, InputsMustBeExactlyOne) {
   DetectCommandOptions o;
   EXPECT_EQ(o.Check().error().message,
@@ -261,6 +301,13 @@ TEST(TrainCommandOptions, ValidationFractionAndFeaturesAreCheckedBeforeAnyWork) 
             "train: --validation-fraction must be within [0, 1), got -0.5");
   o.validation_fraction = 0.0;
   EXPECT_TRUE(o.Check().ok());
+  o.sequences = true;
+  o.sequences_out = "out/seq";
+  EXPECT_EQ(o.Check().error().message,
+            "train: --sequences-out writes what the detector observes; with --sequences the "
+            "input is already sequence files");
+  o.sequences = false;
+  o.sequences_out.clear();
   // An unknown cue fails before the suite would be rendered.
   o.features = {"floor_spread", "floor_sprd"};
   std::ostringstream log;

@@ -362,6 +362,10 @@ Status TrainCommandOptions::Check() const {
   if (input.empty()) return Error{"train: a SUITE file or dataset folder is required"};
   if (out.empty()) return Error{"train: --out MODEL.yaml is required"};
   if (jobs < 1) return Error{"train: --jobs must be >= 1"};
+  if (sequences && !sequences_out.empty()) {
+    return Error{"train: --sequences-out writes what the detector observes; with --sequences "
+                 "the input is already sequence files"};
+  }
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
     char value[32];
     std::snprintf(value, sizeof(value), "%g", validation_fraction);
@@ -377,6 +381,8 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   train.validation_fraction = options.validation_fraction;
   train.fit.track_weighting = options.track_weighting;
   train.max_frames = options.max_frames;
+  train.jobs = options.jobs;
+  train.sequences_out = options.sequences_out;
   MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
   train.detector = detector_options;
   // The fit's options first, so that a bad --features fails before rendering.

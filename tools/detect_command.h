@@ -59,6 +59,9 @@ struct TrainCommandOptions {
   // one per run: `monofrontier suite --sequences-out`), fitted as they are.
   bool sequences = false;
   bool track_weighting = false;  // CrfFitOptions::track_weighting
+  // Also write every run's labelled sequences to DIR/<run>.jsonl
+  // (TrainingOptions::sequences_out), the input of a later `--sequences` fit.
+  std::string sequences_out;
   std::string command_line;      // recorded in the model header
 
   Status Check() const;

@@ -369,7 +369,11 @@ int Main(int argc, char** argv, CLI::App& app) {
   train_cmd->add_option("--out", train_opts.out, "Model YAML to write")->required();
   train_cmd->add_option("--data", train_opts.data, "Where a suite is rendered (reused)")
       ->capture_default_str();
-  train_cmd->add_option("--jobs", train_opts.jobs, "Parallel render workers")->capture_default_str();
+  train_cmd
+      ->add_option("--jobs", train_opts.jobs,
+                   "Parallel workers: rendering a suite, then the detector over the runs (the "
+                   "same model for any value)")
+      ->capture_default_str();
   train_cmd->add_option("--max-frames", train_opts.max_frames, "Frames per run (0 = all)");
   train_cmd->add_option("--flow", train_opts.flow, "Optical flow method")->capture_default_str();
   train_cmd
@@ -385,6 +389,9 @@ int Main(int argc, char** argv, CLI::App& app) {
   train_cmd->add_flag("--sequences", train_opts.sequences,
                       "input is a folder of sequence files (*.jsonl, one per run) written by "
                       "`suite --sequences-out`: fit on what a ladder rung observed");
+  train_cmd->add_option("--sequences-out", train_opts.sequences_out,
+                        "Also write every run's labelled tracks to DIR/<run>.jsonl, the input of "
+                        "a later `train DIR --sequences` (no detector run)");
   train_cmd->add_flag("--track-weighting", train_opts.track_weighting,
                       "Every track weighs the same in the fit, whatever its length (as in the "
                       "per-track rates)");

@@ -6,6 +6,8 @@
 #include <iomanip>
 #include <utility>
 
+#include "core/files.h"
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "dataset/dataset.h"
 #include "detector/crf_model.h"
@@ -18,6 +20,11 @@ namespace monofrontier::training {
 Status TrainingOptions::Check() const {
   if (runs.empty() && sequence_files.empty()) return Error{"train: no dataset runs to train on"};
   MF_RETURN_IF_ERROR(detector.Check());
+  if (jobs < 1) return Error{"train: --jobs must be >= 1, got " + std::to_string(jobs)};
+  if (!sequences_out.empty() && !sequence_files.empty()) {
+    return Error{"train: --sequences-out writes what the detector observes; with --sequences "
+                 "the input is already sequence files"};
+  }
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
     return Error{"train: --validation-fraction must be within [0, 1), got " +
                  std::to_string(validation_fraction)};
@@ -33,46 +40,74 @@ Status TrainingOptions::Check() const {
 
 Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
     const std::vector<std::string>& runs, const detector::DetectorOptions& detector_options,
-    int max_frames) {
+    int max_frames, int jobs, const std::string& sequences_out) {
+  if (jobs < 1) return Error{"train: --jobs must be >= 1, got " + std::to_string(jobs)};
   const detector::CrfModel untrained = detector::DefaultUntrainedModel();
-  std::vector<detector::TrainingSequence> sequences;
+  // One slot per run, filled by whichever worker takes it: the result is in
+  // run order for any number of workers.
+  std::vector<std::vector<detector::TrainingSequence>> per_run(runs.size());
   Progress progress("train: observations", static_cast<long>(runs.size()), "frames");
-  for (const std::string& run : runs) {
-    MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(run));
-    if (!reader.has_edges()) return Error{"train: " + run + " has no edges.jsonl (ground truth)"};
-    MF_ASSIGN_OR_RETURN(auto detector, detector::Detector::Create(detector_options, untrained,
+  // DIS splits its image into one stripe per OpenCV thread: one thread, so
+  // that the observations do not depend on the host (core/parallel.h).
+  const ScopedOpenCvThreads one_thread(1);
+  const Status status = ForEachParallel(
+      runs.size(), jobs, [](int) { return Status::Ok(); },
+      [&](int, size_t item) -> Status {
+        const std::string& run = runs[item];
+        MF_ASSIGN_OR_RETURN(auto reader, dataset::DatasetReader::Open(run));
+        if (!reader.has_edges()) {
+          return Error{"train: " + run + " has no edges.jsonl (ground truth)"};
+        }
+        MF_ASSIGN_OR_RETURN(auto detector, detector::Detector::Create(
+                                               detector_options, untrained,
                                                reader.calibration().camera,
                                                reader.calibration().mount));
-    scoring::TrackTruth truth(scoring::MatchOptions{});
-    auto collect = [&](const std::vector<detector::TrackHistory>& ended) {
-      for (const detector::TrackHistory& h : ended) {
-        detector::TrainingSequence s;
-        s.observations = h.observations;
-        s.labels = truth.Labels(h.id, h.frames);
-        sequences.push_back(std::move(s));
-        truth.Forget(h.id);
-      }
-    };
-    const size_t n = max_frames > 0 ? std::min<size_t>(reader.size(), max_frames) : reader.size();
-    for (size_t i = 0; i < n; ++i) {
-      MF_ASSIGN_OR_RETURN(auto image, reader.ReadRgb(i));
-      MF_ASSIGN_OR_RETURN(auto pose, reader.Odometry(i));
-      auto result = detector->Process(image, pose, reader.timestamp(i));
-      if (!result.ok()) return Error{reader.rgb_path(i) + ": " + result.error().message};
-      std::vector<int> ids;
-      std::vector<detector::LineSegment> lines;
-      for (const detector::TrackState& t : result->tracks) {
-        ids.push_back(t.id);
-        lines.push_back(t.line);
-      }
-      truth.AddFrame(static_cast<int>(i), ids, lines, reader.Edges(i));
-      collect(result->ended);
-      progress.Advance(0, 1);
-    }
-    collect(detector->Finish());
-    progress.Advance(1, 0);
-  }
+        scoring::TrackTruth truth(scoring::MatchOptions{});
+        std::vector<detector::TrainingSequence>& sequences = per_run[item];
+        std::vector<int> track_ids;
+        auto collect = [&](const std::vector<detector::TrackHistory>& ended) {
+          for (const detector::TrackHistory& h : ended) {
+            detector::TrainingSequence s;
+            s.observations = h.observations;
+            s.labels = truth.Labels(h.id, h.frames);
+            sequences.push_back(std::move(s));
+            track_ids.push_back(h.id);
+            truth.Forget(h.id);
+          }
+        };
+        const size_t n =
+            max_frames > 0 ? std::min<size_t>(reader.size(), max_frames) : reader.size();
+        for (size_t i = 0; i < n; ++i) {
+          MF_ASSIGN_OR_RETURN(auto image, reader.ReadRgb(i));
+          MF_ASSIGN_OR_RETURN(auto pose, reader.Odometry(i));
+          auto result = detector->Process(image, pose, reader.timestamp(i));
+          if (!result.ok()) return Error{reader.rgb_path(i) + ": " + result.error().message};
+          std::vector<int> ids;
+          std::vector<detector::LineSegment> lines;
+          for (const detector::TrackState& t : result->tracks) {
+            ids.push_back(t.id);
+            lines.push_back(t.line);
+          }
+          truth.AddFrame(static_cast<int>(i), ids, lines, reader.Edges(i));
+          collect(result->ended);
+          progress.Advance(0, 1);
+        }
+        collect(detector->Finish());
+        if (!sequences_out.empty()) {
+          const std::string name = std::filesystem::path(run).filename().string();
+          const std::string file =
+              (std::filesystem::path(sequences_out) / (name + ".jsonl")).string();
+          MF_RETURN_IF_ERROR(WriteFileAtomic(file, FormatSequences(sequences, track_ids)));
+        }
+        progress.Advance(1, 0);
+        return Status::Ok();
+      });
   progress.Finish();
+  MF_RETURN_IF_ERROR(status);
+  std::vector<detector::TrainingSequence> sequences;
+  for (auto& run : per_run) {
+    for (auto& s : run) sequences.push_back(std::move(s));
+  }
   return sequences;
 }
 
@@ -99,7 +134,10 @@ Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& lo
   result.validation_runs = static_cast<int>(validation_runs.size());
   const auto collect = [&](const std::vector<std::string>& runs)
       -> Result<std::vector<detector::TrainingSequence>> {
-    if (!from_files) return CollectTrainingSequences(runs, options.detector, options.max_frames);
+    if (!from_files) {
+      return CollectTrainingSequences(runs, options.detector, options.max_frames, options.jobs,
+                                      options.sequences_out);
+    }
     std::vector<detector::TrainingSequence> all;
     for (const std::string& file : runs) {
       MF_ASSIGN_OR_RETURN(auto part, ReadSequencesFile(file));

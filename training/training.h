@@ -41,6 +41,16 @@ struct TrainingOptions {
   // validation when detector::IsValidationRun(folder name, fraction).
   // Default 0.25.
   double validation_fraction = 0.25;
+  // Runs whose stages 1-4 run at once, >= 1 (one detector per worker thread,
+  // OpenCV itself on one thread, as in the harness: the observations are the
+  // same bytes for any value and on any host). Default 1.
+  int jobs = 1;
+  // When non-empty (with `runs`): every run's labelled sequences are also
+  // written, atomically, to <sequences_out>/<run folder name>.jsonl in the
+  // format of training/sequences_file.h, so that later fits (other features,
+  // --track-weighting, hyper-parameters) read them with `train --sequences`
+  // instead of running the detector again.
+  std::string sequences_out;
 
   // Ok, or "train: <what>" (the fit's own errors as "train: --features...").
   Status Check() const;
@@ -63,10 +73,14 @@ struct TrainingResult {
 };
 
 // Stages 1-4 over `runs` with labels from their edges.jsonl: one sequence
-// per ended track. Errors name the run or frame.
+// per ended track, in the order of `runs` and, within a run, of the tracks'
+// ends, whatever `jobs` (>= 1 runs at once, OpenCV on one thread). With a
+// non-empty `sequences_out` each run's sequences are also written to
+// <sequences_out>/<run folder name>.jsonl (track ids kept). Errors name the
+// run or frame.
 Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
     const std::vector<std::string>& runs, const detector::DetectorOptions& detector,
-    int max_frames);
+    int max_frames, int jobs = 1, const std::string& sequences_out = "");
 
 // The whole training; `log` gets the progress, the AUCs and the fit's report.
 Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& log);
