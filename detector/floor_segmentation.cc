@@ -409,9 +409,12 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
       }
     }
 
-    // Appearance: segments carry the seeds' evidence.
+    // Appearance: segments carry the seeds' evidence. Without segment
+    // support and without the colour model nothing reads the segments.
+    const bool use_segments =
+        options_.segment_support_log_odds > 0.0 || options_.appearance_log_odds > 0.0;
     const auto segmentation_start = std::chrono::steady_clock::now();
-    const int segments = Segment(small_color);
+    const int segments = use_segments ? Segment(small_color) : 0;
     stats_.segmentation_ms = MsSince(segmentation_start);
     stats_.segments = segments;
     std::vector<int> n_floor(segments, 0), n_non(segments, 0);
@@ -420,11 +423,11 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     interior_floor_seeds_.clear();
     interior_nonfloor_points_.clear();
     for (const auto& s : floor_seeds) {
-      const int label = InteriorLabel(s);
+      const int label = use_segments ? InteriorLabel(s) : -1;
       if (label >= 0) ++n_floor[label], interior_floor_seeds_.push_back(s);
     }
     for (const auto& s : nonfloor_points) {
-      const int label = InteriorLabel(s);
+      const int label = use_segments ? InteriorLabel(s) : -1;
       if (label >= 0) ++n_non[label], interior_nonfloor_points_.push_back(s);
     }
     std::vector<float> delta(segments, 0.0f);
@@ -432,7 +435,7 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
       delta[i] = static_cast<float>(options_.segment_support_log_odds * (n_floor[i] - n_non[i]) /
                                     (n_floor[i] + n_non[i] + 1.0));
     }
-    for (int y = 0; y < small_size_.height; ++y) {
+    for (int y = 0; use_segments && y < small_size_.height; ++y) {
       const int* l = labels_.ptr<int>(y);
       float* L = log_odds_.ptr<float>(y);
       for (int x = 0; x < small_size_.width; ++x) L[x] += delta[l[x]];

@@ -160,8 +160,20 @@ struct FloorSegmentationOptions {
   double seed_miss_log_odds = 0.8;
   // Radius of a seed's own evidence, working-scale pixels, 0..10. Default 1.
   int seed_radius = 1;
-  // Magnitude of the segment evidence (see header comment), >= 0. Default 1.0.
-  double segment_support_log_odds = 1.0;
+  // Magnitude of the segment evidence (see header comment), >= 0. Default 0
+  // since the realistic worlds: a lower wall of the floor's grey, plain and
+  // lit alike, falls into one Felzenszwalb segment with the floor, whose
+  // seeds then vote it floor; beside the edges, just above their floor
+  // contact, where the floor cues look, the wall stood at P(floor) 0.60
+  // against 0.88 for true floor (7 train runs, 4004 wall boxes). Measured
+  // on the train suite (252 runs, the model refitted each time; validation
+  // 65 runs): per-step AUC floor_beyond 0.664 -> 0.709, floor_side_max
+  // 0.643 -> 0.706, parallax 0.668 -> 0.684; validation FP 95/1472 = 6.5 %
+  // -> 57/1479 = 3.9 %, FN 147/269 = 54.6 % -> 148/283 = 52.3 %. Smaller
+  // segments instead (felzenszwalb_k 100): AUC 0.686 / 0.667, FP 5.6 %, FN
+  // 52.7 %. With this and appearance_log_odds both 0 the segmentation is
+  // not computed at all (step 4 is skipped).
+  double segment_support_log_odds = 0.0;
 
   // --- Appearance cue (colour models learned online) ---
   // Histogram bins per colour channel, 2..32 (32 -> 32768 colour bins).
@@ -370,7 +382,8 @@ class FloorSegmenter {
   };
   const Stats& LastStats() const { return stats_; }
   // Felzenszwalb labels of the last Update() (CV_32SC1, working scale;
-  // empty before the second frame and in oracle mode).
+  // empty before the second frame, in oracle mode, and when neither the
+  // segment support nor the colour model is on: then nothing segments).
   const cv::Mat& SegmentLabels() const { return labels_; }
 
  private:

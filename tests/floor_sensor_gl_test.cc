@@ -82,8 +82,19 @@ TEST(FloorSegmenterGl, KinectFramesOfTheCarpetedDeskRoom) {
   off.shading_normalisation_sigma = 0.0;
   const double with = FloorIou(*reader, defaults), without = FloorIou(*reader, off);
   std::printf("[ floor ] kinect_v1 desk room: IoU %.3f normalised, %.3f not\n", with, without);
-  EXPECT_GT(with, 0.75);
-  EXPECT_GT(with, without + 0.2);
+  // Measured 0.910 and 0.719 (segment support off, the default).
+  EXPECT_GT(with, 0.85);
+  EXPECT_GT(with, without + 0.15);
+  // With the segment support on, the floor seeds that the unnormalised
+  // image loses take the carpet's whole segment with them: measured 0.89
+  // and 0.07.
+  FloorSegmentationOptions segments = defaults, segments_off = off;
+  segments.segment_support_log_odds = segments_off.segment_support_log_odds = 1.0;
+  const double with_s = FloorIou(*reader, segments), without_s = FloorIou(*reader, segments_off);
+  std::printf("[ floor ] the same with segment support: IoU %.3f normalised, %.3f not\n", with_s,
+              without_s);
+  EXPECT_GT(with_s, 0.75);
+  EXPECT_GT(with_s, without_s + 0.2);
 }
 
 }  // namespace
