@@ -441,7 +441,8 @@ class FloorSegmenter {
   std::vector<Keyframe> history_;
   cv::Mat log_odds_;             // CV_32FC1 working scale
   cv::Mat appearance_;           // CV_32FC1 working scale, last appearance evidence
-  std::vector<int> column_top_, column_back_;  // AddColumnBoundary scratch
+  std::vector<int> column_top_, column_back_, column_boundary_;  // AddColumnBoundary scratch
+  std::vector<float> column_total_, column_above_;
   // GroundConsistencyEvidence scratch.
   cv::Mat gc_warped_, gc_valid_, gc_a_, gc_b_, gc_gx_, gc_gy_, gc_ta_, gc_tb_, gc_r_;
   cv::Mat gc_ga_, gc_gb_, gc_gate_;  // the gate of step 1b (grey images)
@@ -456,15 +457,16 @@ class FloorSegmenter {
 
   // Segmentation scratch (kept to avoid per-frame allocation).
   cv::Mat labels_;  // CV_32SC1 working scale
-  struct SortedEdge {
-    int a, b;
-    float w;
+  struct SegmentNode {  // union-find node; size and threshold valid at roots
+    int parent, size;
+    float threshold;
   };
-  std::vector<int> edge_a_, edge_b_, bucket_;
-  std::vector<SortedEdge> sorted_edges_;
-  std::vector<float> edge_w_;
-  std::vector<int> parent_, size_;
-  std::vector<float> threshold_;
+  cv::Mat segment_blurred_;           // the pre-smoothed image
+  std::vector<int> edge_sq_;          // one row's squared colour differences
+  std::vector<uint16_t> edge_bucket_;  // per edge code 2·pixel + (0 right, 1 down)
+  std::vector<int> bucket_, bucket_next_;  // counting sort: bucket starts, write positions
+  std::vector<uint32_t> sorted_codes_;     // edge codes by bucket
+  std::vector<SegmentNode> segment_nodes_;
   std::vector<int> compact_label_;  // root -> label
 
   // Appearance models (histograms over quantised BGR, decayed counts).
