@@ -844,37 +844,54 @@ void FloorSegmenter::AddColumnBoundary(const cv::Mat& small_gray, cv::Mat* L) {
       if (l) above[x] += l[x] - p[x];
     }
   }
-  // Viterbi over the columns with a truncated-L1 transition cost.
+  // Viterbi over the columns with a truncated-L1 transition cost. Rows above
+  // the highest column top (g) score -1e30 in every column, and so does every
+  // path through them (a finite sum is absorbed); they are never the maximum
+  // of a transition nor the answer, so the rows from g down are all that is
+  // computed. The updates are selects, not branches (the comparisons are
+  // data-dependent).
   const float lambda = static_cast<float>(options_.column_smoothness);
   const int jump = options_.column_jump_px;
-  std::vector<float> best(score.begin(), score.begin() + rows), next(rows), dt(rows);
+  const int g = *std::min_element(top.begin(), top.end());
+  std::vector<float>& best = column_best_;
+  std::vector<float>& next = column_next_;
+  std::vector<float>& dt = column_dt_;
+  best.assign(score.begin(), score.begin() + rows);
+  next.assign(rows, 0.0f);
+  dt.assign(rows, 0.0f);
   std::vector<int>& back = column_back_;
   back.assign(static_cast<size_t>(w) * rows, 0);
   for (int x = 1; x < w; ++x) {
     // dt(b) = max_b' best(b') − λ·min(|b − b'|, jump): the untruncated part by
     // a two-pass distance transform, then the truncation against the maximum.
     int* bk = back.data() + static_cast<size_t>(x) * rows;
-    for (int b = 0; b < rows; ++b) dt[b] = best[b], bk[b] = b;
-    for (int b = 1; b < rows; ++b) {
-      if (dt[b - 1] - lambda > dt[b]) dt[b] = dt[b - 1] - lambda, bk[b] = bk[b - 1];
+    for (int b = g; b < rows; ++b) dt[b] = best[b], bk[b] = b;
+    for (int b = g + 1; b < rows; ++b) {
+      const float from = dt[b - 1] - lambda;
+      const bool take = from > dt[b];
+      dt[b] = take ? from : dt[b];
+      bk[b] = take ? bk[b - 1] : bk[b];
     }
-    for (int b = rows - 2; b >= 0; --b) {
-      if (dt[b + 1] - lambda > dt[b]) dt[b] = dt[b + 1] - lambda, bk[b] = bk[b + 1];
+    for (int b = rows - 2; b >= g; --b) {
+      const float from = dt[b + 1] - lambda;
+      const bool take = from > dt[b];
+      dt[b] = take ? from : dt[b];
+      bk[b] = take ? bk[b + 1] : bk[b];
     }
-    int arg = 0;
-    for (int b = 1; b < rows; ++b) {
-      if (best[b] > best[arg]) arg = b;
-    }
+    int arg = g;
+    for (int b = g + 1; b < rows; ++b) arg = best[b] > best[arg] ? b : arg;
     const float far = best[arg] - lambda * static_cast<float>(jump);
     const float* sc = score.data() + static_cast<size_t>(x) * rows;
-    for (int b = 0; b < rows; ++b) {
-      if (far > dt[b]) dt[b] = far, bk[b] = arg;
+    for (int b = g; b < rows; ++b) {
+      const bool take = far > dt[b];
+      dt[b] = take ? far : dt[b];
+      bk[b] = take ? arg : bk[b];
       next[b] = dt[b] + sc[b];
     }
     best.swap(next);
   }
-  int b = 0;
-  for (int r = 1; r < rows; ++r) {
+  int b = g;
+  for (int r = g + 1; r < rows; ++r) {
     if (best[r] > best[b]) b = r;
   }
   const float gain = static_cast<float>(options_.column_log_odds);
@@ -1029,15 +1046,23 @@ int FloorSegmenter::Segment(const cv::Mat& small) {
     }
   }
   // 4. Segments below the minimum size join their neighbours, in edge order.
+  // A segment of min_size or more keeps its root here (a join's root is the
+  // larger side, and two such segments never join), so an edge between two
+  // of them is skipped without a find.
   const int min_size = options_.felzenszwalb_min_size;
   int small_segments = 0;  // roots with size < min_size
   for (int i = 0; i < n; ++i) {
     node[i].parent = find(i);  // flatten
     if (node[i].parent == i && node[i].size < min_size) ++small_segments;
   }
+  std::vector<uint8_t>& in_large = segment_in_large_;
+  in_large.resize(n);
+  for (int i = 0; i < n; ++i) in_large[i] = node[node[i].parent].size >= min_size;
   for (int e = 0; e < m && small_segments > 0; ++e) {
     const uint32_t code = sorted_codes_[e];
-    const int a = find(static_cast<int>(code >> 1)), c = find(other_end(code));
+    const int a0 = static_cast<int>(code >> 1), c0 = other_end(code);
+    if (in_large[a0] && in_large[c0]) continue;
+    const int a = find(a0), c = find(c0);
     if (a == c || (node[a].size >= min_size && node[c].size >= min_size)) continue;
     small_segments -= (node[a].size < min_size) + (node[c].size < min_size);
     const int root = join(a, c);

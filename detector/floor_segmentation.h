@@ -442,7 +442,7 @@ class FloorSegmenter {
   cv::Mat log_odds_;             // CV_32FC1 working scale
   cv::Mat appearance_;           // CV_32FC1 working scale, last appearance evidence
   std::vector<int> column_top_, column_back_, column_boundary_;  // AddColumnBoundary scratch
-  std::vector<float> column_total_, column_above_;
+  std::vector<float> column_total_, column_above_, column_best_, column_next_, column_dt_;
   // GroundConsistencyEvidence scratch.
   cv::Mat gc_warped_, gc_valid_, gc_a_, gc_b_, gc_gx_, gc_gy_, gc_ta_, gc_tb_, gc_r_;
   cv::Mat gc_ga_, gc_gb_, gc_gate_;  // the gate of step 1b (grey images)
@@ -467,6 +467,7 @@ class FloorSegmenter {
   std::vector<int> bucket_, bucket_next_;  // counting sort: bucket starts, write positions
   std::vector<uint32_t> sorted_codes_;     // edge codes by bucket
   std::vector<SegmentNode> segment_nodes_;
+  std::vector<uint8_t> segment_in_large_;  // per pixel: in a segment >= min size (step 4)
   std::vector<int> compact_label_;  // root -> label
 
   // Appearance models (histograms over quantised BGR, decayed counts).

@@ -452,8 +452,17 @@ std::vector<Observation> ObservationSequence::UpdateImpl(const std::vector<Track
       floors_.push_back(floor_prob_prev.clone());
       to_current_.push_back(Eigen::Matrix3d::Identity());
     }
+    // The oldest map leaves now: its buffer takes the new one (a 640×480
+    // map is 1.2 MB, fresh pages each frame otherwise).
+    cv::Mat slot;
+    if (floors_.size() > keep) {
+      slot = std::move(floors_.front());
+      floors_.pop_front();
+      to_current_.pop_front();
+    }
     for (Eigen::Matrix3d& m : to_current_) m = H * m;
-    floors_.push_back(floor_prob_cur.clone());
+    floor_prob_cur.copyTo(slot);
+    floors_.push_back(std::move(slot));
     to_current_.push_back(Eigen::Matrix3d::Identity());
     while (floors_.size() > keep + 1) {
       floors_.pop_front();
