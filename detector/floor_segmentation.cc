@@ -708,15 +708,32 @@ void FloorSegmenter::GroundConsistencyEvidence(const cv::Mat& base_gray, const c
   // prediction comes from below the baseline frame's horizon.
   cv::warpPerspective(base_below, gc_valid_, ToCv(Hb), small_size_, cv::INTER_NEAREST,
                       cv::BORDER_CONSTANT, cv::Scalar(0));
+  // Evidence exists only where the prediction is valid: the filters run on
+  // the rows holding valid pixels and 4 rows of context on either side (the
+  // chain below reaches 3 rows: Gaussian, Sobel, 3×3 mean), in buffers of
+  // that height, so every value they give at a valid pixel, and the masked
+  // means (the same pixels summed in the same order), are those of the
+  // whole image. On the rendered kinect_v1 corridor the horizon crosses the
+  // image and about half the rows are left out.
+  int first_valid = -1, last_valid = -1;
+  for (int y = 0; y < small_size_.height; ++y) {
+    if (cv::countNonZero(gc_valid_.row(y)) == 0) continue;
+    if (first_valid < 0) first_valid = y;
+    last_valid = y;
+  }
+  if (last_valid < 0) return;  // nothing to compare
+  const int y_off = std::max(0, first_valid - 4);
+  const cv::Range span(y_off, std::min(small_size_.height, last_valid + 5));
+  const cv::Mat valid_rows = gc_valid_.rowRange(span);
   auto prepare = [&](const cv::Mat& base, const cv::Mat& cur, cv::Mat* a, cv::Mat* b) {
     cv::warpPerspective(base, gc_warped_, ToCv(Hb), small_size_, cv::INTER_LINEAR,
                         cv::BORDER_CONSTANT, cv::Scalar(0));
-    cur.convertTo(*a, CV_32F);
-    gc_warped_.convertTo(*b, CV_32F);
+    cur.rowRange(span).convertTo(*a, CV_32F);
+    gc_warped_.rowRange(span).convertTo(*b, CV_32F);
     cv::GaussianBlur(*a, *a, cv::Size(3, 3), 0.8);
     cv::GaussianBlur(*b, *b, cv::Size(3, 3), 0.8);
     // An exposure change between the two frames is a gain: match the means.
-    const double mean_a = cv::mean(*a, gc_valid_)[0], mean_b = cv::mean(*b, gc_valid_)[0];
+    const double mean_a = cv::mean(*a, valid_rows)[0], mean_b = cv::mean(*b, valid_rows)[0];
     if (mean_b > 1.0) *b *= mean_a / mean_b;
   };
   prepare(base_match, cur_match, &gc_a_, &gc_b_);
@@ -744,12 +761,12 @@ void FloorSegmenter::GroundConsistencyEvidence(const cv::Mat& base_gray, const c
   const double disagree = options_.ground_consistency_disagree;
   const float min_gradient = static_cast<float>(options_.ground_consistency_min_gradient);
   const float gain = static_cast<float>(options_.ground_consistency_log_odds);
-  for (int y = 0; y < small_size_.height; ++y) {
+  for (int y = span.start; y < span.end; ++y) {
     const uchar* valid = gc_valid_.ptr<uchar>(y);
     const uchar* b = below.ptr<uchar>(y);
-    const float* r = gc_r_.ptr<float>(y);
-    const float* t = gc_ta_.ptr<float>(y);
-    const float* g = gc_gate_.ptr<float>(y);
+    const float* r = gc_r_.ptr<float>(y - y_off);
+    const float* t = gc_ta_.ptr<float>(y - y_off);
+    const float* g = gc_gate_.ptr<float>(y - y_off);
     float* L = log_odds_.ptr<float>(y);
     for (int x = 0; x < small_size_.width; ++x) {
       if (!valid[x] || !b[x] || !(g[x] >= min_gradient) || !(t[x] > 0.0f)) continue;
