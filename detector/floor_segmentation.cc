@@ -426,7 +426,7 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
 
     // Appearance: segments carry the seeds' evidence.
     const auto segmentation_start = std::chrono::steady_clock::now();
-    const int segments = Segment(small_color);
+    const int segments = Segment(&small_color);
     stats_.segmentation_ms = MsSince(segmentation_start);
     stats_.segments = segments;
     std::vector<int> n_floor(segments, 0), n_non(segments, 0);
@@ -942,13 +942,11 @@ void FloorSegmenter::AddColumnBoundary(const cv::Mat& small_gray, cv::Mat* L) {
 // detector outputs); at 320×240 on the rendered kinect_v1 corridor the
 // edges took 0.54 -> 0.22 ms, the sort 0.43 -> 0.28 ms, the merge loops
 // (union-find, branch-bound) about 2.7 ms before and after.
-int FloorSegmenter::Segment(const cv::Mat& small) {
-  const cv::Mat* image = &small;
+int FloorSegmenter::Segment(cv::Mat* small_color) {
   if (options_.felzenszwalb_sigma > 0.0) {
-    cv::GaussianBlur(small, segment_blurred_, cv::Size(0, 0), options_.felzenszwalb_sigma);
-    image = &segment_blurred_;
+    cv::GaussianBlur(*small_color, *small_color, cv::Size(0, 0), options_.felzenszwalb_sigma);
   }
-  const cv::Mat& img = *image;
+  const cv::Mat& img = *small_color;
   const int w = img.cols, h = img.rows, n = w * h, ch = img.channels();
   constexpr float kQuantum = 2.0f;  // buckets per grey level
   constexpr int kBuckets = 1024;    // > sqrt(3)·255·kQuantum

@@ -381,7 +381,12 @@ class FloorSegmenter {
   void ComputePrior(const Eigen::Isometry3d& world_from_camera, cv::Mat* prior,
                     cv::Mat* below, Eigen::Vector3d* horizon) const;
   // Felzenszwalb segmentation into labels_; returns the number of segments.
-  int Segment(const cv::Mat& small_color);
+  // Smooths *small_color in place first (felzenszwalb_sigma): the appearance
+  // cue after it learns and scores the smoothed colours, and for a grey
+  // frame (whose working grey image is the same buffer) the keyframe kept
+  // and the column boundary's edge term see the smoothed grey, as they
+  // always have (the smoothing was in place before this was written down).
+  int Segment(cv::Mat* small_color);
   void PublishProbability(const cv::Mat& small_gray);
   // Adds the column-boundary evidence (see FloorSegmentationOptions) to `L`.
   void AddColumnBoundary(const cv::Mat& small_gray, cv::Mat* L);
@@ -461,7 +466,6 @@ class FloorSegmenter {
     int parent, size;
     float threshold;
   };
-  cv::Mat segment_blurred_;           // the pre-smoothed image
   std::vector<int> edge_sq_;          // one row's squared colour differences
   std::vector<uint16_t> edge_bucket_;  // per edge code 2·pixel + (0 right, 1 down)
   std::vector<int> bucket_, bucket_next_;  // counting sort: bucket starts, write positions

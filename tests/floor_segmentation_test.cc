@@ -5,6 +5,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -391,6 +394,119 @@ TEST(FloorSegmenter, LastHomographyIsTheOdometryGroundHomography) {
   ASSERT_TRUE(seg->Update(bgr, cv::Mat(), b).ok());
   EXPECT_TRUE(seg->LastHomography().isApprox(GroundHomographyFromPoses(K, a, b), 1e-12));
   EXPECT_EQ(cv::norm(seg->PreviousFloorProbability(), first, cv::NORM_INF), 0.0);
+}
+
+// Felzenszwalb & Huttenlocher as FloorSegmenter::Segment documents it, in
+// plain per-edge loops (the implementation before the faster one): the
+// 4-connected edges in raster order (right, then down), weights quantised
+// to half grey levels, a stable sort by weight, the adaptive-threshold
+// merge, the min-size pass, labels numbered in raster order of first
+// appearance.
+cv::Mat PlainFelzenszwalbLabels(const cv::Mat& image, double sigma, float k, int min_size) {
+  cv::Mat img = image;
+  if (sigma > 0.0) cv::GaussianBlur(image, img, cv::Size(0, 0), sigma);
+  const int w = img.cols, h = img.rows, n = w * h, ch = img.channels();
+  struct Edge {
+    int a, b, bucket;
+  };
+  std::vector<Edge> edges;
+  auto bucket = [&](const uchar* p, const uchar* q) {
+    int s = 0;
+    for (int c = 0; c < ch; ++c) s += (p[c] - q[c]) * (p[c] - q[c]);
+    return static_cast<int>(std::sqrt(static_cast<float>(s)) * 2.0f);
+  };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const uchar* p = img.ptr<uchar>(y) + x * ch;
+      if (x + 1 < w) edges.push_back({y * w + x, y * w + x + 1, bucket(p, p + ch)});
+      if (y + 1 < h) edges.push_back({y * w + x, (y + 1) * w + x, bucket(p, img.ptr<uchar>(y + 1) + x * ch)});
+    }
+  }
+  std::stable_sort(edges.begin(), edges.end(),
+                   [](const Edge& a, const Edge& b) { return a.bucket < b.bucket; });
+  std::vector<int> parent(n), size(n, 1);
+  std::vector<float> threshold(n, k);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  std::function<int(int)> find = [&](int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); };
+  auto join = [&](int a, int b) {
+    if (size[a] < size[b]) std::swap(a, b);
+    parent[b] = a;
+    size[a] += size[b];
+    return a;
+  };
+  for (const Edge& e : edges) {
+    const float wgt = static_cast<float>(e.bucket) / 2.0f;
+    const int a = find(e.a), b = find(e.b);
+    if (a != b && wgt <= threshold[a] && wgt <= threshold[b]) {
+      const int root = join(a, b);
+      threshold[root] = wgt + k / static_cast<float>(size[root]);
+    }
+  }
+  for (const Edge& e : edges) {
+    const int a = find(e.a), b = find(e.b);
+    if (a != b && (size[a] < min_size || size[b] < min_size)) join(a, b);
+  }
+  cv::Mat labels(h, w, CV_32SC1);
+  std::vector<int> compact(n, -1);
+  int next = 0;
+  for (int i = 0; i < n; ++i) {
+    const int root = find(i);
+    if (compact[root] < 0) compact[root] = next++;
+    labels.at<int>(i / w, i % w) = compact[root];
+  }
+  return labels;
+}
+
+// The segmenter's labels (at working scale 1, so that its input is the
+// frame itself) are exactly those of the plain loops, on colour and grey
+// frames, with segments below the minimum size left after the merge (the
+// min-size pass does work) and without smoothing.
+TEST(FloorSegmenter, SegmentLabelsAreThoseOfThePlainFelzenszwalbLoops) {
+  const CameraIntrinsics K;
+  const CameraMount mount;
+  Scene scene(7);
+  cv::Mat bgr, mask;
+  const Eigen::Isometry3d a = WorldFromCamera(Pose2{0.0, 0.0, 0.0}, mount);
+  const Eigen::Isometry3d b = WorldFromCamera(Pose2{0.05, 0.0, 0.01}, mount);
+  struct Case {
+    bool grey;
+    double sigma, k;
+    int min_size;
+  };
+  for (const Case& c : {Case{false, 0.5, 200.0, 20}, Case{true, 0.5, 200.0, 20},
+                        Case{false, 0.0, 60.0, 50}, Case{true, 1.0, 500.0, 5}}) {
+    SCOPED_TRACE(std::string(c.grey ? "grey" : "colour") + ", sigma " + std::to_string(c.sigma) +
+                 ", k " + std::to_string(c.k) + ", min size " + std::to_string(c.min_size));
+    FloorSegmentationOptions options;
+    options.working_scale = 1.0;
+    options.felzenszwalb_sigma = c.sigma;
+    options.felzenszwalb_k = c.k;
+    options.felzenszwalb_min_size = c.min_size;
+    auto seg = FloorSegmenter::Create(options, K, mount);
+    ASSERT_TRUE(seg.ok());
+    cv::Mat frame;
+    for (const Eigen::Isometry3d& pose : {a, b}) {
+      scene.Render(K, pose, &bgr, &mask);
+      // Sensor-like noise, so that the edge weights spread over many buckets.
+      cv::Mat noise(bgr.size(), bgr.type());
+      cv::RNG rng(11);
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, 6.0);
+      cv::add(bgr, noise, bgr);
+      frame = bgr;
+      if (c.grey) cv::cvtColor(bgr, frame, cv::COLOR_BGR2GRAY);
+      ASSERT_TRUE(seg->Update(frame, cv::Mat(), pose).ok());
+    }
+    ASSERT_TRUE(seg->LastStats().updated);
+    const cv::Mat expected =
+        PlainFelzenszwalbLabels(frame, c.sigma, static_cast<float>(c.k), c.min_size);
+    const cv::Mat& labels = seg->SegmentLabels();
+    ASSERT_EQ(labels.size(), expected.size());
+    EXPECT_EQ(cv::countNonZero(labels != expected), 0);
+    double max_label = 0.0;
+    cv::minMaxLoc(expected, nullptr, &max_label);
+    EXPECT_EQ(seg->LastStats().segments, static_cast<int>(max_label) + 1);
+    EXPECT_GT(max_label, 10.0);  // a non-trivial segmentation
+  }
 }
 
 TEST(FloorSegmenter, OracleModeReportsTheMask) {
