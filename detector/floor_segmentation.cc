@@ -934,14 +934,18 @@ void FloorSegmenter::AddColumnBoundary(const cv::Mat& small_gray, cv::Mat* L) {
 //
 // Edge e = 2·i + d joins pixel i to its right (d = 0) or lower (d = 1)
 // neighbour; the counting sort is stable, so edges of one weight are taken
-// in that (raster) order. The nodes keep parent, size and threshold side by
-// side (one cache line per root test); the edge weights are computed a row
-// at a time, four square roots at once; the min-size pass stops once no
-// segment is below the minimum (no later edge could join anything). The
-// segments are those of the plain per-edge loops it replaced (byte-identical
-// detector outputs); at 320×240 on the rendered kinect_v1 corridor the
-// edges took 0.54 -> 0.22 ms, the sort 0.43 -> 0.28 ms, the merge loops
-// (union-find, branch-bound) about 2.7 ms before and after.
+// in that (raster) order. The parents are an array of their own (the finds
+// touch nothing else; size and threshold sit together per root); the edge
+// weights are computed a row at a time, four square roots at once; the
+// min-size pass skips edges between two segments already large enough and
+// stops once no segment is below the minimum. The segments are those of the
+// plain per-edge loops it replaced (FloorSegmenter test
+// SegmentLabelsAreThoseOfThePlainFelzenszwalbLoops; byte-identical detector
+// outputs). At 320×240 on the rendered kinect_v1 corridor (manual timers,
+// loaded machine) the edges took 0.54 -> 0.22 ms, the sort 0.43 -> 0.28 ms,
+// the min-size pass 0.72 -> 0.50 ms; the merge (union-find, bound by
+// data-dependent branches) about 2 ms, 10 % fewer cycles with the separate
+// parent array.
 int FloorSegmenter::Segment(cv::Mat* small_color) {
   if (options_.felzenszwalb_sigma > 0.0) {
     cv::GaussianBlur(*small_color, *small_color, cv::Size(0, 0), options_.felzenszwalb_sigma);
@@ -1028,19 +1032,22 @@ int FloorSegmenter::Segment(cv::Mat* small_color) {
 
   // 3. Kruskal order merging with the adaptive threshold.
   const float k = static_cast<float>(options_.felzenszwalb_k);
+  std::vector<int>& parent = segment_parent_;
   std::vector<SegmentNode>& node = segment_nodes_;
+  parent.resize(n);
   node.resize(n);
-  for (int i = 0; i < n; ++i) node[i] = SegmentNode{i, 1, k};
-  auto find = [&node](int i) {
-    while (node[i].parent != i) {
-      node[i].parent = node[node[i].parent].parent;
-      i = node[i].parent;
+  for (int i = 0; i < n; ++i) parent[i] = i, node[i] = SegmentNode{1, k};
+  int* const par = parent.data();
+  auto find = [par](int i) {
+    while (par[i] != i) {
+      par[i] = par[par[i]];
+      i = par[i];
     }
     return i;
   };
-  auto join = [&node](int a, int b) {
+  auto join = [&node, par](int a, int b) {
     if (node[a].size < node[b].size) std::swap(a, b);
-    node[b].parent = a;
+    par[b] = a;
     node[a].size += node[b].size;
     return a;
   };
@@ -1067,12 +1074,12 @@ int FloorSegmenter::Segment(cv::Mat* small_color) {
   const int min_size = options_.felzenszwalb_min_size;
   int small_segments = 0;  // roots with size < min_size
   for (int i = 0; i < n; ++i) {
-    node[i].parent = find(i);  // flatten
-    if (node[i].parent == i && node[i].size < min_size) ++small_segments;
+    par[i] = find(i);  // flatten
+    if (par[i] == i && node[i].size < min_size) ++small_segments;
   }
   std::vector<uint8_t>& in_large = segment_in_large_;
   in_large.resize(n);
-  for (int i = 0; i < n; ++i) in_large[i] = node[node[i].parent].size >= min_size;
+  for (int i = 0; i < n; ++i) in_large[i] = node[par[i]].size >= min_size;
   for (int e = 0; e < m && small_segments > 0; ++e) {
     const uint32_t code = sorted_codes_[e];
     const int a0 = static_cast<int>(code >> 1), c0 = other_end(code);

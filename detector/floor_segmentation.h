@@ -462,10 +462,11 @@ class FloorSegmenter {
 
   // Segmentation scratch (kept to avoid per-frame allocation).
   cv::Mat labels_;  // CV_32SC1 working scale
-  struct SegmentNode {  // union-find node; size and threshold valid at roots
-    int parent, size;
+  struct SegmentNode {  // union-find root data: size and threshold
+    int size;
     float threshold;
   };
+  std::vector<int> segment_parent_;  // union-find parents
   std::vector<int> edge_sq_;          // one row's squared colour differences
   std::vector<uint16_t> edge_bucket_;  // per edge code 2·pixel + (0 right, 1 down)
   std::vector<int> bucket_, bucket_next_;  // counting sort: bucket starts, write positions
