@@ -394,7 +394,15 @@ class FloorSegmenter {
   void ComputePrior(const Eigen::Isometry3d& world_from_camera, cv::Mat* prior,
                     cv::Mat* below, Eigen::Vector3d* horizon) const;
   // Felzenszwalb segmentation into labels_; returns the number of segments.
-  int Segment(const cv::Mat& small_color);
+  // Smooths *small_color in place first (felzenszwalb_sigma): the appearance
+  // cue after it learns and scores the smoothed colours, and for a grey
+  // frame (whose working grey image is the same buffer) the keyframe kept
+  // and the column boundary's edge term see the smoothed grey, as they
+  // always have (the smoothing was in place before this was written down).
+  // Not called when neither the segment support nor the colour model is on
+  // (the defaults): a grey frame's keyframe and edge term then see the
+  // unsmoothed grey.
+  int Segment(cv::Mat* small_color);
   void PublishProbability(const cv::Mat& small_gray);
   // Adds the column-boundary evidence (see FloorSegmentationOptions) to `L`.
   void AddColumnBoundary(const cv::Mat& small_gray, cv::Mat* L);
@@ -454,7 +462,8 @@ class FloorSegmenter {
   std::vector<Keyframe> history_;
   cv::Mat log_odds_;             // CV_32FC1 working scale
   cv::Mat appearance_;           // CV_32FC1 working scale, last appearance evidence
-  std::vector<int> column_top_, column_back_;  // AddColumnBoundary scratch
+  std::vector<int> column_top_, column_back_, column_boundary_;  // AddColumnBoundary scratch
+  std::vector<float> column_total_, column_above_, column_best_, column_next_, column_dt_;
   // GroundConsistencyEvidence scratch.
   cv::Mat gc_warped_, gc_valid_, gc_a_, gc_b_, gc_gx_, gc_gy_, gc_ta_, gc_tb_, gc_r_;
   cv::Mat gc_ga_, gc_gb_, gc_gate_;  // the gate of step 1b (grey images)
@@ -469,15 +478,17 @@ class FloorSegmenter {
 
   // Segmentation scratch (kept to avoid per-frame allocation).
   cv::Mat labels_;  // CV_32SC1 working scale
-  struct SortedEdge {
-    int a, b;
-    float w;
+  struct SegmentNode {  // union-find root data: size and threshold
+    int size;
+    float threshold;
   };
-  std::vector<int> edge_a_, edge_b_, bucket_;
-  std::vector<SortedEdge> sorted_edges_;
-  std::vector<float> edge_w_;
-  std::vector<int> parent_, size_;
-  std::vector<float> threshold_;
+  std::vector<int> segment_parent_;  // union-find parents
+  std::vector<int> edge_sq_;          // one row's squared colour differences
+  std::vector<uint16_t> edge_bucket_;  // per edge code 2·pixel + (0 right, 1 down)
+  std::vector<int> bucket_, bucket_next_;  // counting sort: bucket starts, write positions
+  std::vector<uint32_t> sorted_codes_;     // edge codes by bucket
+  std::vector<SegmentNode> segment_nodes_;
+  std::vector<uint8_t> segment_in_large_;  // per pixel: in a segment >= min size (step 4)
   std::vector<int> compact_label_;  // root -> label
 
   // Appearance models (histograms over quantised BGR, decayed counts).
