@@ -308,6 +308,17 @@ TEST(TrainCommandOptions, ValidationFractionAndFeaturesAreCheckedBeforeAnyWork) 
             "input is already sequence files");
   o.sequences = false;
   o.sequences_out.clear();
+  // The fit's options are named by their flags, before any work.
+  {
+    TrainCommandOptions b = o;
+    b.bins = 0;
+    std::ostringstream quiet;
+    EXPECT_EQ(RunTrain(b, quiet).error().message, "train: --bins: must be within 1..1000, got 0");
+    b.bins = 20;
+    b.l2_weight = -1.0;
+    EXPECT_EQ(RunTrain(b, quiet).error().message, "train: --l2: must be >= 0, got -1");
+    EXPECT_EQ(quiet.str(), "");
+  }
   // An unknown cue fails before the suite would be rendered.
   o.features = {"floor_spread", "floor_sprd"};
   std::ostringstream log;

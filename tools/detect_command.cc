@@ -380,6 +380,8 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   if (!options.features.empty()) train.fit.features = options.features;
   train.validation_fraction = options.validation_fraction;
   train.fit.track_weighting = options.track_weighting;
+  train.fit.bins = options.bins;
+  train.fit.l2_weight = options.l2_weight;
   train.max_frames = options.max_frames;
   train.jobs = options.jobs;
   train.sequences_out = options.sequences_out;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/status.h"
+#include "detector/crf_training.h"
 #include "detector/detector.h"
 
 namespace monofrontier::tools {
@@ -59,6 +60,9 @@ struct TrainCommandOptions {
   // one per run: `monofrontier suite --sequences-out`), fitted as they are.
   bool sequences = false;
   bool track_weighting = false;  // CrfFitOptions::track_weighting
+  // CrfFitOptions::bins and l2_weight (checked by the fit: "train: --bins: ...").
+  int bins = detector::CrfFitOptions{}.bins;
+  double l2_weight = detector::CrfFitOptions{}.l2_weight;
   // Also write every run's labelled sequences to DIR/<run>.jsonl
   // (TrainingOptions::sequences_out), the input of a later `--sequences` fit.
   std::string sequences_out;

@@ -392,6 +392,12 @@ int Main(int argc, char** argv, CLI::App& app) {
   train_cmd->add_option("--sequences-out", train_opts.sequences_out,
                         "Also write every run's labelled tracks to DIR/<run>.jsonl, the input of "
                         "a later `train DIR --sequences` (no detector run)");
+  train_cmd->add_option("--bins", train_opts.bins,
+                        "Histogram bins per feature (quantile edges), 1..1000")
+      ->capture_default_str();
+  train_cmd->add_option("--l2", train_opts.l2_weight,
+                        "Weight of the L2 penalty on the lambdas, per step, >= 0")
+      ->capture_default_str();
   train_cmd->add_flag("--track-weighting", train_opts.track_weighting,
                       "Every track weighs the same in the fit, whatever its length (as in the "
                       "per-track rates)");

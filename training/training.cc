@@ -30,9 +30,16 @@ Status TrainingOptions::Check() const {
                  std::to_string(validation_fraction)};
   }
   if (const Status status = fit.Check(); !status.ok()) {
+    // The fit's field names as the command's flags.
     std::string message = status.error().message;
-    const std::string field = "CrfFitOptions.features";
-    if (message.rfind(field, 0) == 0) message = "--features" + message.substr(field.size());
+    for (const auto& [field, flag] : {std::pair<std::string, std::string>{"CrfFitOptions.features", "--features"},
+                                      {"CrfFitOptions.bins", "--bins"},
+                                      {"CrfFitOptions.l2_weight", "--l2"}}) {
+      if (message.rfind(field, 0) == 0) {
+        message = flag + message.substr(field.size());
+        break;
+      }
+    }
     return Error{"train: " + message};
   }
   return Status::Ok();
