@@ -86,8 +86,12 @@ struct VerticalLineOptions {
   // pixels; default 3. >= 0.
   double floor_window_half_width_px = 3.0;
   // A line touches the floor when the mean P(floor) in the window is at least
-  // this; default 0.5. In [0, 1].
-  double floor_min_prob = 0.5;
+  // this, in [0, 1]. Default 0.3 since the floor segmenter's segment support
+  // is off (DESIGN §2.3): the floor just below a base is then less certain
+  // (0.73 against 0.88 in the boxes beside the edges), and at 0.5 the line
+  // recall of 12 train runs fell from 0.873 to 0.662 (0.4: 0.693, 0.3:
+  // 0.926, at the same per-track FP and FN with the model then shipped).
+  double floor_min_prob = 0.3;
   // Image scale at which the segment detector runs (both axes), (0, 1];
   // coordinates are returned at full resolution. Default 1 (vedge keeps
   // every column). For LSD use 0.5: it takes ~3 ms at 320×240 against ~14 ms
