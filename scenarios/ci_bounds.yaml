@@ -3,15 +3,17 @@
 # scenario tests (tests/ci_scenarios_gl_test.cc, DESIGN §6.5) hold the shipped
 # crf to them, and show that labellers which know nothing break them.
 #
-# Measured 2026-12-22 with the shipped model (six named features, vedge
-# lines, DIS at full resolution, the geometric floor model at 320x240: dense
-# ground consistency, column boundary and shading normalisation, colour model
-# off; trained on kinect_v1 runs of today's sensor model; lost tracks
-# re-identified, oracle labels version 2) on the realistic worlds (baked
-# light) at 15 frames/s, filtering decisions:
+# Measured 2026-12-24 with the shipped model (six named features, vedge
+# lines with the floor test at P(floor) 0.3, DIS at full resolution, the
+# geometric floor model at 320x240 without segment support: dense ground
+# consistency, column boundary and shading normalisation, colour model off;
+# every track weighing the same in the fit; lost tracks re-identified, oracle
+# labels version 2) on the realistic worlds (baked light) at 15 frames/s,
+# filtering decisions:
 #   monofrontier suite scenarios/ci.yaml --out out/ci --methods crf,always_frontier,random_labels
-# pooled FP 4/117, FN 11/27; always-frontier FP 117/117; random labels FP
-# 66/117, FN 17/27. Before (no shading normalisation): pooled FP 5/119, FN
+# pooled FP 11/114, FN 5/26; always-frontier FP 114/114; random labels FP
+# 66/114, FN 11/26. Before (2026-12-22, segment support on, floor test 0.5):
+# pooled FP 4/117, FN 11/27; before that (no shading normalisation): pooled FP 5/119, FN
 # 8/26; before that (the colour floor model): pooled FP 8/117, FN 12/26; before that (vertex-lit worlds, LSD
 # lines): FP 6/69, FN 14/27. Each cell's bound is one more error than measured over the
 # measured denominator, (errors + 1) / tracks, at most 1; pooled: two more.
@@ -21,12 +23,12 @@
 # detector, its model or the oracle's labels change.
 methods:
   crf:
-    pooled: {max_fp_rate: 6/117, max_fn_rate: 13/27}      # measured 4/117, 11/27
+    pooled: {max_fp_rate: 13/114, max_fn_rate: 7/26}      # measured 11/114, 5/26
     cells:
-      - {frontier_type: corridor, angle_deg: 0, distance_m: 2, max_fp_rate: 1/15, max_fn_rate: 1}     # FP 0/15, FN 0/1
-      - {frontier_type: corridor, angle_deg: 30, distance_m: 2, max_fp_rate: 1/16, max_fn_rate: 1}    # FP 0/16, FN 2/3
-      - {frontier_type: door, angle_deg: 0, distance_m: 2, max_fp_rate: 2/27, max_fn_rate: 1}         # FP 1/27, FN 1/1
-      - {frontier_type: door, angle_deg: 30, distance_m: 2, max_fp_rate: 1/15, max_fn_rate: 3/4}      # FP 0/15, FN 2/4
-      - {frontier_type: desk, angle_deg: 0, distance_m: 2, max_fp_rate: 1/3, max_fn_rate: 4/5}        # FP 0/3, FN 3/5
-      - {frontier_type: desk, angle_deg: 30, distance_m: 2, max_fp_rate: 2/7, max_fn_rate: 4/13}      # FP 1/7, FN 3/13
-      - {frontier_type: door_closed, angle_deg: 15, distance_m: 2, max_fp_rate: 3/34, max_fn_rate: 1}  # FP 2/34, FN 0/0
+      - {frontier_type: corridor, angle_deg: 0, distance_m: 2, max_fp_rate: 1/14, max_fn_rate: 1}  # FP 0/14, FN 0/1
+      - {frontier_type: corridor, angle_deg: 30, distance_m: 2, max_fp_rate: 4/14, max_fn_rate: 2/3}  # FP 3/14, FN 1/3
+      - {frontier_type: door, angle_deg: 0, distance_m: 2, max_fp_rate: 6/27, max_fn_rate: 1}  # FP 5/27, FN 0/1
+      - {frontier_type: door, angle_deg: 30, distance_m: 2, max_fp_rate: 1/16, max_fn_rate: 2/4}  # FP 0/16, FN 1/4
+      - {frontier_type: desk, angle_deg: 0, distance_m: 2, max_fp_rate: 1/2, max_fn_rate: 4/5}  # FP 0/2, FN 3/5
+      - {frontier_type: desk, angle_deg: 30, distance_m: 2, max_fp_rate: 2/9, max_fn_rate: 1/12}  # FP 1/9, FN 0/12
+      - {frontier_type: door_closed, angle_deg: 15, distance_m: 2, max_fp_rate: 3/32, max_fn_rate: 1}  # FP 2/32, FN 0/0
