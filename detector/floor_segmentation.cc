@@ -425,36 +425,41 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
     }
 
     // Appearance: segments carry the seeds' evidence. Without segment
-    // support and without the colour model nothing reads the segments.
-    const bool use_segments =
-        options_.segment_support_log_odds > 0.0 || options_.appearance_log_odds > 0.0;
-    const auto segmentation_start = std::chrono::steady_clock::now();
-    const int segments = use_segments ? Segment(&small_color) : 0;
-    stats_.segmentation_ms = MsSince(segmentation_start);
-    stats_.segments = segments;
-    std::vector<int> n_floor(segments, 0), n_non(segments, 0);
-    // Only points inside a segment (their 3×3 neighbourhood in one segment)
-    // vote for it: a corner on a floor/wall boundary belongs to neither.
+    // support and without the colour model nothing reads the segments, and
+    // they are not computed.
     interior_floor_seeds_.clear();
     interior_nonfloor_points_.clear();
-    for (const auto& s : floor_seeds) {
-      const int label = use_segments ? InteriorLabel(s) : -1;
-      if (label >= 0) ++n_floor[label], interior_floor_seeds_.push_back(s);
+    int segments = 0;
+    stats_.segmentation_ms = 0.0;
+    if (options_.segment_support_log_odds > 0.0 || options_.appearance_log_odds > 0.0) {
+      const auto segmentation_start = std::chrono::steady_clock::now();
+      segments = Segment(&small_color);
+      stats_.segmentation_ms = MsSince(segmentation_start);
+      std::vector<int> n_floor(segments, 0), n_non(segments, 0);
+      // Only points inside a segment (their 3×3 neighbourhood in one segment)
+      // vote for it: a corner on a floor/wall boundary belongs to neither.
+      for (const auto& s : floor_seeds) {
+        const int label = InteriorLabel(s);
+        if (label >= 0) ++n_floor[label], interior_floor_seeds_.push_back(s);
+      }
+      for (const auto& s : nonfloor_points) {
+        const int label = InteriorLabel(s);
+        if (label >= 0) ++n_non[label], interior_nonfloor_points_.push_back(s);
+      }
+      if (options_.segment_support_log_odds > 0.0) {
+        std::vector<float> delta(segments, 0.0f);
+        for (int i = 0; i < segments; ++i) {
+          delta[i] = static_cast<float>(options_.segment_support_log_odds *
+                                        (n_floor[i] - n_non[i]) / (n_floor[i] + n_non[i] + 1.0));
+        }
+        for (int y = 0; y < small_size_.height; ++y) {
+          const int* l = labels_.ptr<int>(y);
+          float* L = log_odds_.ptr<float>(y);
+          for (int x = 0; x < small_size_.width; ++x) L[x] += delta[l[x]];
+        }
+      }
     }
-    for (const auto& s : nonfloor_points) {
-      const int label = use_segments ? InteriorLabel(s) : -1;
-      if (label >= 0) ++n_non[label], interior_nonfloor_points_.push_back(s);
-    }
-    std::vector<float> delta(segments, 0.0f);
-    for (int i = 0; i < segments; ++i) {
-      delta[i] = static_cast<float>(options_.segment_support_log_odds * (n_floor[i] - n_non[i]) /
-                                    (n_floor[i] + n_non[i] + 1.0));
-    }
-    for (int y = 0; use_segments && y < small_size_.height; ++y) {
-      const int* l = labels_.ptr<int>(y);
-      float* L = log_odds_.ptr<float>(y);
-      for (int x = 0; x < small_size_.width; ++x) L[x] += delta[l[x]];
-    }
+    stats_.segments = segments;
     // The appearance evidence is not accumulated: the same colours are seen
     // again in every frame, so they are no new evidence (accumulated, a weak
     // colour preference would saturate the belief at the retention's
