@@ -80,6 +80,10 @@ Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& option
   d->lines_ = Own(std::move(lines));
   MF_ASSIGN_OR_RETURN(auto flow, FlowEstimator::Create(options.flow));
   d->flow_ = Own(std::move(flow));
+  if (options.observations.parallax_baseline_frames > 1) {
+    MF_ASSIGN_OR_RETURN(auto baseline_flow, FlowEstimator::Create(options.flow));
+    d->baseline_flow_ = Own(std::move(baseline_flow));
+  }
   d->tracker_ = std::make_unique<LineTracker>(options.tracker);
   MF_ASSIGN_OR_RETURN(auto floor, FloorSegmenter::Create(options.floor, intrinsics, mount));
   d->floor_ = Own(std::move(floor));
@@ -95,6 +99,13 @@ Status Detector::SetOracleFloorMask(const cv::Mat& mask) { return floor_->SetOra
 const cv::Mat& Detector::FloorProbability() const { return floor_->FloorProbability(); }
 
 Status Detector::SetExternalFlow(const cv::Mat& flow) { return flow_->SetExternalFlow(flow); }
+
+Status Detector::SetExternalBaselineFlow(const cv::Mat& flow) {
+  if (baseline_flow_ == nullptr) {
+    return Error{"detector: an external baseline flow needs observations.parallax_baseline_frames > 1"};
+  }
+  return baseline_flow_->SetExternalFlow(flow);
+}
 
 Result<FrameResult> Detector::Process(const cv::Mat& image, const Eigen::Isometry3d& world_from_camera,
                                       double timestamp) {
@@ -166,6 +177,13 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   motion.fy = intrinsics_.fy;
   motion.cx = intrinsics_.cx;
   motion.cy = intrinsics_.cy;
+  const size_t baseline = static_cast<size_t>(options_.observations.parallax_baseline_frames);
+  if (baseline > 1 && past_grays_.size() == baseline) {
+    motion.world_from_baseline = past_poses_.front();
+    motion.baseline_gray = &past_grays_.front();
+    motion.current_gray = &gray_;
+    motion.baseline_flow = baseline_flow_.get();
+  }
   const std::vector<Observation> zs =
       observations_->Update(tracks, floor_->PreviousFloorProbability(), floor_->FloorProbability(),
                             floor_->LastHomography(), motion);
@@ -253,6 +271,18 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   }
   result.times.crf = MsSince(t0);
 
+  if (baseline > 1) {
+    // The oldest image's buffer takes this one (no allocation per frame).
+    cv::Mat slot;
+    if (past_grays_.size() == baseline) {
+      slot = std::move(past_grays_.front());
+      past_grays_.pop_front();
+      past_poses_.pop_front();
+    }
+    gray_.copyTo(slot);
+    past_grays_.push_back(std::move(slot));
+    past_poses_.push_back(world_from_camera);
+  }
   std::swap(prev_gray_, gray_);
   prev_pose_ = world_from_camera;
   last_timestamp_ = timestamp;

@@ -9,6 +9,7 @@
 // Inputs only: images, odometry (world_from_camera, world z up), the camera
 // intrinsics and mount. No OpenGL, no ground truth.
 
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -122,6 +123,10 @@ class Detector {
   // wherever the detector uses flow (FlowEstimator::SetExternalFlow); an
   // empty Mat returns to the estimator.
   Status SetExternalFlow(const cv::Mat& flow);
+  // The same for the parallax's own flow when
+  // ObservationOptions::parallax_baseline_frames k > 1: dense flow from the
+  // frame k frames before the next Process() call's to that frame.
+  Status SetExternalBaselineFlow(const cv::Mat& flow);
   const cv::Mat& FloorProbability() const;
   const DetectorOptions& options() const { return options_; }
 
@@ -138,12 +143,18 @@ class Detector {
   CameraMount mount_;
   std::unique_ptr<VerticalLineDetector> lines_;
   std::unique_ptr<FlowEstimator> flow_;
+  // The parallax's flow over its baseline (parallax_baseline_frames > 1).
+  std::unique_ptr<FlowEstimator> baseline_flow_;
   std::unique_ptr<LineTracker> tracker_;
   std::unique_ptr<FloorSegmenter> floor_;
   std::unique_ptr<ObservationSequence> observations_;
   std::vector<std::unique_ptr<Live>> live_;
   cv::Mat prev_gray_, gray_;
   Eigen::Isometry3d prev_pose_ = Eigen::Isometry3d::Identity();
+  // The last parallax_baseline_frames grey images and poses, oldest first
+  // (only kept when that is > 1).
+  std::deque<cv::Mat> past_grays_;
+  std::deque<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> past_poses_;
   int frame_ = 0;
   double last_timestamp_ = 0.0;
 };

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "detector/flow.h"
 #include "detector/ground_homography.h"
 
 namespace monofrontier::detector {
@@ -81,6 +82,7 @@ Status ObservationOptions::Check() const {
       .That(min_ground_flow > 0.0 && std::isfinite(min_ground_flow), "min_ground_flow",
             "> 0 pixels/frame", min_ground_flow)
       .InRange("parallax_window_frames", parallax_window_frames, 1, 60, "frames")
+      .InRange("parallax_baseline_frames", parallax_baseline_frames, 1, 30, "frames")
       .That(min_parallax_px2 > 0.0 && std::isfinite(min_parallax_px2), "min_parallax_px2",
             "> 0 pixels^2", min_parallax_px2)
       .That(parallax_strip_gap >= 0.0 && std::isfinite(parallax_strip_gap), "parallax_strip_gap",
@@ -322,31 +324,61 @@ std::vector<Observation> ObservationSequence::Update(const std::vector<Track>& t
   return UpdateImpl(tracks, floor_prob_prev, floor_prob_cur, H, &motion);
 }
 
-void ObservationSequence::GeometricCues(const Track& track, const LineSegment& prev_line,
+void ObservationSequence::GeometricCues(const Track& track, const LineSegment& previous_line,
                                         const cv::Mat& floor_cur, const CameraMotion& m,
                                         State* st, Observation* obs) const {
   const ObservationOptions& o = extractor_.options();
-  // Parallax of each side against the edge's depth (previous frame).
+  // Parallax of each side against the edge's depth, from the previous frame
+  // (the tracker's patch flow) or from the frame k back (a flow of its own).
   std::array<double, 4> sums = {kNaN, kNaN, kNaN, kNaN};
-  const Eigen::Matrix3d R_wp = m.world_from_prev.linear();
-  const Eigen::Vector3d centre = m.world_from_prev.translation();
+  const int k = o.parallax_baseline_frames;
+  LineSegment prev_line = previous_line;
+  Eigen::Isometry3d world_from_prev = m.world_from_prev;
+  cv::Rect patch = track.patch;
+  const cv::Mat* flow_ptr = &track.patch_flow;
+  thread_local cv::Mat baseline_flow;
+  if (k > 1) {
+    flow_ptr = nullptr;
+    // st->lines: oldest first, the newest is the previous frame's.
+    if (m.baseline_gray != nullptr && m.current_gray != nullptr && m.baseline_flow != nullptr &&
+        st->lines.size() >= static_cast<size_t>(k) && !m.baseline_gray->empty() &&
+        m.baseline_gray->size() == m.current_gray->size()) {
+      prev_line = st->lines[st->lines.size() - static_cast<size_t>(k)];
+      world_from_prev = m.world_from_baseline;
+      const double reach = o.parallax_strip_gap + o.parallax_strip_width + 2.0;
+      const double x0 = std::min(prev_line.top.x(), prev_line.bottom.x()) - reach,
+                   x1 = std::max(prev_line.top.x(), prev_line.bottom.x()) + reach;
+      const double y0 = std::min(prev_line.top.y(), prev_line.bottom.y()),
+                   y1 = std::max(prev_line.top.y(), prev_line.bottom.y());
+      const cv::Rect image(0, 0, m.baseline_gray->cols, m.baseline_gray->rows);
+      patch = cv::Rect(cv::Point(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0))),
+                       cv::Point(static_cast<int>(std::ceil(x1)) + 1, static_cast<int>(std::ceil(y1)) + 1)) &
+              image;
+      if (patch.width >= 2 && patch.height >= 2 &&
+          m.baseline_flow->Compute(*m.baseline_gray, *m.current_gray, patch, &baseline_flow).ok()) {
+        flow_ptr = &baseline_flow;
+      }
+    }
+  }
+  const Eigen::Matrix3d R_wp = world_from_prev.linear();
+  const Eigen::Vector3d centre = world_from_prev.translation();
   const auto ray_of = [&m](const Eigen::Vector2d& p) {
     return Eigen::Vector3d((p.x() - m.cx) / m.fx, (p.y() - m.cy) / m.fy, 1.0);
   };
   const double down = (R_wp * ray_of(prev_line.bottom)).z();
-  const cv::Mat& flow = track.patch_flow;
   const double dv = prev_line.bottom.y() - prev_line.top.y();
-  if (down < -1e-9 && centre.z() > 0 && !flow.empty() && flow.type() == CV_32FC2 &&
-      flow.size() == track.patch.size() && dv >= 1.0) {
+  if (flow_ptr != nullptr && down < -1e-9 && centre.z() > 0 && !flow_ptr->empty() &&
+      flow_ptr->type() == CV_32FC2 && flow_ptr->size() == patch.size() && dv >= 1.0) {
+    const cv::Mat& flow = *flow_ptr;
     const double z_e = centre.z() / -down;
-    const Eigen::Isometry3d cur_from_prev = m.world_from_cur.inverse() * m.world_from_prev;
+    const Eigen::Isometry3d cur_from_prev = m.world_from_cur.inverse() * world_from_prev;
     const auto project = [&m](const Eigen::Vector3d& x, Eigen::Vector2d* q) {
       if (!(x.z() > 1e-9)) return false;
       *q = Eigen::Vector2d(m.fx * x.x() / x.z() + m.cx, m.fy * x.y() / x.z() + m.cy);
       return true;
     };
-    const int v0 = std::max(track.patch.y, static_cast<int>(std::ceil(prev_line.top.y())));
-    const int v1 = std::min(track.patch.y + track.patch.height - 1,
+    const int v0 = std::max(patch.y, static_cast<int>(std::ceil(prev_line.top.y())));
+    const int v1 = std::min(patch.y + patch.height - 1,
                             static_cast<int>(std::floor(prev_line.bottom.y())));
     thread_local std::vector<float> fx, fy;
     for (int side = 0; side < 2 && v1 >= v0; ++side) {
@@ -358,12 +390,12 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
             prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv * (prev_line.top.x() - prev_line.bottom.x());
         const double a = u_line + sign * o.parallax_strip_gap,
                      b = u_line + sign * (o.parallax_strip_gap + o.parallax_strip_width);
-        const int c0 = std::max(track.patch.x, static_cast<int>(std::ceil(std::min(a, b))));
-        const int c1 = std::min(track.patch.x + track.patch.width - 1,
+        const int c0 = std::max(patch.x, static_cast<int>(std::ceil(std::min(a, b))));
+        const int c1 = std::min(patch.x + patch.width - 1,
                                 static_cast<int>(std::floor(std::max(a, b))));
-        const float* row = flow.ptr<float>(v - track.patch.y);
+        const float* row = flow.ptr<float>(v - patch.y);
         for (int c = c0; c <= c1; ++c) {
-          const float x = row[2 * (c - track.patch.x)], y = row[2 * (c - track.patch.x) + 1];
+          const float x = row[2 * (c - patch.x)], y = row[2 * (c - patch.x) + 1];
           if (!std::isfinite(x) || !std::isfinite(y)) continue;
           fx.push_back(x);
           fy.push_back(y);
@@ -445,6 +477,8 @@ std::vector<Observation> ObservationSequence::UpdateImpl(const std::vector<Track
   const size_t floor_window = static_cast<size_t>(o.floor_window_frames);
   const size_t flow_window = static_cast<size_t>(o.flow_window_frames);
   const size_t keep = std::max(floor_window, flow_window);
+  // Lines are kept for the longest look back (the parallax baseline too).
+  const size_t keep_lines = std::max(keep, static_cast<size_t>(o.parallax_baseline_frames));
   // The floor maps are only kept for a window longer than one frame.
   const bool buffer = floor_window > 1;
   if (buffer) {
@@ -511,7 +545,7 @@ std::vector<Observation> ObservationSequence::UpdateImpl(const std::vector<Track
     out.push_back(obs);
     st.lines.push_back(track.line);
     st.discontinuities.push_back(d);
-    while (st.lines.size() > keep) st.lines.pop_front();
+    while (st.lines.size() > keep_lines) st.lines.pop_front();
     while (st.discontinuities.size() > keep) st.discontinuities.pop_front();
     next[track.id] = std::move(st);
   }

@@ -58,6 +58,14 @@
 // the larger side's α (the far side), parallax_contrast that minus the
 // other side's. Undefined (NaN) until Σ|f_∞ − f_e|² reaches
 // `min_parallax_px2` (no translation, no parallax).
+// With `parallax_baseline_frames` k > 1 the "previous" frame of the parallax
+// is the one k frames back: the flow is computed from that frame's grey
+// image to the current one (CameraMotion::baseline_gray, current_gray and
+// baseline_flow, a roi around the track's line then), the line and the
+// edge's depth are the track's k frames back, and the motion is
+// world_from_baseline -> world_from_cur. The parallax grows with the
+// baseline while the flow's error does not: on sensor-noisy frames the
+// one-frame parallax is at chance.
 // floor_beyond / floor_side_max: mean P(floor) of the current floor map in
 // a `floor_beyond_width` × `floor_beyond_height` box on each side of the
 // current line, `patch_gap` from it, whose bottom is `floor_beyond_lift`
@@ -85,6 +93,8 @@
 #include "detector/types.h"
 
 namespace monofrontier::detector {
+
+class FlowEstimator;
 
 // Which patches beside the line enter z1.
 enum class PatchSides {
@@ -158,6 +168,10 @@ struct ObservationOptions {
   // (TrackerOptions::patch_half_width_px, 24 px).
   double parallax_strip_gap = 10.0;
   double parallax_strip_width = 12.0;
+  // Baseline of the parallax, frames, 1..30: 1 = the tracker's flow between
+  // consecutive frames; k > 1 = a flow of its own from the frame k back (the
+  // header), an extra dense flow per track and frame. Default 1.
+  int parallax_baseline_frames = 8;
   // Minimum Σ|f_∞ − f_e|² for a defined parallax fraction, pixels², > 0.
   // Default 0.5.
   double min_parallax_px2 = 0.5;
@@ -252,6 +266,14 @@ class ObservationSequence {
     Eigen::Isometry3d world_from_prev = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d world_from_cur = Eigen::Isometry3d::Identity();
     double fx = 525, fy = 525, cx = 319.5, cy = 239.5;
+    // For ObservationOptions::parallax_baseline_frames k > 1: the odometry
+    // pose and grey image (CV_8UC1) of the frame k frames before the current
+    // one, the current grey image, and the estimator of the flow between the
+    // two; any null: no parallax this frame. Not owned; used during Update.
+    Eigen::Isometry3d world_from_baseline = Eigen::Isometry3d::Identity();
+    const cv::Mat* baseline_gray = nullptr;
+    const cv::Mat* current_gray = nullptr;
+    FlowEstimator* baseline_flow = nullptr;
   };
   // The same plus the geometric cues of Observation.
   std::vector<Observation> Update(const std::vector<Track>& tracks, const cv::Mat& floor_prob_prev,

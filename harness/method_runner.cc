@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <functional>
-#include <map>
 #include <limits>
+#include <map>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
@@ -104,6 +105,26 @@ class CrfRunner : public MethodRunner {
       MF_RETURN_IF_ERROR(detector_->SetExternalFlow(flow));
       frame.buffers->depth.copyTo(prev_depth_);
       prev_pose_truth_ = frame.world_from_camera_truth;
+      // The parallax's own flow over its baseline of k frames.
+      const size_t k =
+          static_cast<size_t>(detector_->options().observations.parallax_baseline_frames);
+      if (k > 1) {
+        cv::Mat baseline_flow;
+        if (past_depths_.size() == k) {
+          baseline_flow = ExactFlow(past_depths_.front(), past_poses_truth_.front(),
+                                    frame.world_from_camera_truth, intrinsics_);
+        }
+        MF_RETURN_IF_ERROR(detector_->SetExternalBaselineFlow(baseline_flow));
+        cv::Mat slot;
+        if (past_depths_.size() == k) {
+          slot = std::move(past_depths_.front());
+          past_depths_.pop_front();
+          past_poses_truth_.pop_front();
+        }
+        frame.buffers->depth.copyTo(slot);
+        past_depths_.push_back(std::move(slot));
+        past_poses_truth_.push_back(frame.world_from_camera_truth);
+      }
     }
     const Eigen::Isometry3d& pose =
         stages_.odometry ? frame.world_from_camera_truth : frame.world_from_camera_odometry;
@@ -189,6 +210,10 @@ class CrfRunner : public MethodRunner {
   CameraIntrinsics intrinsics_;
   cv::Mat prev_depth_;  // the rendered depth of the previous frame (oracle flow)
   Eigen::Isometry3d prev_pose_truth_ = Eigen::Isometry3d::Identity();
+  // The depths and true poses of the last parallax_baseline_frames frames,
+  // oldest first (oracle flow with a parallax baseline > 1).
+  std::deque<cv::Mat> past_depths_;
+  std::deque<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> past_poses_truth_;
   Labels labels_;
   bool keep_sequences_;
   std::mt19937_64 rng_;

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/camera.h"
+#include "detector/flow.h"
 #include "detector/ground_homography.h"
 
 namespace monofrontier::detector {
@@ -380,7 +381,10 @@ TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
   floor(cv::Rect(400, 200, 240, 280)).setTo(1.0);
   floor(cv::Rect(0, static_cast<int>(v_base), 640, 480 - static_cast<int>(v_base))).setTo(1.0);
 
-  ObservationSequence sequence{ObservationExtractor(ObservationOptions{})};
+  // The tracker's flow between consecutive frames: a one-frame baseline.
+  ObservationOptions one_frame;
+  one_frame.parallax_baseline_frames = 1;
+  ObservationSequence sequence{ObservationExtractor(one_frame)};
   const Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
   // Birth: no flow yet, so no parallax; the floor boxes are single-frame.
   Track born = track;
@@ -395,7 +399,7 @@ TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
   EXPECT_NEAR(zs[0].floor_beyond, 1.0, 1e-9);
   EXPECT_NEAR(zs[0].floor_side_max, 1.0, 1e-9);
   // Degenerate: no motion, no parallax defined.
-  ObservationSequence still{ObservationExtractor(ObservationOptions{})};
+  ObservationSequence still{ObservationExtractor(one_frame)};
   ObservationSequence::CameraMotion rest = motion;
   rest.world_from_cur = rest.world_from_prev;
   still.Update({born}, floor, floor, h, rest);
@@ -406,9 +410,97 @@ TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
   high.line.bottom = Eigen::Vector2d(400, 200);
   Track high_born = high;
   high_born.patch_flow = cv::Mat();
-  ObservationSequence sky{ObservationExtractor(ObservationOptions{})};
+  ObservationSequence sky{ObservationExtractor(one_frame)};
   sky.Update({high_born}, floor, floor, h, motion);
   EXPECT_TRUE(std::isnan(sky.Update({high}, floor, floor, h, motion)[0].parallax));
+}
+
+// The same geometry over a baseline of k = 3 frames, with the parallax's own
+// DIS flow on rendered-like images: a textured surface at the edge's depth
+// (2 m) left of the edge moves 525 * 0.01 / 2 = 2.625 px left per frame as
+// the camera moves 1 cm right; the textured background right of it is at
+// infinity and stays. The flow from frame t - 3 to t at the track's line of
+// frame t - 3 gives parallax fractions near 0 (left) and 1 (right); the
+// tracker's patch flow (empty here) is not read.
+TEST(ObservationSequence, ParallaxOverABaselineOfFramesUsesItsOwnFlow) {
+  constexpr int kBaseline = 3;
+  Eigen::Matrix3d r;
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  const auto pose = [&r](int frame) {
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.linear() = r;
+    p.translation() = Eigen::Vector3d(0, -0.01 * frame, 0.3);
+    return p;
+  };
+  const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
+  const double shift = -525.0 * 0.01 / 2.0;
+  cv::Mat texture(480, 760, CV_8UC1);
+  cv::RNG rng(7);
+  rng.fill(texture, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.5);
+  cv::Mat background(480, 640, CV_8UC1);
+  rng.fill(background, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(background, background, cv::Size(0, 0), 1.5);
+  const auto image = [&](int frame) {
+    // Left of the edge (u < 400 + frame * shift) the near surface, shifted.
+    cv::Mat img = background.clone();
+    const double edge = 400 + frame * shift;
+    cv::Mat shifted;
+    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, frame * shift - 60, 0, 1, 0);
+    cv::warpAffine(texture, shifted, m, img.size(), cv::INTER_LINEAR);
+    shifted(cv::Rect(0, 0, static_cast<int>(std::floor(edge)), 480))
+        .copyTo(img(cv::Rect(0, 0, static_cast<int>(std::floor(edge)), 480)));
+    return img;
+  };
+  ObservationOptions options;
+  options.parallax_baseline_frames = kBaseline;
+  ObservationSequence sequence{ObservationExtractor(options)};
+  auto flow = FlowEstimator::Create(FlowOptions{});
+  ASSERT_TRUE(flow.ok());
+  cv::Mat floor(480, 640, CV_32FC1, cv::Scalar(0));
+  const Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+  std::vector<cv::Mat> grays;
+  std::vector<Observation> zs;
+  for (int frame = 0; frame <= kBaseline + 1; ++frame) {
+    grays.push_back(image(frame));
+    Track track;
+    track.id = 2;
+    const double u = 400 + frame * shift;
+    track.line.top = Eigen::Vector2d(u, 150);
+    track.line.bottom = Eigen::Vector2d(u, v_base);
+    track.patch = cv::Rect(static_cast<int>(u) - 30, 140, 60, 200);
+    ObservationSequence::CameraMotion motion;
+    motion.world_from_prev = pose(std::max(0, frame - 1));
+    motion.world_from_cur = pose(frame);
+    if (frame >= kBaseline) {
+      motion.world_from_baseline = pose(frame - kBaseline);
+      motion.baseline_gray = &grays[frame - kBaseline];
+      motion.current_gray = &grays[frame];
+      motion.baseline_flow = &*flow;
+    }
+    zs = sequence.Update({track}, floor, floor, h, motion);
+    ASSERT_EQ(zs.size(), 1u);
+    if (frame < kBaseline) {
+      EXPECT_TRUE(std::isnan(zs[0].parallax)) << "frame " << frame;
+    }
+  }
+  // Two measurements (frames 3 and 4) summed.
+  EXPECT_NEAR(zs[0].parallax, 1.0, 0.02) << "contrast " << zs[0].parallax_contrast;
+  EXPECT_NEAR(zs[0].parallax_contrast, 1.0, 0.03);
+
+  // Without the images no parallax is measured, whatever the patch flow says.
+  ObservationSequence blind{ObservationExtractor(options)};
+  Track track;
+  track.id = 3;
+  track.line.top = Eigen::Vector2d(400, 150);
+  track.line.bottom = Eigen::Vector2d(400, v_base);
+  track.patch = cv::Rect(370, 140, 60, 200);
+  track.patch_flow = cv::Mat(track.patch.size(), CV_32FC2, cv::Scalar(0, 0));
+  ObservationSequence::CameraMotion motion;
+  motion.world_from_prev = pose(0);
+  motion.world_from_cur = pose(1);
+  for (int frame = 0; frame <= kBaseline + 1; ++frame) zs = blind.Update({track}, floor, floor, h, motion);
+  EXPECT_TRUE(std::isnan(zs[0].parallax));
 }
 
 TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
@@ -416,6 +508,10 @@ TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
   o.parallax_window_frames = 0;
   EXPECT_EQ(o.Check().error().message,
             "observations.parallax_window_frames: must be in 1..60 frames, got 0");
+  o = {};
+  o.parallax_baseline_frames = 31;
+  EXPECT_EQ(o.Check().error().message,
+            "observations.parallax_baseline_frames: must be in 1..30 frames, got 31");
   o = {};
   o.min_parallax_px2 = 0;
   EXPECT_EQ(o.Check().error().message, "observations.min_parallax_px2: must be > 0 pixels^2, got 0");

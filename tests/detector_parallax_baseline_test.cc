@@ -1,0 +1,78 @@
+// The parallax over a baseline of frames in the detector facade
+// (ObservationOptions::parallax_baseline_frames): the detector keeps the last
+// k grey images and poses and gives the parallax a flow of its own from the
+// frame k back, which an evaluation can replace (SetExternalBaselineFlow).
+// Synthetic frames: one dark vertical bar standing on the floor; the robot
+// slides 1 cm to its left per frame (pure translation, so a point at
+// infinity does not move, f_inf = 0).
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "detector/crf_model.h"
+#include "detector/detector.h"
+
+namespace monofrontier::detector {
+namespace {
+
+cv::Mat Frame() {
+  cv::Mat image(480, 640, CV_8UC3, cv::Scalar(200, 200, 200));
+  image.rowRange(240, 480).setTo(cv::Scalar(120, 130, 140));
+  image(cv::Rect(300, 60, 40, 271)).setTo(cv::Scalar(40, 40, 40));
+  return image;
+}
+
+// The largest |parallax| reported at each frame (NaN when none is defined).
+std::vector<double> Play(int baseline, const cv::Mat& external_flow) {
+  DetectorOptions options;
+  options.observations.parallax_baseline_frames = baseline;
+  const CameraMount mount;
+  auto detector = Detector::Create(options, DefaultUntrainedModel(), CameraIntrinsics{}, mount);
+  EXPECT_TRUE(detector.ok()) << detector.error().message;
+  std::vector<double> out;
+  for (int k = 0; k < 8; ++k) {
+    if (!external_flow.empty()) {
+      EXPECT_TRUE((*detector)->SetExternalBaselineFlow(external_flow).ok());
+    }
+    const Eigen::Isometry3d pose = WorldFromCamera(Pose2{0.0, 0.01 * k, 0.0}, mount);
+    auto result = (*detector)->Process(Frame(), pose, k / 15.0);
+    EXPECT_TRUE(result.ok()) << result.error().message;
+    if (!result.ok()) break;
+    double best = NAN;
+    for (const TrackState& t : result->tracks) {
+      if (std::isfinite(t.observation.parallax) &&
+          !(std::abs(t.observation.parallax) <= std::abs(best))) {
+        best = t.observation.parallax;
+      }
+    }
+    out.push_back(best);
+  }
+  return out;
+}
+
+TEST(DetectorParallaxBaseline, MeasuredFromTheFrameKBackWithItsOwnFlow) {
+  // Zero flow everywhere: both sides stand still like a background at
+  // infinity, so α = (0 − f_e)·(0 − f_e)/|f_e|² = 1 once a track has k
+  // frames of history, and undefined before.
+  const cv::Mat zero(480, 640, CV_32FC2, cv::Scalar(0, 0));
+  const std::vector<double> p = Play(3, zero);
+  ASSERT_EQ(p.size(), 8u);
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isnan(p[k])) << "frame " << k << ": " << p[k];
+  for (int k = 3; k < 8; ++k) EXPECT_NEAR(p[k], 1.0, 1e-6) << "frame " << k;
+}
+
+TEST(DetectorParallaxBaseline, AnExternalBaselineFlowNeedsABaseline) {
+  DetectorOptions options;
+  options.observations.parallax_baseline_frames = 1;
+  auto detector = Detector::Create(options, DefaultUntrainedModel(), CameraIntrinsics{}, CameraMount{});
+  ASSERT_TRUE(detector.ok());
+  const Status s = (*detector)->SetExternalBaselineFlow(cv::Mat(480, 640, CV_32FC2));
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().message,
+            "detector: an external baseline flow needs observations.parallax_baseline_frames > 1");
+}
+
+}  // namespace
+}  // namespace monofrontier::detector
