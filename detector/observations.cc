@@ -83,6 +83,7 @@ Status ObservationOptions::Check() const {
             "> 0 pixels/frame", min_ground_flow)
       .InRange("parallax_window_frames", parallax_window_frames, 1, 60, "frames")
       .InRange("parallax_baseline_frames", parallax_baseline_frames, 1, 30, "frames")
+      .InRange("parallax_baseline_stride", parallax_baseline_stride, 1, 30, "frames")
       .That(min_parallax_px2 > 0.0 && std::isfinite(min_parallax_px2), "min_parallax_px2",
             "> 0 pixels^2", min_parallax_px2)
       .That(parallax_strip_gap >= 0.0 && std::isfinite(parallax_strip_gap), "parallax_strip_gap",
@@ -341,7 +342,8 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
     flow_ptr = nullptr;
     // st->lines: oldest first, the newest is the previous frame's.
     if (m.baseline_gray != nullptr && m.current_gray != nullptr && m.baseline_flow != nullptr &&
-        st->lines.size() >= static_cast<size_t>(k) && !m.baseline_gray->empty() &&
+        st->lines.size() >= static_cast<size_t>(k) && st->frames >= k &&
+        (st->frames - k) % o.parallax_baseline_stride == 0 && !m.baseline_gray->empty() &&
         m.baseline_gray->size() == m.current_gray->size()) {
       prev_line = st->lines[st->lines.size() - static_cast<size_t>(k)];
       world_from_prev = m.world_from_baseline;
@@ -419,6 +421,7 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
       sums[2 * side + 1] = d.squaredNorm();
     }
   }
+  ++st->frames;
   st->parallax.push_back(sums);
   while (st->parallax.size() > static_cast<size_t>(o.parallax_window_frames)) st->parallax.pop_front();
   double alpha[2] = {kNaN, kNaN};

@@ -172,6 +172,14 @@ struct ObservationOptions {
   // consecutive frames; k > 1 = a flow of its own from the frame k back (the
   // header), an extra dense flow per track and frame. Default 1.
   int parallax_baseline_frames = 8;
+  // With a baseline k > 1, measure it at every s-th frame of a track only
+  // (its k-th, k+s-th, ...), 1..30: the flows of neighbouring frames span
+  // nearly the same motion, and each costs a DIS per track (observations
+  // 0.5 -> 9.3 ms/frame at s = 1 on rendered kinect_v1 frames). Default 4:
+  // per-step AUC of parallax on 9 kinect_v1 / 9 ideal train runs at k = 8,
+  // s = 1: 0.618 / 0.744; s = 2: 0.615 / 0.750; s = 4: 0.609 / 0.759;
+  // s = 8: 0.609 / 0.756 (fewer steps defined).
+  int parallax_baseline_stride = 4;
   // Minimum Σ|f_∞ − f_e|² for a defined parallax fraction, pixels², > 0.
   // Default 0.5.
   double min_parallax_px2 = 0.5;
@@ -289,6 +297,7 @@ class ObservationSequence {
     // Per frame, per side ([0] right, [1] left): Σ numerator and denominator
     // of the parallax fraction (NaN when not measured that frame).
     std::deque<std::array<double, 4>> parallax;
+    int frames = 0;  // GeometricCues calls so far (the track's age in frames)
   };
   // Adds the geometric cues to `obs` for `track` (state `st` before this
   // frame's line is appended).

@@ -7,6 +7,7 @@
 // infinity does not move, f_inf = 0).
 
 #include <cmath>
+#include <functional>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -24,18 +25,18 @@ cv::Mat Frame() {
   return image;
 }
 
-// The largest |parallax| reported at each frame (NaN when none is defined).
-std::vector<double> Play(int baseline, const cv::Mat& external_flow) {
+// The largest |parallax| reported at each frame (NaN when none is defined);
+// `external_flow(frame)` is the baseline flow given before that frame.
+std::vector<double> Play(int baseline, int stride, const std::function<cv::Mat(int)>& external_flow) {
   DetectorOptions options;
   options.observations.parallax_baseline_frames = baseline;
+  options.observations.parallax_baseline_stride = stride;
   const CameraMount mount;
   auto detector = Detector::Create(options, DefaultUntrainedModel(), CameraIntrinsics{}, mount);
   EXPECT_TRUE(detector.ok()) << detector.error().message;
   std::vector<double> out;
   for (int k = 0; k < 8; ++k) {
-    if (!external_flow.empty()) {
-      EXPECT_TRUE((*detector)->SetExternalBaselineFlow(external_flow).ok());
-    }
+    EXPECT_TRUE((*detector)->SetExternalBaselineFlow(external_flow(k)).ok());
     const Eigen::Isometry3d pose = WorldFromCamera(Pose2{0.0, 0.01 * k, 0.0}, mount);
     auto result = (*detector)->Process(Frame(), pose, k / 15.0);
     EXPECT_TRUE(result.ok()) << result.error().message;
@@ -57,10 +58,27 @@ TEST(DetectorParallaxBaseline, MeasuredFromTheFrameKBackWithItsOwnFlow) {
   // infinity, so α = (0 − f_e)·(0 − f_e)/|f_e|² = 1 once a track has k
   // frames of history, and undefined before.
   const cv::Mat zero(480, 640, CV_32FC2, cv::Scalar(0, 0));
-  const std::vector<double> p = Play(3, zero);
+  const std::vector<double> p = Play(3, 1, [&zero](int) { return zero; });
   ASSERT_EQ(p.size(), 8u);
   for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isnan(p[k])) << "frame " << k << ": " << p[k];
   for (int k = 3; k < 8; ++k) EXPECT_NEAR(p[k], 1.0, 1e-6) << "frame " << k;
+}
+
+TEST(DetectorParallaxBaseline, AStrideSkipsTheFramesBetween) {
+  // The flow given at frame 4 alone says the sides moved 5 px right, part
+  // of the way with the edge (f_e is about +9 px over 3 cm at 1.7 m): read
+  // at every frame it pulls the summed α well below 1; with a stride of 2
+  // the track (born at frame 0, measured at frames 3, 5, 7) never reads it.
+  const cv::Mat zero(480, 640, CV_32FC2, cv::Scalar(0, 0));
+  const cv::Mat moved(480, 640, CV_32FC2, cv::Scalar(5, 0));
+  const auto flow = [&](int frame) { return frame == 4 ? moved : zero; };
+  const std::vector<double> every = Play(3, 1, flow);
+  const std::vector<double> strided = Play(3, 2, flow);
+  ASSERT_EQ(every.size(), 8u);
+  ASSERT_EQ(strided.size(), 8u);
+  EXPECT_LT(every[4], 0.9);
+  for (int k = 3; k < 8; ++k) EXPECT_NEAR(strided[k], 1.0, 1e-6) << "frame " << k;
+  EXPECT_TRUE(std::isnan(strided[2]));
 }
 
 TEST(DetectorParallaxBaseline, AnExternalBaselineFlowNeedsABaseline) {

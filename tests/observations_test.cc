@@ -454,6 +454,7 @@ TEST(ObservationSequence, ParallaxOverABaselineOfFramesUsesItsOwnFlow) {
   };
   ObservationOptions options;
   options.parallax_baseline_frames = kBaseline;
+  options.parallax_baseline_stride = 1;
   ObservationSequence sequence{ObservationExtractor(options)};
   auto flow = FlowEstimator::Create(FlowOptions{});
   ASSERT_TRUE(flow.ok());
@@ -512,6 +513,10 @@ TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
   o.parallax_baseline_frames = 31;
   EXPECT_EQ(o.Check().error().message,
             "observations.parallax_baseline_frames: must be in 1..30 frames, got 31");
+  o = {};
+  o.parallax_baseline_stride = 0;
+  EXPECT_EQ(o.Check().error().message,
+            "observations.parallax_baseline_stride: must be in 1..30 frames, got 0");
   o = {};
   o.min_parallax_px2 = 0;
   EXPECT_EQ(o.Check().error().message, "observations.min_parallax_px2: must be > 0 pixels^2, got 0");
