@@ -4,9 +4,29 @@
 // through the active backend's GetProcAddress. Nothing links libGL: under
 // Debian 12 linking -lGL beside OSMesa routes calls to libglvnd and breaks
 // the context (DESIGN §9), and GLEW does not work under OSMesa.
+//
+// One GL call at a time in the process (DESIGN §8.10): every entry point of
+// GlApi holds GlCallMutex() for the length of the call, and so do the
+// backends' context calls (create, make current, destroy; gl_context.cc).
+// Mesa 22.3's llvmpipe keeps all contexts of a process on one screen, and a
+// call that maps or flushes a resource (glReadPixels, glMapBufferRange,
+// glTexImage2D, glBufferData, ...) walks the scenes of *every* context on
+// that screen (llvmpipe_flush_resource -> lp_setup_is_resource_referenced ->
+// lp_scene_is_resource_referenced) without their lock, while the thread that
+// owns another context frees and refills those scenes in its own draw, clear
+// and flush calls. Two threads rendering at once then read freed scene
+// memory: `suite --jobs 2` died with SIGSEGV at libOSMesa.so.8.0.0+0x68fa19,
+// the resource-list loop of lp_scene_is_resource_referenced (later Mesa
+// releases lock the scene there). The scenes change only inside GL calls of
+// their own thread (llvmpipe's rasterizer threads only read them), so no two
+// calls at once is enough. The waits inside a call (glReadPixels waiting for
+// the rasterizer) then block the other thread's calls; that costs little,
+// since all contexts of the screen share its rasterizer threads anyway
+// (figures in DESIGN §8.10).
 
 #include <GL/glcorearb.h>
 
+#include <mutex>
 #include <string>
 
 #include "core/status.h"
@@ -85,10 +105,28 @@ namespace monofrontier::renderer {
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)          \
   X(PFNGLDRAWARRAYSPROC, DrawArrays)
 
+// The process's GL call lock (see the top of this file). Held only for
+// the length of one call into the driver, never across calls; a caller
+// that holds it must not call through GlApi (std::mutex, not recursive).
+std::mutex& GlCallMutex();
+
+// One entry point: called like the GL function, it holds GlCallMutex()
+// for the call. `raw` is the driver's function (nullptr until loaded).
+template <typename Pointer>
+struct GlEntry;
+template <typename R, typename... Args>
+struct GlEntry<R (*)(Args...)> {
+  R operator()(Args... args) const {
+    std::lock_guard<std::mutex> lock(GlCallMutex());
+    return raw(args...);
+  }
+  R (*raw)(Args...) = nullptr;
+};
+
 // Function table; members are named like the GL functions without "gl":
 // gl.Clear(...), gl.ReadPixels(...).
 struct GlApi {
-#define MF_GL_DECLARE(type, name) type name = nullptr;
+#define MF_GL_DECLARE(type, name) GlEntry<type> name;
   MF_GL_FUNCTIONS(MF_GL_DECLARE)
 #undef MF_GL_DECLARE
 

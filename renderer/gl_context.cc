@@ -4,6 +4,7 @@
 #include <EGL/eglext.h>
 #include <GL/osmesa.h>
 
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,9 @@ void* OsMesaProc(const char* name) {
 class OsMesaContext final : public GlContext {
  public:
   ~OsMesaContext() override {
-    if (context_ != nullptr) OSMesaDestroyContext(context_);
+    if (context_ == nullptr) return;
+    std::lock_guard<std::mutex> lock(GlCallMutex());
+    OSMesaDestroyContext(context_);
   }
 
   static Result<std::unique_ptr<GlContext>> Create() {
@@ -42,7 +45,10 @@ class OsMesaContext final : public GlContext {
                            3,
                            0};
     std::unique_ptr<OsMesaContext> ctx(new OsMesaContext());
-    ctx->context_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    {
+      std::lock_guard<std::mutex> lock(GlCallMutex());
+      ctx->context_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    }
     if (ctx->context_ == nullptr) {
       return Error{
           "gl backend osmesa: OSMesaCreateContextAttribs failed to create an "
@@ -60,6 +66,7 @@ class OsMesaContext final : public GlContext {
   Status MakeCurrent() override {
     // The renderer draws into its own framebuffer object; the default buffer
     // only has to exist.
+    std::lock_guard<std::mutex> lock(GlCallMutex());
     if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, kSize, kSize)) {
       return Error{"gl backend osmesa: OSMesaMakeCurrent failed"};
     }
@@ -123,7 +130,10 @@ const EglDisplay& SharedEglDisplay() {
       return d;
     }
     EGLint major = 0, minor = 0;
-    if (!eglInitialize(display, &major, &minor)) {
+    std::unique_lock<std::mutex> lock(GlCallMutex());
+    const EGLBoolean initialized = eglInitialize(display, &major, &minor);
+    lock.unlock();
+    if (!initialized) {
       d.error = "gl backend egl: eglInitialize failed (" + EglErrorName(eglGetError()) + ")" +
                 kEglHint;
       return d;
@@ -138,6 +148,7 @@ class EglContext final : public GlContext {
  public:
   ~EglContext() override {
     if (display_ != EGL_NO_DISPLAY) {
+      std::lock_guard<std::mutex> lock(GlCallMutex());
       eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
     }
@@ -163,7 +174,10 @@ class EglContext final : public GlContext {
     const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
                                       EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                       EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-    ctx->context_ = eglCreateContext(ctx->display_, config, EGL_NO_CONTEXT, context_attribs);
+    {
+      std::lock_guard<std::mutex> lock(GlCallMutex());
+      ctx->context_ = eglCreateContext(ctx->display_, config, EGL_NO_CONTEXT, context_attribs);
+    }
     if (ctx->context_ == EGL_NO_CONTEXT) {
       return Error{"gl backend egl: eglCreateContext failed for OpenGL 3.3 core (" +
                    EglErrorName(eglGetError()) + ")" + hint};
@@ -177,6 +191,7 @@ class EglContext final : public GlContext {
   GlBackend backend() const override { return GlBackend::kEgl; }
 
   Status MakeCurrent() override {
+    std::lock_guard<std::mutex> lock(GlCallMutex());
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
       return Error{"gl backend egl: eglMakeCurrent without a surface failed (" +
                    EglErrorName(eglGetError()) + ")"};

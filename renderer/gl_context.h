@@ -8,6 +8,10 @@
 // Contexts are RAII objects that can be neither copied nor moved: own them
 // through the std::unique_ptr TryCreateGlContext returns; destroying one
 // destroys its GL context. TryCreateGlContext never throws or exits.
+// Several contexts may live at once, one per worker thread, each used on
+// the thread that made it current; their GL calls take turns, one call at
+// a time in the process (GlCallMutex, renderer/gl_api.h: Mesa 22.3's
+// llvmpipe crashes when two contexts call at once).
 
 #include <memory>
 #include <string>

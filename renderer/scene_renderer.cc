@@ -441,6 +441,8 @@ struct SceneRenderer::Impl {
     gl->GenTextures(1, &tex);
     textures.push_back(tex);
     gl->BindTexture(GL_TEXTURE_2D, tex);
+    // glTexImage2D reads rows * cols * 3 bytes, rows packed (alignment 1).
+    MF_CHECK(image.type() == CV_8UC3 && image.isContinuous());
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image.cols, image.rows, 0, GL_RGB, GL_UNSIGNED_BYTE,
                    image.data);
@@ -499,6 +501,10 @@ struct SceneRenderer::Impl {
   Status UploadLightmap(const Lightmap& lightmap) {
     gl->GenTextures(1, &lightmap_texture);
     gl->BindTexture(GL_TEXTURE_2D, lightmap_texture);
+    // glTexImage2D reads width * height RGB floats; a row (12 * width
+    // bytes) needs no padding at alignment 4.
+    MF_CHECK(lightmap.texels.size() ==
+             static_cast<size_t>(lightmap.layout.width) * lightmap.layout.height * 3);
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 4);
     gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, lightmap.layout.width, lightmap.layout.height, 0,
                    GL_RGB, GL_FLOAT, lightmap.texels.data());
