@@ -13,16 +13,16 @@
 // glTexImage2D, glBufferData, ...) walks the scenes of *every* context on
 // that screen (llvmpipe_flush_resource -> lp_setup_is_resource_referenced ->
 // lp_scene_is_resource_referenced) without their lock, while the thread that
-// owns another context frees and refills those scenes in its own draw, clear
-// and flush calls. Two threads rendering at once then read freed scene
-// memory: `suite --jobs 2` died with SIGSEGV at libOSMesa.so.8.0.0+0x68fa19,
-// the resource-list loop of lp_scene_is_resource_referenced (later Mesa
-// releases lock the scene there). The scenes change only inside GL calls of
-// their own thread (llvmpipe's rasterizer threads only read them), so no two
-// calls at once is enough. The waits inside a call (glReadPixels waiting for
-// the rasterizer) then block the other thread's calls; that costs little,
-// since all contexts of the screen share its rasterizer threads anyway
-// (figures in DESIGN §8.10).
+// owns another context frees, resets and refills those scenes in its own
+// draw, clear and flush calls. Two threads rendering at once read stale scene
+// memory: `suite --jobs 2` died of SIGSEGV at libOSMesa.so.8.0.0 offset
+// 0x68fa19, that resource-list loop (later Mesa releases lock the scene
+// there). The scenes change only inside GL calls of their own thread
+// (llvmpipe's rasterizer threads only read them), so no two calls at once is
+// enough. The waits inside a call (glReadPixels waiting for the rasterizer)
+// then block the other thread's calls; that costs little, since all
+// contexts of the screen share its rasterizer threads anyway (figures:
+// DESIGN §8.10).
 
 #include <GL/glcorearb.h>
 
