@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <numeric>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -524,6 +525,14 @@ Result<double> RunBenchDetect(const BenchDetectOptions& options, std::ostream& l
       << ", flow=" << options.flow << ", one thread; median ms: lines " << Median(lines)
       << ", floor " << Median(floor) << ", tracking+flow " << Median(tracking) << ", observations "
       << Median(observations) << ", crf " << Median(crf) << "\n";
+  // Means too: a stage that works on some frames only (the parallax's
+  // baseline flow at every 4th frame of a track) hides from the median.
+  const auto mean = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  };
+  log << "bench detect: mean ms: lines " << mean(lines) << ", floor " << mean(floor)
+      << ", tracking+flow " << mean(tracking) << ", observations " << mean(observations) << ", crf "
+      << mean(crf) << ", total " << mean(total) << "\n";
   // The yardstick of DESIGN §7, timed in the same run on the same frames:
   // OpenCV's LSD (the paper's stage 1 alone) on every full grey frame.
   std::vector<double> lsd_ms;
