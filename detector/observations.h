@@ -170,7 +170,11 @@ struct ObservationOptions {
   double parallax_strip_width = 12.0;
   // Baseline of the parallax, frames, 1..30: 1 = the tracker's flow between
   // consecutive frames; k > 1 = a flow of its own from the frame k back (the
-  // header), an extra dense flow per track and frame. Default 1.
+  // header), an extra dense flow per track (see the stride). Default 8,
+  // chosen on train runs: per-step AUC of parallax on 9 kinect_v1 / 9 ideal
+  // runs, steps 17+ of each track, k = 1: 0.522 / 0.720, 5: 0.576 / –,
+  // 8: 0.617 / 0.744, 16: 0.687 / 0.716; refitted on the whole train suite,
+  // validation FP 178 -> 128 of 1471, FN 116 -> 100 of 265 (k 1 -> 8).
   int parallax_baseline_frames = 8;
   // With a baseline k > 1, measure it at every s-th frame of a track only
   // (its k-th, k+s-th, ...), 1..30: the flows of neighbouring frames span
