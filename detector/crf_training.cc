@@ -220,12 +220,27 @@ double CueAuc(const std::vector<TrainingSequence>& sequences, int cue, long* ste
 
 uint64_t Fnv1a64(const std::string& text) { return monofrontier::Fnv1a64(text); }
 
+namespace {
+// The top 53 bits of the name's FNV-1a hash as a fraction of 1, exactly
+// representable.
+double RunHashFraction(const std::string& name) {
+  return static_cast<double>(Fnv1a64(name) >> 11) / 9007199254740992.0;
+}
+}  // namespace
+
 bool IsValidationRun(const std::string& name, double fraction) {
   if (!(fraction > 0.0)) return false;
   if (fraction >= 1.0) return true;
-  // The top 53 bits as a fraction of 1, exactly representable.
-  const double u = static_cast<double>(Fnv1a64(name) >> 11) / 9007199254740992.0;
-  return u >= 1.0 - fraction;
+  return RunHashFraction(name) >= 1.0 - fraction;
+}
+
+bool IsValidationFold(const std::string& name, int fold, int folds) {
+  MF_CHECK(folds >= 1 && fold >= 1 && fold <= folds);
+  const double u = RunHashFraction(name);
+  // Compared as u * folds against integers: fold N/N is u >= (N-1)/N, the
+  // same comparison IsValidationRun makes for 1/N up to rounding of 1 - 1/N.
+  const double scaled = u * folds;
+  return scaled >= fold - 1 && (fold == folds || scaled < fold);
 }
 
 CrfObjective::CrfObjective(const CrfModel& model, const std::vector<TrainingSequence>& sequences,

@@ -141,6 +141,12 @@ double CueAuc(const std::vector<TrainingSequence>& sequences, int cue, long* ste
 // fraction 0: never; 1: always. Deterministic across platforms.
 uint64_t Fnv1a64(const std::string& text);
 bool IsValidationRun(const std::string& name, double fraction);
+// true when the run called `name` falls in fold `fold` of `folds` equal
+// folds of the same hash fraction u: (fold − 1)/folds <= u < fold/folds
+// (1 <= fold <= folds, aborts otherwise). Every run is in exactly one fold;
+// the last of N folds is IsValidationRun(name, 1/N), so fold 4/4 is the
+// default split.
+bool IsValidationFold(const std::string& name, int fold, int folds);
 
 // The objective of step 3 (file comment) for fixed histograms, transition
 // and prior: parameters theta = [theta_p, theta_1 .. theta_K] with

@@ -454,6 +454,24 @@ TEST(RunSplit, Fnv1aAndTheValidationFraction) {
   EXPECT_NEAR(half / 2000.0, 0.5, 0.04);
 }
 
+TEST(RunSplit, FoldsPartitionTheRunsAndTheLastOfFourIsTheDefaultSplit) {
+  int per_fold[5] = {0, 0, 0, 0, 0};
+  for (int i = 0; i < 2000; ++i) {
+    const std::string name = "door_a" + std::to_string(i) + "_d3_s10002_sensor-kinect_v1";
+    int in = 0;
+    for (int k = 1; k <= 5; ++k) {
+      if (IsValidationFold(name, k, 5)) {
+        ++in;
+        ++per_fold[k - 1];
+      }
+    }
+    EXPECT_EQ(in, 1) << name;  // every run in exactly one fold
+    EXPECT_EQ(IsValidationFold(name, 4, 4), IsValidationRun(name, 0.25)) << name;
+    EXPECT_EQ(IsValidationFold(name, 2, 2), IsValidationRun(name, 0.5)) << name;
+  }
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(per_fold[k] / 2000.0, 0.2, 0.04) << "fold " << k + 1;
+}
+
 TEST(TrackDecisions, CountsAtTheLastStepAndAuc) {
   CrfModel model = DefaultUntrainedModel();
   model.prior = {0.3, 0.7};  // uninformative likelihoods: the prior decides

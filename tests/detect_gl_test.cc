@@ -301,6 +301,20 @@ TEST(TrainCommandOptions, ValidationFractionAndFeaturesAreCheckedBeforeAnyWork) 
             "train: --validation-fraction must be within [0, 1), got -0.5");
   o.validation_fraction = 0.0;
   EXPECT_TRUE(o.Check().ok());
+  // k-fold validation: "K/N", 2 <= N <= 100, 1 <= K <= N.
+  for (const char* bad : {"5/4", "0/4", "1/1", "a/4", "4", "/4", "3/", "1/101", "-1/4"}) {
+    o.validation_fold = bad;
+    EXPECT_EQ(o.Check().error().message,
+              std::string("train: --validation-fold must be K/N with 2 <= N <= 100 and 1 <= K "
+                          "<= N, got \"") + bad + "\"");
+  }
+  o.validation_fold = "3/4";
+  EXPECT_TRUE(o.Check().ok());
+  int fold = 0, folds = 0;
+  ASSERT_TRUE(ParseValidationFold("3/4", &fold, &folds).ok());
+  EXPECT_EQ(fold, 3);
+  EXPECT_EQ(folds, 4);
+  o.validation_fold.clear();
   o.sequences = true;
   o.sequences_out = "out/seq";
   EXPECT_EQ(o.Check().error().message,

@@ -170,6 +170,32 @@ TEST(TrainFromSequences, FitsTheTrainingFilesExactly) {
   auto direct = detector::FitCrf(train_set, fit);
   ASSERT_TRUE(direct.ok());
   EXPECT_EQ(detector::CrfModelToString(r->report.model), detector::CrfModelToString(direct->model));
+  // Fold 4 of 4 is the same split; the folds of 3 hold out every run once.
+  TrainingOptions folded = o;
+  folded.validation_folds = 4;
+  folded.validation_fold = 4;
+  auto f4 = TrainCrf(folded, log);
+  ASSERT_TRUE(f4.ok()) << f4.error().message;
+  EXPECT_EQ(detector::CrfModelToString(f4->report.model), detector::CrfModelToString(r->report.model));
+  int held_out = 0;
+  folded.validation_folds = 3;
+  for (int k = 1; k <= 3; ++k) {
+    folded.validation_fold = k;
+    auto fk = TrainCrf(folded, log);
+    if (fk.ok()) {
+      held_out += fk->validation_runs;
+    } else {
+      // A fold holding every run leaves nothing to train on, and says so.
+      EXPECT_NE(fk.error().message.find("(--validation-fold " + std::to_string(k) + "/3)"),
+                std::string::npos)
+          << fk.error().message;
+      held_out += 12;
+    }
+  }
+  EXPECT_EQ(held_out, 12);
+  folded.validation_fold = 4;
+  EXPECT_EQ(TrainCrf(folded, log).error().message,
+            "train: --validation-fold must be K/N with 2 <= N <= 100 and 1 <= K <= N, got 4/3");
   // A malformed file stops the training, naming it.
   ASSERT_TRUE(WriteFileAtomic(files[0], "{}\n").ok());
   auto bad = TrainCrf(o, log);

@@ -372,6 +372,27 @@ Status TrainCommandOptions::Check() const {
     std::snprintf(value, sizeof(value), "%g", validation_fraction);
     return Error{std::string("train: --validation-fraction must be within [0, 1), got ") + value};
   }
+  if (!validation_fold.empty()) {
+    int k = 0, n = 0;
+    MF_RETURN_IF_ERROR(ParseValidationFold(validation_fold, &k, &n));
+  }
+  return Status::Ok();
+}
+
+Status ParseValidationFold(const std::string& text, int* fold, int* folds) {
+  const Error bad{"train: --validation-fold must be K/N with 2 <= N <= 100 and 1 <= K <= N, got \"" +
+                  text + "\""};
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) return bad;
+  const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+  const auto digits = [](const std::string& s) {
+    return s.size() <= 3 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (!digits(a) || !digits(b)) return bad;
+  const int k = std::stoi(a), n = std::stoi(b);
+  if (!(n >= 2 && n <= 100 && k >= 1 && k <= n)) return bad;
+  *fold = k;
+  *folds = n;
   return Status::Ok();
 }
 
@@ -380,6 +401,10 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   training::TrainingOptions train;
   if (!options.features.empty()) train.fit.features = options.features;
   train.validation_fraction = options.validation_fraction;
+  if (!options.validation_fold.empty()) {
+    MF_RETURN_IF_ERROR(
+        ParseValidationFold(options.validation_fold, &train.validation_fold, &train.validation_folds));
+  }
   train.fit.track_weighting = options.track_weighting;
   train.fit.bins = options.bins;
   train.fit.l2_weight = options.l2_weight;
@@ -439,7 +464,9 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
       "Training runs: " + std::to_string(result.train_runs) + ", tracks: " +
       std::to_string(result.train_tracks) + "; validation runs: " +
       std::to_string(result.validation_runs) + ", tracks: " +
-      std::to_string(result.validation_tracks) + " (--validation-fraction " + fraction +
+      std::to_string(result.validation_tracks) + " (" +
+      (options.validation_fold.empty() ? std::string("--validation-fraction ") + fraction
+                                       : "--validation-fold " + options.validation_fold) +
       ").\n" + "Per track, last step: training " + result.train.Text() + "; validation " +
       result.validation.Text() + ".";
   MF_RETURN_IF_ERROR(detector::SaveCrfModel(model, options.out));

@@ -56,6 +56,9 @@ struct TrainCommandOptions {
   // validation when its name's FNV-1a hash falls in the last fraction
   // (detector::IsValidationRun). Default 0.25.
   double validation_fraction = 0.25;
+  // "K/N": fold K of N (detector::IsValidationFold) is the validation set
+  // instead (k-fold cross-validation); empty = the fraction.
+  std::string validation_fold;
   // `input` is a folder of sequence files (*.jsonl, training/sequences_file.h,
   // one per run: `monofrontier suite --sequences-out`), fitted as they are.
   bool sequences = false;
@@ -71,6 +74,9 @@ struct TrainCommandOptions {
   Status Check() const;
 };
 Status RunTrain(const TrainCommandOptions& options, std::ostream& log);
+// Parses --validation-fold "K/N" (2 <= N <= 100, 1 <= K <= N); the error
+// quotes the text.
+Status ParseValidationFold(const std::string& text, int* fold, int* folds);
 
 struct BenchDetectOptions {
   std::string dataset;

@@ -381,11 +381,17 @@ int Main(int argc, char** argv, CLI::App& app) {
                    "The model's features, comma-separated cue names (default: every cue of the "
                    "observation: floor_spread, abs_floor_spread, flow_spread, ...)")
       ->delimiter(',');
+  CLI::Option* fraction_opt =
+      train_cmd
+          ->add_option("--validation-fraction", train_opts.validation_fraction,
+                       "Fraction of the runs held out for validation, by FNV-1a hash of the run "
+                       "name; the fit and validation FP/FN are printed")
+          ->capture_default_str();
   train_cmd
-      ->add_option("--validation-fraction", train_opts.validation_fraction,
-                   "Fraction of the runs held out for validation, by FNV-1a hash of the run "
-                   "name; the fit and validation FP/FN are printed")
-      ->capture_default_str();
+      ->add_option("--validation-fold", train_opts.validation_fold,
+                   "K/N: hold out fold K of N equal folds of the same hash instead (k-fold "
+                   "cross-validation; 4/4 is the default split)")
+      ->excludes(fraction_opt);
   train_cmd->add_flag("--sequences", train_opts.sequences,
                       "input is a folder of sequence files (*.jsonl, one per run) written by "
                       "`suite --sequences-out`: fit on what a ladder rung observed");

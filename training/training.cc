@@ -29,6 +29,12 @@ Status TrainingOptions::Check() const {
     return Error{"train: --validation-fraction must be within [0, 1), got " +
                  std::to_string(validation_fraction)};
   }
+  if (validation_folds != 0 &&
+      !(validation_folds >= 2 && validation_folds <= 100 && validation_fold >= 1 &&
+        validation_fold <= validation_folds)) {
+    return Error{"train: --validation-fold must be K/N with 2 <= N <= 100 and 1 <= K <= N, got " +
+                 std::to_string(validation_fold) + "/" + std::to_string(validation_folds)};
+  }
   if (const Status status = fit.Check(); !status.ok()) {
     // The fit's field names as the command's flags.
     std::string message = status.error().message;
@@ -126,15 +132,22 @@ Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& lo
   for (const std::string& run : from_files ? options.sequence_files : options.runs) {
     const std::filesystem::path p(run);
     const std::string name = from_files ? p.stem().string() : p.filename().string();
-    (detector::IsValidationRun(name, options.validation_fraction) ? validation_runs : train_runs)
-        .push_back(run);
+    const bool validation =
+        options.validation_folds > 0
+            ? detector::IsValidationFold(name, options.validation_fold, options.validation_folds)
+            : detector::IsValidationRun(name, options.validation_fraction);
+    (validation ? validation_runs : train_runs).push_back(run);
   }
   if (train_runs.empty()) {
-    char fraction[32];
-    std::snprintf(fraction, sizeof(fraction), "%g", options.validation_fraction);
+    char split[48];
+    if (options.validation_folds > 0) {
+      std::snprintf(split, sizeof(split), "--validation-fold %d/%d", options.validation_fold,
+                    options.validation_folds);
+    } else {
+      std::snprintf(split, sizeof(split), "--validation-fraction %g", options.validation_fraction);
+    }
     return Error{"train: all " + std::to_string(validation_runs.size()) +
-                 " runs fell into validation (--validation-fraction " + fraction +
-                 "): none left to train on"};
+                 " runs fell into validation (" + split + "): none left to train on"};
   }
   TrainingResult result;
   result.train_runs = static_cast<int>(train_runs.size());

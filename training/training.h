@@ -41,6 +41,12 @@ struct TrainingOptions {
   // validation when detector::IsValidationRun(folder name, fraction).
   // Default 0.25.
   double validation_fraction = 0.25;
+  // Or, when validation_folds > 0 (2..100): the runs of fold
+  // validation_fold (1..validation_folds) of detector::IsValidationFold
+  // are the validation set, for k-fold cross-validation; the fraction is
+  // then not used. Fold 4 of 4 is the default split. Default 0 (off).
+  int validation_fold = 0;
+  int validation_folds = 0;
   // Runs whose stages 1-4 run at once, >= 1 (one detector per worker thread,
   // OpenCV itself on one thread, as in the harness: the observations are the
   // same bytes for any value and on any host). Default 1.
