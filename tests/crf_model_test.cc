@@ -411,7 +411,7 @@ TEST(CrfModel, ShippedModelIsVersion2WithItsTrainedFeatures) {
   EXPECT_NE(model->header_comment.find("monofrontier train out/train_data/train --out "
                                        "detector/models/default.yaml --features "),
             std::string::npos);
-  EXPECT_NE(model->header_comment.find("validation FP 124/1471"), std::string::npos);
+  EXPECT_NE(model->header_comment.find("validation FP 120/1471"), std::string::npos);
   // The file is in the writer's canonical layout.
   const Result<std::string> text = ReadFile(path);
   ASSERT_TRUE(text.ok());
