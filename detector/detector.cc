@@ -83,6 +83,7 @@ Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& option
   if (options.observations.parallax_baseline_frames > 1) {
     MF_ASSIGN_OR_RETURN(auto baseline_flow, FlowEstimator::Create(options.flow));
     d->baseline_flow_ = Own(std::move(baseline_flow));
+    d->past_ = FrameHistory(static_cast<size_t>(options.observations.parallax_baseline_frames));
   }
   d->tracker_ = std::make_unique<LineTracker>(options.tracker);
   MF_ASSIGN_OR_RETURN(auto floor, FloorSegmenter::Create(options.floor, intrinsics, mount));
@@ -177,10 +178,9 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   motion.fy = intrinsics_.fy;
   motion.cx = intrinsics_.cx;
   motion.cy = intrinsics_.cy;
-  const size_t baseline = static_cast<size_t>(options_.observations.parallax_baseline_frames);
-  if (baseline > 1 && past_grays_.size() == baseline) {
-    motion.world_from_baseline = past_poses_.front();
-    motion.baseline_gray = &past_grays_.front();
+  if (past_.full()) {
+    motion.world_from_baseline = past_.oldest_pose();
+    motion.baseline_gray = &past_.oldest_image();
     motion.current_gray = &gray_;
     motion.baseline_flow = baseline_flow_.get();
   }
@@ -271,18 +271,7 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   }
   result.times.crf = MsSince(t0);
 
-  if (baseline > 1) {
-    // The oldest image's buffer takes this one (no allocation per frame).
-    cv::Mat slot;
-    if (past_grays_.size() == baseline) {
-      slot = std::move(past_grays_.front());
-      past_grays_.pop_front();
-      past_poses_.pop_front();
-    }
-    gray_.copyTo(slot);
-    past_grays_.push_back(std::move(slot));
-    past_poses_.push_back(world_from_camera);
-  }
+  past_.Push(gray_, world_from_camera);  // nothing kept without a baseline
   std::swap(prev_gray_, gray_);
   prev_pose_ = world_from_camera;
   last_timestamp_ = timestamp;

@@ -9,7 +9,6 @@
 // Inputs only: images, odometry (world_from_camera, world z up), the camera
 // intrinsics and mount. No OpenGL, no ground truth.
 
-#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +20,7 @@
 #include "core/status.h"
 #include "detector/crf_model.h"
 #include "detector/floor_segmentation.h"
+#include "detector/frame_history.h"
 #include "detector/flow.h"
 #include "detector/observations.h"
 #include "detector/tracker.h"
@@ -151,10 +151,9 @@ class Detector {
   std::vector<std::unique_ptr<Live>> live_;
   cv::Mat prev_gray_, gray_;
   Eigen::Isometry3d prev_pose_ = Eigen::Isometry3d::Identity();
-  // The last parallax_baseline_frames grey images and poses, oldest first
-  // (only kept when that is > 1).
-  std::deque<cv::Mat> past_grays_;
-  std::deque<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> past_poses_;
+  // The last parallax_baseline_frames grey images and odometry poses (only
+  // kept when that is > 1).
+  FrameHistory past_;
   int frame_ = 0;
   double last_timestamp_ = 0.0;
 };

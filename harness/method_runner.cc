@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <functional>
 #include <limits>
 #include <map>
@@ -12,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detector/flow.h"
+#include "detector/frame_history.h"
 #include "baseline/sparse_map.h"
 #include "scoring/sparse_map_metrics.h"
 #include "worlds/plan_image.h"
@@ -90,7 +90,10 @@ class CrfRunner : public MethodRunner {
         keep_sequences_(keep_sequences),
         rng_(seed),
         scorer_(scoring::MatchOptionsForWidth(oracle.intrinsics().width), EdgeKinds(oracle),
-                detector_->options().frontier_threshold) {}
+                detector_->options().frontier_threshold) {
+    const int k = detector_->options().observations.parallax_baseline_frames;
+    if (stages_.flow && k > 1) past_truth_ = detector::FrameHistory(static_cast<size_t>(k));
+  }
 
   Status Frame(const SimulatedFrame& frame,
                const std::vector<dataset::EdgeRecord>& edges) override {
@@ -106,24 +109,14 @@ class CrfRunner : public MethodRunner {
       frame.buffers->depth.copyTo(prev_depth_);
       prev_pose_truth_ = frame.world_from_camera_truth;
       // The parallax's own flow over its baseline of k frames.
-      const size_t k =
-          static_cast<size_t>(detector_->options().observations.parallax_baseline_frames);
-      if (k > 1) {
+      if (detector_->options().observations.parallax_baseline_frames > 1) {
         cv::Mat baseline_flow;
-        if (past_depths_.size() == k) {
-          baseline_flow = ExactFlow(past_depths_.front(), past_poses_truth_.front(),
+        if (past_truth_.full()) {
+          baseline_flow = ExactFlow(past_truth_.oldest_image(), past_truth_.oldest_pose(),
                                     frame.world_from_camera_truth, intrinsics_);
         }
         MF_RETURN_IF_ERROR(detector_->SetExternalBaselineFlow(baseline_flow));
-        cv::Mat slot;
-        if (past_depths_.size() == k) {
-          slot = std::move(past_depths_.front());
-          past_depths_.pop_front();
-          past_poses_truth_.pop_front();
-        }
-        frame.buffers->depth.copyTo(slot);
-        past_depths_.push_back(std::move(slot));
-        past_poses_truth_.push_back(frame.world_from_camera_truth);
+        past_truth_.Push(frame.buffers->depth, frame.world_from_camera_truth);
       }
     }
     const Eigen::Isometry3d& pose =
@@ -210,10 +203,9 @@ class CrfRunner : public MethodRunner {
   CameraIntrinsics intrinsics_;
   cv::Mat prev_depth_;  // the rendered depth of the previous frame (oracle flow)
   Eigen::Isometry3d prev_pose_truth_ = Eigen::Isometry3d::Identity();
-  // The depths and true poses of the last parallax_baseline_frames frames,
-  // oldest first (oracle flow with a parallax baseline > 1).
-  std::deque<cv::Mat> past_depths_;
-  std::deque<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> past_poses_truth_;
+  // The depths and true poses of the last parallax_baseline_frames frames
+  // (oracle flow with a parallax baseline > 1).
+  detector::FrameHistory past_truth_;
   Labels labels_;
   bool keep_sequences_;
   std::mt19937_64 rng_;

@@ -50,6 +50,18 @@ cv::Mat SmoothFloorMap() {
 
 // A track at `line` whose patch flow is `left` left of u_split and `right`
 // from it on.
+// A track on the vertical line u = 400 from row 150 down to `v_base`, in a
+// 60×200 patch from (370, 140), with zero patch flow.
+Track EdgeTrack(int id, double v_base) {
+  Track track;
+  track.id = id;
+  track.line.top = Eigen::Vector2d(400, 150);
+  track.line.bottom = Eigen::Vector2d(400, v_base);
+  track.patch = cv::Rect(370, 140, 60, 200);
+  track.patch_flow = cv::Mat(track.patch.size(), CV_32FC2, cv::Scalar(0, 0));
+  return track;
+}
+
 Track FlowTrack(const LineSegment& line, cv::Vec2f left, cv::Vec2f right, double u_split) {
   Track t;
   t.id = 1;
@@ -365,12 +377,7 @@ TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
   const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
   const double shift = -525.0 * 0.05 / 2.0;
 
-  Track track;
-  track.id = 4;
-  track.line.top = Eigen::Vector2d(400, 150);
-  track.line.bottom = Eigen::Vector2d(400, v_base);
-  track.patch = cv::Rect(370, 140, 60, 200);
-  track.patch_flow = cv::Mat(track.patch.size(), CV_32FC2, cv::Scalar(0, 0));
+  Track track = EdgeTrack(4, v_base);
   for (int y = 0; y < track.patch_flow.rows; ++y) {
     for (int x = 0; x < track.patch_flow.cols; ++x) {
       if (track.patch.x + x < 400) track.patch_flow.at<cv::Vec2f>(y, x) = cv::Vec2f(shift, 0);
@@ -491,12 +498,7 @@ TEST(ObservationSequence, ParallaxOverABaselineOfFramesUsesItsOwnFlow) {
 
   // Without the images no parallax is measured, whatever the patch flow says.
   ObservationSequence blind{ObservationExtractor(options)};
-  Track track;
-  track.id = 3;
-  track.line.top = Eigen::Vector2d(400, 150);
-  track.line.bottom = Eigen::Vector2d(400, v_base);
-  track.patch = cv::Rect(370, 140, 60, 200);
-  track.patch_flow = cv::Mat(track.patch.size(), CV_32FC2, cv::Scalar(0, 0));
+  const Track track = EdgeTrack(3, v_base);
   ObservationSequence::CameraMotion motion;
   motion.world_from_prev = pose(0);
   motion.world_from_cur = pose(1);

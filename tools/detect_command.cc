@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <numeric>
 #include <map>
+#include <numeric>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -380,17 +380,12 @@ Status TrainCommandOptions::Check() const {
 }
 
 Status ParseValidationFold(const std::string& text, int* fold, int* folds) {
-  const Error bad{"train: --validation-fold must be K/N with 2 <= N <= 100 and 1 <= K <= N, got \"" +
-                  text + "\""};
-  const size_t slash = text.find('/');
-  if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) return bad;
-  const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
-  const auto digits = [](const std::string& s) {
-    return s.size() <= 3 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-  };
-  if (!digits(a) || !digits(b)) return bad;
-  const int k = std::stoi(a), n = std::stoi(b);
-  if (!(n >= 2 && n <= 100 && k >= 1 && k <= n)) return bad;
+  // The K/N syntax of --shard, with this flag's own range and message.
+  int k = 0, n = 0;
+  if (!harness::ParseShard(text, &k, &n).ok() || n < 2 || n > 100) {
+    return Error{"train: --validation-fold must be K/N with 2 <= N <= 100 and 1 <= K <= N, got \"" +
+                 text + "\""};
+  }
   *fold = k;
   *folds = n;
   return Status::Ok();
