@@ -35,8 +35,9 @@ Chain MakeChain(const CrfModel& model) {
 // prior when `first`) to normalised log alpha_t. Returns the log normaliser.
 double ForwardStep(const CrfModel& model, const std::array<std::array<double, 2>, 2>& log_transition,
                    const std::vector<int>& cue_index, const std::array<double, 2>& prev,
-                   bool first, const Observation& z, std::array<double, 2>* next) {
-  const std::array<double, 2> m = MeasurementLogPotential(model, cue_index, CueValues(z));
+                   int step, const Observation& z, std::array<double, 2>* next) {
+  const bool first = step == 0;
+  const std::array<double, 2> m = MeasurementLogPotential(model, cue_index, CueValues(z), step);
   std::array<double, 2> raw;
   for (int s = 0; s < kCrfStates; ++s) {
     const double incoming = first ? std::log(model.prior[s])
@@ -63,24 +64,28 @@ double FrontierProbability(const std::array<double, 2>& log_p) {
 
 std::array<double, 2> MeasurementLogPotential(const CrfModel& model,
                                               const std::vector<int>& cue_index,
-                                              const CueVector& cues) {
+                                              const CueVector& cues, int step) {
   MF_CHECK(cue_index.size() == model.features.size());
+  MF_CHECK(step >= 0);
+  const size_t segment = model.SegmentOfStep(step);
   std::array<double, 2> out{0.0, 0.0};
   for (size_t k = 0; k < model.features.size(); ++k) {
     const CrfModel::Feature& feature = model.features[k];
     const double x = cues[cue_index[k]];
     if (std::isnan(x)) continue;  // no evidence; +-inf fall in the end bins
-    if (feature.lambda == 0.0) continue;
+    const double lambda = feature.LambdaOfSegment(segment);
+    if (lambda == 0.0) continue;
     const int bin = feature.likelihood.Bin(x);
     for (int s = 0; s < kCrfStates; ++s) {
-      out[s] += feature.lambda * feature.likelihood.log_prob[s][bin];
+      out[s] += lambda * feature.likelihood.log_prob[s][bin];
     }
   }
   return out;
 }
 
-std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z) {
-  return MeasurementLogPotential(model, model.CueIndices(), CueValues(z));
+std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z,
+                                              int step) {
+  return MeasurementLogPotential(model, model.CueIndices(), CueValues(z), step);
 }
 
 CrfFilter::CrfFilter(const CrfModel& model) : model_(model) {
@@ -93,7 +98,7 @@ CrfFilter::CrfFilter(const CrfModel& model) : model_(model) {
 
 double CrfFilter::Step(const Observation& z) {
   std::array<double, 2> next;
-  log_z_ += ForwardStep(model_, log_transition_, cue_index_, log_alpha_, steps_ == 0, z, &next);
+  log_z_ += ForwardStep(model_, log_transition_, cue_index_, log_alpha_, steps_, z, &next);
   log_alpha_ = next;
   ++steps_;
   return probability();
@@ -117,7 +122,8 @@ std::vector<double> SmoothMarginals(const CrfModel& model, const std::vector<Obs
   // Forward (eqs. 7-8), normalised per step.
   std::vector<std::array<double, 2>> alpha(n);
   for (size_t t = 0; t < n; ++t) {
-    ForwardStep(model, chain.log_transition, chain.cue_index, t == 0 ? alpha[0] : alpha[t - 1], t == 0, zs[t], &alpha[t]);
+    ForwardStep(model, chain.log_transition, chain.cue_index, t == 0 ? alpha[0] : alpha[t - 1],
+                static_cast<int>(t), zs[t], &alpha[t]);
   }
   // Backward (eqs. 9-10), also normalised per step: the scale of beta_t does
   // not change the marginal alpha_t * beta_t / Z (eq. 12).
@@ -126,7 +132,7 @@ std::vector<double> SmoothMarginals(const CrfModel& model, const std::vector<Obs
   out[n - 1] = FrontierProbability(alpha[n - 1]);
   for (size_t t = n - 1; t-- > 0;) {
     const std::array<double, 2> m =
-        MeasurementLogPotential(model, chain.cue_index, CueValues(zs[t + 1]));
+        MeasurementLogPotential(model, chain.cue_index, CueValues(zs[t + 1]), static_cast<int>(t + 1));
     std::array<double, 2> prev;
     for (int s = 0; s < kCrfStates; ++s) {
       prev[s] = LogSumExp(chain.log_transition[s][0] + m[0] + beta[0],
@@ -152,10 +158,10 @@ double SequenceLogLikelihood(const CrfModel& model, const std::vector<Observatio
   for (size_t t = 0; t < zs.size(); ++t) {
     const int s = labels[t];
     MF_CHECK(s == 0 || s == 1);
-    score += MeasurementLogPotential(model, chain.cue_index, CueValues(zs[t]))[s];
+    score += MeasurementLogPotential(model, chain.cue_index, CueValues(zs[t]), static_cast<int>(t))[s];
     score += t == 0 ? std::log(model.prior[s]) : chain.log_transition[labels[t - 1]][s];
     std::array<double, 2> next;
-    log_z += ForwardStep(model, chain.log_transition, chain.cue_index, alpha, t == 0, zs[t], &next);
+    log_z += ForwardStep(model, chain.log_transition, chain.cue_index, alpha, static_cast<int>(t), zs[t], &next);
     alpha = next;
   }
   return score - log_z;

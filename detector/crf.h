@@ -18,16 +18,18 @@
 
 namespace monofrontier::detector {
 
-// log Psi_m(s, z) for both states: sum_k lambda_k * log p(x_k | s) over the
-// model's features, x_k = cues[cue_index[k]]; a NaN value contributes 0.
-// `cues` = CueValues(z), `cue_index` = model.CueIndices() (resolved once per
-// model, not per step).
+// log Psi_m(s, z) for both states at step `step` of its chain (0-based):
+// sum_k lambda_k * log p(x_k | s) over the model's features, x_k =
+// cues[cue_index[k]], lambda_k that of the step's segment
+// (CrfModel::lambda_steps); a NaN value contributes 0. `cues` = CueValues(z),
+// `cue_index` = model.CueIndices() (resolved once per model, not per step).
 std::array<double, 2> MeasurementLogPotential(const CrfModel& model,
                                               const std::vector<int>& cue_index,
-                                              const CueVector& cues);
+                                              const CueVector& cues, int step);
 // The same for one observation, resolving the feature names on every call
 // (tests and tools; the filter and the chain functions below resolve once).
-std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z);
+std::array<double, 2> MeasurementLogPotential(const CrfModel& model, const Observation& z,
+                                              int step);
 
 // Online filtering P(s_t | z_0..t) for one track (eqs. 7-8, normalised).
 // The model is copied; it must pass Check().
@@ -35,7 +37,8 @@ class CrfFilter {
  public:
   explicit CrfFilter(const CrfModel& model);
 
-  // Adds the next observation and returns P(s_t = frontier | z_0..t).
+  // Adds the next observation (step steps() of the chain) and returns
+  // P(s_t = frontier | z_0..t).
   double Step(const Observation& z);
   // P(frontier | observations so far); the prior before the first Step().
   double probability() const;

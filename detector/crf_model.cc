@@ -128,17 +128,34 @@ Status ReadNumbers(const yaml_fields::Source& source, const YAML::Node& node,
   return Status::Ok();
 }
 
-// Opens the map at `node` with exactly the keys `keys`, all required.
+// Opens the map at `node` with the keys `keys`, all required, and the keys
+// `optional`, which may be absent; any other key is an error.
 Status OpenMap(const yaml_fields::Source& source, const YAML::Node& node, const std::string& path,
-               const YAML::Mark& mark, const std::vector<std::string>& keys, MapFields* out) {
+               const YAML::Mark& mark, const std::vector<std::string>& keys, MapFields* out,
+               const std::vector<std::string>& optional = {}) {
   if (!node.IsMap() && !path.empty()) {
     return yaml_fields::MakeError(source, mark, path, "must be a map, got " + Describe(node));
   }
-  MF_RETURN_IF_ERROR(MapFields::Open(source, node, path, keys, out, mark));
+  std::vector<std::string> allowed = keys;
+  allowed.insert(allowed.end(), optional.begin(), optional.end());
+  MF_RETURN_IF_ERROR(MapFields::Open(source, node, path, allowed, out, mark));
   for (const std::string& key : keys) {
     if (!out->Has(key)) return out->Missing(key);
   }
   return Status::Ok();
+}
+
+// "" when `steps` are valid lambda_steps boundaries, else what is wrong with
+// the first bad one, as "[i]: <message>".
+std::string LambdaStepsViolation(const std::vector<int>& steps) {
+  for (size_t i = 0; i < steps.size(); ++i) {
+    if (steps[i] < 1) return "[" + std::to_string(i) + "]: must be >= 1, got " + std::to_string(steps[i]);
+    if (i > 0 && steps[i] <= steps[i - 1]) {
+      return "[" + std::to_string(i) + "]: must be greater than the previous boundary " +
+             std::to_string(steps[i - 1]) + ", got " + std::to_string(steps[i]);
+    }
+  }
+  return "";
 }
 
 // ---- The loader ---------------------------------------------------------------
@@ -155,11 +172,12 @@ class Loader {
     MF_RETURN_IF_ERROR(OpenMap(source_, root, "", root.Mark(),
                                   {"format", "version", "prior", "transition",
                                    "lambda_transition", "features"},
-                                  &top));
+                                  &top, {"lambda_steps"}));
     MF_RETURN_IF_ERROR(ReadHeaderKeys(top));
     MF_RETURN_IF_ERROR(ReadPrior(top, &model));
     MF_RETURN_IF_ERROR(ReadTransition(top, &model));
     MF_RETURN_IF_ERROR(ReadLambdaTransition(top, &model));
+    MF_RETURN_IF_ERROR(ReadLambdaSteps(top, &model));
     MF_RETURN_IF_ERROR(ReadFeatures(top, &model));
     // Every constraint was checked above with its position; this is a last
     // line of defence that the two sets of checks agree.
@@ -268,6 +286,31 @@ class Loader {
     return Status::Ok();
   }
 
+  Status ReadLambdaSteps(const MapFields& top, CrfModel* model) const {
+    if (!top.Has("lambda_steps")) return Status::Ok();
+    const YAML::Node& node = top.Value("lambda_steps");
+    const YAML::Mark mark = top.MarkOf("lambda_steps");
+    const std::string shape =
+        "must be a non-empty list of increasing whole step counts >= 1 (the segment boundaries)";
+    std::vector<double> values;
+    MF_RETURN_IF_ERROR(ReadNumbers(source_, node, mark, "lambda_steps", -1, shape, &values));
+    if (values.empty()) return yaml_fields::MakeError(source_, mark, "lambda_steps", shape + ", got 0 items");
+    for (size_t i = 0; i < values.size(); ++i) {
+      const double v = values[i];
+      if (!(v >= 1.0 && v <= 1e9 && v == std::floor(v))) {
+        return At(node, mark, i, "lambda_steps[" + std::to_string(i) + "]",
+                  "must be a whole step count >= 1, got " + Fmt(v));
+      }
+      if (i > 0 && v <= values[i - 1]) {
+        return At(node, mark, i, "lambda_steps[" + std::to_string(i) + "]",
+                  "must be greater than the previous boundary " + Fmt(values[i - 1]) + ", got " +
+                      Fmt(v));
+      }
+      model->lambda_steps.push_back(static_cast<int>(v));
+    }
+    return Status::Ok();
+  }
+
   Status ReadFeatures(const MapFields& top, CrfModel* model) const {
     const YAML::Node& node = top.Value("features");
     const YAML::Mark mark = top.MarkOf("features");
@@ -286,7 +329,8 @@ class Loader {
       CrfModel::Feature& feature = model->features[k];
       MapFields map;
       MF_RETURN_IF_ERROR(OpenMap(source_, item, path, item_mark,
-                                    {"name", "lambda", "edges", "log_density"}, &map));
+                                    {"name", "lambda", "edges", "log_density"}, &map,
+                                    {"early_lambdas"}));
       const YAML::Node& name = map.Value("name");
       const YAML::Mark name_mark = map.MarkOf("name");
       if (!name.IsScalar() || name.Scalar().empty()) {
@@ -308,7 +352,32 @@ class Loader {
       if (const std::string v = Lambda(feature.lambda); !v.empty()) {
         return yaml_fields::MakeError(source_, map.MarkOf("lambda"), map.Path("lambda"), v);
       }
+      MF_RETURN_IF_ERROR(ReadEarlyLambdas(map, model->lambda_steps.size(), &feature));
       MF_RETURN_IF_ERROR(ReadHistogram(map, &feature.likelihood));
+    }
+    return Status::Ok();
+  }
+
+  // The early_lambdas of the feature map `map`: required with `boundaries`
+  // lambda_steps, one per boundary; refused without lambda_steps.
+  Status ReadEarlyLambdas(const MapFields& map, size_t boundaries, CrfModel::Feature* feature) const {
+    const std::string field = map.Path("early_lambdas");
+    if (boundaries == 0) {
+      if (!map.Has("early_lambdas")) return Status::Ok();
+      return yaml_fields::MakeError(source_, map.MarkOf("early_lambdas"), field,
+                                    "is only allowed with lambda_steps (the model has one "
+                                    "lambda per feature)");
+    }
+    if (!map.Has("early_lambdas")) return map.Missing("early_lambdas");
+    const YAML::Node& node = map.Value("early_lambdas");
+    const YAML::Mark mark = map.MarkOf("early_lambdas");
+    MF_RETURN_IF_ERROR(ReadNumbers(source_, node, mark, field, static_cast<int>(boundaries),
+                                   "must be a list of " + std::to_string(boundaries) +
+                                       " numbers (one per lambda_steps boundary)",
+                                   &feature->early_lambdas));
+    for (size_t j = 0; j < boundaries; ++j) {
+      MF_RETURN_IF_ERROR(At(node, mark, j, field + "[" + std::to_string(j) + "]",
+                            Lambda(feature->early_lambdas[j])));
     }
     return Status::Ok();
   }
@@ -390,6 +459,11 @@ int CrfModel::Histogram::Bin(double x) const {
   return static_cast<int>(std::upper_bound(first, last, x) - first);
 }
 
+size_t CrfModel::SegmentOfStep(int step) const {
+  return static_cast<size_t>(std::upper_bound(lambda_steps.begin(), lambda_steps.end(), step) -
+                             lambda_steps.begin());
+}
+
 int CrfModel::FeatureIndex(const std::string& name) const {
   for (size_t k = 0; k < features.size(); ++k) {
     if (features[k].name == name) return static_cast<int>(k);
@@ -433,6 +507,9 @@ Status CrfModel::Check() const {
   if (const std::string v = Lambda(lambda_transition); !v.empty()) {
     return Error{"lambda_transition: " + v};
   }
+  if (const std::string v = LambdaStepsViolation(lambda_steps); !v.empty()) {
+    return Error{"lambda_steps" + v};
+  }
   if (features.empty()) {
     return Error{"features: must be a non-empty list of features {name, lambda, edges, "
                  "log_density}, got 0 items"};
@@ -451,6 +528,16 @@ Status CrfModel::Check() const {
     }
     if (const std::string v = Lambda(feature.lambda); !v.empty()) {
       return Error{path + ".lambda: " + v};
+    }
+    if (feature.early_lambdas.size() != lambda_steps.size()) {
+      return Error{path + ".early_lambdas: must hold " + std::to_string(lambda_steps.size()) +
+                   " numbers (one per lambda_steps boundary), got " +
+                   std::to_string(feature.early_lambdas.size())};
+    }
+    for (size_t j = 0; j < feature.early_lambdas.size(); ++j) {
+      if (const std::string v = Lambda(feature.early_lambdas[j]); !v.empty()) {
+        return Error{path + ".early_lambdas[" + std::to_string(j) + "]: " + v};
+      }
     }
     const Histogram& h = feature.likelihood;
     if (h.edges.size() < 2) {
@@ -537,11 +624,25 @@ std::string CrfModelToString(const CrfModel& model) {
   out << "# log Psi_m(s, z) = sum_k lambda_k log p(x_k | s), x_k the cue `name` of the\n"
          "# observation; log p(x_k | s) as log densities on the bins [e_i, e_{i+1}); the\n"
          "# end bins are open ended\n";
+  if (!model.lambda_steps.empty()) {
+    out << "# lambda_k of a track's steps t in [0, b_0), [b_0, b_1), ...: early_lambdas;\n"
+           "# from the last boundary on: lambda\n";
+    out << "lambda_steps: [";
+    for (size_t i = 0; i < model.lambda_steps.size(); ++i) {
+      out << (i ? ", " : "") << model.lambda_steps[i];
+    }
+    out << "]\n";
+  }
   out << "features:\n";
   for (const CrfModel::Feature& feature : model.features) {
     const CrfModel::Histogram& h = feature.likelihood;
     out << "  - name: " << feature.name << '\n';
     out << "    lambda: " << Exact(feature.lambda) << '\n';
+    if (!feature.early_lambdas.empty()) {
+      out << "    early_lambdas: ";
+      WriteList(out, feature.early_lambdas);
+      out << '\n';
+    }
     out << "    edges: ";
     WriteList(out, h.edges);
     out << "\n    log_density:\n";

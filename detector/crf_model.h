@@ -18,6 +18,16 @@
 //    measured; CueValues gives NaN for z1/z2 of an invalid observation)
 //    contributes 0 (no evidence) for that feature; +-inf fall in the end bins.
 //  - the chain starts with the prior: log alpha_0(s) = log prior[s] + log Psi_m(s, z_0).
+//  - lambda_k may depend on the step's age in its track (lambda_steps): the
+//    weight of a step's evidence is lambda_k,j for the step index t
+//    (0-based, the t-th observation of the chain) in segment j, the segments
+//    being [0, b_0), [b_0, b_1), ..., [b_last, inf) of the boundaries
+//    lambda_steps = [b_0, ...]. Consecutive steps of one track are strongly
+//    correlated, so a fit with one lambda per cue has to keep it small for
+//    the long tracks, and a short track then never gathers enough evidence
+//    to leave the prior; a larger weight for a track's first steps lets it
+//    decide in time, the later steps adding little that is new
+//    (DESIGN §2.6).
 //
 // Likelihoods p(x_k | s) are 1-D histograms on fixed bin edges (robust to the
 // heavy tails of real observations), stored as normalised log densities.
@@ -65,14 +75,38 @@ struct CrfModel {
   struct Feature {
     // An ObservationCues() name; unique within the model.
     std::string name;
-    // lambda_k; finite, >= 0. 0 switches the feature off.
+    // lambda_k for the steps of the last segment, t >= lambda_steps.back()
+    // (every step when lambda_steps is empty); finite, >= 0. 0 switches the
+    // feature off there.
     double lambda = 1.0;
+    // lambda_k of the earlier segments: early_lambdas[j] for the steps
+    // [b_{j-1}, b_j) (b_{-1} = 0); one per boundary of lambda_steps, each
+    // finite and >= 0.
+    std::vector<double> early_lambdas;
     // p(x_k | s).
     Histogram likelihood;
+
+    // lambda_k of segment `segment` (0 .. lambda_steps.size()).
+    double LambdaOfSegment(size_t segment) const {
+      return segment < early_lambdas.size() ? early_lambdas[segment] : lambda;
+    }
+    // Sets every lambda of the feature to 0 (ablations).
+    void SwitchOff() {
+      lambda = 0.0;
+      for (double& l : early_lambdas) l = 0.0;
+    }
   };
   // The features, at least one, in file order (the order does not change
   // the potentials).
   std::vector<Feature> features;
+  // The boundaries of the step segments of the lambdas (file comment):
+  // strictly increasing, each >= 1; empty (the default) = one lambda per
+  // feature for every step. Every feature has lambda_steps.size()
+  // early_lambdas.
+  std::vector<int> lambda_steps;
+
+  // The segment of step `step` (>= 0): the number of boundaries <= step.
+  size_t SegmentOfStep(int step) const;
 
   // The index of the feature called `name`, or -1.
   int FeatureIndex(const std::string& name) const;
@@ -103,9 +137,11 @@ struct CrfModel {
 //     - [p(0|0), p(1|0)]
 //     - [p(0|1), p(1|1)]
 //   lambda_transition: 1
+//   lambda_steps: [25]     # optional: segment boundaries, increasing, >= 1
 //   features:              # a non-empty list, names unique
 //     - name: floor_spread # an ObservationCues() name
-//       lambda: 0.5
+//       lambda: 0.5        # steps >= the last boundary (every step without lambda_steps)
+//       early_lambdas: [0.7]  # with lambda_steps only: one per boundary
 //       edges: [e_0, ..., e_n]
 //       log_density:
 //         non_frontier: [n numbers]
@@ -113,6 +149,8 @@ struct CrfModel {
 //     - name: flow_spread  # same layout
 //       ...
 //   prior: [p_non_frontier, p_frontier]
+// Files without lambda_steps (all files before it) load as before, and the
+// writer writes neither key when lambda_steps is empty.
 // The writer puts the prior last, so that a file truncated anywhere (even
 // between two features) is an error rather than a model with fewer features.
 // Version 1 files (two fixed cues, lambda_obs and likelihood keys) are

@@ -100,6 +100,17 @@ Status CrfFitOptions::Check() const {
       }
     }
   }
+  for (size_t i = 0; i < lambda_steps.size(); ++i) {
+    if (lambda_steps[i] < 1) {
+      return Error{"CrfFitOptions.lambda_steps[" + std::to_string(i) + "]: must be >= 1, got " +
+                   std::to_string(lambda_steps[i])};
+    }
+    if (i > 0 && lambda_steps[i] <= lambda_steps[i - 1]) {
+      return Error{"CrfFitOptions.lambda_steps[" + std::to_string(i) +
+                   "]: must be greater than the previous boundary " +
+                   std::to_string(lambda_steps[i - 1]) + ", got " + std::to_string(lambda_steps[i])};
+    }
+  }
   if (bins < 1 || bins > 1000) {
     return Error{"CrfFitOptions.bins: must be within 1..1000, got " + std::to_string(bins)};
   }
@@ -254,6 +265,7 @@ CrfObjective::CrfObjective(const CrfModel& model, const std::vector<TrainingSequ
   }
   const std::vector<int> cue_index = model.CueIndices();
   const size_t K = model.features.size();
+  segments_ = static_cast<int>(model.lambda_steps.size()) + 1;
   for (size_t i = 0; i < sequences.size(); ++i) {
     const TrainingSequence& seq = sequences[i];
     MF_CHECK(seq.labels.size() == seq.observations.size());
@@ -261,6 +273,10 @@ CrfObjective::CrfObjective(const CrfModel& model, const std::vector<TrainingSequ
     Sequence out;
     out.labels = seq.labels;
     out.weight = weights[i];
+    out.segment.resize(seq.labels.size());
+    for (size_t t = 0; t < seq.labels.size(); ++t) {
+      out.segment[t] = static_cast<int>(model.SegmentOfStep(static_cast<int>(t)));
+    }
     out.phi.assign(seq.labels.size() * K * 2, 0.0);
     for (size_t t = 0; t < seq.labels.size(); ++t) {
       const CueVector cues = CueValues(seq.observations[t]);
@@ -295,10 +311,11 @@ double CrfObjective::Evaluate(const std::vector<double>& theta,
     const size_t n = seq.labels.size();
     m.assign(n, {0.0, 0.0});
     for (size_t t = 0; t < n; ++t) {
+      const int base = LambdaIndex(seq.segment[t], 0);
       for (int k = 0; k < K; ++k) {
         const double* phi = &seq.phi[(t * K + k) * 2];
-        m[t][0] += lambda[1 + k] * phi[0];
-        m[t][1] += lambda[1 + k] * phi[1];
+        m[t][0] += lambda[base + k] * phi[0];
+        m[t][1] += lambda[base + k] * phi[1];
       }
     }
     // Forward (unnormalised log alpha) and backward (log beta).
@@ -331,9 +348,10 @@ double CrfObjective::Evaluate(const std::vector<double>& theta,
       const int y = seq.labels[t];
       const double p1 = std::exp(alpha[t][1] + beta[t][1] - log_z);
       const double p[2] = {1.0 - p1, p1};
+      const int base = LambdaIndex(seq.segment[t], 0);
       for (int k = 0; k < K; ++k) {
         const double* phi = &seq.phi[(t * K + k) * 2];
-        d_lambda[1 + k] += seq.weight * (phi[y] - p[0] * phi[0] - p[1] * phi[1]);
+        d_lambda[base + k] += seq.weight * (phi[y] - p[0] * phi[0] - p[1] * phi[1]);
       }
       if (t == 0) continue;
       double expected = 0.0;
@@ -420,6 +438,7 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
   }
 
   CrfModel& model = report.model;
+  model.lambda_steps = options.lambda_steps;
   const size_t K = options.features.size();
   std::vector<int> cue_index(K);
   for (size_t k = 0; k < K; ++k) cue_index[k] = CueIndex(options.features[k]);
@@ -444,6 +463,7 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
     }
     model.features[k].name = options.features[k];
     model.features[k].lambda = 1.0;
+    model.features[k].early_lambdas.assign(options.lambda_steps.size(), 1.0);
     model.features[k].likelihood.edges = QuantileEdges(std::move(values[k]), options.bins,
                                                        options.tail);
     for (int s = 0; s < kCrfStates; ++s) {
@@ -530,7 +550,14 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
   report.solver_message = summary.message;
   report.final_objective = objective.Evaluate(theta, nullptr);
   model.lambda_transition = std::exp(theta[0]);
-  for (size_t k = 0; k < K; ++k) model.features[k].lambda = std::exp(theta[1 + k]);
+  const int last_segment = static_cast<int>(model.lambda_steps.size());
+  for (size_t k = 0; k < K; ++k) {
+    CrfModel::Feature& feature = model.features[k];
+    feature.lambda = std::exp(theta[objective.LambdaIndex(last_segment, static_cast<int>(k))]);
+    for (int j = 0; j < last_segment; ++j) {
+      feature.early_lambdas[j] = std::exp(theta[objective.LambdaIndex(j, static_cast<int>(k))]);
+    }
+  }
   MF_CHECK(model.Check().ok());
 
   report.train_log_likelihood = 0.0;
@@ -541,10 +568,23 @@ Result<CrfFitReport> FitCrf(const std::vector<TrainingSequence>& sequences,
   return report;
 }
 
+namespace {
+// A feature's lambda, or with lambda_steps its lambdas per segment, first
+// to last: "[0.07, 0.0001]".
+std::string LambdaText(const CrfModel& model, const CrfModel::Feature& f) {
+  if (model.lambda_steps.empty()) return Fmt(f.lambda);
+  std::string out = "[";
+  for (size_t j = 0; j <= model.lambda_steps.size(); ++j) {
+    out += (j ? ", " : "") + Fmt(f.LambdaOfSegment(j));
+  }
+  return out + "]";
+}
+}  // namespace
+
 std::string CrfFitReport::Brief() const {
   std::string lambdas;
   for (const CrfModel::Feature& f : model.features) {
-    lambdas += ", lambda " + f.name + " " + Fmt(f.lambda);
+    lambdas += ", lambda " + f.name + " " + LambdaText(model, f);
   }
   return "CRF fit: " + std::to_string(sequences) + " sequences, " + std::to_string(steps) +
          " steps (" + std::to_string(steps_per_state[0]) + " non-frontier, " +
@@ -577,7 +617,14 @@ std::string CrfFitReport::Full() const {
             std::to_string(transition_counts[a][1]) + ")");
   }
   row("lambda_transition", Fmt(model.lambda_transition));
-  for (const CrfModel::Feature& f : model.features) row("lambda " + f.name, Fmt(f.lambda));
+  if (!model.lambda_steps.empty()) {
+    std::string steps;
+    for (const int b : model.lambda_steps) steps += (steps.empty() ? "" : ", ") + std::to_string(b);
+    row("lambda_steps", "[" + steps + "] (lambdas of the segments [0, " +
+                            std::to_string(model.lambda_steps[0]) + "), ..., [" +
+                            std::to_string(model.lambda_steps.back()) + ", inf))");
+  }
+  for (const CrfModel::Feature& f : model.features) row("lambda " + f.name, LambdaText(model, f));
   row("objective", Fmt(initial_objective) + " -> " + Fmt(final_objective) +
                        " (weighted nats per step + L2)");
   row("solver iterations", std::to_string(iterations));

@@ -89,16 +89,23 @@ struct CrfFitOptions {
   // weighs twenty 10-step ones, and the fit serves the long tracks.
   // Default false.
   bool track_weighting = false;
+  // The model's lambda_steps (detector/crf_model.h): segment boundaries of
+  // a track's steps, each segment with its own lambda per feature, fitted
+  // jointly in step 3; strictly increasing, each >= 1. Default empty: one
+  // lambda per feature.
+  std::vector<int> lambda_steps;
   // Fit the prior from the first labels (default) or keep 0.5/0.5.
   bool fit_prior = true;
   // Decision threshold on P(frontier) for the reported decisions, (0, 1).
   // Default 0.5 (DetectorOptions' default).
   double decision_threshold = 0.5;
-  // Ceres GradientProblemSolver: iterations at most (> 0, default 200);
+  // Ceres GradientProblemSolver: iterations at most (> 0, default 2000: a
+  // fit with lambda_steps, whose early lambdas of weak cues go towards 0 as
+  // exp(theta), needed about 600);
   // relative change of the objective |df| / f (default 1e-10), max-norm of
   // the gradient (default 1e-10, objective units per theta) and relative
   // change of theta (default 1e-10) at which it stops; each >= 0.
-  int max_iterations = 200;
+  int max_iterations = 2000;
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
@@ -149,9 +156,12 @@ bool IsValidationRun(const std::string& name, double fraction);
 bool IsValidationFold(const std::string& name, int fold, int folds);
 
 // The objective of step 3 (file comment) for fixed histograms, transition
-// and prior: parameters theta = [theta_p, theta_1 .. theta_K] with
-// lambda = exp(theta). Holds the per-step log densities phi_k(t, s) of the
-// sequences (K x 2 doubles per step).
+// and prior: parameters theta = [theta_p, theta_{0,1} .. theta_{0,K}, ...,
+// theta_{S-1,1} .. theta_{S-1,K}] with lambda = exp(theta), theta_{j,k} the
+// lambda of feature k in step segment j of the model's lambda_steps (S
+// segments; without lambda_steps S = 1 and theta = [theta_p, theta_1 ..
+// theta_K]). Holds the per-step log densities phi_k(t, s) of the sequences
+// (K x 2 doubles per step).
 class CrfObjective {
  public:
   // `model`: histograms, transition and prior (its lambdas are ignored);
@@ -159,7 +169,9 @@ class CrfObjective {
   CrfObjective(const CrfModel& model, const std::vector<TrainingSequence>& sequences,
                const std::vector<double>& weights, double l2_weight);
 
-  int parameters() const { return 1 + features_; }
+  int parameters() const { return 1 + features_ * segments_; }
+  // The index in theta of feature k's lambda in segment j.
+  int LambdaIndex(int segment, int feature) const { return 1 + segment * features_ + feature; }
   // f(theta); fills `gradient` (resized to parameters()) when non-null.
   double Evaluate(const std::vector<double>& theta, std::vector<double>* gradient) const;
 
@@ -167,9 +179,11 @@ class CrfObjective {
   struct Sequence {
     std::vector<double> phi;  // [t][k][s] flattened: (t * K + k) * 2 + s
     std::vector<int> labels;
+    std::vector<int> segment;  // per step: its lambda segment
     double weight = 1.0;
   };
   int features_ = 0;
+  int segments_ = 1;
   std::array<double, 2> log_prior_{};
   std::array<std::array<double, 2>, 2> log_transition_{};  // psi(a, b)
   std::vector<Sequence> sequences_;

@@ -446,10 +446,10 @@ const std::map<std::string, MethodBuilder>& Builders() {
       {"crf_farneback", Crf([](CrfSetup* s) { s->options.flow.method = Flow::kFarneback; })},
       {"crf_dualtvl1", Crf([](CrfSetup* s) { s->options.flow.method = Flow::kDualTvl1; })},
       {"crf_floor_only", Crf([](CrfSetup* s) {
-         if (const int k = s->model.FeatureIndex("flow_spread"); k >= 0) s->model.features[k].lambda = 0.0;
+         if (const int k = s->model.FeatureIndex("flow_spread"); k >= 0) s->model.features[k].SwitchOff();
        })},
       {"crf_flow_only", Crf([](CrfSetup* s) {
-         if (const int k = s->model.FeatureIndex("floor_spread"); k >= 0) s->model.features[k].lambda = 0.0;
+         if (const int k = s->model.FeatureIndex("floor_spread"); k >= 0) s->model.features[k].SwitchOff();
        })},
       {"crf_oracle_floor", Crf([](CrfSetup* s) { s->stages.floor = true; })},
       {"crf_oracle_lines", Crf([](CrfSetup* s) { s->stages.lines = true; })},

@@ -59,10 +59,36 @@ void ExpectSameModel(const CrfModel& a, const CrfModel& b) {
   for (size_t k = 0; k < a.features.size(); ++k) {
     EXPECT_EQ(a.features[k].name, b.features[k].name);
     EXPECT_EQ(a.features[k].lambda, b.features[k].lambda);
+    EXPECT_EQ(a.features[k].early_lambdas, b.features[k].early_lambdas);
     EXPECT_EQ(a.features[k].likelihood.edges, b.features[k].likelihood.edges);
     EXPECT_EQ(a.features[k].likelihood.log_prob, b.features[k].likelihood.log_prob);
   }
+  EXPECT_EQ(a.lambda_steps, b.lambda_steps);
   EXPECT_EQ(a.header_comment, b.header_comment);
+}
+
+// TestModel with lambda_steps [25, 60]: its features' lambdas per segment.
+CrfModel SegmentedTestModel() {
+  CrfModel model = TestModel();
+  model.lambda_steps = {25, 60};
+  model.features[0].early_lambdas = {0.5, 0.25};
+  model.features[1].early_lambdas = {1.0 / 3.0, 0.0};
+  EXPECT_TRUE(model.Check().ok()) << model.Check().error().message;
+  return model;
+}
+
+// The 1-based line of the first line of `text` that starts with `prefix`.
+int LineOf(const std::string& text, const std::string& prefix) {
+  int line = 1;
+  for (size_t pos = 0; pos < text.size();) {
+    if (text.compare(pos, prefix.size(), prefix) == 0) return line;
+    pos = text.find('\n', pos);
+    if (pos == std::string::npos) break;
+    ++pos;
+    ++line;
+  }
+  ADD_FAILURE() << "no line starts with '" << prefix << "'";
+  return 0;
 }
 
 std::string Message(const Result<CrfModel>& result) {
@@ -279,7 +305,7 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
       {"version: 2", "versoin: 2", "m.yaml:5:1: versoin: unknown key (did you mean 'version'?)"},
       {"version: 2", "colour: 2",
        "m.yaml:5:1: colour: unknown key (expected one of: format, version, prior, transition, "
-       "lambda_transition, features)"},
+       "lambda_transition, features, lambda_steps)"},
       {"version: 2\n", "", "m.yaml:4:1: version: missing (required)"},
       {"version: 2", "version: 2\nformat: x",
        "m.yaml:6:1: format: duplicate key (first at line 4)"},
@@ -315,7 +341,7 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
        "m.yaml:16:5: features[0].nam: unknown key (did you mean 'name'?)"},
       {"  - name: floor_spread\n", "  - colour: floor_spread\n",
        "m.yaml:16:5: features[0].colour: unknown key (expected one of: name, lambda, edges, "
-       "log_density)"},
+       "log_density, early_lambdas)"},
       {"    lambda: 0.10000000000000001\n", "",
        "m.yaml:16:5: features[0].lambda: missing (required)"},
       {"    lambda: 0.66666666666666663", "    lambda: -0.5",
@@ -369,6 +395,84 @@ TEST(CrfModelLoad, FieldErrorsWordForWord) {
             "the bins, got 2.03096909708");
   const std::string good = CrfModelToString(TestModel());
   ASSERT_TRUE(LoadCrfModelFromString(good, "m.yaml").ok());
+}
+
+TEST(CrfModelLoad, LambdaStepsRoundTripAndErrorsWordForWord) {
+  const CrfModel model = SegmentedTestModel();
+  const std::string text = CrfModelToString(model);
+  EXPECT_NE(text.find("\nlambda_steps: [25, 60]\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n    early_lambdas: [0.5, 0.25]\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n    early_lambdas: [0.33333333333333331, 0]\n"), std::string::npos)
+      << text;
+  const Result<CrfModel> loaded = LoadCrfModelFromString(text, "m.yaml");
+  ASSERT_TRUE(loaded.ok()) << Message(loaded);
+  ExpectSameModel(model, *loaded);
+  EXPECT_EQ(CrfModelToString(*loaded), text);
+  // A model without lambda_steps writes neither key (files as before).
+  const std::string plain = CrfModelToString(TestModel());
+  EXPECT_EQ(plain.find("lambda_steps"), std::string::npos);
+  EXPECT_EQ(plain.find("early_lambdas"), std::string::npos);
+
+  const int steps_line = LineOf(text, "lambda_steps:");
+  const int early0 = LineOf(text, "    early_lambdas: [0.5");
+  const int early1 = LineOf(text, "    early_lambdas: [0.333");
+  struct Case {
+    std::string from, to, message;
+  };
+  const auto at = [](int line, int col) {
+    return "m.yaml:" + std::to_string(line) + ":" + std::to_string(col) + ": ";
+  };
+  const Case cases[] = {
+      {"lambda_steps: [25, 60]", "lambda_steps: [25, 25]",
+       at(steps_line, 20) +
+           "lambda_steps[1]: must be greater than the previous boundary 25, got 25"},
+      {"lambda_steps: [25, 60]", "lambda_steps: [0, 60]",
+       at(steps_line, 16) + "lambda_steps[0]: must be a whole step count >= 1, got 0"},
+      {"lambda_steps: [25, 60]", "lambda_steps: [2.5, 60]",
+       at(steps_line, 16) + "lambda_steps[0]: must be a whole step count >= 1, got 2.5"},
+      {"lambda_steps: [25, 60]", "lambda_steps: []",
+       at(steps_line, 15) +
+           "lambda_steps: must be a non-empty list of increasing whole step counts >= 1 (the "
+           "segment boundaries), got 0 items"},
+      {"lambda_steps: [25, 60]", "lambda_steps: 25",
+       at(steps_line, 15) +
+           "lambda_steps: must be a non-empty list of increasing whole step counts >= 1 (the "
+           "segment boundaries), got '25'"},
+      {"    early_lambdas: [0.5, 0.25]", "    early_lambdas: [0.5]",
+       at(early0, 20) +
+           "features[0].early_lambdas: must be a list of 2 numbers (one per lambda_steps "
+           "boundary), got 1 item"},
+      {"    early_lambdas: [0.33333333333333331, 0]", "    early_lambdas: [0.3, -1]",
+       at(early1, 26) + "features[1].early_lambdas[1]: must be >= 0, got -1"},
+      {"    early_lambdas: [0.5, 0.25]\n", "",
+       at(early0 - 2, 5) + "features[0].early_lambdas: missing (required)"},
+  };
+  for (const Case& c : cases) {
+    std::string edited = text;
+    const size_t pos = edited.find(c.from);
+    ASSERT_NE(pos, std::string::npos) << c.from;
+    edited.replace(pos, c.from.size(), c.to);
+    EXPECT_EQ(Message(LoadCrfModelFromString(edited, "m.yaml")), c.message) << c.to;
+  }
+  // early_lambdas without lambda_steps.
+  std::string no_steps = text;
+  no_steps.erase(no_steps.find("lambda_steps: [25, 60]\n"), std::string("lambda_steps: [25, 60]\n").size());
+  EXPECT_EQ(Message(LoadCrfModelFromString(no_steps, "m.yaml")),
+            at(early0 - 1, 20) +
+                "features[0].early_lambdas: is only allowed with lambda_steps (the model has one "
+                "lambda per feature)");
+  // Check() names the field.
+  CrfModel bad = SegmentedTestModel();
+  bad.features[1].early_lambdas.pop_back();
+  EXPECT_EQ(Message(bad.Check()),
+            "features[1].early_lambdas: must hold 2 numbers (one per lambda_steps boundary), got 1");
+  bad = SegmentedTestModel();
+  bad.lambda_steps = {25, 10};
+  EXPECT_EQ(Message(bad.Check()),
+            "lambda_steps[1]: must be greater than the previous boundary 25, got 10");
+  bad = SegmentedTestModel();
+  bad.features[0].early_lambdas[0] = -0.5;
+  EXPECT_EQ(Message(bad.Check()), "features[0].early_lambdas[0]: must be >= 0, got -0.5");
 }
 
 TEST(CrfModelLoad, Version1FilesAreRefusedWithWhatToDo) {

@@ -25,7 +25,8 @@ constexpr double kTol = 1e-12;
 // A random valid model: random prior, transitions, three features
 // (floor_spread, flow_spread and the geometric parallax, in a shuffled
 // order) with lambdas in [0, 3] and histograms with random edges and random
-// normalised densities.
+// normalised densities; every other model has one or two lambda_steps
+// boundaries within the brute force's 8 steps, with their own lambdas.
 CrfModel RandomModel(std::mt19937* rng) {
   std::uniform_real_distribution<double> unit(0.02, 0.98);
   std::uniform_real_distribution<double> lambda(0.0, 3.0);
@@ -62,6 +63,17 @@ CrfModel RandomModel(std::mt19937* rng) {
       }
     }
   }
+  if ((*rng)() % 2 == 0) {
+    const int boundaries = 1 + static_cast<int>((*rng)() % 2);
+    int step = 0;
+    for (int j = 0; j < boundaries; ++j) {
+      step += 1 + static_cast<int>((*rng)() % 3);
+      model.lambda_steps.push_back(step);
+    }
+    for (CrfModel::Feature& f : model.features) {
+      for (int j = 0; j < boundaries; ++j) f.early_lambdas.push_back(lambda(*rng));
+    }
+  }
   EXPECT_TRUE(model.Check().ok()) << model.Check().error().message;
   return model;
 }
@@ -93,14 +105,18 @@ double Potential(const CrfModel& m, const std::vector<Observation>& zs,
   double value = m.prior[s[0]];
   for (size_t t = 0; t < zs.size(); ++t) {
     if (t > 0) value *= std::pow(m.transition(s[t - 1], s[t]), m.lambda_transition);
+    // The step's lambda segment: the number of boundaries <= t.
+    size_t segment = 0;
+    for (const int b : m.lambda_steps) segment += static_cast<int>(t) >= b ? 1 : 0;
     // Each feature's cue by name; NaN (z1, z2 of an invalid observation,
     // an unmeasured parallax) gives no evidence.
     for (const CrfModel::Feature& f : m.features) {
+      const double lambda = segment < f.early_lambdas.size() ? f.early_lambdas[segment] : f.lambda;
       double x = std::numeric_limits<double>::quiet_NaN();
       if (f.name == "floor_spread" && zs[t].valid) x = zs[t].floor_spread;
       if (f.name == "flow_spread" && zs[t].valid) x = zs[t].flow_spread;
       if (f.name == "parallax") x = zs[t].parallax;
-      if (!std::isnan(x)) value *= std::pow(Density(f.likelihood, s[t], x), f.lambda);
+      if (!std::isnan(x)) value *= std::pow(Density(f.likelihood, s[t], x), lambda);
     }
   }
   return value;
@@ -360,11 +376,11 @@ TEST(CrfMeasurement, InvalidAndNanGiveNoEvidence) {
   z.valid = false;
   z.floor_spread = 0.5;
   z.flow_spread = 0.5;
-  EXPECT_EQ(MeasurementLogPotential(model, z)[0], 0.0);
-  EXPECT_EQ(MeasurementLogPotential(model, z)[1], 0.0);
+  EXPECT_EQ(MeasurementLogPotential(model, z, 0)[0], 0.0);
+  EXPECT_EQ(MeasurementLogPotential(model, z, 0)[1], 0.0);
   z.valid = true;
   z.floor_spread = std::numeric_limits<double>::quiet_NaN();
-  const std::array<double, 2> m = MeasurementLogPotential(model, z);
+  const std::array<double, 2> m = MeasurementLogPotential(model, z, 0);
   EXPECT_DOUBLE_EQ(m[0], 3.0 * std::log(1e-30));
   EXPECT_DOUBLE_EQ(m[1], 3.0 * std::log(1.0 - 1e-30));
 }
@@ -388,12 +404,57 @@ TEST(CrfMeasurement, FeaturesReadTheirCueByName) {
   z.floor_spread = -0.5;
   z.flow_spread = -0.5;
   z.floor_beyond = 0.75;
-  const std::array<double, 2> m = MeasurementLogPotential(model, z);
+  const std::array<double, 2> m = MeasurementLogPotential(model, z, 0);
   EXPECT_DOUBLE_EQ(m[0], 0.5 * std::log(0.4));
   EXPECT_DOUBLE_EQ(m[1], 0.5 * std::log(1.6));
-  EXPECT_EQ(MeasurementLogPotential(model, index, CueValues(z)), m);
+  EXPECT_EQ(MeasurementLogPotential(model, index, CueValues(z), 0), m);
   z.floor_beyond = std::numeric_limits<double>::quiet_NaN();  // not measured
-  EXPECT_EQ(MeasurementLogPotential(model, z), (std::array<double, 2>{0.0, 0.0}));
+  EXPECT_EQ(MeasurementLogPotential(model, z, 0), (std::array<double, 2>{0.0, 0.0}));
+}
+
+TEST(CrfMeasurement, LambdaStepsWeighEachStepByItsSegment) {
+  // lambda_steps [2, 5]: steps 0-1 weigh 2, steps 2-4 weigh 0.25, steps 5 on
+  // weigh 0.5 (the feature's lambda).
+  CrfModel model = ExtremeModel();
+  model.features.resize(1);
+  model.features[0].name = "floor_beyond";
+  model.features[0].lambda = 0.5;
+  model.features[0].early_lambdas = {2.0, 0.25};
+  model.features[0].likelihood.edges = {0.0, 0.5, 1.0};
+  model.features[0].likelihood.log_prob[0] = {std::log(1.6), std::log(0.4)};
+  model.features[0].likelihood.log_prob[1] = {std::log(0.4), std::log(1.6)};
+  model.lambda_steps = {2, 5};
+  ASSERT_TRUE(model.Check().ok()) << model.Check().error().message;
+  EXPECT_EQ(model.SegmentOfStep(0), 0u);
+  EXPECT_EQ(model.SegmentOfStep(1), 0u);
+  EXPECT_EQ(model.SegmentOfStep(2), 1u);
+  EXPECT_EQ(model.SegmentOfStep(4), 1u);
+  EXPECT_EQ(model.SegmentOfStep(5), 2u);
+  EXPECT_EQ(model.SegmentOfStep(1000000), 2u);
+  Observation z;
+  z.floor_beyond = 0.75;
+  const double expected[7] = {2.0, 2.0, 0.25, 0.25, 0.25, 0.5, 0.5};
+  for (int t = 0; t < 7; ++t) {
+    const std::array<double, 2> m = MeasurementLogPotential(model, z, t);
+    EXPECT_DOUBLE_EQ(m[0], expected[t] * std::log(0.4)) << "step " << t;
+    EXPECT_DOUBLE_EQ(m[1], expected[t] * std::log(1.6)) << "step " << t;
+  }
+  // The filter counts its steps: with lambda_p 0 the steps are independent,
+  // so its posterior log-odds at step t are step t's weight times the log
+  // density ratio.
+  model.lambda_transition = 0.0;
+  model.prior = {0.5, 0.5};
+  CrfFilter filter(model);
+  for (int t = 0; t < 7; ++t) {
+    const double p = filter.Step(z);
+    const double log_odds = expected[t] * std::log(1.6 / 0.4);
+    EXPECT_NEAR(p, 1.0 / (1.0 + std::exp(-log_odds)), 1e-15) << "step " << t;
+  }
+  // Switching the feature off zeroes every segment.
+  model.features[0].SwitchOff();
+  for (int t = 0; t < 7; ++t) {
+    EXPECT_EQ(MeasurementLogPotential(model, z, t), (std::array<double, 2>{0.0, 0.0}));
+  }
 }
 
 TEST(CrfHistogram, EndBinsAreOpenAndBinsHalfOpen) {

@@ -95,6 +95,14 @@ TEST(CrfFitOptions, CheckMessages) {
   EXPECT_EQ(message(o),
             "CrfFitOptions.features[2]: duplicate feature 'flow_spread' (first at features[0])");
   o = CrfFitOptions();
+  o.lambda_steps = {0};
+  EXPECT_EQ(message(o), "CrfFitOptions.lambda_steps[0]: must be >= 1, got 0");
+  o.lambda_steps = {10, 30, 30};
+  EXPECT_EQ(message(o),
+            "CrfFitOptions.lambda_steps[2]: must be greater than the previous boundary 30, got 30");
+  o.lambda_steps = {10, 30};
+  EXPECT_EQ(message(o), "(ok)");
+  o = CrfFitOptions();
   o.bins = 0;
   EXPECT_EQ(message(o), "CrfFitOptions.bins: must be within 1..1000, got 0");
   o = CrfFitOptions();
@@ -213,6 +221,116 @@ TEST(CrfObjective, ValueIsTheWeightedConditionalLogLikelihoodPerStepPlusL2) {
   }
   const double expected = -ll / steps + 0.5 * l2 * (0.49 + 1.69 + 0.04);
   EXPECT_NEAR(objective.Evaluate(theta, nullptr), expected, 1e-12);
+}
+
+TEST(CrfObjective, WithLambdaStepsGradientAndValueMatchTheSegmentedModel) {
+  // Boundaries at steps 2 and 5: three lambdas per feature, theta laid out
+  // [theta_p, segment 0's K, segment 1's K, segment 2's K].
+  const std::vector<TrainingSequence> seqs = RandomSequences(17);
+  CrfFitOptions options;
+  options.features = {"floor_spread", "flow_spread", "parallax"};
+  options.bins = 4;
+  options.class_weighting = false;
+  options.max_iterations = 1;
+  options.lambda_steps = {2, 5};
+  const Result<CrfFitReport> fit = FitCrf(seqs, options);
+  ASSERT_TRUE(fit.ok()) << Message(fit);
+  ASSERT_EQ(fit->model.lambda_steps, (std::vector<int>{2, 5}));
+  std::vector<double> weights;
+  for (size_t i = 0; i < seqs.size(); ++i) weights.push_back(0.5 + 0.25 * i);
+  const double l2 = 0.3;
+  const CrfObjective objective(fit->model, seqs, weights, l2);
+  ASSERT_EQ(objective.parameters(), 1 + 3 * 3);
+  EXPECT_EQ(objective.LambdaIndex(0, 0), 1);
+  EXPECT_EQ(objective.LambdaIndex(2, 1), 8);
+  std::mt19937 rng(18);
+  std::uniform_real_distribution<double> uniform(-1.5, 1.5);
+  constexpr double kH = 1e-5;  // as in GradientMatchesCentralFiniteDifferences
+  for (int trial = 0; trial < 4; ++trial) {
+    std::vector<double> theta(10);
+    for (double& x : theta) x = uniform(rng);
+    std::vector<double> gradient;
+    const double value = objective.Evaluate(theta, &gradient);
+    ASSERT_EQ(gradient.size(), 10u);
+    for (int j = 0; j < 10; ++j) {
+      std::vector<double> plus = theta, minus = theta;
+      plus[j] += kH;
+      minus[j] -= kH;
+      const double fd = (objective.Evaluate(plus, nullptr) - objective.Evaluate(minus, nullptr)) /
+                        (2.0 * kH);
+      EXPECT_NEAR(gradient[j], fd, 1e-7 + 1e-6 * std::abs(fd)) << "trial " << trial << " j " << j;
+    }
+    // The value is that of the model with these lambdas per segment.
+    CrfModel model = fit->model;
+    model.lambda_transition = std::exp(theta[0]);
+    double penalty = std::exp(2.0 * theta[0]);  // lambda_p^2, then every lambda_k,j^2
+    for (int k = 0; k < 3; ++k) {
+      model.features[k].early_lambdas = {std::exp(theta[1 + k]), std::exp(theta[4 + k])};
+      model.features[k].lambda = std::exp(theta[7 + k]);
+    }
+    for (int j = 1; j < 10; ++j) penalty += std::exp(2.0 * theta[j]);
+    double ll = 0.0, steps = 0.0;
+    for (size_t i = 0; i < seqs.size(); ++i) {
+      ll += weights[i] * SequenceLogLikelihood(model, seqs[i].observations, seqs[i].labels);
+      steps += weights[i] * seqs[i].labels.size();
+    }
+    EXPECT_NEAR(value, -ll / steps + 0.5 * l2 * penalty, 1e-12) << "trial " << trial;
+  }
+}
+
+// Tracks whose floor_spread tells the label (N(+-1, 1)) in their first 10
+// steps only, and is noise N(0, 1) after; labels constant per track.
+std::vector<TrainingSequence> EarlyEvidenceOnly(uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<TrainingSequence> out;
+  for (int i = 0; i < 300; ++i) {
+    TrainingSequence seq;
+    const int s = i % 2;
+    for (int t = 0; t < 60; ++t) {
+      Observation z;
+      z.valid = true;
+      z.floor_spread = (t < 10 ? (s ? 1.0 : -1.0) : 0.0) + noise(rng);
+      z.flow_spread = noise(rng);
+      seq.observations.push_back(z);
+      seq.labels.push_back(s);
+    }
+    out.push_back(seq);
+  }
+  return out;
+}
+
+TEST(FitCrf, LambdaStepsWeighTheStepsWhereTheEvidenceIs) {
+  CrfFitOptions options = TwoCues();
+  options.bins = 5;
+  options.lambda_steps = {10};
+  const Result<CrfFitReport> r = FitCrf(EarlyEvidenceOnly(31), options);
+  ASSERT_TRUE(r.ok()) << Message(r);
+  const CrfModel& m = r->model;
+  ASSERT_EQ(m.lambda_steps, (std::vector<int>{10}));
+  ASSERT_EQ(m.features[0].early_lambdas.size(), 1u);
+  // floor_spread: its weight is in the first segment, where its signal is.
+  EXPECT_GT(m.features[0].early_lambdas[0], 0.5) << r->Full();
+  EXPECT_LT(m.features[0].lambda, 0.1 * m.features[0].early_lambdas[0]) << r->Full();
+  // The report names the segments.
+  EXPECT_NE(r->Full().find("lambda_steps                  [10] (lambdas of the segments [0, 10), "
+                           "..., [10, inf))"),
+            std::string::npos)
+      << r->Full();
+  // Held out, at the last (60th) step, the segmented model keeps what the
+  // first steps told; one lambda per feature, fitted on the same data, lets
+  // the 50 steps of noise weigh as much as the 10 of signal.
+  const std::vector<TrainingSequence> test = EarlyEvidenceOnly(32);
+  const TrackDecisions segmented = EvaluateDecisions(m, test, 0.5);
+  const Result<CrfFitReport> one = FitCrf(EarlyEvidenceOnly(31), TwoCues());
+  ASSERT_TRUE(one.ok()) << Message(one);
+  const TrackDecisions single = EvaluateDecisions(one->model, test, 0.5);
+  EXPECT_GT(segmented.BalancedAccuracy(), 0.9) << segmented.Text();
+  EXPECT_GT(segmented.BalancedAccuracy(), single.BalancedAccuracy() + 0.02)
+      << segmented.Text() << " against " << single.Text();
+  // Saved and loaded back exactly.
+  EXPECT_EQ(CrfModelToString(*LoadCrfModelFromString(CrfModelToString(m), "m.yaml")),
+            CrfModelToString(m));
 }
 
 // Labels a Markov chain that changes state with probability 0.1 per step;

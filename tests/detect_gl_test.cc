@@ -331,6 +331,10 @@ TEST(TrainCommandOptions, ValidationFractionAndFeaturesAreCheckedBeforeAnyWork) 
     b.bins = 20;
     b.l2_weight = -1.0;
     EXPECT_EQ(RunTrain(b, quiet).error().message, "train: --l2: must be >= 0, got -1");
+    b.l2_weight = 0.01;
+    b.lambda_steps = {25, 10};
+    EXPECT_EQ(RunTrain(b, quiet).error().message,
+              "train: --lambda-steps[1]: must be greater than the previous boundary 25, got 10");
     EXPECT_EQ(quiet.str(), "");
   }
   // An unknown cue fails before the suite would be rendered.

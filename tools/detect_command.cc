@@ -403,6 +403,7 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   train.fit.track_weighting = options.track_weighting;
   train.fit.bins = options.bins;
   train.fit.l2_weight = options.l2_weight;
+  train.fit.lambda_steps = options.lambda_steps;
   train.max_frames = options.max_frames;
   train.jobs = options.jobs;
   train.sequences_out = options.sequences_out;

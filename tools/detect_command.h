@@ -66,6 +66,9 @@ struct TrainCommandOptions {
   // CrfFitOptions::bins and l2_weight (checked by the fit: "train: --bins: ...").
   int bins = detector::CrfFitOptions{}.bins;
   double l2_weight = detector::CrfFitOptions{}.l2_weight;
+  // CrfFitOptions::lambda_steps ("train: --lambda-steps[i]: ..."); empty: one
+  // lambda per feature.
+  std::vector<int> lambda_steps;
   // Also write every run's labelled sequences to DIR/<run>.jsonl
   // (TrainingOptions::sequences_out), the input of a later `--sequences` fit.
   std::string sequences_out;

@@ -404,6 +404,11 @@ int Main(int argc, char** argv, CLI::App& app) {
   train_cmd->add_option("--l2", train_opts.l2_weight,
                         "Weight of the L2 penalty on the lambdas, per step, >= 0")
       ->capture_default_str();
+  train_cmd
+      ->add_option("--lambda-steps", train_opts.lambda_steps,
+                   "Comma-separated step boundaries B1,B2,...: a track's steps [0, B1), [B1, B2), "
+                   "... and the rest each get their own lambda per feature (default: one)")
+      ->delimiter(',');
   train_cmd->add_flag("--track-weighting", train_opts.track_weighting,
                       "Every track weighs the same in the fit, whatever its length (as in the "
                       "per-track rates)");

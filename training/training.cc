@@ -40,7 +40,8 @@ Status TrainingOptions::Check() const {
     std::string message = status.error().message;
     for (const auto& [field, flag] : {std::pair<std::string, std::string>{"CrfFitOptions.features", "--features"},
                                       {"CrfFitOptions.bins", "--bins"},
-                                      {"CrfFitOptions.l2_weight", "--l2"}}) {
+                                      {"CrfFitOptions.l2_weight", "--l2"},
+                                      {"CrfFitOptions.lambda_steps", "--lambda-steps"}}) {
       if (message.rfind(field, 0) == 0) {
         message = flag + message.substr(field.size());
         break;
