@@ -101,7 +101,7 @@ struct CrfFitOptions {
   double decision_threshold = 0.5;
   // Ceres GradientProblemSolver: iterations at most (> 0, default 2000: a
   // fit with lambda_steps, whose early lambdas of weak cues go towards 0 as
-  // exp(theta), needed about 600);
+  // exp(theta), needed about 1100);
   // relative change of the objective |df| / f (default 1e-10), max-norm of
   // the gradient (default 1e-10, objective units per theta) and relative
   // change of theta (default 1e-10) at which it stops; each >= 0.
