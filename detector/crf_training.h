@@ -27,7 +27,10 @@
 //                      - sum_{a,b} P(s_{t-1} = a, s_t = b | z) psi(a, b)]
 //     with phi_k(t, s) = log p(x_k,t | s) (0 when x_k,t is NaN) and
 //     psi(a, b) = log p(s_t = b | s_{t-1} = a); the marginals and pairwise
-//     marginals come from forward-backward in log space. Solved by
+//     marginals come from forward-backward in log space. With
+//     CrfFitOptions::lambda_steps each feature has one lambda per segment
+//     of a track's steps (detector/crf_model.h), and phi_k(t, s) counts
+//     towards the lambda of step t's segment only. Solved by
 //     ceres::GradientProblemSolver (L-BFGS with a line search).
 //     The lambdas are parametrised as lambda = exp(theta): the solver is
 //     unconstrained, and lambda must stay >= 0 (a negative lambda would
