@@ -145,18 +145,6 @@ Status OpenMap(const yaml_fields::Source& source, const YAML::Node& node, const 
   return Status::Ok();
 }
 
-// "" when `steps` are valid lambda_steps boundaries, else what is wrong with
-// the first bad one, as "[i]: <message>".
-std::string LambdaStepsViolation(const std::vector<int>& steps) {
-  for (size_t i = 0; i < steps.size(); ++i) {
-    if (steps[i] < 1) return "[" + std::to_string(i) + "]: must be >= 1, got " + std::to_string(steps[i]);
-    if (i > 0 && steps[i] <= steps[i - 1]) {
-      return "[" + std::to_string(i) + "]: must be greater than the previous boundary " +
-             std::to_string(steps[i - 1]) + ", got " + std::to_string(steps[i]);
-    }
-  }
-  return "";
-}
 
 // ---- The loader ---------------------------------------------------------------
 
@@ -457,6 +445,17 @@ int CrfModel::Histogram::Bin(double x) const {
   const auto first = edges.begin() + 1;
   const auto last = edges.end() - 1;
   return static_cast<int>(std::upper_bound(first, last, x) - first);
+}
+
+std::string LambdaStepsViolation(const std::vector<int>& steps) {
+  for (size_t i = 0; i < steps.size(); ++i) {
+    if (steps[i] < 1) return "[" + std::to_string(i) + "]: must be >= 1, got " + std::to_string(steps[i]);
+    if (i > 0 && steps[i] <= steps[i - 1]) {
+      return "[" + std::to_string(i) + "]: must be greater than the previous boundary " +
+             std::to_string(steps[i - 1]) + ", got " + std::to_string(steps[i]);
+    }
+  }
+  return "";
 }
 
 size_t CrfModel::SegmentOfStep(int step) const {

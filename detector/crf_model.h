@@ -125,6 +125,12 @@ struct CrfModel {
   Status Check() const;
 };
 
+// "" when `steps` are valid CrfModel::lambda_steps (strictly increasing,
+// each >= 1), else the first violation as "[i]: <message>", e.g. "[1]: must
+// be greater than the previous boundary 25, got 10". Shared by Check() and
+// CrfFitOptions::Check().
+std::string LambdaStepsViolation(const std::vector<int>& steps);
+
 // Loads a model file. Every error is "<path>:<line>:<col>: <field>: <message>"
 // (just "<path>: ..." when there is no position, e.g. an empty or unreadable
 // file). A corrupt or truncated file is an error, never a crash.

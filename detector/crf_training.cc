@@ -100,16 +100,8 @@ Status CrfFitOptions::Check() const {
       }
     }
   }
-  for (size_t i = 0; i < lambda_steps.size(); ++i) {
-    if (lambda_steps[i] < 1) {
-      return Error{"CrfFitOptions.lambda_steps[" + std::to_string(i) + "]: must be >= 1, got " +
-                   std::to_string(lambda_steps[i])};
-    }
-    if (i > 0 && lambda_steps[i] <= lambda_steps[i - 1]) {
-      return Error{"CrfFitOptions.lambda_steps[" + std::to_string(i) +
-                   "]: must be greater than the previous boundary " +
-                   std::to_string(lambda_steps[i - 1]) + ", got " + std::to_string(lambda_steps[i])};
-    }
+  if (const std::string v = LambdaStepsViolation(lambda_steps); !v.empty()) {
+    return Error{"CrfFitOptions.lambda_steps" + v};
   }
   if (bins < 1 || bins > 1000) {
     return Error{"CrfFitOptions.bins: must be within 1..1000, got " + std::to_string(bins)};

@@ -161,6 +161,28 @@ std::vector<TrainingSequence> RandomSequences(uint32_t seed) {
   return out;
 }
 
+// The analytic gradient at `theta` against central differences with h =
+// 1e-5 on an objective of order 1: truncation error ~h^2 and rounding
+// ~1e-16 / h, so agreement to 1e-7 absolute plus 1e-6 relative is well above
+// both and far below any real mistake. Returns the objective's value there.
+double ExpectGradientMatchesFiniteDifferences(const CrfObjective& objective,
+                                              const std::vector<double>& theta,
+                                              const std::string& what) {
+  constexpr double kH = 1e-5;
+  std::vector<double> gradient;
+  const double value = objective.Evaluate(theta, &gradient);
+  EXPECT_EQ(gradient.size(), theta.size()) << what;
+  for (size_t j = 0; j < theta.size() && j < gradient.size(); ++j) {
+    std::vector<double> plus = theta, minus = theta;
+    plus[j] += kH;
+    minus[j] -= kH;
+    const double fd =
+        (objective.Evaluate(plus, nullptr) - objective.Evaluate(minus, nullptr)) / (2.0 * kH);
+    EXPECT_NEAR(gradient[j], fd, 1e-7 + 1e-6 * std::abs(fd)) << what << " j " << j;
+  }
+  return value;
+}
+
 TEST(CrfObjective, GradientMatchesCentralFiniteDifferences) {
   const std::vector<TrainingSequence> seqs = RandomSequences(11);
   CrfFitOptions options;
@@ -176,24 +198,10 @@ TEST(CrfObjective, GradientMatchesCentralFiniteDifferences) {
   for (double& w : weights) w = weight(rng);
   const CrfObjective objective(fit->model, seqs, weights, 0.3);
   ASSERT_EQ(objective.parameters(), 4);
-  // Central differences with h = 1e-5 on an objective of order 1: truncation
-  // error ~h^2 and rounding ~1e-16 / h, so agreement to 1e-7 absolute plus
-  // 1e-6 relative is well above both and far below any real mistake.
-  constexpr double kH = 1e-5;
   for (int trial = 0; trial < 5; ++trial) {
     std::vector<double> theta(4);
     for (double& x : theta) x = uniform(rng);
-    std::vector<double> gradient;
-    objective.Evaluate(theta, &gradient);
-    ASSERT_EQ(gradient.size(), 4u);
-    for (int j = 0; j < 4; ++j) {
-      std::vector<double> plus = theta, minus = theta;
-      plus[j] += kH;
-      minus[j] -= kH;
-      const double fd = (objective.Evaluate(plus, nullptr) - objective.Evaluate(minus, nullptr)) /
-                        (2.0 * kH);
-      EXPECT_NEAR(gradient[j], fd, 1e-7 + 1e-6 * std::abs(fd)) << "trial " << trial << " j " << j;
-    }
+    ExpectGradientMatchesFiniteDifferences(objective, theta, "trial " + std::to_string(trial));
   }
 }
 
@@ -223,6 +231,44 @@ TEST(CrfObjective, ValueIsTheWeightedConditionalLogLikelihoodPerStepPlusL2) {
   EXPECT_NEAR(objective.Evaluate(theta, nullptr), expected, 1e-12);
 }
 
+// `tracks` tracks of `length` steps, labels alternating by track and
+// changing with probability `switch_probability` per step after the first;
+// floor_spread ~ N(+-1, 1) by the label in the first `evidence_steps` steps
+// and N(0, 1) after, flow_spread ~ N(0, 1) whatever the label (pure noise).
+std::vector<TrainingSequence> FloorEvidence(uint32_t seed, int tracks, int length,
+                                            double switch_probability, int evidence_steps) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<TrainingSequence> out;
+  for (int i = 0; i < tracks; ++i) {
+    TrainingSequence seq;
+    int s = i % 2;
+    for (int t = 0; t < length; ++t) {
+      if (switch_probability > 0.0 && t > 0 && unit(rng) < switch_probability) s = 1 - s;
+      Observation z;
+      z.valid = true;
+      z.floor_spread = (t < evidence_steps ? (s ? 1.0 : -1.0) : 0.0) + noise(rng);
+      z.flow_spread = noise(rng);
+      seq.observations.push_back(z);
+      seq.labels.push_back(s);
+    }
+    out.push_back(seq);
+  }
+  return out;
+}
+
+// A Markov chain that changes state with probability 0.1 per step, the floor
+// evidence at every step.
+std::vector<TrainingSequence> InformativeAndNoise(uint32_t seed) {
+  return FloorEvidence(seed, 400, 30, 0.1, 30);
+}
+
+// Constant labels per track, the floor evidence in the first 10 of 60 steps only.
+std::vector<TrainingSequence> EarlyEvidenceOnly(uint32_t seed) {
+  return FloorEvidence(seed, 300, 60, 0.0, 10);
+}
+
 TEST(CrfObjective, WithLambdaStepsGradientAndValueMatchTheSegmentedModel) {
   // Boundaries at steps 2 and 5: three lambdas per feature, theta laid out
   // [theta_p, segment 0's K, segment 1's K, segment 2's K].
@@ -245,21 +291,11 @@ TEST(CrfObjective, WithLambdaStepsGradientAndValueMatchTheSegmentedModel) {
   EXPECT_EQ(objective.LambdaIndex(2, 1), 8);
   std::mt19937 rng(18);
   std::uniform_real_distribution<double> uniform(-1.5, 1.5);
-  constexpr double kH = 1e-5;  // as in GradientMatchesCentralFiniteDifferences
   for (int trial = 0; trial < 4; ++trial) {
     std::vector<double> theta(10);
     for (double& x : theta) x = uniform(rng);
-    std::vector<double> gradient;
-    const double value = objective.Evaluate(theta, &gradient);
-    ASSERT_EQ(gradient.size(), 10u);
-    for (int j = 0; j < 10; ++j) {
-      std::vector<double> plus = theta, minus = theta;
-      plus[j] += kH;
-      minus[j] -= kH;
-      const double fd = (objective.Evaluate(plus, nullptr) - objective.Evaluate(minus, nullptr)) /
-                        (2.0 * kH);
-      EXPECT_NEAR(gradient[j], fd, 1e-7 + 1e-6 * std::abs(fd)) << "trial " << trial << " j " << j;
-    }
+    const double value =
+        ExpectGradientMatchesFiniteDifferences(objective, theta, "trial " + std::to_string(trial));
     // The value is that of the model with these lambdas per segment.
     CrfModel model = fit->model;
     model.lambda_transition = std::exp(theta[0]);
@@ -276,28 +312,6 @@ TEST(CrfObjective, WithLambdaStepsGradientAndValueMatchTheSegmentedModel) {
     }
     EXPECT_NEAR(value, -ll / steps + 0.5 * l2 * penalty, 1e-12) << "trial " << trial;
   }
-}
-
-// Tracks whose floor_spread tells the label (N(+-1, 1)) in their first 10
-// steps only, and is noise N(0, 1) after; labels constant per track.
-std::vector<TrainingSequence> EarlyEvidenceOnly(uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::vector<TrainingSequence> out;
-  for (int i = 0; i < 300; ++i) {
-    TrainingSequence seq;
-    const int s = i % 2;
-    for (int t = 0; t < 60; ++t) {
-      Observation z;
-      z.valid = true;
-      z.floor_spread = (t < 10 ? (s ? 1.0 : -1.0) : 0.0) + noise(rng);
-      z.flow_spread = noise(rng);
-      seq.observations.push_back(z);
-      seq.labels.push_back(s);
-    }
-    out.push_back(seq);
-  }
-  return out;
 }
 
 TEST(FitCrf, LambdaStepsWeighTheStepsWhereTheEvidenceIs) {
@@ -331,31 +345,6 @@ TEST(FitCrf, LambdaStepsWeighTheStepsWhereTheEvidenceIs) {
   // Saved and loaded back exactly.
   EXPECT_EQ(CrfModelToString(*LoadCrfModelFromString(CrfModelToString(m), "m.yaml")),
             CrfModelToString(m));
-}
-
-// Labels a Markov chain that changes state with probability 0.1 per step;
-// floor_spread ~ N(+-1, 1) by the label, flow_spread ~ N(0, 1) whatever
-// the label (pure noise).
-std::vector<TrainingSequence> InformativeAndNoise(uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<TrainingSequence> out;
-  for (int i = 0; i < 400; ++i) {
-    TrainingSequence seq;
-    int s = i % 2;
-    for (int t = 0; t < 30; ++t) {
-      if (t > 0 && unit(rng) < 0.1) s = 1 - s;
-      Observation z;
-      z.valid = true;
-      z.floor_spread = (s ? 1.0 : -1.0) + noise(rng);
-      z.flow_spread = noise(rng);
-      seq.observations.push_back(z);
-      seq.labels.push_back(s);
-    }
-    out.push_back(seq);
-  }
-  return out;
 }
 
 TEST(FitCrf, KeepsAnInformativeFeatureAndDropsANoiseOne) {
