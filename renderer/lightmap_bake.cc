@@ -1,6 +1,7 @@
 #include "renderer/lightmap_bake.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -31,6 +32,11 @@ constexpr double kInsideBackFraction = 0.25;
 constexpr double kBackdropTexelScale = 10.0;
 // Largest atlas side (llvmpipe's GL_MAX_TEXTURE_SIZE is 16384).
 constexpr int kMaxAtlasSide = 16384;
+constexpr int kMaxLightSamples = 256;  // BakeSettings::light_samples' bound
+// A glossy material's albedo channel below this reflects nothing baked.
+constexpr double kMinReflectAlbedo = 1e-3;
+// Indirect light is averaged over (2 r + 1)^2 valid texels (r = this).
+constexpr int kIndirectSmoothRadius = 2;
 
 struct Chart {
   int batch = 0;
@@ -258,6 +264,39 @@ Vector2d Hammersley(int k, int n, double r1, double r2) {
   return {a - std::floor(a), b - std::floor(b)};
 }
 
+// The Hammersley set of n points with its first coordinate as an angle:
+// point k of the set shifted by (r1, r2) has angle 2 pi ((k + 0.5) / n + r1)
+// and second coordinate (RadicalInverse2(k) + r2) mod 1. The angles' cosines
+// and sines come from the unshifted set's by one rotation per shift, not a
+// sincos per point.
+class AngleSet {
+ public:
+  explicit AngleSet(int n) : cos_(n), sin_(n), radical_(n) {
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * kPi * (k + 0.5) / n;
+      cos_[k] = std::cos(a);
+      sin_[k] = std::sin(a);
+      radical_[k] = RadicalInverse2(static_cast<uint32_t>(k));
+    }
+  }
+  struct Shift {
+    double c, s, r2;
+  };
+  static Shift MakeShift(double r1, double r2) {
+    return {std::cos(2 * kPi * r1), std::sin(2 * kPi * r1), r2};
+  }
+  // cos and sin of point k's angle, and its second coordinate.
+  void Point(int k, const Shift& shift, double* cosine, double* sine, double* v) const {
+    *cosine = cos_[k] * shift.c - sin_[k] * shift.s;
+    *sine = sin_[k] * shift.c + cos_[k] * shift.s;
+    const double b = radical_[k] + shift.r2;
+    *v = b - std::floor(b);
+  }
+
+ private:
+  std::vector<double> cos_, sin_, radical_;
+};
+
 void Basis(const Vector3d& n, Vector3d* t, Vector3d* b) {
   *t = (std::abs(n.x()) > 0.5 ? Vector3d(0, 1, 0) : Vector3d(1, 0, 0)).cross(n).normalized();
   *b = n.cross(*t);
@@ -377,7 +416,12 @@ class Baker {
  public:
   Baker(const worlds::World& world, const worlds::SceneMesh& mesh, const BakeSettings& settings,
         Atlas atlas)
-      : world_(world), mesh_(mesh), settings_(settings), atlas_(std::move(atlas)) {}
+      : world_(world),
+        mesh_(mesh),
+        settings_(settings),
+        atlas_(std::move(atlas)),
+        light_set_(settings.light_samples),
+        gather_set_(settings.gather_samples) {}
 
   Status Run(Lightmap* out) {
     MF_RETURN_IF_ERROR(BuildScene(mesh_, &embree_));
@@ -392,11 +436,22 @@ class Baker {
       const worlds::Material& m = world_.MaterialOrDefault(mesh_.batches[b].material);
       albedo_.push_back(MeanAlbedo(m).cwiseProduct(mesh_.batches[b].base_color.cast<double>()));
       emission_.push_back(m.emission + mesh_.batches[b].emission.cast<double>());
+      // Glossy materials reflect their surroundings too (below, Finish).
+      Vector3d reflect = Vector3d::Zero();
+      if (m.specular > 0) {
+        for (int a = 0; a < 3; ++a) {
+          if (albedo_.back()[a] > kMinReflectAlbedo) reflect[a] = m.specular / albedo_.back()[a];
+        }
+      }
+      reflect_.push_back(reflect);
     }
     for (size_t c = 0; c < atlas_.charts.size(); ++c) {
       for (const int t : atlas_.charts[c].triangles) {
         chart_of_triangle_[atlas_.charts[c].batch][t] = static_cast<int>(c);
       }
+    }
+    if (world_.lighting.bounces > 1) {
+      exitant_.assign(texels * 3, 0.0);
     }
     const int threads = settings_.threads > 0
                             ? settings_.threads
@@ -408,16 +463,43 @@ class Baker {
       Direct(atlas_.charts[c]);
       return Status::Ok();
     }));
+    const int bounces = world_.lighting.bounces;
+    if (bounces > 1) {  // every gather ray's hit is kept for the later bounces
+      slot_.assign(texels, 0);
+      size_t used = 0;
+      for (size_t i = 0; i < texels; ++i) {
+        if (state_[i] != kUnused) slot_[i] = static_cast<uint32_t>(used++);
+      }
+      hits_.assign(used * static_cast<size_t>(settings_.gather_samples), kNoHit);
+      open_.assign(texels, 0.0);
+    }
     MF_RETURN_IF_ERROR(ForEachParallel(n, threads, no_init, [this](int, size_t c) {
       Gather(atlas_.charts[c]);
       return Status::Ok();
     }));
-    out->texels.assign(texels * 3, 0.0f);
-    MF_RETURN_IF_ERROR(ForEachParallel(n, threads, no_init, [this, out](int, size_t c) {
-      Finish(atlas_.charts[c], &out->texels);
-      return Status::Ok();
-    }));
-    return Status::Ok();
+    const auto finish = [&](std::vector<float>* lit, bool last) {
+      lit->assign(texels * 3, 0.0f);
+      return ForEachParallel(n, threads, no_init, [this, lit, last](int, size_t c) {
+        Finish(atlas_.charts[c], last, lit);
+        return Status::Ok();
+      });
+    };
+    // Bounce b gathers the light of bounce b - 1 (direct light plus the
+    // smoothed indirect light, inside texels filled) through the same rays.
+    std::vector<float> lit;
+    for (int b = 2; b <= bounces; ++b) {
+      MF_RETURN_IF_ERROR(finish(&lit, false));
+      MF_RETURN_IF_ERROR(ForEachParallel(n, threads, no_init, [&](int, size_t c) {
+        Exitant(atlas_.charts[c], lit);
+        return Status::Ok();
+      }));
+      const bool last = b == bounces;
+      MF_RETURN_IF_ERROR(ForEachParallel(n, threads, no_init, [&, last](int, size_t c) {
+        Bounce(atlas_.charts[c], last);
+        return Status::Ok();
+      }));
+    }
+    return finish(&out->texels, true);
   }
 
  private:
@@ -519,21 +601,65 @@ class Baker {
           if ((l.position - s.p).norm() > l.range + l.radius) continue;  // beyond its window
           const int count = l.radius > 0 ? settings_.light_samples : 1;
           const double r1 = rng.Uniform(), r2 = rng.Uniform();
-          double sum = 0;
-          for (int k = 0; k < count; ++k) {
+          const AngleSet::Shift shift = AngleSet::MakeShift(r1, r2);
+          // Sample k's direction, distance and unshadowed contribution.
+          struct LightSample {  // trivial: an array of them costs nothing to make
+            double dir[3];
+            double d, value;  // value 0: the light is behind the surface
+          };
+          const auto sample = [&](int k) {
             Vector3d q = l.position;
             if (l.radius > 0) {  // uniform on the sphere, stratified
-              const Vector2d h = Hammersley(k, count, r1, r2);
-              const double z = 1.0 - 2.0 * h.y(), r = std::sqrt(std::max(0.0, 1.0 - z * z));
-              q += l.radius * Vector3d(r * std::cos(2 * kPi * h.x()), r * std::sin(2 * kPi * h.x()), z);
+              double cos_phi, sin_phi, v;
+              light_set_.Point(k, shift, &cos_phi, &sin_phi, &v);
+              const double z = 1.0 - 2.0 * v, r = std::sqrt(std::max(0.0, 1.0 - z * z));
+              q += l.radius * Vector3d(r * cos_phi, r * sin_phi, z);
             }
             const Vector3d to = q - org;
             const double d2 = std::max(to.squaredNorm(), 1e-12);
-            const double d = std::sqrt(d2);
-            const double cosine = s.n.dot(to) / d;
-            if (cosine <= 0) continue;
-            if (Occluded(embree_.scene, org, to / d, d)) continue;
-            sum += PointLightFalloff(l, d2) * cosine;
+            LightSample ls;
+            ls.d = std::sqrt(d2);
+            for (int a = 0; a < 3; ++a) ls.dir[a] = to[a] / ls.d;
+            const double cosine = s.n.dot(to) / ls.d;
+            ls.value = cosine > 0 ? PointLightFalloff(l, d2) * cosine : 0.0;
+            return ls;
+          };
+          const auto occluded = [&](const LightSample& ls) {
+            return Occluded(embree_.scene, org, Vector3d(ls.dir[0], ls.dir[1], ls.dir[2]), ls.d);
+          };
+          // Shadow rays for the P probes first (samples round(m (n-1)/(P-1))
+          // of the n, m = 0..P-1: with 4 of 16, samples 0, 5, 10 and 15, which
+          // span both coordinates of the Hammersley set); when
+          // they all agree, the texel is fully lit or fully shadowed and the
+          // other samples take the same visibility. Only texels in a
+          // penumbra trace every sample.
+          const int probe_count = settings_.shadow_probes;
+          const bool probing = probe_count > 1 && count >= 2 * probe_count;
+          LightSample samples[kMaxLightSamples];
+          int8_t seen[kMaxLightSamples];  // -1 untraced, 0 occluded, 1 visible
+          std::fill(seen, seen + count, static_cast<int8_t>(-1));
+          int probes = 0, visible = 0;
+          if (probing) {
+            for (int m = 0; m < probe_count; ++m) {
+              const int k = (m * (count - 1) + (probe_count - 1) / 2) / (probe_count - 1);
+              samples[k] = sample(k);
+              seen[k] = 0;
+              if (samples[k].value <= 0) continue;
+              ++probes;
+              seen[k] = occluded(samples[k]) ? 0 : 1;
+              visible += seen[k];
+            }
+          }
+          const bool agree = probing && probes > 0 && (visible == 0 || visible == probes);
+          if (agree && visible == 0) continue;  // fully shadowed
+          double sum = 0;
+          for (int k = 0; k < count; ++k) {
+            if (seen[k] < 0) {
+              samples[k] = sample(k);
+              if (samples[k].value <= 0) continue;
+              seen[k] = agree || !occluded(samples[k]) ? 1 : 0;
+            }
+            if (seen[k] > 0) sum += samples[k].value;
           }
           light += radiance * (sum / count);
         }
@@ -548,14 +674,16 @@ class Baker {
         Basis(s.n, &t, &bt);
         Random rng = TexelRandom(index, 2);
         const double r1 = rng.Uniform(), r2 = rng.Uniform();
+        const AngleSet::Shift shift = AngleSet::MakeShift(r1, r2);
         Vector3d bounce = Vector3d::Zero();
         int occluded = 0, back = 0;
+        uint32_t* hits = hits_.empty() ? nullptr : &hits_[slot_[index] * static_cast<size_t>(n)];
         for (int k = 0; k < n; ++k) {
-          const Vector2d h = Hammersley(k, n, r1, r2);
-          const double phi = 2 * kPi * h.x(), r = std::sqrt(h.y());
+          double cos_phi, sin_phi, v;
+          gather_set_.Point(k, shift, &cos_phi, &sin_phi, &v);
+          const double r = std::sqrt(v);
           const Vector3d dir =
-              (r * std::cos(phi) * t + r * std::sin(phi) * bt + std::sqrt(1.0 - h.y()) * s.n)
-                  .normalized();
+              (r * cos_phi * t + r * sin_phi * bt + std::sqrt(1.0 - v) * s.n).normalized();
           RTCIntersectContext context;
           rtcInitIntersectContext(&context);
           RTCRayHit hit{};
@@ -587,26 +715,71 @@ class Baker {
               static_cast<int>(std::floor((p.dot(hc.v_axis) - hc.v0) / hc.texel)), 0,
               hc.h - 1);
           bounce += albedo_[batch].cwiseProduct(direct_[Index(hc, hi, hj)] + emission_[batch]);
+          if (hits) hits[k] = static_cast<uint32_t>(Index(hc, hi, hj));
         }
         if (back > kInsideBackFraction * n) state_[index] = kInside;
         const double open = 1.0 - static_cast<double>(occluded) / n;
-        indirect_[index] = bounce / n + Vector3d::Constant(world_.lighting.ambient * open);
+        if (hits) {  // more bounces follow: the ambient term comes with the last
+          open_[index] = open;
+          indirect_[index] = bounce / n;
+        } else {
+          indirect_[index] = bounce / n + Vector3d::Constant(world_.lighting.ambient * open);
+        }
     });
   }
 
-  // Indirect light smoothed over 3 x 3 valid texels (it is the noisy part),
-  // plus direct light; texels inside geometry take their valid neighbours'.
-  void Finish(const Chart& c, std::vector<float>* texels) {
+  // The light leaving each texel of chart `c` (over pi): its albedo times
+  // the light `lit` it receives (the previous bounce's lightmap) plus its
+  // emission, as the first bounce reads it.
+  void Exitant(const Chart& c, const std::vector<float>& lit) {
+    const Vector3d& albedo = albedo_[c.batch];
+    const Vector3d& emission = emission_[c.batch];
+    for (int j = 0; j < c.h; ++j) {
+      for (int i = 0; i < c.w; ++i) {
+        const size_t h = Index(c, i, j);
+        const Vector3d light(lit[3 * h], lit[3 * h + 1], lit[3 * h + 2]);
+        const Vector3d out = albedo.cwiseProduct(light + emission);
+        for (int a = 0; a < 3; ++a) exitant_[3 * h + a] = out[a];
+      }
+    }
+  }
+
+  // A later bounce: each kept gather ray picks up the exitant light of the
+  // texel it hit. The last bounce adds the ambient term times the openness.
+  void Bounce(const Chart& c, bool last) {
+    const int n = settings_.gather_samples;
+    ForEachUsedTexel(c, [&](size_t index, const TexelSample&, const Vector3d&) {
+      const uint32_t* hits = &hits_[slot_[index] * static_cast<size_t>(n)];
+      Vector3d bounce = Vector3d::Zero();
+      for (int k = 0; k < n; ++k) {
+        if (hits[k] == kNoHit) continue;
+        const double* e = &exitant_[3 * static_cast<size_t>(hits[k])];
+        bounce += Vector3d(e[0], e[1], e[2]);
+      }
+      indirect_[index] = bounce / n;
+      if (last) indirect_[index] += Vector3d::Constant(world_.lighting.ambient * open_[index]);
+    });
+  }
+
+  // Indirect light smoothed over the (2 kIndirectSmoothRadius + 1)^2 valid
+  // texels around (it is the noisy part), plus direct light; texels inside
+  // geometry take their valid 3 x 3 neighbours'. In the `last` lightmap a
+  // glossy material also reflects its surroundings: `specular` times the
+  // indirect light (the cosine-weighted mean radiance arriving from the
+  // scene's surfaces; the lights' own reflection is the run-time highlight),
+  // over the albedo because the shader multiplies the lightmap by it.
+  void Finish(const Chart& c, bool last, std::vector<float>* texels) {
+    const Vector3d reflect = last ? reflect_[c.batch] : Vector3d::Zero();
     std::vector<Vector3d> total(static_cast<size_t>(c.w) * c.h, Vector3d::Zero());
     std::vector<uint8_t> state(total.size(), kUnused);
-    // Mean of value(a, b) over the 3 x 3 texels around (i, j) in the chart
-    // for which use(a, b); false when there is none.
-    const auto mean_around = [&c](int i, int j, const auto& use, const auto& value,
+    // Mean of value(a, b) over the texels within `r` of (i, j) in the chart
+    // (a square) for which use(a, b); false when there is none.
+    const auto mean_around = [&c](int i, int j, int r, const auto& use, const auto& value,
                                   Vector3d* mean) {
       Vector3d sum = Vector3d::Zero();
       int count = 0;
-      for (int b = std::max(0, j - 1); b <= std::min(c.h - 1, j + 1); ++b) {
-        for (int a = std::max(0, i - 1); a <= std::min(c.w - 1, i + 1); ++a) {
+      for (int b = std::max(0, j - r); b <= std::min(c.h - 1, j + r); ++b) {
+        for (int a = std::max(0, i - r); a <= std::min(c.w - 1, i + r); ++a) {
           if (!use(a, b)) continue;
           sum += value(a, b);
           ++count;
@@ -622,9 +795,10 @@ class Baker {
         if (state_[index] != kValid) continue;
         Vector3d indirect = Vector3d::Zero();
         mean_around(
-            i, j, [&](int a, int b) { return state_[Index(c, a, b)] == kValid; },
+            i, j, kIndirectSmoothRadius, [&](int a, int b) { return state_[Index(c, a, b)] == kValid; },
             [&](int a, int b) { return indirect_[Index(c, a, b)]; }, &indirect);
-        total[static_cast<size_t>(j) * c.w + i] = direct_[index] + indirect;
+        total[static_cast<size_t>(j) * c.w + i] =
+            direct_[index] + indirect + reflect.cwiseProduct(indirect);
       }
     }
     // Fill texels inside geometry from valid neighbours, a ring at a time.
@@ -637,7 +811,7 @@ class Baker {
           if (state[k] != kInside) continue;
           const auto local = [&c](int a, int b) { return static_cast<size_t>(b) * c.w + a; };
           if (!mean_around(
-                  i, j, [&](int a, int b) { return state[local(a, b)] == kValid; },
+                  i, j, 1, [&](int a, int b) { return state[local(a, b)] == kValid; },
                   [&](int a, int b) { return total[local(a, b)]; }, &total[k])) {
             continue;
           }
@@ -664,12 +838,21 @@ class Baker {
   const worlds::SceneMesh& mesh_;
   const BakeSettings& settings_;
   Atlas atlas_;
+  const AngleSet light_set_, gather_set_;
   Embree embree_;
   std::vector<std::vector<int>> chart_of_triangle_;  // per batch, per triangle
   std::vector<Vector3d> albedo_, emission_;          // per batch
+  std::vector<Vector3d> reflect_;  // per batch: specular / albedo (0: matte)
   std::vector<uint8_t> state_;                       // per atlas texel
   std::vector<TexelSample> samples_;
   std::vector<Vector3d> direct_, indirect_;
+  // Later bounces only (lighting.bounces > 1): per used texel its slot, the
+  // atlas texel each of its gather rays hit (kNoHit: none, or a back face),
+  // and its openness; per atlas texel the light it sends out.
+  static constexpr uint32_t kNoHit = 0xFFFFFFFFu;
+  std::vector<uint32_t> slot_, hits_;
+  std::vector<double> open_;
+  std::vector<double> exitant_;  // RGB per atlas texel
 };
 
 }  // namespace
@@ -677,8 +860,9 @@ class Baker {
 Status BakeSettings::Check() const {
   return OptionCheck("bake")
       .In("texel_m", texel_m, 0.01, 1.0, OptionCheck::kClosed, "m")
-      .InRange("light_samples", light_samples, 1, 256)
+      .InRange("light_samples", light_samples, 1, kMaxLightSamples)
       .InRange("gather_samples", gather_samples, 1, 1024)
+      .InRange("shadow_probes", shadow_probes, 0, 64)
       .That(ao_distance_m > 0, "ao_distance_m", "> 0", FormatOptionValue(ao_distance_m))
       .InRange("threads", threads, 0, 256)
       .AtLeast("max_texels", max_texels, 1);

@@ -5,14 +5,23 @@
 // every surface is ray traced once at world load and the fragment shader
 // only samples it:
 //   - direct light of every light, with shadows; a point light with a
-//     radius is a sphere sampled light_samples times (soft shadows);
-//   - one diffuse bounce: gather_samples cosine-weighted rays per texel,
-//     each picking up the direct light (times albedo) and the emission of
-//     the surface it hits (emissive materials are sources: light panels,
-//     a bright outdoors);
-//   - ambient occlusion: the world's ambient term (standing for the higher
-//     bounces) times the share of those rays that travel farther than
-//     ao_distance_m.
+//     radius is a sphere sampled light_samples times (soft shadows), all
+//     of a texel's shadow rays traced only when its first shadow_probes
+//     ones disagree (a penumbra);
+//   - the first diffuse bounce: gather_samples cosine-weighted rays per
+//     texel, each picking up the direct light (times albedo) and the
+//     emission of the surface it hits (emissive materials are sources:
+//     light panels, a bright outdoors);
+//   - lighting.bounces - 1 more bounces through the same rays: each picks
+//     up the previous bounce's light of the texel it hit (a bounce costs
+//     lookups, not rays);
+//   - ambient occlusion: the world's ambient term (standing for the
+//     bounces after the last) times the share of the rays that travel
+//     farther than ao_distance_m;
+//   - glossy materials (specular > 0) also reflect their surroundings:
+//     specular times the indirect light (the lights' own reflection is the
+//     run-time highlight).
+// Indirect light is smoothed over 5 x 5 texels of its chart.
 // Units: the light factor of light_baking.h (outgoing radiance = albedo *
 // factor), with the same point-light falloff (PointLightFalloff).
 //
@@ -42,7 +51,12 @@ namespace monofrontier::renderer {
 struct BakeSettings {
   double texel_m = 0.05;      // metres per texel side, [0.01, 1]
   int light_samples = 16;     // shadow rays per light with a radius, [1, 256]
-  int gather_samples = 48;    // bounce/occlusion rays per texel, [1, 1024]
+  int gather_samples = 16;    // bounce/occlusion rays per texel, [1, 1024]
+  // Shadow rays traced first per light with a radius, [0, 64]: when all of
+  // them agree (fully lit or fully shadowed), the other samples take their
+  // visibility without a ray. 0 or 1 traces every sample (a reference
+  // bake). Used when light_samples >= 2 * shadow_probes.
+  int shadow_probes = 4;
   double ao_distance_m = 0.5; // metres, occlusion range, > 0
   int threads = 0;            // worker threads; 0 = hardware concurrency
   // Most texels the atlas may hold (DESIGN §8.3): 16 M texels are 192 MB of

@@ -14,7 +14,7 @@ namespace {
 
 constexpr char kMagic[10] = {'M', 'F', 'L', 'I', 'G', 'H', 'T', 'M', 'A', 'P'};
 // Bumped whenever the bake's output for the same inputs changes.
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;  // 2: bounces, probed shadows, 5 x 5 smoothing, glossy reflection
 constexpr size_t kHeaderBytes = sizeof(kMagic) + 4 + 8 + 4 + 4;
 constexpr size_t kMaxEntryBytes = size_t{1} << 30;
 
@@ -56,8 +56,12 @@ uint64_t LightmapKey(const worlds::World& world, const worlds::SceneMesh& mesh,
   h.Add(settings.texel_m);
   h.Add(settings.light_samples);
   h.Add(settings.gather_samples);
+  h.Add(settings.shadow_probes);
   h.Add(settings.ao_distance_m);
   h.Add(world.lighting.ambient);
+  // Only a world with more than one bounce hashes it: the keys (and the
+  // cached files) of every other world stay as they were.
+  if (world.lighting.bounces != 1) h.Add(world.lighting.bounces);
   h.Add(static_cast<uint64_t>(world.lighting.lights.size()));
   for (const worlds::Light& l : world.lighting.lights) {
     h.Add(static_cast<int>(l.type));

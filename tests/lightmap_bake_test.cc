@@ -241,6 +241,105 @@ TEST(LightmapBake, FixturesDoNotShadowTheirLight) {
   EXPECT_GT(floor.x(), 0.9 * direct);
 }
 
+// The furnace: a closed room whose every surface has albedo rho and emits
+// E, no lights, no ambient. Every gather ray then sees the same light, so
+// the bake has no noise and its answer is exact: after K bounces the light
+// factor is E (rho + rho^2 + ... + rho^K), everywhere.
+std::string Furnace(int bounces, const std::string& floor_material = "glow") {
+  return "name: furnace\n"
+         "materials:\n"
+         "  glow: {kind: painted, color: [0.5, 0.5, 0.5], emission: [1, 1, 1]}\n"
+         "  glossy: {kind: painted, color: [0.5, 0.5, 0.5], emission: [1, 1, 1], specular: 0.2}\n"
+         "walls:\n"
+         "  - {name: box, points: [[0, 0], [3, 0], [3, 2], [0, 2]], closed: true,\n"
+         "     thickness: 0.1, height: 2.5, material: glow}\n"
+         "lighting:\n"
+         "  ambient: 0\n"
+         "  bounces: " + std::to_string(bounces) + "\n"
+         "  lights: []\n"
+         "floor: {material: " + floor_material + "}\n"
+         "ceiling: {height: 2.5, material: glow}\n"
+         "start: {x: 1, y: 1}\n";
+}
+
+double FurnaceAnswer(int bounces, double rho = 0.5) {
+  double sum = 0, power = 1;
+  for (int k = 1; k <= bounces; ++k) sum += (power *= rho);
+  return sum;
+}
+
+TEST(LightmapBake, BouncesConvergeToTheFurnaceAnswer) {
+  for (const int bounces : {1, 2, 3, 12}) {
+    SCOPED_TRACE("bounces " + std::to_string(bounces));
+    const Baked b = Bake(Furnace(bounces));
+    ASSERT_EQ(b.world.lighting.bounces, bounces);
+    for (const auto& [x, y] : {std::pair{1.5, 1.0}, {0.15, 0.15}, {2.85, 1.85}}) {
+      const Eigen::Vector3d f = LightAt(b, ClassId::kFloor, x, y);
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(f[a], FurnaceAnswer(bounces), 1e-5) << x << ", " << y;
+    }
+  }
+  // 12 bounces leave 0.5^12 of the infinite series' light (rho / (1 - rho) = 1).
+  EXPECT_NEAR(FurnaceAnswer(12), 1.0 - std::pow(0.5, 12), 1e-12);
+}
+
+// A glossy floor in the furnace reflects its surroundings: specular times
+// the light arriving from them, over its albedo (the shader multiplies the
+// lightmap by the albedo). What it passes on to the walls is unchanged.
+TEST(LightmapBake, GlossyMaterialsReflectTheirSurroundings) {
+  const Baked matte = Bake(Furnace(3));
+  const Baked glossy = Bake(Furnace(3, "glossy"));
+  const double f = FurnaceAnswer(3);
+  EXPECT_NEAR(LightAt(matte, ClassId::kFloor, 1.5, 1.0).x(), f, 1e-5);
+  EXPECT_NEAR(LightAt(glossy, ClassId::kFloor, 1.5, 1.0).x(), f * (1 + 0.2 / 0.5), 1e-5);
+  EXPECT_NEAR(LightAt(glossy, ClassId::kCeiling, 1.5, 1.0).x(), f, 1e-5);
+}
+
+// The shadow probes skip the rays whose answer they predict: with no
+// occluder every texel is the same bytes as tracing every sample. Beside a
+// desk (a penumbra about 0.8 m wide) the texels whose probes all agree
+// while some other sample does not differ: by less than a tenth of the
+// peak light, a hundredth on average over the lit texels.
+TEST(LightmapBake, ShadowProbesSkipOnlyTheRaysTheyPredict) {
+  const auto world = [](const std::string& desk) {
+    return "name: open\n"
+           "materials:\n"
+           "  black: {kind: painted, color: [0, 0, 0]}\n" +
+           desk +
+           "lighting:\n"
+           "  ambient: 0\n"
+           "  lights: [{type: point, position: [0, 0, 2.0], range: 20, radius: 0.4}]\n"
+           "floor: {polygon: [[-3, -3], [3, -3], [3, 3], [-3, 3]]}\n"
+           "ceiling: {enabled: false}\n"
+           "start: {x: 2.5, y: 2.5}\n";
+  };
+  BakeSettings every = Coarse(), probed = Coarse();
+  every.light_samples = probed.light_samples = 16;
+  every.shadow_probes = 0;
+  probed.shadow_probes = 4;
+  const std::string open = world(""), desk = world(
+      "desks: [{center: [0, 0], width: 1.0, depth: 1.0, height: 1.0, style: panels, "
+      "material: black}]\n");
+  EXPECT_EQ(Bake(open, every).lightmap.texels, Bake(open, probed).lightmap.texels);
+  const Baked a = Bake(desk, every), b = Bake(desk, probed);
+  ASSERT_EQ(a.lightmap.texels.size(), b.lightmap.texels.size());
+  size_t lit = 0, same = 0;
+  double peak = 0, worst = 0, sum = 0;
+  for (size_t i = 0; i < a.lightmap.texels.size(); i += 3) {
+    peak = std::max(peak, double{a.lightmap.texels[i]});
+    if (a.lightmap.texels[i] <= 0 && b.lightmap.texels[i] <= 0) continue;
+    ++lit;
+    same += a.lightmap.texels[i] == b.lightmap.texels[i];
+    const double d = std::abs(double{a.lightmap.texels[i]} - b.lightmap.texels[i]);
+    worst = std::max(worst, d);
+    sum += d;
+  }
+  ASSERT_GT(lit, 1000u);
+  EXPECT_GT(static_cast<double>(same) / lit, 0.5) << same << " of " << lit;
+  EXPECT_LT(same, lit);  // the desk does cast a penumbra the probes see
+  EXPECT_LT(worst, 0.1 * peak) << worst / peak;
+  EXPECT_LT(sum / lit, 0.01 * peak) << sum / lit / peak;
+}
+
 TEST(BakeSettings, Check) {
   BakeSettings s;
   EXPECT_TRUE(s.Check().ok());
@@ -249,6 +348,9 @@ TEST(BakeSettings, Check) {
   s = BakeSettings{};
   s.gather_samples = 0;
   EXPECT_EQ(s.Check().error().message, "bake.gather_samples: must be in 1..1024, got 0");
+  s = BakeSettings{};
+  s.shadow_probes = 65;
+  EXPECT_EQ(s.Check().error().message, "bake.shadow_probes: must be in 0..64, got 65");
 }
 
 TEST(LightmapBake, TexelLimitIsAnError) {
@@ -344,7 +446,7 @@ TEST(LightmapCache, StaleEntryIsRebuilt) {
   auto third = LoadOrBakeLightmap(c.world, c.mesh, Coarse(), dir.path());
   ASSERT_TRUE(third.ok());
   EXPECT_EQ(third->source, LightmapSource::kRebuiltStale);
-  EXPECT_EQ(third->reason, "stale: format version 0, expected 1");
+  EXPECT_EQ(third->reason, "stale: format version 0, expected 2");
   // An atlas of another size.
   Lightmap other = first->lightmap;
   other.layout.width += 1;
@@ -368,6 +470,12 @@ TEST(LightmapCache, KeyFollowsWhatTheBakeReads) {
   BakeSettings gather = Coarse();
   gather.gather_samples += 1;
   EXPECT_NE(LightmapKey(c.world, c.mesh, gather), key);
+  BakeSettings probes = Coarse();
+  probes.shadow_probes = 0;
+  EXPECT_NE(LightmapKey(c.world, c.mesh, probes), key);
+  worlds::World bounces = c.world;
+  bounces.lighting.bounces = 12;
+  EXPECT_NE(LightmapKey(bounces, c.mesh, Coarse()), key);
   worlds::World brighter = c.world;
   brighter.lighting.lights[0].intensity = 2.0;
   EXPECT_NE(LightmapKey(brighter, c.mesh, Coarse()), key);

@@ -93,6 +93,7 @@ TEST_P(CanonicalWorld, LoadsWithStartClearOfWalls) {
   EXPECT_FALSE(world.parameters.empty());
   EXPECT_FALSE(world.lighting.lights.empty());
   EXPECT_GT(world.lighting.ambient, 0.0);
+  EXPECT_EQ(world.lighting.bounces, 1);  // the default: one bounce plus the ambient term
   // Non-frontier vertical edges: every canonical world has a closed door.
   bool has_closed_door = false;
   for (const Door& door : world.doors) has_closed_door = has_closed_door || door.open == 0.0;
@@ -459,6 +460,10 @@ TEST(LoadWorld, ValueErrors) {
             "test.yaml:3:23: walls[0].points[1][0]: must be in [-500, 500], got 1e+308");
   EXPECT_EQ(LoadError(kRoom + "lighting: {ambient: -0.1}\n"),
             "test.yaml:9:21: lighting.ambient: must be >= 0, got -0.1");
+  EXPECT_EQ(LoadError(kRoom + "lighting: {bounces: 0}\n"),
+            "test.yaml:9:21: lighting.bounces: must be an integer in [1, 16], got 0");
+  EXPECT_EQ(LoadError(kRoom + "lighting: {bounces: 2.5}\n"),
+            "test.yaml:9:21: lighting.bounces: must be an integer, got 2.5");
   EXPECT_EQ(LoadError(kRoom + "ceiling: {height: 0}\n"),
             "test.yaml:9:19: ceiling.height: must be in (0, 100], got 0");
   EXPECT_EQ(LoadError("name: t\n"

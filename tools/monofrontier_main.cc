@@ -206,6 +206,9 @@ int Main(int argc, char** argv, CLI::App& app) {
   bench_bake_cmd->add_option("--gather-samples", bench_bake.bake.gather_samples,
                              "Bounce and occlusion rays per texel")
       ->capture_default_str();
+  bench_bake_cmd->add_option("--shadow-probes", bench_bake.bake.shadow_probes,
+                             "Shadow rays traced first per soft light (0 = trace every sample)")
+      ->capture_default_str();
   AddParameterFlag(bench_bake_cmd, &bake_sets);
 
   // bench realism

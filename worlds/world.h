@@ -181,6 +181,9 @@ struct Lighting {
   enum class Model { kVertex, kBaked };
   Model model = Model::kVertex;
   double ambient = 0.35;  // ambient term, multiplies albedo
+  // kBaked: diffuse bounces ray traced, [1, 16]; `ambient` times the
+  // texel's occlusion stands for the bounces after the last one.
+  int bounces = 1;
   // Indirect light is not isotropic indoors: the ambient term is scaled by
   // 1 + ambient_anisotropy * dot(normal, ambient_direction), so faces of a
   // corner differ in brightness as they do in real rooms (with isotropic

@@ -676,12 +676,13 @@ class Loader {
     MapFields lighting;
     MF_RETURN_IF_ERROR(
         MapFields::Open(source_, root_.Value("lighting"), "lighting",
-                        {"model", "ambient", "lights"}, &lighting, root_.MarkOf("lighting")));
+                        {"model", "ambient", "bounces", "lights"}, &lighting, root_.MarkOf("lighting")));
     int model = 0;
     MF_RETURN_IF_ERROR(lighting.Enum("model", {"vertex", "baked"}, &model));
     world_.lighting.model = static_cast<Lighting::Model>(model);
     MF_RETURN_IF_ERROR(
         lighting.Number("ambient", &world_.lighting.ambient, Bound::NonNegative()));
+    MF_RETURN_IF_ERROR(lighting.Integer("bounces", &world_.lighting.bounces, false, 1, 16));
     if (!lighting.Has("lights")) return Status::Ok();
     const YAML::Node& list = lighting.Value("lights");
     const std::string list_path = lighting.Path("lights");

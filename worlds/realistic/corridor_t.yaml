@@ -1,5 +1,5 @@
 # The realistic variant of ../corridor_t.yaml (generated from it; keep the two in step):
-# baked lighting (soft shadows, ambient occlusion, a diffuse bounce), skirting
+# baked lighting (soft shadows, twelve diffuse bounces, glossy reflection), skirting
 # boards, door architraves, ceiling light fixtures, glossy floor tiles.
 # T-junction: a main corridor along +x with a branch leaving north from its
 # middle. Frontiers: the branch opening and the convex corners of the
@@ -66,7 +66,8 @@ architrave: {width: 0.07, depth: 0.015}
 
 lighting:
   model: baked
-  ambient: 0.15
+  ambient: 0.0     # twelve bounces: the rest of the light is negligible (DESIGN §3.6)
+  bounces: 12
   lights:
     - {type: point, position: [3, corridor_width / 2, 2.4], intensity: 1.0, range: 8, radius: 0.1,
        fixture: {size: [0.6, 0.6], depth: 0.04, material: fixture_white}}

@@ -1,5 +1,5 @@
 # The realistic variant of ../door_closed.yaml (generated from it; keep the two in step):
-# baked lighting (soft shadows, ambient occlusion, a diffuse bounce), skirting
+# baked lighting (soft shadows, twelve diffuse bounces, glossy reflection), skirting
 # boards, door architraves, ceiling light fixtures, glossy floor tiles.
 # door_open.yaml with the office door closed (open_deg 0). No frontier at the
 # door: the closed door's frame and leaf edges are non-frontier vertical
@@ -78,7 +78,8 @@ architrave: {width: 0.07, depth: 0.015}
 
 lighting:
   model: baked
-  ambient: 0.15
+  ambient: 0.0     # twelve bounces: the rest of the light is negligible (DESIGN §3.6)
+  bounces: 12
   lights:
     - {type: point, position: [2.5, corridor_width / 2, 2.4], range: 8, radius: 0.1,
        fixture: {size: [0.6, 0.6], depth: 0.04, material: fixture_white}}

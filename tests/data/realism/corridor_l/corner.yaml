@@ -2,7 +2,7 @@
 version: 1
 world: corridor_l
 world_file: corridor_l.yaml
-world_hash: 72e8ed74de89f6ae
+world_hash: 91acc2da9250a4c7
 scene_hash: e915d151f345a72b
 pose_name: corner
 pose: {x: 9.1, y: 0.9, yaw_deg: 90}
@@ -18,10 +18,10 @@ reference_noise: 0.02759236759
 reference_noise_pixels: 0.1100942543
 reference_edge_noise: 0.01008907596
 ours:
-  exposure: 0.697988916
+  exposure: 0.994163204
   edge_contrast_within: 0.5
-  luminance_error: 0.07379233754
-  luminance_error_pixels: 0.1379452744
+  luminance_error: 0.03521458336
+  luminance_error_pixels: 0.1155847957
 edges:
-  - {id: 24, ours: 0.3654729305, reference: 0.4098603579, noise: 0.003145708744}
-  - {id: 26, ours: -0.5157890556, reference: -0.3540480945, noise: 0.01008907596}
+  - {id: 24, ours: 0.4068579385, reference: 0.4098603553, noise: 0.003145708744}
+  - {id: 26, ours: -0.5300753372, reference: -0.3540480929, noise: 0.01008907596}

@@ -2,7 +2,7 @@
 version: 1
 world: corridor_l
 world_file: corridor_l.yaml
-world_hash: 72e8ed74de89f6ae
+world_hash: 91acc2da9250a4c7
 scene_hash: fb2fa717863bd902
 pose_name: start
 pose: {x: 1, y: 0.9, yaw_deg: 0}
@@ -18,9 +18,9 @@ reference_noise: 0.02732480175
 reference_noise_pixels: 0.1093949534
 reference_edge_noise: 0.009074881653
 ours:
-  exposure: 0.7027085838
+  exposure: 0.9958895909
   edge_contrast_within: 1
-  luminance_error: 0.07095061199
-  luminance_error_pixels: 0.1332672992
+  luminance_error: 0.03011218487
+  luminance_error_pixels: 0.1117653382
 edges:
-  - {id: 2, ours: 0.1069596437, reference: 0.115969518, noise: 0.009074881653}
+  - {id: 2, ours: 0.1063251777, reference: 0.1159695175, noise: 0.009074881653}

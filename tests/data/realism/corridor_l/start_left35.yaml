@@ -2,7 +2,7 @@
 version: 1
 world: corridor_l
 world_file: corridor_l.yaml
-world_hash: 72e8ed74de89f6ae
+world_hash: 91acc2da9250a4c7
 scene_hash: 2d5e67100e8d56e8
 pose_name: start_left35
 pose: {x: 1, y: 0.9, yaw_deg: 35}
@@ -18,9 +18,9 @@ reference_noise: 0.02931792572
 reference_noise_pixels: 0.1175631075
 reference_edge_noise: 0
 ours:
-  exposure: 0.6870690404
+  exposure: 0.9913336865
   edge_contrast_within: .nan
-  luminance_error: 0.08200865517
-  luminance_error_pixels: 0.1438432894
+  luminance_error: 0.03519022486
+  luminance_error_pixels: 0.1219765657
 edges:
   []

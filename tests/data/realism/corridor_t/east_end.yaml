@@ -2,7 +2,7 @@
 version: 1
 world: corridor_t
 world_file: corridor_t.yaml
-world_hash: 20440ed22ee128a7
+world_hash: c789197ea32c0c26
 scene_hash: 4f5d542b841680c3
 pose_name: east_end
 pose: {x: 11, y: 1, yaw_deg: 180}
@@ -18,9 +18,9 @@ reference_noise: 0.02200534687
 reference_noise_pixels: 0.08758724856
 reference_edge_noise: 0.003714515749
 ours:
-  exposure: 0.5099044756
+  exposure: 0.9050982034
   edge_contrast_within: 0
-  luminance_error: 0.1210835545
-  luminance_error_pixels: 0.1479792641
+  luminance_error: 0.0342089388
+  luminance_error_pixels: 0.09376514284
 edges:
-  - {id: 10, ours: 0.04820914934, reference: 0.02684981334, noise: 0.003714515749}
+  - {id: 10, ours: 0.03244960473, reference: 0.02576005833, noise: 0.003714515749}

@@ -2,7 +2,7 @@
 version: 1
 world: corridor_t
 world_file: corridor_t.yaml
-world_hash: 20440ed22ee128a7
+world_hash: c789197ea32c0c26
 scene_hash: dbe30308f247e950
 pose_name: junction
 pose: {x: 6, y: 1, yaw_deg: 90}
@@ -18,9 +18,9 @@ reference_noise: 0.02456418672
 reference_noise_pixels: 0.09787431307
 reference_edge_noise: 0
 ours:
-  exposure: 0.4846497125
+  exposure: 0.9150006777
   edge_contrast_within: .nan
-  luminance_error: 0.09602228977
-  luminance_error_pixels: 0.1453720853
+  luminance_error: 0.0375973073
+  luminance_error_pixels: 0.1039104719
 edges:
   []

@@ -2,7 +2,7 @@
 version: 1
 world: corridor_t
 world_file: corridor_t.yaml
-world_hash: 20440ed22ee128a7
+world_hash: c789197ea32c0c26
 scene_hash: ede0a6bcf450cc23
 pose_name: start
 pose: {x: 1, y: 1, yaw_deg: 0}
@@ -18,11 +18,11 @@ reference_noise: 0.02322695734
 reference_noise_pixels: 0.09314791531
 reference_edge_noise: 0.003857182436
 ours:
-  exposure: 0.516604398
-  edge_contrast_within: 0.3333333333
-  luminance_error: 0.1133027869
-  luminance_error_pixels: 0.1486018668
+  exposure: 0.9085146994
+  edge_contrast_within: 0.6666666667
+  luminance_error: 0.04231061987
+  luminance_error_pixels: 0.1040428603
 edges:
-  - {id: 20, ours: -0.05275521208, reference: -0.02807829948, noise: 0.0004196413566}
-  - {id: 26, ours: 0.4230979439, reference: 0.4466213896, noise: 0.001235631162}
-  - {id: 28, ours: -0.5358235731, reference: -0.3091540865, noise: 0.003857182436}
+  - {id: 20, ours: -0.0249114752, reference: -0.02808331148, noise: 0.0004196413566}
+  - {id: 26, ours: 0.4645048567, reference: 0.4466210797, noise: 0.001235631162}
+  - {id: 28, ours: -0.5637477883, reference: -0.3086381876, noise: 0.003857182436}

@@ -2,7 +2,7 @@
 version: 1
 world: desk
 world_file: desk.yaml
-world_hash: c2a453010bb71452
+world_hash: 6b0ccee7122cfbdf
 scene_hash: 1801aa4784d7cd09
 pose_name: behind_desks
 pose: {x: 4, y: 5, yaw_deg: -90}
@@ -18,16 +18,16 @@ reference_noise: 0.01483711431
 reference_noise_pixels: 0.0584542905
 reference_edge_noise: 0.007211678931
 ours:
-  exposure: 0.8787720393
-  edge_contrast_within: 0.25
-  luminance_error: 0.04149261862
-  luminance_error_pixels: 0.07567593295
+  exposure: 1.011264286
+  edge_contrast_within: 0.75
+  luminance_error: 0.01868453904
+  luminance_error_pixels: 0.06263418356
 edges:
-  - {id: 23, ours: 0.02204362778, reference: 0.00552429138, noise: 0.001029782838}
-  - {id: 25, ours: -0.3279837363, reference: -0.2579992794, noise: 0.002063709891}
-  - {id: 26, ours: -0.2456876502, reference: -0.1894008256, noise: 0.007211678931}
-  - {id: 27, ours: 0.3134807996, reference: 0.2422327625, noise: 0.004218224622}
-  - {id: 34, ours: 0.006142549271, reference: -0.02082968134, noise: 0.00356901943}
-  - {id: 35, ours: -0.04555552317, reference: -0.05712304984, noise: 0.003448763959}
-  - {id: 38, ours: -0.03959086214, reference: -0.0377605751, noise: 0.002412601328}
-  - {id: 39, ours: -0.03216166846, reference: -0.03626907118, noise: 0.001083629645}
+  - {id: 23, ours: 0.01572541644, reference: 0.005524290208, noise: 0.001029782838}
+  - {id: 25, ours: -0.2647312784, reference: -0.2579992763, noise: 0.002063709891}
+  - {id: 26, ours: -0.2316949696, reference: -0.1894008244, noise: 0.007211678931}
+  - {id: 27, ours: 0.2491201755, reference: 0.2422327634, noise: 0.004218224622}
+  - {id: 34, ours: 0.004471006442, reference: -0.02082968012, noise: 0.00356901943}
+  - {id: 35, ours: -0.04886926305, reference: -0.05712305261, noise: 0.003448763959}
+  - {id: 38, ours: -0.04303414357, reference: -0.03776057767, noise: 0.002412601328}
+  - {id: 39, ours: -0.03097335439, reference: -0.03626907228, noise: 0.001083629645}

@@ -2,7 +2,7 @@
 version: 1
 world: desk
 world_file: desk.yaml
-world_hash: c2a453010bb71452
+world_hash: 6b0ccee7122cfbdf
 scene_hash: 627fb6dce4a26577
 pose_name: start
 pose: {x: 3.25, y: 0.8, yaw_deg: 90}
@@ -18,16 +18,16 @@ reference_noise: 0.01973295642
 reference_noise_pixels: 0.07748964699
 reference_edge_noise: 0.005642782077
 ours:
-  exposure: 0.8575809617
-  edge_contrast_within: 0.25
-  luminance_error: 0.07603279702
-  luminance_error_pixels: 0.1142518352
+  exposure: 1.011603558
+  edge_contrast_within: 0.625
+  luminance_error: 0.02530591134
+  luminance_error_pixels: 0.08265404433
 edges:
-  - {id: 20, ours: -0.2566672406, reference: -0.1896875522, noise: 0.002096295218}
-  - {id: 21, ours: -0.02929496452, reference: -0.105576718, noise: 0.001096132133}
-  - {id: 22, ours: -0.02536395114, reference: -0.1045730241, noise: 0.00117958381}
-  - {id: 25, ours: 0.5224627997, reference: 0.4554105511, noise: 0.003368609078}
-  - {id: 26, ours: 0.5224627997, reference: 0.4554105511, noise: 0.003368609078}
-  - {id: 32, ours: -0.02169181077, reference: -0.0007690830477, noise: 0.005642782077}
-  - {id: 33, ours: -0.4039637124, reference: -0.2867419225, noise: 0.004056060692}
-  - {id: 35, ours: -0.1509881362, reference: -0.1011197124, noise: 0.001256533615}
+  - {id: 20, ours: -0.2068783071, reference: -0.1896875511, noise: 0.002096295218}
+  - {id: 21, ours: -0.02182455848, reference: -0.1055767215, noise: 0.001096132133}
+  - {id: 22, ours: -0.01765035601, reference: -0.1045730277, noise: 0.00117958381}
+  - {id: 25, ours: 0.4475409365, reference: 0.4554105516, noise: 0.003368609078}
+  - {id: 26, ours: 0.4475409365, reference: 0.4554105516, noise: 0.003368609078}
+  - {id: 32, ours: 0.01170623869, reference: -0.0007690821993, noise: 0.005642782077}
+  - {id: 33, ours: -0.2661753207, reference: -0.2867419261, noise: 0.004056060692}
+  - {id: 35, ours: -0.112670072, reference: -0.1011197122, noise: 0.001256533615}

@@ -2,7 +2,7 @@
 version: 1
 world: desk
 world_file: desk.yaml
-world_hash: c2a453010bb71452
+world_hash: 6b0ccee7122cfbdf
 scene_hash: 77387c453f20057c
 pose_name: start_left35
 pose: {x: 3.25, y: 0.8, yaw_deg: 125}
@@ -18,16 +18,16 @@ reference_noise: 0.0179534301
 reference_noise_pixels: 0.07166350348
 reference_edge_noise: 0.008501668952
 ours:
-  exposure: 0.8732604572
-  edge_contrast_within: 0.5
-  luminance_error: 0.05370578142
-  luminance_error_pixels: 0.09453383016
+  exposure: 1.012085917
+  edge_contrast_within: 0.75
+  luminance_error: 0.02246497642
+  luminance_error_pixels: 0.07569722962
 edges:
-  - {id: 16, ours: -0.331295091, reference: -0.2875490252, noise: 0.001696677055}
-  - {id: 17, ours: -0.06578202474, reference: -0.0384758266, noise: 0.002612086554}
-  - {id: 18, ours: 0.326319578, reference: 0.2969047686, noise: 0.007193644757}
-  - {id: 20, ours: -0.2492835304, reference: -0.1869868139, noise: 0.0005619283401}
-  - {id: 21, ours: -0.2902190658, reference: -0.2248496757, noise: 0.002582976979}
-  - {id: 28, ours: -0.3288743921, reference: -0.3164147782, noise: 0.008501668952}
-  - {id: 29, ours: 0.1159118473, reference: 0.05311635171, noise: 0.004509488536}
-  - {id: 30, ours: 0.2490048533, reference: 0.2895525017, noise: 0.004706962952}
+  - {id: 16, ours: -0.3011976721, reference: -0.2875490269, noise: 0.001696677055}
+  - {id: 17, ours: -0.07905820593, reference: -0.03847582502, noise: 0.002612086554}
+  - {id: 18, ours: 0.3047294176, reference: 0.2969047698, noise: 0.007193644757}
+  - {id: 20, ours: -0.2001193972, reference: -0.1869868116, noise: 0.0005619283401}
+  - {id: 21, ours: -0.2194451853, reference: -0.2248496783, noise: 0.002582976979}
+  - {id: 28, ours: -0.3194480565, reference: -0.3164147815, noise: 0.008501668952}
+  - {id: 29, ours: 0.1181708301, reference: 0.05311634489, noise: 0.004509488536}
+  - {id: 30, ours: 0.2915475561, reference: 0.2895525016, noise: 0.004706962952}

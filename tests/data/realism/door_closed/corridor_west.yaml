@@ -2,7 +2,7 @@
 version: 1
 world: door_closed
 world_file: door_closed.yaml
-world_hash: 22c1de733ee45d55
+world_hash: e99fe158fa185a44
 scene_hash: a497c010ead9cbe9
 pose_name: corridor_west
 pose: {x: 1, y: 1, yaw_deg: 0}
@@ -18,9 +18,9 @@ reference_noise: 0.02459587149
 reference_noise_pixels: 0.09542291817
 reference_edge_noise: 0.005864052929
 ours:
-  exposure: 0.538390336
+  exposure: 0.9242183056
   edge_contrast_within: 1
-  luminance_error: 0.1038140928
-  luminance_error_pixels: 0.1433410896
+  luminance_error: 0.03763265861
+  luminance_error_pixels: 0.1035663062
 edges:
-  - {id: 25, ours: -0.3441694343, reference: -0.3682143196, noise: 0.005864052929}
+  - {id: 25, ours: -0.3853698831, reference: -0.3682143201, noise: 0.005864052929}

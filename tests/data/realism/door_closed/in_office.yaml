@@ -2,7 +2,7 @@
 version: 1
 world: door_closed
 world_file: door_closed.yaml
-world_hash: 22c1de733ee45d55
+world_hash: e99fe158fa185a44
 scene_hash: 684766972453488d
 pose_name: in_office
 pose: {x: 5.5, y: 4, yaw_deg: -90}
@@ -18,10 +18,10 @@ reference_noise: 0.01759071239
 reference_noise_pixels: 0.07076166342
 reference_edge_noise: 0.0009714675116
 ours:
-  exposure: 0.8022797731
+  exposure: 0.913606801
   edge_contrast_within: 1
-  luminance_error: 0.07122128187
-  luminance_error_pixels: 0.1071298687
+  luminance_error: 0.04420346567
+  luminance_error_pixels: 0.08699483955
 edges:
-  - {id: 24, ours: 0.5039116756, reference: 0.4963269932, noise: 0.0009714675116}
-  - {id: 26, ours: -0.5045353691, reference: -0.491186987, noise: 0.0004907756618}
+  - {id: 24, ours: 0.4813193417, reference: 0.496326994, noise: 0.0009714675116}
+  - {id: 26, ours: -0.4772678216, reference: -0.491186986, noise: 0.0004907756618}

@@ -2,7 +2,7 @@
 version: 1
 world: door_closed
 world_file: door_closed.yaml
-world_hash: 22c1de733ee45d55
+world_hash: e99fe158fa185a44
 scene_hash: 6a828daa11c669dd
 pose_name: start
 pose: {x: 5.5, y: 0.6, yaw_deg: 90}
@@ -18,10 +18,10 @@ reference_noise: 0.03110311067
 reference_noise_pixels: 0.1206984364
 reference_edge_noise: 0.01522158822
 ours:
-  exposure: 0.5228510356
+  exposure: 0.8983583386
   edge_contrast_within: 0.5
-  luminance_error: 0.1002019425
-  luminance_error_pixels: 0.1588594671
+  luminance_error: 0.06440203471
+  luminance_error_pixels: 0.1384067557
 edges:
-  - {id: 25, ours: -0.4603158822, reference: -0.3641182805, noise: 0.002508332002}
-  - {id: 27, ours: 0.512004287, reference: 0.4166077313, noise: 0.01522158822}
+  - {id: 25, ours: -0.4591607628, reference: -0.3641182844, noise: 0.002508332002}
+  - {id: 27, ours: 0.4524227661, reference: 0.4166077328, noise: 0.01522158822}

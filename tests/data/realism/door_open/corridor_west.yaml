@@ -2,7 +2,7 @@
 version: 1
 world: door_open
 world_file: door_open.yaml
-world_hash: 9362cd714a50fe48
+world_hash: 08f594280fe1a21d
 scene_hash: 32bf83814892c619
 pose_name: corridor_west
 pose: {x: 1, y: 1, yaw_deg: 0}
@@ -18,9 +18,9 @@ reference_noise: 0.02401145624
 reference_noise_pixels: 0.09380517675
 reference_edge_noise: 0.007027614722
 ours:
-  exposure: 0.5355789411
-  edge_contrast_within: 0
-  luminance_error: 0.1028173927
-  luminance_error_pixels: 0.1421563347
+  exposure: 0.9217573714
+  edge_contrast_within: 1
+  luminance_error: 0.03630224093
+  luminance_error_pixels: 0.101331006
 edges:
-  - {id: 25, ours: 0.04691902891, reference: -0.09503313657, noise: 0.007027614722}
+  - {id: 25, ours: -0.1052760411, reference: -0.09503313621, noise: 0.007027614722}

@@ -2,7 +2,7 @@
 version: 1
 world: door_open
 world_file: door_open.yaml
-world_hash: 9362cd714a50fe48
+world_hash: 08f594280fe1a21d
 scene_hash: 0e49b6bac80ed41d
 pose_name: in_office
 pose: {x: 5.5, y: 4, yaw_deg: -90}
@@ -18,12 +18,12 @@ reference_noise: 0.02383267424
 reference_noise_pixels: 0.09363658232
 reference_edge_noise: 0.006359101501
 ours:
-  exposure: 0.6824458267
-  edge_contrast_within: 0.25
-  luminance_error: 0.1510211493
-  luminance_error_pixels: 0.1772333804
+  exposure: 0.9044927473
+  edge_contrast_within: 1
+  luminance_error: 0.04032974935
+  luminance_error_pixels: 0.103603656
 edges:
-  - {id: 26, ours: 0.08703901687, reference: 0.193142058, noise: 0.001942237305}
-  - {id: 27, ours: 0.121897241, reference: 0.1993656762, noise: 0.006359101501}
-  - {id: 28, ours: 0.09036919794, reference: 0.03023051881, noise: 0.0036043977}
-  - {id: 29, ours: 0.2721247586, reference: 0.2488325814, noise: 0.004316783875}
+  - {id: 26, ours: 0.1644804486, reference: 0.1931420581, noise: 0.001942237305}
+  - {id: 27, ours: 0.1990685053, reference: 0.1993656783, noise: 0.006359101501}
+  - {id: 28, ours: 0.03773369823, reference: 0.03023052115, noise: 0.0036043977}
+  - {id: 29, ours: 0.2390261772, reference: 0.2488325778, noise: 0.004316783875}

@@ -2,7 +2,7 @@
 version: 1
 world: door_open
 world_file: door_open.yaml
-world_hash: 9362cd714a50fe48
+world_hash: 08f594280fe1a21d
 scene_hash: f190b6e169dcb9ed
 pose_name: start
 pose: {x: 5.5, y: 0.6, yaw_deg: 90}
@@ -18,12 +18,12 @@ reference_noise: 0.02567436093
 reference_noise_pixels: 0.09789300994
 reference_edge_noise: 0.01176094944
 ours:
-  exposure: 0.5471276169
-  edge_contrast_within: 0.5
-  luminance_error: 0.1632887144
-  luminance_error_pixels: 0.2055083328
+  exposure: 0.9041899352
+  edge_contrast_within: 0.75
+  luminance_error: 0.04426008107
+  luminance_error_pixels: 0.108318843
 edges:
-  - {id: 25, ours: -0.1532797882, reference: -0.1888997315, noise: 0.001927033511}
-  - {id: 26, ours: 0.1117482896, reference: 0.1917628648, noise: 0.002209668081}
-  - {id: 27, ours: 0.0139503485, reference: 0.156671017, noise: 0.01176094944}
-  - {id: 28, ours: 0.4699574935, reference: 0.4418012047, noise: 0.004933092323}
+  - {id: 25, ours: -0.2880238084, reference: -0.1888997311, noise: 0.001927033511}
+  - {id: 26, ours: 0.1793021447, reference: 0.1917628671, noise: 0.002209668081}
+  - {id: 27, ours: 0.1514106947, reference: 0.1566710165, noise: 0.01176094944}
+  - {id: 28, ours: 0.4356513756, reference: 0.4418012029, noise: 0.004933092323}

@@ -2,7 +2,7 @@
 version: 1
 world: office
 world_file: office.yaml
-world_hash: 38440bd50a2a81f1
+world_hash: 819de4cd5605f582
 scene_hash: b041d75516defd4e
 pose_name: corridor_east
 pose: {x: 15, y: 5, yaw_deg: 180}
@@ -18,11 +18,11 @@ reference_noise: 0.06956947176
 reference_noise_pixels: 0.2565146769
 reference_edge_noise: 0.03535691177
 ours:
-  exposure: 0.9512411472
+  exposure: 1.008459431
   edge_contrast_within: 0.3333333333
-  luminance_error: 0.1010366275
-  luminance_error_pixels: 0.2877838875
+  luminance_error: 0.07717441896
+  luminance_error_pixels: 0.2779046611
 edges:
-  - {id: 40, ours: 0.5668873092, reference: 0.4700508811, noise: 0.004778126494}
-  - {id: 51, ours: -0.3763113004, reference: -0.1705469002, noise: 0.03535691177}
-  - {id: 53, ours: 0.1855856394, reference: 0.3081931103, noise: 0.006321040171}
+  - {id: 40, ours: 0.5078343421, reference: 0.4700508816, noise: 0.004778126494}
+  - {id: 51, ours: -0.3387183277, reference: -0.170188109, noise: 0.03535691177}
+  - {id: 53, ours: 0.2408376049, reference: 0.3081931082, noise: 0.006321040171}

@@ -2,7 +2,7 @@
 version: 1
 world: office
 world_file: office.yaml
-world_hash: 38440bd50a2a81f1
+world_hash: 819de4cd5605f582
 scene_hash: 834ecaf16d1f2058
 pose_name: room_nw
 pose: {x: 4, y: 6.6, yaw_deg: 90}
@@ -18,18 +18,18 @@ reference_noise: 0.02939278691
 reference_noise_pixels: 0.1142737863
 reference_edge_noise: 0.02473333729
 ours:
-  exposure: 1.267818115
-  edge_contrast_within: 0.4
-  luminance_error: 0.162510946
-  luminance_error_pixels: 0.22552984
+  exposure: 1.045702093
+  edge_contrast_within: 0.8
+  luminance_error: 0.05242994674
+  luminance_error_pixels: 0.1289456583
 edges:
-  - {id: 70, ours: -0.3027193368, reference: -0.4071451984, noise: 0.002054450976}
-  - {id: 102, ours: -0.1868990118, reference: -0.1710769693, noise: 0.01202307536}
-  - {id: 103, ours: 0.2054762089, reference: 0.1396423257, noise: 0.02139192699}
-  - {id: 104, ours: 0.1289969951, reference: 0.1047682591, noise: 0.01311374039}
-  - {id: 106, ours: -0.235547698, reference: -0.2103084048, noise: 0.0007435195586}
-  - {id: 107, ours: 0.2077012939, reference: 0.2626466443, noise: 0.02468035646}
-  - {id: 108, ours: 0.2038172206, reference: 0.2588681131, noise: 0.02473333729}
-  - {id: 114, ours: -0.2770656934, reference: -0.3414799765, noise: 0.000196901667}
-  - {id: 115, ours: -0.3427663282, reference: -0.5424133985, noise: 0.01336063326}
-  - {id: 117, ours: -0.08249087593, reference: -0.04091734731, noise: 0.006673548876}
+  - {id: 70, ours: -0.4401761168, reference: -0.4071451968, noise: 0.002054450976}
+  - {id: 102, ours: -0.1638278283, reference: -0.1710769689, noise: 0.01202307536}
+  - {id: 103, ours: 0.1948906108, reference: 0.1396423213, noise: 0.02139192699}
+  - {id: 104, ours: 0.1200194141, reference: 0.1047682567, noise: 0.01311374039}
+  - {id: 106, ours: -0.2133619686, reference: -0.2103084031, noise: 0.0007435195586}
+  - {id: 107, ours: 0.2163210576, reference: 0.2626466477, noise: 0.02468035646}
+  - {id: 108, ours: 0.2124027787, reference: 0.258868116, noise: 0.02473333729}
+  - {id: 114, ours: -0.4097828377, reference: -0.3414799736, noise: 0.000196901667}
+  - {id: 115, ours: -0.5459297341, reference: -0.5424133947, noise: 0.01336063326}
+  - {id: 117, ours: -0.03101785579, reference: -0.04091734752, noise: 0.006673548876}

@@ -2,7 +2,7 @@
 version: 1
 world: office
 world_file: office.yaml
-world_hash: 38440bd50a2a81f1
+world_hash: 819de4cd5605f582
 scene_hash: 77f9dbf0cf36d73a
 pose_name: start
 pose: {x: 1, y: 5, yaw_deg: 0}
@@ -18,14 +18,14 @@ reference_noise: 0.06496736714
 reference_noise_pixels: 0.231249091
 reference_edge_noise: 0.01986140114
 ours:
-  exposure: 0.993012227
-  edge_contrast_within: 0.1666666667
-  luminance_error: 0.1160727586
-  luminance_error_pixels: 0.2768619082
+  exposure: 1.033457188
+  edge_contrast_within: 0.8333333333
+  luminance_error: 0.07584669619
+  luminance_error_pixels: 0.2550980827
 edges:
-  - {id: 28, ours: 0.1230294894, reference: 0.2602705445, noise: 0.006358332964}
-  - {id: 30, ours: -0.2697797541, reference: -0.3607902513, noise: 0.00901034097}
-  - {id: 31, ours: -0.04851877938, reference: -0.04298819854, noise: 0.003831714663}
-  - {id: 45, ours: -0.2410539233, reference: -0.5601644196, noise: 0.008300936547}
-  - {id: 46, ours: 0.3417792446, reference: 0.5189601418, noise: 0.006591540391}
-  - {id: 47, ours: 0.08176035332, reference: 0.1260993637, noise: 0.01986140114}
+  - {id: 28, ours: 0.2447167024, reference: 0.2602705454, noise: 0.006358332964}
+  - {id: 30, ours: -0.3885377468, reference: -0.36079025, noise: 0.00901034097}
+  - {id: 31, ours: -0.02309165894, reference: -0.04298819993, noise: 0.003831714663}
+  - {id: 45, ours: -0.4985631944, reference: -0.5601644189, noise: 0.008300936547}
+  - {id: 46, ours: 0.4911390444, reference: 0.5189601401, noise: 0.006591540391}
+  - {id: 47, ours: 0.1436841306, reference: 0.1259197497, noise: 0.01986140114}

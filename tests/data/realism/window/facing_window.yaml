@@ -2,7 +2,7 @@
 version: 1
 world: window
 world_file: window.yaml
-world_hash: 68f22080f7fbb669
+world_hash: 468ad042cf65e87e
 scene_hash: 4f11724872389880
 pose_name: facing_window
 pose: {x: 6, y: 1.6, yaw_deg: -90}
@@ -18,10 +18,10 @@ reference_noise: 0.03461687071
 reference_noise_pixels: 0.134044547
 reference_edge_noise: 0.03212548232
 ours:
-  exposure: 0.5499315531
+  exposure: 0.9712913648
   edge_contrast_within: 0
-  luminance_error: 0.1240368096
-  luminance_error_pixels: 0.2011765981
+  luminance_error: 0.04598406881
+  luminance_error_pixels: 0.1435015024
 edges:
-  - {id: 28, ours: -0.2060530817, reference: -0.05428915295, noise: 0.03212548232}
-  - {id: 30, ours: 0.2109102968, reference: 0.1296455965, noise: 0.02746603945}
+  - {id: 28, ours: -0.1378793671, reference: -0.05428916363, noise: 0.03212548232}
+  - {id: 30, ours: 0.1709139904, reference: 0.1296455973, noise: 0.02746603945}

@@ -2,7 +2,7 @@
 version: 1
 world: window
 world_file: window.yaml
-world_hash: 68f22080f7fbb669
+world_hash: 468ad042cf65e87e
 scene_hash: 1a5e6b31988211e2
 pose_name: start
 pose: {x: 1, y: 1.1, yaw_deg: -20}
@@ -18,10 +18,10 @@ reference_noise: 0.0314109264
 reference_noise_pixels: 0.1186970562
 reference_edge_noise: 0.00333602464
 ours:
-  exposure: 0.5860430106
+  exposure: 0.9774505221
   edge_contrast_within: 0
-  luminance_error: 0.1221848475
-  luminance_error_pixels: 0.1821478048
+  luminance_error: 0.0467906226
+  luminance_error_pixels: 0.1297694356
 edges:
-  - {id: 26, ours: -0.01702435179, reference: -0.1216254054, noise: 0.00333602464}
-  - {id: 28, ours: -0.3322299495, reference: -0.09974926374, noise: 6.906712119e-05}
+  - {id: 26, ours: -0.05605665589, reference: -0.1216254038, noise: 0.00333602464}
+  - {id: 28, ours: -0.1442642159, reference: -0.09751660155, noise: 6.906712119e-05}

@@ -2,7 +2,7 @@
 version: 1
 world: window
 world_file: window.yaml
-world_hash: 68f22080f7fbb669
+world_hash: 468ad042cf65e87e
 scene_hash: d6e75cf2cac52caa
 pose_name: start_left35
 pose: {x: 1, y: 1.1, yaw_deg: 15}
@@ -18,9 +18,9 @@ reference_noise: 0.03004893681
 reference_noise_pixels: 0.1193888048
 reference_edge_noise: 0.005883023107
 ours:
-  exposure: 0.6136029289
+  exposure: 0.9936723468
   edge_contrast_within: 0
-  luminance_error: 0.1209086185
-  luminance_error_pixels: 0.1741829456
+  luminance_error: 0.04132418075
+  luminance_error_pixels: 0.1272151578
 edges:
-  - {id: 28, ours: -0.3243097959, reference: -0.002790806575, noise: 0.005883023107}
+  - {id: 28, ours: -0.1021177293, reference: -0.002790806268, noise: 0.005883023107}
