@@ -3,7 +3,9 @@
 # scenario tests (tests/ci_scenarios_gl_test.cc, DESIGN §6.5) hold the shipped
 # crf to them, and show that labellers which know nothing break them.
 #
-# Measured 2026-12-24 (evening) with the shipped model (six named features,
+# Measured 2026-12-24 (late evening) on the renders of the bake with 12
+# diffuse bounces and glossy reflection of the surroundings (DESIGN §3.6),
+# with the shipped model refitted on them (six named features,
 # the parallax over a baseline of 8 frames measured at every 4th frame, 30
 # histogram bins, a lambda per segment of a track's steps [0, 10), [10, 25),
 # [25, inf) (--lambda-steps 10,25), vedge
@@ -11,11 +13,13 @@
 # geometric floor model at 320x240 without segment support: dense ground
 # consistency, column boundary and shading normalisation, colour model off;
 # every track weighing the same in the fit; lost tracks re-identified, oracle
-# labels version 2) on the realistic worlds (baked light) at 15 frames/s,
+# labels version 2) on the realistic worlds at 15 frames/s,
 # filtering decisions:
 #   monofrontier suite scenarios/ci.yaml --out out/ci --methods crf,always_frontier,random_labels
+# pooled FP 6/100, FN 8/27; always-frontier FP 100/100; random labels FP
+# 59/100, FN 9/27. Before (the bake of one bounce plus ambient, its model):
 # pooled FP 13/114, FN 3/26; always-frontier FP 114/114; random labels FP
-# 66/114, FN 11/26. Before (one lambda per cue): pooled FP 13/114, FN 5/26;
+# 66/114, FN 11/26. Before that (one lambda per cue): pooled FP 13/114, FN 5/26;
 # before that (20 bins): pooled FP 15/114, FN 5/26; before that
 # (earlier on 2026-12-24, the parallax over one frame): pooled FP 11/114, FN 5/26. Before (2026-12-22, segment support on, floor test 0.5):
 # pooled FP 4/117, FN 11/27; before that (no shading normalisation): pooled FP 5/119, FN
@@ -28,12 +32,12 @@
 # detector, its model or the oracle's labels change.
 methods:
   crf:
-    pooled: {max_fp_rate: 15/114, max_fn_rate: 5/26}      # measured 13/114, 3/26
+    pooled: {max_fp_rate: 8/100, max_fn_rate: 10/27}      # measured 6/100, 8/27
     cells:
-      - {frontier_type: corridor, angle_deg: 0, distance_m: 2, max_fp_rate: 2/14, max_fn_rate: 1}  # FP 1/14, FN 0/1
-      - {frontier_type: corridor, angle_deg: 30, distance_m: 2, max_fp_rate: 3/14, max_fn_rate: 2/3}  # FP 2/14, FN 1/3
-      - {frontier_type: door, angle_deg: 0, distance_m: 2, max_fp_rate: 7/27, max_fn_rate: 1}  # FP 6/27, FN 0/1
-      - {frontier_type: door, angle_deg: 30, distance_m: 2, max_fp_rate: 2/16, max_fn_rate: 2/4}  # FP 1/16, FN 1/4
-      - {frontier_type: desk, angle_deg: 0, distance_m: 2, max_fp_rate: 1/2, max_fn_rate: 2/5}  # FP 0/2, FN 1/5
-      - {frontier_type: desk, angle_deg: 30, distance_m: 2, max_fp_rate: 2/9, max_fn_rate: 1/12}  # FP 1/9, FN 0/12
-      - {frontier_type: door_closed, angle_deg: 15, distance_m: 2, max_fp_rate: 3/32, max_fn_rate: 1}  # FP 2/32, FN 0/0
+      - {frontier_type: corridor, angle_deg: 0, distance_m: 2, max_fp_rate: 1/13, max_fn_rate: 1}  # FP 0/13, FN 0/1
+      - {frontier_type: corridor, angle_deg: 30, distance_m: 2, max_fp_rate: 2/19, max_fn_rate: 1}  # FP 1/19, FN 3/4
+      - {frontier_type: door, angle_deg: 0, distance_m: 2, max_fp_rate: 5/25, max_fn_rate: 1}  # FP 4/25, FN 0/1
+      - {frontier_type: door, angle_deg: 30, distance_m: 2, max_fp_rate: 1/13, max_fn_rate: 2/3}  # FP 0/13, FN 1/3
+      - {frontier_type: desk, angle_deg: 0, distance_m: 2, max_fp_rate: 1/2, max_fn_rate: 5/6}  # FP 0/2, FN 4/6
+      - {frontier_type: desk, angle_deg: 30, distance_m: 2, max_fp_rate: 2/7, max_fn_rate: 1/12}  # FP 1/7, FN 0/12
+      - {frontier_type: door_closed, angle_deg: 15, distance_m: 2, max_fp_rate: 1/21, max_fn_rate: 1}  # FP 0/21, FN 0/0

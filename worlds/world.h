@@ -176,8 +176,9 @@ struct Light {
 struct Lighting {
   // kVertex: today's model, DiffuseLight at the vertices of a 1 m grid, no
   // shadows. kBaked: lightmaps per surface texel baked with a ray tracer
-  // (renderer/lightmap_bake.h): soft shadows, ambient occlusion, a diffuse
-  // bounce, emissive surfaces; glossy highlights at run time.
+  // (renderer/lightmap_bake.h): soft shadows, diffuse bounces, ambient
+  // occlusion, emissive surfaces, glossy reflection of the surroundings;
+  // glossy highlights at run time.
   enum class Model { kVertex, kBaked };
   Model model = Model::kVertex;
   double ambient = 0.35;  // ambient term, multiplies albedo
