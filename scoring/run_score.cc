@@ -135,8 +135,9 @@ void AddRun(const MethodRecord& m, bool smoothing, Counts* c) {
     c->labels_differ += t.truth != t.truth_alt ? 1 : 0;
     c->purity_matched += t.matched_frames;
     // The track's own frames: a re-identified track has a gap.
-    c->purity_frames += t.frames.empty() ? t.last_frame - t.first_frame + 1
-                                         : static_cast<int>(t.frames.size());
+    c->purity_frames += !t.frames.empty() ? static_cast<int>(t.frames.size())
+                        : t.frame_count > 0 ? t.frame_count
+                                            : t.last_frame - t.first_frame + 1;
     const TrackRecord::FrameCounts& f = smoothing ? t.frames_smoothing : t.frames_filtering;
     c->frames_pos += f.pos;
     c->frames_neg += f.neg;
@@ -613,6 +614,7 @@ Result<RunRecord> ReadRunRecordFile(const std::string& path) {
 void StripSeries(RunRecord* run) {
   for (MethodRecord& m : run->methods) {
     for (TrackRecord& t : m.tracks) {
+      if (!t.frames.empty()) t.frame_count = static_cast<int>(t.frames.size());
       t.frames = {};
       t.p_filtered = {};
       t.p_smoothed = {};

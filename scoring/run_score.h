@@ -56,6 +56,9 @@ struct TrackRecord {
   std::optional<int> latency_frames;
   std::optional<double> latency_m;
   std::vector<int> frames;
+  // frames.size(), kept when the series are stripped (StripSeries): a
+  // re-identified track has a gap, so last - first + 1 overcounts it.
+  int frame_count = 0;
   std::vector<double> p_filtered, p_smoothed;
   std::vector<int> truth_at;      // edge label per frame: 1, 0, or -1 when not visible
   std::vector<int> labels;        // carried-forward labels (per-frame rates), 0/1

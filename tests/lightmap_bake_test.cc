@@ -132,6 +132,7 @@ TEST(LightmapBake, SameBytesForAnyThreadCount) {
   const std::string yaml =
       Room("desks: [{center: [1.5, 1], width: 0.8, depth: 0.5, material: red}]\n",
            "  ambient: 0.1\n"
+           "  bounces: 4\n"
            "  lights: [{type: point, position: [1.5, 1, 2.3], radius: 0.2}]\n");
   BakeSettings one = Coarse(), three = Coarse();
   one.threads = 1;

@@ -380,6 +380,37 @@ TEST(CueHistogram, AucOfSeparatedEqualAndReversedCues) {
   EXPECT_EQ(clamp.Steps(), 2);
 }
 
+// A re-identified track has a gap in its frames: its purity counts the
+// frames it has, whether the record still holds its series (`score`) or has
+// been stripped to bound memory (the harness), so both give the same figure.
+TEST(RunRecordJson, PurityOfATrackWithAGapIsTheSameStripped) {
+  RunRecord run;
+  run.name = "r";
+  run.frontier_type = "door";
+  MethodRecord m;
+  m.name = "crf";
+  TrackRecord t;
+  t.id = 1;
+  t.frames = {0, 1, 2, 6, 7};  // lost after frame 2, re-identified at 6
+  t.first_frame = 0;
+  t.last_frame = 7;
+  t.truth_at = {1, 1, 1, 1, 1};
+  t.labels = {1, 1, 1, 1, 1};
+  t.p_filtered = t.p_smoothed = {0.5, 0.5, 0.5, 0.5, 0.5};
+  t.matched_frames = 4;
+  t.truth = true;
+  m.tracks.push_back(t);
+  run.methods.push_back(m);
+  RunRecord stripped = run;
+  StripSeries(&stripped);
+  EXPECT_TRUE(stripped.methods[0].tracks[0].frames.empty());
+  EXPECT_EQ(stripped.methods[0].tracks[0].frame_count, 5);
+  const nlohmann::json whole = AggregateResults({run}, ResultsMeta{});
+  const nlohmann::json thin = AggregateResults({stripped}, ResultsMeta{});
+  EXPECT_EQ(whole["methods"][0]["totals"]["track_purity"], 0.8);
+  EXPECT_EQ(thin["methods"][0]["totals"]["track_purity"], 0.8);
+}
+
 TEST(RunRecordJson, CueHistogramsAlternativeLabelsAndPurityRoundTrip) {
   RunRecord run;
   run.name = "r";
