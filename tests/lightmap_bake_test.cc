@@ -149,29 +149,34 @@ TEST(LightmapBake, SameBytesForAnyThreadCount) {
 // is the direct light alone. Along a line out of the desk's shadow, the
 // share of the unshadowed light goes from 0 to 1 in one texel with a point
 // light and over several with a light of 0.4 m radius.
+// A 6 x 6 m floor without walls or ceiling under one light 2 m above its
+// centre, of `radius`; `desk` (a YAML line or "") stands on it.
+std::string OpenFloor(const std::string& desk, double radius) {
+  return "name: open\n"
+         "materials:\n"
+         "  black: {kind: painted, color: [0, 0, 0]}\n" +
+         desk +
+         "lighting:\n"
+         "  ambient: 0\n"
+         "  lights: [{type: point, position: [0, 0, 2.0], range: 20, radius: " +
+         std::to_string(radius) +
+         "}]\n"
+         "floor: {polygon: [[-3, -3], [3, -3], [3, 3], [-3, 3]]}\n"
+         "ceiling: {enabled: false}\n"
+         "start: {x: 2.5, y: 2.5}\n";
+}
+
+// A black 1 m cube of a desk at the centre (nothing bounces off it).
+const std::string kBlackDesk =
+    "desks: [{center: [0, 0], width: 1.0, depth: 1.0, height: 1.0, style: panels, "
+    "material: black}]\n";
+
 TEST(LightmapBake, LightRadiusMakesSoftShadows) {
-  const auto world = [](const std::string& desk, double radius) {
-    return "name: open\n"
-           "materials:\n"
-           "  black: {kind: painted, color: [0, 0, 0]}\n" +
-           desk +
-           "lighting:\n"
-           "  ambient: 0\n"
-           "  lights: [{type: point, position: [0, 0, 2.0], range: 20, radius: " +
-           std::to_string(radius) +
-           "}]\n"
-           "floor: {polygon: [[-3, -3], [3, -3], [3, 3], [-3, 3]]}\n"
-           "ceiling: {enabled: false}\n"
-           "start: {x: 2.5, y: 2.5}\n";
-  };
-  const std::string desk =
-      "desks: [{center: [0, 0], width: 1.0, depth: 1.0, height: 1.0, style: panels, "
-      "material: black}]\n";
   BakeSettings settings = Coarse();
   settings.light_samples = 64;
-  const Baked hard = Bake(world(desk, 0.0), settings);
-  const Baked soft = Bake(world(desk, 0.4), settings);
-  const Baked open = Bake(world("", 0.4), settings);
+  const Baked hard = Bake(OpenFloor(kBlackDesk, 0.0), settings);
+  const Baked soft = Bake(OpenFloor(kBlackDesk, 0.4), settings);
+  const Baked open = Bake(OpenFloor("", 0.4), settings);
   int hard_partial = 0, soft_partial = 0;
   for (double x = 0.05; x < 2.9; x += 0.1) {
     const double full = LightAt(open, ClassId::kFloor, x, 0.05).x();
@@ -301,25 +306,11 @@ TEST(LightmapBake, GlossyMaterialsReflectTheirSurroundings) {
 // while some other sample does not differ: by less than a tenth of the
 // peak light, a hundredth on average over the lit texels.
 TEST(LightmapBake, ShadowProbesSkipOnlyTheRaysTheyPredict) {
-  const auto world = [](const std::string& desk) {
-    return "name: open\n"
-           "materials:\n"
-           "  black: {kind: painted, color: [0, 0, 0]}\n" +
-           desk +
-           "lighting:\n"
-           "  ambient: 0\n"
-           "  lights: [{type: point, position: [0, 0, 2.0], range: 20, radius: 0.4}]\n"
-           "floor: {polygon: [[-3, -3], [3, -3], [3, 3], [-3, 3]]}\n"
-           "ceiling: {enabled: false}\n"
-           "start: {x: 2.5, y: 2.5}\n";
-  };
   BakeSettings every = Coarse(), probed = Coarse();
   every.light_samples = probed.light_samples = 16;
   every.shadow_probes = 0;
   probed.shadow_probes = 4;
-  const std::string open = world(""), desk = world(
-      "desks: [{center: [0, 0], width: 1.0, depth: 1.0, height: 1.0, style: panels, "
-      "material: black}]\n");
+  const std::string open = OpenFloor("", 0.4), desk = OpenFloor(kBlackDesk, 0.4);
   EXPECT_EQ(Bake(open, every).lightmap.texels, Bake(open, probed).lightmap.texels);
   const Baked a = Bake(desk, every), b = Bake(desk, probed);
   ASSERT_EQ(a.lightmap.texels.size(), b.lightmap.texels.size());

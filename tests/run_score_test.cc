@@ -383,12 +383,19 @@ TEST(CueHistogram, AucOfSeparatedEqualAndReversedCues) {
 // A re-identified track has a gap in its frames: its purity counts the
 // frames it has, whether the record still holds its series (`score`) or has
 // been stripped to bound memory (the harness), so both give the same figure.
-TEST(RunRecordJson, PurityOfATrackWithAGapIsTheSameStripped) {
+// A door run "r" holding one method without tracks.
+RunRecord DoorRunOf(const std::string& method) {
   RunRecord run;
   run.name = "r";
   run.frontier_type = "door";
   MethodRecord m;
-  m.name = "crf";
+  m.name = method;
+  run.methods.push_back(m);
+  return run;
+}
+
+TEST(RunRecordJson, PurityOfATrackWithAGapIsTheSameStripped) {
+  RunRecord run = DoorRunOf("crf");
   TrackRecord t;
   t.id = 1;
   t.frames = {0, 1, 2, 6, 7};  // lost after frame 2, re-identified at 6
@@ -399,8 +406,7 @@ TEST(RunRecordJson, PurityOfATrackWithAGapIsTheSameStripped) {
   t.p_filtered = t.p_smoothed = {0.5, 0.5, 0.5, 0.5, 0.5};
   t.matched_frames = 4;
   t.truth = true;
-  m.tracks.push_back(t);
-  run.methods.push_back(m);
+  run.methods[0].tracks.push_back(t);
   RunRecord stripped = run;
   StripSeries(&stripped);
   EXPECT_TRUE(stripped.methods[0].tracks[0].frames.empty());
@@ -412,11 +418,8 @@ TEST(RunRecordJson, PurityOfATrackWithAGapIsTheSameStripped) {
 }
 
 TEST(RunRecordJson, CueHistogramsAlternativeLabelsAndPurityRoundTrip) {
-  RunRecord run;
-  run.name = "r";
-  run.frontier_type = "door";
-  MethodRecord m;
-  m.name = "crf_oracle_all";
+  RunRecord run = DoorRunOf("crf_oracle_all");
+  MethodRecord& m = run.methods[0];
   CueHistogram c;
   c.name = "floor_spread";
   c.Add(0.25, true);
@@ -432,7 +435,6 @@ TEST(RunRecordJson, CueHistogramsAlternativeLabelsAndPurityRoundTrip) {
   t.filtering = true;
   m.tracks.push_back(t);
   m.edge_continuity = {0.25, 1.0, 0.5};
-  run.methods.push_back(m);
   auto back = RunRecordFromJson(RunRecordToJson(run), "run.json");
   ASSERT_TRUE(back.ok()) << back.error().message;
   ASSERT_EQ(back->methods[0].cues.size(), 1u);
