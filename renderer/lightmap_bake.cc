@@ -258,12 +258,6 @@ double RadicalInverse2(uint32_t bits) {
   return static_cast<double>(bits) * 2.3283064365386963e-10;
 }
 
-// Point k of n of a Hammersley set shifted by (r1, r2) modulo 1.
-Vector2d Hammersley(int k, int n, double r1, double r2) {
-  double a = (k + 0.5) / n + r1, b = RadicalInverse2(static_cast<uint32_t>(k)) + r2;
-  return {a - std::floor(a), b - std::floor(b)};
-}
-
 // The Hammersley set of n points with its first coordinate as an angle:
 // point k of the set shifted by (r1, r2) has angle 2 pi ((k + 0.5) / n + r1)
 // and second coordinate (RadicalInverse2(k) + r2) mod 1. The angles' cosines
@@ -450,9 +444,6 @@ class Baker {
         chart_of_triangle_[atlas_.charts[c].batch][t] = static_cast<int>(c);
       }
     }
-    if (world_.lighting.bounces > 1) {
-      exitant_.assign(texels * 3, 0.0);
-    }
     const int threads = settings_.threads > 0
                             ? settings_.threads
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -472,6 +463,7 @@ class Baker {
       }
       hits_.assign(used * static_cast<size_t>(settings_.gather_samples), kNoHit);
       open_.assign(texels, 0.0);
+      exitant_.assign(texels * 3, 0.0);
     }
     MF_RETURN_IF_ERROR(ForEachParallel(n, threads, no_init, [this](int, size_t c) {
       Gather(atlas_.charts[c]);

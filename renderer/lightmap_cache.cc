@@ -59,9 +59,7 @@ uint64_t LightmapKey(const worlds::World& world, const worlds::SceneMesh& mesh,
   h.Add(settings.shadow_probes);
   h.Add(settings.ao_distance_m);
   h.Add(world.lighting.ambient);
-  // Only a world with more than one bounce hashes it: the keys (and the
-  // cached files) of every other world stay as they were.
-  if (world.lighting.bounces != 1) h.Add(world.lighting.bounces);
+  h.Add(world.lighting.bounces);
   h.Add(static_cast<uint64_t>(world.lighting.lights.size()));
   for (const worlds::Light& l : world.lighting.lights) {
     h.Add(static_cast<int>(l.type));
