@@ -55,6 +55,7 @@ Status DetectorOptions::Check() const {
   MF_RETURN_IF_ERROR(tracker.Check());
   MF_RETURN_IF_ERROR(floor.Check());
   MF_RETURN_IF_ERROR(observations.Check());
+  MF_RETURN_IF_ERROR(base.Check());
   return OptionCheck("detector")
       .In("frontier_threshold", frontier_threshold, 0, 1, OptionCheck::kOpen)
       .AtLeast("min_track_frames", min_track_frames, 1)
@@ -86,6 +87,7 @@ Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& option
     d->past_ = FrameHistory(static_cast<size_t>(options.observations.parallax_baseline_frames));
   }
   d->tracker_ = std::make_unique<LineTracker>(options.tracker);
+  d->base_ = std::make_unique<BaseTriangulator>(options.base, intrinsics);
   MF_ASSIGN_OR_RETURN(auto floor, FloorSegmenter::Create(options.floor, intrinsics, mount));
   d->floor_ = Own(std::move(floor));
   MF_ASSIGN_OR_RETURN(auto extractor, ObservationExtractor::Create(options.observations));
@@ -170,7 +172,9 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   result.times.tracking = MsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const std::vector<Track>& tracks = tracker_->tracks();
+  // Lines the caller gave (oracle edges) keep their ends.
+  const std::vector<Track> tracks =
+      given == nullptr ? base_->Update(tracker_->tracks(), world_from_camera) : tracker_->tracks();
   ObservationSequence::CameraMotion motion;
   motion.world_from_prev = frame_ > 0 ? prev_pose_ : world_from_camera;
   motion.world_from_cur = world_from_camera;
@@ -226,7 +230,10 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
     for (auto& l : live_) {
       if (l->lost_at < 0 && l->tracker_id == t.id) live = l.get();
     }
-    const Eigen::Vector3d base = revive ? FloorPointUnder(t.line.bottom, intrinsics_, world_from_camera)
+    // The detected lower end, as the lines born later are: a lost track's
+    // point must be found again from a new line's (uncorrected) end.
+    const Eigen::Vector2d& detected_end = tracker_->tracks()[i].line.bottom;
+    const Eigen::Vector3d base = revive ? FloorPointUnder(detected_end, intrinsics_, world_from_camera)
                                         : Eigen::Vector3d::Constant(NAN);
     if (live == nullptr && revive && base.allFinite()) {
       // A new line: does it continue a lost track?

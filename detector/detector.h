@@ -22,6 +22,7 @@
 #include "detector/floor_segmentation.h"
 #include "detector/frame_history.h"
 #include "detector/flow.h"
+#include "detector/base_triangulation.h"
 #include "detector/observations.h"
 #include "detector/tracker.h"
 #include "detector/types.h"
@@ -35,6 +36,7 @@ struct DetectorOptions {
   TrackerOptions tracker;               // stage 2 association
   FloorSegmentationOptions floor;       // stage 3
   ObservationOptions observations;      // stage 4
+  BaseTriangulationOptions base;        // stage 2b: lower ends from the tracks' motion
   double frontier_threshold = 0.5;      // label = P(frontier) >= this; (0, 1)
   int min_track_frames = 3;             // tracks shorter than this are not reported as ended
 
@@ -146,6 +148,7 @@ class Detector {
   // The parallax's flow over its baseline (parallax_baseline_frames > 1).
   std::unique_ptr<FlowEstimator> baseline_flow_;
   std::unique_ptr<LineTracker> tracker_;
+  std::unique_ptr<BaseTriangulator> base_;
   std::unique_ptr<FloorSegmenter> floor_;
   std::unique_ptr<ObservationSequence> observations_;
   std::vector<std::unique_ptr<Live>> live_;

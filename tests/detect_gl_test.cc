@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -37,15 +39,21 @@ class DetectGlTest : public ::testing::Test {
              ("monofrontier_detect_gl_test_" + std::to_string(::getpid())))
                 .string();
     fs::remove_all(root_);
-    DatasetCommandOptions d;
-    d.input = testing::SourcePath("scenarios/corridor_30deg_2m.yaml");
-    d.out = root_ + "/data";
-    d.max_frames = 20;
-    std::ostringstream log;
-    ASSERT_TRUE(RunDataset(d, log).ok());
+    ASSERT_TRUE(RenderExample(root_ + "/data", 20).ok());
     ASSERT_TRUE(detector::SaveCrfModel(detector::DefaultUntrainedModel(), root_ + "/model.yaml").ok());
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
+  // The worked example's first `frames` frames, rendered into `out`.
+  static Status RenderExample(const std::string& out, int frames) {
+    DatasetCommandOptions d;
+    d.input = testing::SourcePath("scenarios/corridor_30deg_2m.yaml");
+    d.out = out;
+    d.max_frames = frames;
+    std::ostringstream log;
+    auto result = RunDataset(d, log);
+    if (!result.ok()) return result.error();
+    return Status::Ok();
+  }
 
   static std::string Run() { return root_ + "/data/corridor_30deg_2m"; }
   // A private copy of the run to break.
@@ -103,6 +111,96 @@ TEST_F(DetectGlTest, WritesTracksOverlaysAndVideo) {
   EXPECT_EQ(overlays, 20);
   EXPECT_GT(fs::file_size(out + "/overlay.avi"), 1000u);
   EXPECT_FALSE(fs::exists(out + "/overlay.tmp.avi"));
+}
+
+// --base-triangulation (DESIGN §2.2) on 60 frames (2 s) of the worked
+// example, kinect_v1 frames of the realistic corridor: the branch corner's
+// line stops where the far floor begins, ~57 px above its base. With the
+// option the same tracks, lines and tops come out; lower ends only ever
+// move down their own line, never in a track's first 8 frames (no view 8
+// frames back yet), and the corner's ends come within ~12 px of its base.
+TEST_F(DetectGlTest, BaseTriangulationMovesTheCornersLowerEndsToItsBase) {
+  ASSERT_TRUE(RenderExample(root_ + "/data60", 60).ok());
+  const std::string run = root_ + "/data60/corridor_30deg_2m";
+  std::ostringstream log;
+  struct Line {
+    double bu, bv, tu, tv;
+  };
+  auto read = [](const std::string& path) {
+    std::map<std::pair<int, int>, Line> lines;  // (frame, id)
+    std::ifstream in(path);
+    std::string text;
+    while (std::getline(in, text)) {
+      const nlohmann::json j = nlohmann::json::parse(text);
+      if (!j.contains("line") || !j.contains("id")) continue;
+      const auto& l = j["line"];  // [bottom, top]
+      lines[{j["frame"].get<int>(), j["id"].get<int>()}] = {
+          l[0][0].get<double>(), l[0][1].get<double>(), l[1][0].get<double>(), l[1][1].get<double>()};
+    }
+    return lines;
+  };
+  // Per frame, the frontier edges' base (u, v), v clipped to the last row.
+  std::vector<std::vector<std::pair<double, double>>> bases;
+  {
+    std::ifstream in(run + "/edges.jsonl");
+    std::string text;
+    while (std::getline(in, text)) {
+      bases.emplace_back();
+      const nlohmann::json frame = nlohmann::json::parse(text);
+      for (const auto& e : frame["edges"]) {
+        if (e["label"] != "frontier") continue;
+        bases.back().emplace_back(e["image"][0][0].get<double>(),
+                                  std::min(e["image"][0][1].get<double>(), 479.5));
+      }
+    }
+  }
+  ASSERT_EQ(bases.size(), 60u);
+  // Median signed error of the lower ends within 4 px of a frontier base.
+  auto median_error = [&](const std::map<std::pair<int, int>, Line>& lines, size_t* n) {
+    std::vector<double> e;
+    for (const auto& [key, l] : lines) {
+      for (const auto& [u, v] : bases.at(key.first)) {
+        if (std::abs(u - l.bu) < 4) e.push_back(l.bv - v);
+      }
+    }
+    *n = e.size();
+    if (e.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return e[e.size() / 2];
+  };
+  DetectCommandOptions plain = Options(run, root_ + "/bt_off"), on = Options(run, root_ + "/bt_on");
+  plain.overlays = on.overlays = false;
+  on.base_triangulation = true;
+  ASSERT_TRUE(RunDetect(plain, log).ok());
+  ASSERT_TRUE(RunDetect(on, log).ok());
+  const auto a = read(plain.out + "/tracks.jsonl"), b = read(on.out + "/tracks.jsonl");
+  ASSERT_EQ(a.size(), b.size());
+  std::map<int, int> first_frame;
+  for (const auto& [key, line] : a) {
+    if (!first_frame.count(key.second)) first_frame[key.second] = key.first;
+  }
+  int moved = 0;
+  for (const auto& [key, la] : a) {
+    ASSERT_TRUE(b.count(key)) << key.first << " " << key.second;
+    const Line& lb = b.at(key);
+    EXPECT_EQ(lb.tu, la.tu);
+    EXPECT_EQ(lb.tv, la.tv);
+    if (lb.bv == la.bv && lb.bu == la.bu) continue;
+    ++moved;
+    EXPECT_GE(key.first - first_frame[key.second], 8) << key.first << " " << key.second;
+    EXPECT_GT(lb.bv, la.bv + 3.9);
+    // On the same image line: the cross product of (moved end - top) and (end - top).
+    const double cross = (lb.bu - la.tu) * (la.bv - la.tv) - (lb.bv - la.tv) * (la.bu - la.tu);
+    EXPECT_NEAR(cross / std::hypot(la.bu - la.tu, la.bv - la.tv), 0.0, 1e-3);
+  }
+  EXPECT_GT(moved, 10);
+  size_t na = 0, nb = 0;
+  const double ea = median_error(a, &na), eb = median_error(b, &nb);
+  EXPECT_GE(na, 40u);
+  EXPECT_EQ(na, nb);
+  EXPECT_LT(ea, -40.0) << "the corner's detected ends are no longer cut short: re-measure";
+  EXPECT_GT(eb, -20.0);
+  EXPECT_LT(eb, 10.0);
 }
 
 // --show-floor: one P(floor) image per frame, 255 = floor, of the frame's
@@ -320,8 +418,14 @@ TEST(TrainCommandOptions, ValidationFractionAndFeaturesAreCheckedBeforeAnyWork) 
   EXPECT_EQ(o.Check().error().message,
             "train: --sequences-out writes what the detector observes; with --sequences the "
             "input is already sequence files");
-  o.sequences = false;
   o.sequences_out.clear();
+  o.base_triangulation = true;
+  EXPECT_EQ(o.Check().error().message,
+            "train: --base-triangulation is a detector option; with --sequences no detector runs "
+            "(the sequence files hold what it observed)");
+  o.sequences = false;
+  EXPECT_TRUE(o.Check().ok());
+  o.base_triangulation = false;
   // The fit's options are named by their flags, before any work.
   {
     TrainCommandOptions b = o;

@@ -179,10 +179,12 @@ Result<std::unique_ptr<FrameSource>> OpenSource(const DetectCommandOptions& o) {
   return std::unique_ptr<FrameSource>(std::move(s));
 }
 
-Result<detector::DetectorOptions> OptionsWithFlow(const std::string& flow) {
+Result<detector::DetectorOptions> OptionsWithFlow(const std::string& flow,
+                                                  bool base_triangulation = false) {
   detector::DetectorOptions options;
   MF_ASSIGN_OR_RETURN(auto method, detector::ParseFlowMethod(flow));
   options.flow.method = method;
+  options.base.enabled = base_triangulation;
   MF_RETURN_IF_ERROR(options.Check());
   return options;
 }
@@ -274,7 +276,8 @@ Status DetectCommandOptions::Check() const {
 Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostream& log) {
   MF_RETURN_IF_ERROR(options.Check());
   const ScopedOpenCvThreads threads(options.opencv_threads);
-  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
+  MF_ASSIGN_OR_RETURN(auto detector_options,
+                      OptionsWithFlow(options.flow, options.base_triangulation));
   MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
   MF_ASSIGN_OR_RETURN(auto source, OpenSource(options));
   FrameSource& frames = *source;
@@ -367,6 +370,10 @@ Status TrainCommandOptions::Check() const {
     return Error{"train: --sequences-out writes what the detector observes; with --sequences "
                  "the input is already sequence files"};
   }
+  if (sequences && base_triangulation) {
+    return Error{"train: --base-triangulation is a detector option; with --sequences no detector "
+                 "runs (the sequence files hold what it observed)"};
+  }
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
     char value[32];
     std::snprintf(value, sizeof(value), "%g", validation_fraction);
@@ -407,7 +414,8 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   train.max_frames = options.max_frames;
   train.jobs = options.jobs;
   train.sequences_out = options.sequences_out;
-  MF_ASSIGN_OR_RETURN(auto detector_options, OptionsWithFlow(options.flow));
+  MF_ASSIGN_OR_RETURN(auto detector_options,
+                      OptionsWithFlow(options.flow, options.base_triangulation));
   train.detector = detector_options;
   // The fit's options first, so that a bad --features fails before rendering.
   train.runs = {options.input};

@@ -26,6 +26,7 @@ struct DetectCommandOptions {
   std::string model;             // CRF model; default detector/models/default.yaml
   std::string out = "out/detect";
   std::string flow = "dis";      // dis | deepflow | dualtvl1 | farneback
+  bool base_triangulation = false;  // DetectorOptions::base.enabled
   bool overlays = true;          // overlay PNGs and overlay.avi
   bool show_floor = false;       // tint the overlays by the segmenter's P(floor)
   int max_frames = 0;            // > 0: stop after N frames
@@ -49,6 +50,7 @@ struct TrainCommandOptions {
   int jobs = 1;
   int max_frames = 0;
   std::string flow = "dis";
+  bool base_triangulation = false;  // DetectorOptions::base.enabled
   // The model's features, ObservationCues() names (--features a,b,c);
   // empty = every cue.
   std::vector<std::string> features;

@@ -351,6 +351,9 @@ int Main(int argc, char** argv, CLI::App& app) {
   detect_cmd->add_option("--flow", detect_opts.flow,
                          "Optical flow: dis (fast default), deepflow, dualtvl1, farneback")
       ->capture_default_str();
+  detect_cmd->add_flag("--base-triangulation", detect_opts.base_triangulation,
+                       "Move lines' lower ends to the base triangulated from their tracks' motion "
+                       "(off by default: DESIGN §2.2)");
   detect_cmd->add_flag("--no-overlays{false}", detect_opts.overlays,
                        "Skip overlay images and overlay.avi");
   detect_cmd->add_flag("--show-floor", detect_opts.show_floor,
@@ -379,6 +382,8 @@ int Main(int argc, char** argv, CLI::App& app) {
       ->capture_default_str();
   train_cmd->add_option("--max-frames", train_opts.max_frames, "Frames per run (0 = all)");
   train_cmd->add_option("--flow", train_opts.flow, "Optical flow method")->capture_default_str();
+  train_cmd->add_flag("--base-triangulation", train_opts.base_triangulation,
+                      "Run the detector with detect's --base-triangulation (not with --sequences)");
   train_cmd
       ->add_option("--features", train_opts.features,
                    "The model's features, comma-separated cue names (default: every cue of the "
