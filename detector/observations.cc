@@ -41,6 +41,39 @@ Eigen::Vector2d Median(std::vector<float>* xs, std::vector<float>* ys) {
   return {median(xs), median(ys)};
 }
 
+// The column of `line` at row v (its ends' columns beyond them).
+double ColumnAt(const LineSegment& line, double v) {
+  const double dv = line.bottom.y() - line.top.y();
+  if (std::abs(dv) < 1e-9) return 0.5 * (line.top.x() + line.bottom.x());
+  const double s = std::clamp((v - line.top.y()) / dv, 0.0, 1.0);
+  return line.top.x() + s * (line.bottom.x() - line.top.x());
+}
+
+// The outer offset of a window beside `line` on side `sign` (+1 right, -1
+// left) over rows [v0, v1], `outer` pixels from the line unclipped, after
+// clipping at the nearest neighbour (ObservationOptions::clip_at_neighbours):
+// `margin` short of a line other than `self` that spans at least half of the
+// rows and lies more than `margin` away at the middle row (nearer, it is the
+// same edge seen twice). May return less than the window's inner offset: no
+// window is left.
+double ClippedOuter(const LineSegment& line, int self, double sign, double v0, double v1,
+                    double outer, double margin,
+                    const std::vector<std::pair<int, LineSegment>>& neighbours) {
+  const double v_mid = 0.5 * (v0 + v1), u_line = ColumnAt(line, v_mid);
+  const double rows = std::max(v1 - v0, 1.0);
+  for (const auto& [id, other] : neighbours) {
+    if (id == self) continue;
+    const double top = std::min(other.top.y(), other.bottom.y()),
+                 bottom = std::max(other.top.y(), other.bottom.y());
+    const double overlap = std::min(bottom, v1) - std::max(top, v0);
+    if (overlap < 0.5 * rows) continue;
+    const double offset = sign * (ColumnAt(other, v_mid) - u_line);
+    if (offset <= margin || offset - margin >= outer) continue;
+    outer = offset - margin;
+  }
+  return outer;
+}
+
 }  // namespace
 
 const std::vector<CueInfo>& ObservationCues() {
@@ -92,7 +125,9 @@ Status ObservationOptions::Check() const {
             "parallax_strip_width", ">= 1 pixel", parallax_strip_width)
       .AtLeast("floor_beyond_width", floor_beyond_width, 1, "pixel")
       .AtLeast("floor_beyond_height", floor_beyond_height, 1, "pixel")
-      .AtLeast("floor_beyond_lift", floor_beyond_lift, 0, "pixels");
+      .AtLeast("floor_beyond_lift", floor_beyond_lift, 0, "pixels")
+      .That(neighbour_margin_px >= 0.0 && std::isfinite(neighbour_margin_px),
+            "neighbour_margin_px", ">= 0 pixels", neighbour_margin_px);
 }
 
 Result<ObservationExtractor> ObservationExtractor::Create(const ObservationOptions& options) {
@@ -327,7 +362,9 @@ std::vector<Observation> ObservationSequence::Update(const std::vector<Track>& t
 
 void ObservationSequence::GeometricCues(const Track& track, const LineSegment& previous_line,
                                         const cv::Mat& floor_cur, const CameraMotion& m,
-                                        State* st, Observation* obs) const {
+                                        const IdLines& neighbours_now,
+                                        const IdLines& neighbours_then, State* st,
+                                        Observation* obs) const {
   const ObservationOptions& o = extractor_.options();
   // Parallax of each side against the edge's depth, from the previous frame
   // (the tracker's patch flow) or from the frame k back (a flow of its own).
@@ -385,13 +422,18 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
     thread_local std::vector<float> fx, fy;
     for (int side = 0; side < 2 && v1 >= v0; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
+      double outer = o.parallax_strip_gap + o.parallax_strip_width;
+      if (o.clip_at_neighbours) {
+        outer = ClippedOuter(prev_line, track.id, sign, v0, v1, outer, o.neighbour_margin_px,
+                             neighbours_then);
+        if (!(outer > o.parallax_strip_gap)) continue;
+      }
       fx.clear();
       fy.clear();
       for (int v = v0; v <= v1; v += o.sample_step) {
         const double u_line =
             prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv * (prev_line.top.x() - prev_line.bottom.x());
-        const double a = u_line + sign * o.parallax_strip_gap,
-                     b = u_line + sign * (o.parallax_strip_gap + o.parallax_strip_width);
+        const double a = u_line + sign * o.parallax_strip_gap, b = u_line + sign * outer;
         const int c0 = std::max(patch.x, static_cast<int>(std::ceil(std::min(a, b))));
         const int c1 = std::min(patch.x + patch.width - 1,
                                 static_cast<int>(std::floor(std::max(a, b))));
@@ -408,7 +450,9 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
       const double v_mid = 0.5 * (v0 + v1);
       const double u_mid = prev_line.bottom.x() +
                            (prev_line.bottom.y() - v_mid) / dv * (prev_line.top.x() - prev_line.bottom.x()) +
-                           sign * (o.parallax_strip_gap + 0.5 * o.parallax_strip_width);
+                           sign * (outer < o.parallax_strip_gap + o.parallax_strip_width
+                                       ? 0.5 * (o.parallax_strip_gap + outer)
+                                       : o.parallax_strip_gap + 0.5 * o.parallax_strip_width);
       const Eigen::Vector2d p(u_mid, v_mid);
       const Eigen::Vector3d ray = ray_of(p);
       Eigen::Vector2d q_e, q_inf;
@@ -442,13 +486,19 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
     const cv::Rect image(0, 0, floor_cur.cols, floor_cur.rows);
     for (int side = 0; side < 2; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
-      const int x0 = static_cast<int>(std::lround(
-          side == 0 ? b.x() + o.patch_gap : b.x() - o.patch_gap - o.floor_beyond_width));
       const int y1 = static_cast<int>(std::lround(b.y())) - o.floor_beyond_lift;
-      const cv::Rect box = cv::Rect(x0, y1 - o.floor_beyond_height, o.floor_beyond_width,
-                                    o.floor_beyond_height) & image;
-      (void)sign;
-      if (box.area() < o.floor_beyond_width * o.floor_beyond_height / 2) continue;
+      int width = o.floor_beyond_width;
+      if (o.clip_at_neighbours) {
+        const double outer =
+            ClippedOuter(track.line, track.id, sign, y1 - o.floor_beyond_height, y1,
+                         o.patch_gap + o.floor_beyond_width, o.neighbour_margin_px, neighbours_now);
+        width = std::min(width, static_cast<int>(std::floor(outer - o.patch_gap)));
+        if (width < 2) continue;
+      }
+      const int x0 = static_cast<int>(
+          std::lround(side == 0 ? b.x() + o.patch_gap : b.x() - o.patch_gap - width));
+      const cv::Rect box = cv::Rect(x0, y1 - o.floor_beyond_height, width, o.floor_beyond_height) & image;
+      if (box.area() < width * o.floor_beyond_height / 2) continue;
       floor[side] = cv::mean(floor_cur(box))[0];
     }
   }
@@ -506,6 +556,20 @@ std::vector<Observation> ObservationSequence::UpdateImpl(const std::vector<Track
       to_current_.pop_front();
     }
   }
+  // Every track's line now and at the frame the parallax flow starts from
+  // (parallax_baseline_frames back), for the windows' clipping (read before
+  // the states move to `next`).
+  IdLines neighbours_now, neighbours_then;
+  if (o.clip_at_neighbours && motion != nullptr) {
+    const size_t kb = static_cast<size_t>(o.parallax_baseline_frames);
+    for (const Track& track : tracks) {
+      neighbours_now.emplace_back(track.id, track.line);
+      auto it = state_.find(track.id);
+      if (it != state_.end() && it->second.lines.size() >= kb) {
+        neighbours_then.emplace_back(track.id, it->second.lines[it->second.lines.size() - kb]);
+      }
+    }
+  }
   std::unordered_map<int, State> next;
   next.reserve(tracks.size());
   std::vector<Observation> out;
@@ -518,7 +582,10 @@ std::vector<Observation> ObservationSequence::UpdateImpl(const std::vector<Track
       st.lines.push_back(track.line);
       st.discontinuities.push_back(extractor_.FlowDiscontinuity(track, track.line, H));
       Observation first;
-      if (motion) GeometricCues(track, track.line, floor_prob_cur, *motion, &st, &first);
+      if (motion) {
+        GeometricCues(track, track.line, floor_prob_cur, *motion, neighbours_now, neighbours_then,
+                      &st, &first);
+      }
       next[track.id] = std::move(st);
       out.push_back(first);
       continue;
@@ -544,7 +611,10 @@ std::vector<Observation> ObservationSequence::UpdateImpl(const std::vector<Track
     const bool z2_ok = std::isfinite(d) && (!o.flow_change || std::isfinite(d_ref));
     obs.flow_spread = z2_ok ? (o.flow_change ? d - d_ref : d) : 0.0;
     obs.valid = std::isfinite(z1) && z2_ok;
-    if (motion) GeometricCues(track, previous_line, floor_prob_cur, *motion, &st, &obs);
+    if (motion) {
+      GeometricCues(track, previous_line, floor_prob_cur, *motion, neighbours_now, neighbours_then,
+                    &st, &obs);
+    }
     out.push_back(obs);
     st.lines.push_back(track.line);
     st.discontinuities.push_back(d);

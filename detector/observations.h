@@ -74,6 +74,19 @@
 // closed door stands there otherwise). floor_beyond takes the far side (the
 // larger α; the side with more floor while α is undefined).
 //
+// With `clip_at_neighbours`, a side's parallax strip and floor box stop
+// `neighbour_margin_px` short of the nearest other tracked line on that
+// side (at the same frame: the baseline frame's lines for the strips, the
+// current lines for the boxes) when that line spans at least half of the
+// window's rows and lies more than `neighbour_margin_px` away (nearer, it
+// is the same edge seen twice). A
+// line's cues then describe the surface between it and its neighbour, not
+// whatever lies past the neighbour: the outer edge of an architrave 13 px
+// beside an open door's jamb otherwise sees the doorway's floor in its box
+// and the doorway's depth in its strip, and reads as an occluding edge. A
+// strip clipped to nothing (or to fewer than `min_strip_pixels` samples), or
+// a box to fewer than 2 columns, leaves that side undefined.
+//
 // Observation::valid is true only when both cues were measured: enough
 // usable patches, both strips with `min_strip_pixels` finite flow vectors,
 // and a finite previous discontinuity (so the first two frames of a track
@@ -83,6 +96,7 @@
 #include <array>
 #include <deque>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -192,6 +206,12 @@ struct ObservationOptions {
   int floor_beyond_width = 16;
   int floor_beyond_height = 24;
   int floor_beyond_lift = 4;
+  // Clip the parallax strips and the floor boxes at the neighbouring
+  // tracked lines (see the header). Default false.
+  bool clip_at_neighbours = false;
+  // The clearance kept from a neighbouring line, pixels, >= 0. Default 3
+  // (the flow is smoothed across an edge over a few pixels).
+  double neighbour_margin_px = 3.0;
 
   // Returns an error naming the first bad field, e.g.
   // "observations.patch_size: must be within 4..256 pixels, got 2".
@@ -308,8 +328,14 @@ class ObservationSequence {
   std::vector<Observation> UpdateImpl(const std::vector<Track>& tracks,
                                       const cv::Mat& floor_prob_prev, const cv::Mat& floor_prob_cur,
                                       const Eigen::Matrix3d& H, const CameraMotion* motion);
+  // `neighbours_now`: every track's current line; `neighbours_then`: every
+  // track's line `parallax_baseline_frames` back (those old enough), where
+  // the parallax strips lie; both with the track's id, read only with
+  // clip_at_neighbours.
+  using IdLines = std::vector<std::pair<int, LineSegment>>;
   void GeometricCues(const Track& track, const LineSegment& previous_line,
-                     const cv::Mat& floor_prob_cur, const CameraMotion& motion, State* st,
+                     const cv::Mat& floor_prob_cur, const CameraMotion& motion,
+                     const IdLines& neighbours_now, const IdLines& neighbours_then, State* st,
                      Observation* obs) const;
   ObservationExtractor extractor_;
   std::unordered_map<int, State> state_;

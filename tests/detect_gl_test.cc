@@ -423,9 +423,14 @@ TEST(TrainCommandOptions, ValidationFractionAndFeaturesAreCheckedBeforeAnyWork) 
   EXPECT_EQ(o.Check().error().message,
             "train: --base-triangulation is a detector option; with --sequences no detector runs "
             "(the sequence files hold what it observed)");
+  o.base_triangulation = false;
+  o.clip_windows = true;
+  EXPECT_EQ(o.Check().error().message,
+            "train: --clip-windows is a detector option; with --sequences no detector runs "
+            "(the sequence files hold what it observed)");
   o.sequences = false;
   EXPECT_TRUE(o.Check().ok());
-  o.base_triangulation = false;
+  o.clip_windows = false;
   // The fit's options are named by their flags, before any work.
   {
     TrainCommandOptions b = o;

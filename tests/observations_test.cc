@@ -506,6 +506,92 @@ TEST(ObservationSequence, ParallaxOverABaselineOfFramesUsesItsOwnFlow) {
   EXPECT_TRUE(std::isnan(zs[0].parallax));
 }
 
+// The edge of ParallaxOfTheFarSideAndFloorBeyondTheBase with an
+// architrave's outer edge: a second tracked line 13 px right of it, the
+// surface between the two at the edge's depth, and beyond the second line a
+// background at infinity with floor above the base row (a doorway). The
+// first line's right strip (10..22 px) and floor box (2..18 px) reach past
+// the second line and see the doorway: parallax 1, floor 5/16. Clipped 3 px
+// short of the neighbour the strip is empty (its side undefined) and the box
+// is 8 px wide, on the architrave: parallax 0 (the left side), no floor.
+TEST(ObservationSequence, ClippedWindowsStopShortOfTheNeighbouringLine) {
+  ObservationSequence::CameraMotion motion;
+  Eigen::Matrix3d r;
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  motion.world_from_prev.linear() = r;
+  motion.world_from_prev.translation() = Eigen::Vector3d(0, 0, 0.3);
+  motion.world_from_cur = motion.world_from_prev;
+  motion.world_from_cur.translation() = Eigen::Vector3d(0, -0.05, 0.3);
+  const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
+  const float shift = static_cast<float>(-525.0 * 0.05 / 2.0);
+  constexpr double kDoorway = 413;
+  const auto with_flow = [&](Track t) {
+    for (int y = 0; y < t.patch_flow.rows; ++y) {
+      for (int x = 0; x < t.patch_flow.cols; ++x) {
+        t.patch_flow.at<cv::Vec2f>(y, x) = cv::Vec2f(t.patch.x + x < kDoorway ? shift : 0.0f, 0);
+      }
+    }
+    return t;
+  };
+  const Track jamb_side = with_flow(EdgeTrack(4, v_base));
+  Track architrave = EdgeTrack(5, v_base);
+  architrave.line.top.x() = architrave.line.bottom.x() = kDoorway;
+  architrave.patch.x = 383;
+  architrave = with_flow(architrave);
+  cv::Mat floor(480, 640, CV_32FC1, cv::Scalar(0));
+  floor(cv::Rect(static_cast<int>(kDoorway), 200, 640 - static_cast<int>(kDoorway), 280)).setTo(1.0);
+  floor(cv::Rect(0, static_cast<int>(v_base), 640, 480 - static_cast<int>(v_base))).setTo(1.0);
+  const Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+
+  const auto second_frame = [&](const ObservationOptions& options, const Track& neighbour) {
+    ObservationSequence sequence{ObservationExtractor(options)};
+    std::vector<Track> born = {jamb_side, neighbour};
+    for (Track& t : born) t.patch_flow = cv::Mat();
+    sequence.Update(born, floor, floor, h, motion);
+    return sequence.Update({jamb_side, neighbour}, floor, floor, h, motion)[0];
+  };
+  ObservationOptions plain;
+  plain.parallax_baseline_frames = 1;
+  Observation z = second_frame(plain, architrave);
+  EXPECT_NEAR(z.parallax, 1.0, 1e-6);
+  EXPECT_NEAR(z.parallax_contrast, 1.0, 1e-6);
+  EXPECT_NEAR(z.floor_beyond, 5.0 / 16.0, 1e-6);
+
+  ObservationOptions clipped = plain;
+  clipped.clip_at_neighbours = true;
+  z = second_frame(clipped, architrave);
+  EXPECT_NEAR(z.parallax, 0.0, 1e-6);
+  EXPECT_TRUE(std::isnan(z.parallax_contrast));
+  EXPECT_NEAR(z.floor_beyond, 0.0, 1e-9);
+  EXPECT_NEAR(z.floor_side_max, 0.0, 1e-9);
+
+  // With no margin the strip keeps 10..13 px: three columns of the
+  // architrave (moving) and the doorway's first (at rest), median moving,
+  // so parallax 0 on both sides; the box keeps 2..13 px (columns 402..412),
+  // all architrave.
+  clipped.neighbour_margin_px = 0.0;
+  z = second_frame(clipped, architrave);
+  EXPECT_NEAR(z.parallax, 0.0, 1e-6);
+  EXPECT_NEAR(z.parallax_contrast, 0.0, 1e-6);
+  EXPECT_NEAR(z.floor_side_max, 0.0, 1e-9);
+  clipped.neighbour_margin_px = 3.0;
+
+  // A line within the margin is the same edge seen twice; one spanning less
+  // than half of the window's rows, or beyond the window, bounds nothing.
+  Track twin = architrave;
+  twin.line.top.x() = twin.line.bottom.x() = 402;
+  Track short_line = architrave;  // the architrave's upper part only
+  short_line.line.bottom.y() = 200;
+  Track far_line = architrave;
+  far_line.line.top.x() = far_line.line.bottom.x() = 440;
+  for (const Track& neighbour : {twin, short_line, far_line}) {
+    const Observation c = second_frame(clipped, neighbour);
+    const Observation p = second_frame(plain, neighbour);
+    EXPECT_EQ(c.parallax, p.parallax) << neighbour.line.top.transpose();
+    EXPECT_EQ(c.floor_beyond, p.floor_beyond) << neighbour.line.top.transpose();
+  }
+}
+
 TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
   ObservationOptions o;
   o.parallax_window_frames = 0;
@@ -525,6 +611,10 @@ TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
   o = {};
   o.floor_beyond_lift = -1;
   EXPECT_EQ(o.Check().error().message, "observations.floor_beyond_lift: must be >= 0 pixels, got -1");
+  o = {};
+  o.neighbour_margin_px = -0.5;
+  EXPECT_EQ(o.Check().error().message,
+            "observations.neighbour_margin_px: must be >= 0 pixels, got -0.5");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -202,6 +203,61 @@ TEST(TrainFromSequences, FitsTheTrainingFilesExactly) {
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().message.rfind(files[0] + ":1: format: missing (required)", 0), 0u)
       << bad.error().message;
+}
+
+TEST(RunGroup, IsTheWorldAndTheSensorProfile) {
+  EXPECT_EQ(RunGroup("corridor_a10_d2.5_s10002_sensor-kinect_v1"), "corridor (kinect_v1)");
+  EXPECT_EQ(RunGroup("door_a0_d2_s10000"), "door");
+  EXPECT_EQ(RunGroup("corridor_t_a5_d3_s1"), "corridor_t");
+  EXPECT_EQ(RunGroup("desk_approach"), "desk_approach");  // no angle: its own group
+  EXPECT_EQ(RunGroup("office_a30"), "office");
+  EXPECT_EQ(RunGroup("office_a30_sensor-"), "office");
+}
+
+// The validation figures per group are the decisions of the fitted model on
+// each group's runs, and they add up to the pooled ones.
+TEST(TrainFromSequences, ValidationPerGroupOfRuns) {
+  testing::TempDir dir;
+  std::vector<std::string> files;
+  std::map<std::string, std::vector<detector::TrainingSequence>> held_out;
+  for (int run = 0; run < 16; ++run) {
+    const std::string stem = (run % 2 ? "door_a" : "desk_a") + std::to_string(run) + "_d2_s1" +
+                             (run % 4 == 3 ? "_sensor-kinect_v1" : "");
+    const auto seqs = Draw(300 + run, 5, 20, true);
+    const std::string file = dir.File(stem + ".jsonl");
+    ASSERT_TRUE(WriteFileAtomic(file, FormatSequences(seqs, {})).ok());
+    files.push_back(file);
+    if (detector::IsValidationRun(stem, 0.25)) {
+      auto back = ParseSequences(FormatSequences(seqs, {}), file);
+      ASSERT_TRUE(back.ok());
+      for (auto& q : *back) held_out[RunGroup(stem)].push_back(q);
+    }
+  }
+  ASSERT_GE(held_out.size(), 2u);
+  TrainingOptions o;
+  o.sequence_files = files;
+  o.fit = TwoCues();
+  std::ostringstream log;
+  auto r = TrainCrf(o, log);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->validation_by_group.size(), held_out.size());
+  int negatives = 0, positives = 0, fp = 0, fn = 0;
+  auto expected = held_out.begin();
+  for (const auto& [group, decisions] : r->validation_by_group) {
+    EXPECT_EQ(group, expected->first);
+    const detector::TrackDecisions direct = detector::EvaluateDecisions(
+        r->report.model, expected->second, o.detector.frontier_threshold);
+    EXPECT_EQ(decisions.counts, direct.counts) << group;
+    negatives += decisions.negatives();
+    positives += decisions.positives();
+    fp += decisions.false_positives();
+    fn += decisions.false_negatives();
+    ++expected;
+  }
+  EXPECT_EQ(negatives, r->validation.negatives());
+  EXPECT_EQ(positives, r->validation.positives());
+  EXPECT_EQ(fp, r->validation.false_positives());
+  EXPECT_EQ(fn, r->validation.false_negatives());
 }
 
 // Track weighting: when short tracks carry the evidence and a few long ones

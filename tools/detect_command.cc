@@ -180,11 +180,13 @@ Result<std::unique_ptr<FrameSource>> OpenSource(const DetectCommandOptions& o) {
 }
 
 Result<detector::DetectorOptions> OptionsWithFlow(const std::string& flow,
-                                                  bool base_triangulation = false) {
+                                                  bool base_triangulation = false,
+                                                  bool clip_windows = false) {
   detector::DetectorOptions options;
   MF_ASSIGN_OR_RETURN(auto method, detector::ParseFlowMethod(flow));
   options.flow.method = method;
   options.base.enabled = base_triangulation;
+  options.observations.clip_at_neighbours = clip_windows;
   MF_RETURN_IF_ERROR(options.Check());
   return options;
 }
@@ -277,7 +279,7 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
   MF_RETURN_IF_ERROR(options.Check());
   const ScopedOpenCvThreads threads(options.opencv_threads);
   MF_ASSIGN_OR_RETURN(auto detector_options,
-                      OptionsWithFlow(options.flow, options.base_triangulation));
+                      OptionsWithFlow(options.flow, options.base_triangulation, options.clip_windows));
   MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
   MF_ASSIGN_OR_RETURN(auto source, OpenSource(options));
   FrameSource& frames = *source;
@@ -370,9 +372,11 @@ Status TrainCommandOptions::Check() const {
     return Error{"train: --sequences-out writes what the detector observes; with --sequences "
                  "the input is already sequence files"};
   }
-  if (sequences && base_triangulation) {
-    return Error{"train: --base-triangulation is a detector option; with --sequences no detector "
-                 "runs (the sequence files hold what it observed)"};
+  if (sequences && (base_triangulation || clip_windows)) {
+    return Error{std::string("train: ") +
+                 (base_triangulation ? "--base-triangulation" : "--clip-windows") +
+                 " is a detector option; with --sequences no detector runs (the sequence files "
+                 "hold what it observed)"};
   }
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
     char value[32];
@@ -415,7 +419,7 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   train.jobs = options.jobs;
   train.sequences_out = options.sequences_out;
   MF_ASSIGN_OR_RETURN(auto detector_options,
-                      OptionsWithFlow(options.flow, options.base_triangulation));
+                      OptionsWithFlow(options.flow, options.base_triangulation, options.clip_windows));
   train.detector = detector_options;
   // The fit's options first, so that a bad --features fails before rendering.
   train.runs = {options.input};
@@ -479,6 +483,9 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   // against its truth there.
   log << "train: training set   " << result.train.Text() << "\n";
   log << "train: validation set " << result.validation.Text() << "\n";
+  for (const auto& [group, decisions] : result.validation_by_group) {
+    log << "train: validation, " << group << ": " << decisions.Text() << "\n";
+  }
   log << "wrote " << options.out << "\n";
   return Status::Ok();
 }

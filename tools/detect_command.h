@@ -27,6 +27,7 @@ struct DetectCommandOptions {
   std::string out = "out/detect";
   std::string flow = "dis";      // dis | deepflow | dualtvl1 | farneback
   bool base_triangulation = false;  // DetectorOptions::base.enabled
+  bool clip_windows = false;  // DetectorOptions::observations.clip_at_neighbours
   bool overlays = true;          // overlay PNGs and overlay.avi
   bool show_floor = false;       // tint the overlays by the segmenter's P(floor)
   int max_frames = 0;            // > 0: stop after N frames
@@ -51,6 +52,7 @@ struct TrainCommandOptions {
   int max_frames = 0;
   std::string flow = "dis";
   bool base_triangulation = false;  // DetectorOptions::base.enabled
+  bool clip_windows = false;  // DetectorOptions::observations.clip_at_neighbours
   // The model's features, ObservationCues() names (--features a,b,c);
   // empty = every cue.
   std::vector<std::string> features;

@@ -354,6 +354,9 @@ int Main(int argc, char** argv, CLI::App& app) {
   detect_cmd->add_flag("--base-triangulation", detect_opts.base_triangulation,
                        "Move lines' lower ends to the base triangulated from their tracks' motion "
                        "(off by default: DESIGN §2.2)");
+  detect_cmd->add_flag("--clip-windows", detect_opts.clip_windows,
+                       "Clip the parallax strips and floor boxes of a line at its neighbouring "
+                       "tracked lines (off by default: DESIGN §2.5)");
   detect_cmd->add_flag("--no-overlays{false}", detect_opts.overlays,
                        "Skip overlay images and overlay.avi");
   detect_cmd->add_flag("--show-floor", detect_opts.show_floor,
@@ -384,6 +387,8 @@ int Main(int argc, char** argv, CLI::App& app) {
   train_cmd->add_option("--flow", train_opts.flow, "Optical flow method")->capture_default_str();
   train_cmd->add_flag("--base-triangulation", train_opts.base_triangulation,
                       "Run the detector with detect's --base-triangulation (not with --sequences)");
+  train_cmd->add_flag("--clip-windows", train_opts.clip_windows,
+                      "Run the detector with detect's --clip-windows (not with --sequences)");
   train_cmd
       ->add_option("--features", train_opts.features,
                    "The model's features, comma-separated cue names (default: every cue of the "

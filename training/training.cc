@@ -1,9 +1,11 @@
 #include "training/training.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <utility>
 
 #include "core/files.h"
@@ -54,7 +56,7 @@ Status TrainingOptions::Check() const {
 
 Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
     const std::vector<std::string>& runs, const detector::DetectorOptions& detector_options,
-    int max_frames, int jobs, const std::string& sequences_out) {
+    int max_frames, int jobs, const std::string& sequences_out, std::vector<size_t>* run_sizes) {
   if (jobs < 1) return Error{"train: --jobs must be >= 1, got " + std::to_string(jobs)};
   const detector::CrfModel untrained = detector::DefaultUntrainedModel();
   // One slot per run, filled by whichever worker takes it: the result is in
@@ -119,10 +121,30 @@ Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
   progress.Finish();
   MF_RETURN_IF_ERROR(status);
   std::vector<detector::TrainingSequence> sequences;
+  if (run_sizes != nullptr) run_sizes->clear();
   for (auto& run : per_run) {
+    if (run_sizes != nullptr) run_sizes->push_back(run.size());
     for (auto& s : run) sequences.push_back(std::move(s));
   }
   return sequences;
+}
+
+std::string RunGroup(const std::string& run_name) {
+  std::string world = run_name;
+  for (size_t i = 0; i + 2 < run_name.size(); ++i) {
+    if (run_name[i] == '_' && run_name[i + 1] == 'a' &&
+        std::isdigit(static_cast<unsigned char>(run_name[i + 2]))) {
+      world = run_name.substr(0, i);
+      break;
+    }
+  }
+  if (world == run_name) return run_name;
+  const std::string tag = "_sensor-";
+  const size_t at = run_name.rfind(tag);
+  if (at != std::string::npos && at + tag.size() < run_name.size()) {
+    world += " (" + run_name.substr(at + tag.size()) + ")";
+  }
+  return world;
 }
 
 Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& log) {
@@ -153,23 +175,25 @@ Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& lo
   TrainingResult result;
   result.train_runs = static_cast<int>(train_runs.size());
   result.validation_runs = static_cast<int>(validation_runs.size());
-  const auto collect = [&](const std::vector<std::string>& runs)
+  const auto collect = [&](const std::vector<std::string>& runs, std::vector<size_t>* sizes)
       -> Result<std::vector<detector::TrainingSequence>> {
     if (!from_files) {
       return CollectTrainingSequences(runs, options.detector, options.max_frames, options.jobs,
-                                      options.sequences_out);
+                                      options.sequences_out, sizes);
     }
     std::vector<detector::TrainingSequence> all;
     for (const std::string& file : runs) {
       MF_ASSIGN_OR_RETURN(auto part, ReadSequencesFile(file));
+      sizes->push_back(part.size());
       for (auto& s : part) all.push_back(std::move(s));
     }
     return all;
   };
-  MF_ASSIGN_OR_RETURN(auto sequences, collect(train_runs));
+  std::vector<size_t> train_sizes, validation_sizes;
+  MF_ASSIGN_OR_RETURN(auto sequences, collect(train_runs, &train_sizes));
   std::vector<detector::TrainingSequence> validation;
   if (!validation_runs.empty()) {
-    MF_ASSIGN_OR_RETURN(auto v, collect(validation_runs));
+    MF_ASSIGN_OR_RETURN(auto v, collect(validation_runs, &validation_sizes));
     validation = std::move(v);
   }
   result.train_tracks = static_cast<int>(sequences.size());
@@ -199,6 +223,20 @@ Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& lo
   const double threshold = options.detector.frontier_threshold;
   result.train = detector::EvaluateDecisions(result.report.model, sequences, threshold);
   result.validation = detector::EvaluateDecisions(result.report.model, validation, threshold);
+  // The same decisions per group of validation runs.
+  std::map<std::string, std::vector<detector::TrainingSequence>> groups;
+  size_t at = 0;
+  for (size_t r = 0; r < validation_runs.size() && r < validation_sizes.size(); ++r) {
+    const std::filesystem::path p(validation_runs[r]);
+    const std::string name = from_files ? p.stem().string() : p.filename().string();
+    std::vector<detector::TrainingSequence>& group = groups[RunGroup(name)];
+    for (size_t i = 0; i < validation_sizes[r]; ++i) group.push_back(validation[at + i]);
+    at += validation_sizes[r];
+  }
+  for (const auto& [name, group] : groups) {
+    result.validation_by_group.emplace_back(
+        name, detector::EvaluateDecisions(result.report.model, group, threshold));
+  }
   return result;
 }
 

@@ -76,7 +76,17 @@ struct TrainingResult {
     long steps = 0;
   };
   std::vector<Cue> cue_auc;
+  // The validation decisions per group of runs (RunGroup of the run's
+  // name), in name order.
+  std::vector<std::pair<std::string, detector::TrackDecisions>> validation_by_group;
 };
+
+// The group a run belongs to in the per-group figures: its world (the name
+// up to "_a<digit>", the scenario's approach angle) and, when the name ends
+// in "_sensor-<profile>", that profile in parentheses:
+// "corridor_a10_d2.5_s10002_sensor-kinect_v1" -> "corridor (kinect_v1)",
+// "door_a0_d2_s10000" -> "door"; a name without the angle is its own group.
+std::string RunGroup(const std::string& run_name);
 
 // Stages 1-4 over `runs` with labels from their edges.jsonl: one sequence
 // per ended track, in the order of `runs` and, within a run, of the tracks'
@@ -84,9 +94,12 @@ struct TrainingResult {
 // non-empty `sequences_out` each run's sequences are also written to
 // <sequences_out>/<run folder name>.jsonl (track ids kept). Errors name the
 // run or frame.
+// `run_sizes` (optional) gets the number of sequences of each run, in run
+// order (the result holds them run after run).
 Result<std::vector<detector::TrainingSequence>> CollectTrainingSequences(
     const std::vector<std::string>& runs, const detector::DetectorOptions& detector,
-    int max_frames, int jobs = 1, const std::string& sequences_out = "");
+    int max_frames, int jobs = 1, const std::string& sequences_out = "",
+    std::vector<size_t>* run_sizes = nullptr);
 
 // The whole training; `log` gets the progress, the AUCs and the fit's report.
 Result<TrainingResult> TrainCrf(const TrainingOptions& options, std::ostream& log);
