@@ -406,10 +406,22 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
   };
   const double down = (R_wp * ray_of(prev_line.bottom)).z();
   const double dv = prev_line.bottom.y() - prev_line.top.y();
-  if (flow_ptr != nullptr && down < -1e-9 && centre.z() > 0 && !flow_ptr->empty() &&
+  // The edge's depth in the frame the flow starts from: from that frame's
+  // lower end, or (parallax_depth_from_current) from the current one's,
+  // the floor point under it carried into that frame.
+  double z_e = down < -1e-9 && centre.z() > 0 ? centre.z() / -down : kNaN;
+  if (o.parallax_depth_from_current) {
+    z_e = kNaN;
+    const Eigen::Vector3d c_cur = m.world_from_cur.translation();
+    const Eigen::Vector3d ray_cur = m.world_from_cur.linear() * ray_of(track.line.bottom);
+    if (ray_cur.z() < -1e-9 && c_cur.z() > 0) {
+      const Eigen::Vector3d base = c_cur + (c_cur.z() / -ray_cur.z()) * ray_cur;
+      z_e = (world_from_prev.inverse() * base).z();
+    }
+  }
+  if (flow_ptr != nullptr && z_e > 0 && !flow_ptr->empty() &&
       flow_ptr->type() == CV_32FC2 && flow_ptr->size() == patch.size() && dv >= 1.0) {
     const cv::Mat& flow = *flow_ptr;
-    const double z_e = centre.z() / -down;
     const Eigen::Isometry3d cur_from_prev = m.world_from_cur.inverse() * world_from_prev;
     const auto project = [&m](const Eigen::Vector3d& x, Eigen::Vector2d* q) {
       if (!(x.z() > 1e-9)) return false;

@@ -206,6 +206,14 @@ struct ObservationOptions {
   int floor_beyond_width = 16;
   int floor_beyond_height = 24;
   int floor_beyond_lift = 4;
+  // The edge's depth Z_e of the parallax from the current line's lower end
+  // (the floor point under it, in the frame the flow starts from) instead
+  // of the lower end of the line then. With a base that moves during the
+  // track (BaseTriangulationOptions) the track's early lines keep their
+  // detected ends, tens of pixels above the base: a depth from them is
+  // wrong, and a wrong depth gives a surface at the edge's depth a
+  // parallax far from 0. Default false.
+  bool parallax_depth_from_current = false;
   // Clip the parallax strips and the floor boxes at the neighbouring
   // tracked lines (see the header). Default false.
   bool clip_at_neighbours = false;

@@ -506,6 +506,54 @@ TEST(ObservationSequence, ParallaxOverABaselineOfFramesUsesItsOwnFlow) {
   EXPECT_TRUE(std::isnan(zs[0].parallax));
 }
 
+// The edge of ParallaxOfTheFarSideAndFloorBeyondTheBase, whose line of the
+// previous frame ended 28 px above the base (a detected end) and whose
+// current line ends at it (a triangulated one). The depth from the old end,
+// 0.3 * 525 / (290 - 239.5) = 3.12 m, predicts the near surface to move
+// -8.42 px where it moves -13.1: its alpha is -(13.125 - 8.416) / 8.416 =
+// -0.56, the contrast 1.56. The depth from the current end, carried into
+// the previous frame (the camera moved sideways: 2 m there too), gives 0
+// and 1, the contrast 1.
+TEST(ObservationSequence, ParallaxDepthFromTheCurrentLowerEnd) {
+  ObservationSequence::CameraMotion motion;
+  Eigen::Matrix3d r;
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  motion.world_from_prev.linear() = r;
+  motion.world_from_prev.translation() = Eigen::Vector3d(0, 0, 0.3);
+  motion.world_from_cur = motion.world_from_prev;
+  motion.world_from_cur.translation() = Eigen::Vector3d(0, -0.05, 0.3);
+  const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
+  Track track = EdgeTrack(4, v_base);
+  for (int y = 0; y < track.patch_flow.rows; ++y) {
+    for (int x = 0; x < track.patch_flow.cols; ++x) {
+      if (track.patch.x + x < 400) {
+        track.patch_flow.at<cv::Vec2f>(y, x) = cv::Vec2f(static_cast<float>(-525.0 * 0.05 / 2.0), 0);
+      }
+    }
+  }
+  Track born = track;
+  born.line.bottom.y() = 290;
+  born.patch_flow = cv::Mat();
+  const cv::Mat floor(480, 640, CV_32FC1, cv::Scalar(0));
+  const Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+  const auto second = [&](bool from_current) {
+    ObservationOptions options;
+    options.parallax_baseline_frames = 1;
+    options.parallax_depth_from_current = from_current;
+    ObservationSequence sequence{ObservationExtractor(options)};
+    sequence.Update({born}, floor, floor, h, motion);
+    return sequence.Update({track}, floor, floor, h, motion)[0];
+  };
+  const double z_old = 0.3 * 525.0 / (290.0 - 239.5);
+  const double f_e = 525.0 * 0.05 / z_old, f_obs = 525.0 * 0.05 / 2.0;
+  Observation z = second(false);
+  EXPECT_NEAR(z.parallax, 1.0, 1e-6);
+  EXPECT_NEAR(z.parallax_contrast, 1.0 + (f_obs - f_e) / f_e, 1e-4);
+  z = second(true);
+  EXPECT_NEAR(z.parallax, 1.0, 1e-6);
+  EXPECT_NEAR(z.parallax_contrast, 1.0, 1e-6);
+}
+
 // The edge of ParallaxOfTheFarSideAndFloorBeyondTheBase with an
 // architrave's outer edge: a second tracked line 13 px right of it, the
 // surface between the two at the edge's depth, and beyond the second line a

@@ -186,6 +186,8 @@ Result<detector::DetectorOptions> OptionsWithFlow(const std::string& flow,
   MF_ASSIGN_OR_RETURN(auto method, detector::ParseFlowMethod(flow));
   options.flow.method = method;
   options.base.enabled = base_triangulation;
+  // The parallax's depth then comes from the triangulated base too.
+  options.observations.parallax_depth_from_current = base_triangulation;
   options.observations.clip_at_neighbours = clip_windows;
   MF_RETURN_IF_ERROR(options.Check());
   return options;
