@@ -62,6 +62,19 @@ Track EdgeTrack(int id, double v_base) {
   return track;
 }
 
+// A level camera 0.3 m above the floor looking along world x, moved 5 cm
+// to its right (camera x) from the previous frame to the current one.
+ObservationSequence::CameraMotion SidewaysMotion() {
+  ObservationSequence::CameraMotion motion;
+  Eigen::Matrix3d r;
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // columns: camera x, y, z in the world
+  motion.world_from_prev.linear() = r;
+  motion.world_from_prev.translation() = Eigen::Vector3d(0, 0, 0.3);
+  motion.world_from_cur = motion.world_from_prev;
+  motion.world_from_cur.translation() = Eigen::Vector3d(0, -0.05, 0.3);
+  return motion;
+}
+
 Track FlowTrack(const LineSegment& line, cv::Vec2f left, cv::Vec2f right, double u_split) {
   Track t;
   t.id = 1;
@@ -367,13 +380,7 @@ TEST(ObservationExtractor, PrintsTimings) {
 // side moves with it (a surface at the edge's depth), its right side not at
 // all (a background at infinity), so the parallax fractions are 0 and 1.
 TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
-  ObservationSequence::CameraMotion motion;
-  Eigen::Matrix3d r;
-  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // columns: camera x, y, z in the world
-  motion.world_from_prev.linear() = r;
-  motion.world_from_prev.translation() = Eigen::Vector3d(0, 0, 0.3);
-  motion.world_from_cur = motion.world_from_prev;
-  motion.world_from_cur.translation() = Eigen::Vector3d(0, -0.05, 0.3);
+  const ObservationSequence::CameraMotion motion = SidewaysMotion();
   const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
   const double shift = -525.0 * 0.05 / 2.0;
 
@@ -515,13 +522,7 @@ TEST(ObservationSequence, ParallaxOverABaselineOfFramesUsesItsOwnFlow) {
 // the previous frame (the camera moved sideways: 2 m there too), gives 0
 // and 1, the contrast 1.
 TEST(ObservationSequence, ParallaxDepthFromTheCurrentLowerEnd) {
-  ObservationSequence::CameraMotion motion;
-  Eigen::Matrix3d r;
-  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  motion.world_from_prev.linear() = r;
-  motion.world_from_prev.translation() = Eigen::Vector3d(0, 0, 0.3);
-  motion.world_from_cur = motion.world_from_prev;
-  motion.world_from_cur.translation() = Eigen::Vector3d(0, -0.05, 0.3);
+  const ObservationSequence::CameraMotion motion = SidewaysMotion();
   const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
   Track track = EdgeTrack(4, v_base);
   for (int y = 0; y < track.patch_flow.rows; ++y) {
@@ -563,13 +564,7 @@ TEST(ObservationSequence, ParallaxDepthFromTheCurrentLowerEnd) {
 // short of the neighbour the strip is empty (its side undefined) and the box
 // is 8 px wide, on the architrave: parallax 0 (the left side), no floor.
 TEST(ObservationSequence, ClippedWindowsStopShortOfTheNeighbouringLine) {
-  ObservationSequence::CameraMotion motion;
-  Eigen::Matrix3d r;
-  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  motion.world_from_prev.linear() = r;
-  motion.world_from_prev.translation() = Eigen::Vector3d(0, 0, 0.3);
-  motion.world_from_cur = motion.world_from_prev;
-  motion.world_from_cur.translation() = Eigen::Vector3d(0, -0.05, 0.3);
+  const ObservationSequence::CameraMotion motion = SidewaysMotion();
   const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
   const float shift = static_cast<float>(-525.0 * 0.05 / 2.0);
   constexpr double kDoorway = 413;
