@@ -45,17 +45,12 @@
 
 namespace monofrontier::detector {
 
-// Measured on the `train` suite (README "The lower end of a track from its
-// own motion"): the ends become right (kinect_v1 corridor frontier corners:
-// median error -75 px -> +2 px; ideal runs' frontier ends within 8 px
-// 0.76 -> 0.91; kinect_v1 door and desk runs' other ends 0.97 -> 0.91)
-// and the kinect_v1 corridors' frontier tracks are found (validation FN
-// 6/6 -> 1/6, the model refitted), but the cues as defined were fitted to
-// the ends as detected: an architrave's edge beside an open door's jamb,
-// given its true base, sees the doorway's floor in its floor box, and the
-// door worlds' FP rose (4-fold cross-validation, pooled: FP 317 -> 439 of
-// 4690, FN 313 -> 303 of 988). So it is off by default until the floor
-// cues are defined for the true base.
+// Off by default (DESIGN §2.2; figures in README "The lower end of a track
+// from its own motion" and "what the true base waits for"): on the `train`
+// suite the ends become right and the kinect_v1 corridors' frontier tracks
+// are found, but as many false positives appear in the door worlds, where
+// the floor map calls lower walls and skirting floor; the cross-validated
+// balanced error is the same as with the detected ends.
 struct BaseTriangulationOptions {
   // Off (the default): Update() returns the lines as detected and keeps no
   // state.

@@ -87,7 +87,9 @@ Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& option
     d->past_ = FrameHistory(static_cast<size_t>(options.observations.parallax_baseline_frames));
   }
   d->tracker_ = std::make_unique<LineTracker>(options.tracker);
-  d->base_ = std::make_unique<BaseTriangulator>(options.base, intrinsics);
+  // Only when enabled: off, the tracker's lines are used as they are, with
+  // no copy per frame.
+  if (options.base.enabled) d->base_ = std::make_unique<BaseTriangulator>(options.base, intrinsics);
   MF_ASSIGN_OR_RETURN(auto floor, FloorSegmenter::Create(options.floor, intrinsics, mount));
   d->floor_ = Own(std::move(floor));
   MF_ASSIGN_OR_RETURN(auto extractor, ObservationExtractor::Create(options.observations));
@@ -173,8 +175,12 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
 
   t0 = std::chrono::steady_clock::now();
   // Lines the caller gave (oracle edges) keep their ends.
-  const std::vector<Track> tracks =
-      given == nullptr ? base_->Update(tracker_->tracks(), world_from_camera) : tracker_->tracks();
+  const std::vector<Track>* reported = &tracker_->tracks();
+  if (given == nullptr && base_ != nullptr) {
+    corrected_ = base_->Update(*reported, world_from_camera);
+    reported = &corrected_;
+  }
+  const std::vector<Track>& tracks = *reported;
   ObservationSequence::CameraMotion motion;
   motion.world_from_prev = frame_ > 0 ? prev_pose_ : world_from_camera;
   motion.world_from_cur = world_from_camera;

@@ -148,7 +148,8 @@ class Detector {
   // The parallax's flow over its baseline (parallax_baseline_frames > 1).
   std::unique_ptr<FlowEstimator> baseline_flow_;
   std::unique_ptr<LineTracker> tracker_;
-  std::unique_ptr<BaseTriangulator> base_;
+  std::unique_ptr<BaseTriangulator> base_;  // null unless options.base.enabled
+  std::vector<Track> corrected_;  // this frame's tracks with the bases' lower ends
   std::unique_ptr<FloorSegmenter> floor_;
   std::unique_ptr<ObservationSequence> observations_;
   std::vector<std::unique_ptr<Live>> live_;

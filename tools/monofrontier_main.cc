@@ -352,11 +352,11 @@ int Main(int argc, char** argv, CLI::App& app) {
                          "Optical flow: dis (fast default), deepflow, dualtvl1, farneback")
       ->capture_default_str();
   detect_cmd->add_flag("--base-triangulation", detect_opts.base_triangulation,
-                       "Move lines' lower ends to the base triangulated from their tracks' motion "
-                       "(off by default: DESIGN §2.2)");
+                       "Move lines' lower ends to the base triangulated from their tracks' motion, "
+                       "and take the parallax's depth from it (off by default: DESIGN §2.2)");
   detect_cmd->add_flag("--clip-windows", detect_opts.clip_windows,
                        "Clip the parallax strips and floor boxes of a line at its neighbouring "
-                       "tracked lines (off by default: DESIGN §2.5)");
+                       "tracked lines (off by default: DESIGN §2.2)");
   detect_cmd->add_flag("--no-overlays{false}", detect_opts.overlays,
                        "Skip overlay images and overlay.avi");
   detect_cmd->add_flag("--show-floor", detect_opts.show_floor,
