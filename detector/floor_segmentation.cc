@@ -106,6 +106,7 @@ Status FloorSegmentationOptions::Check() const {
       .Ge("min_update_translation", min_update_translation, 0, "metres")
       .Ge("min_update_rotation", min_update_rotation, 0, "radians")
       .In("retention", retention, 0, 1, kOpenClosed)
+      .In("nonfloor_retention", nonfloor_retention, 0, 1, OptionCheck::kClosed)
       .That(max_log_odds > 0.0 && std::isfinite(max_log_odds), "max_log_odds", "> 0 and finite",
             max_log_odds)
       .In("appearance_floor_cap", appearance_floor_cap, 0, 1, OptionCheck::kClosed)
@@ -306,12 +307,25 @@ Status FloorSegmenter::Update(const cv::Mat& bgr, const cv::Mat& gray,
         GroundHomographyFromPoses(intrinsics_, reference_pose_, world_from_camera);
     const Eigen::Matrix3d Hs = ScaleHomography(H_ref, scale_x_, scale_y_);
 
-    // Prediction: warp the deviation from the prior (entering pixels: prior).
+    // Prediction: warp the deviation from the prior (entering pixels: prior);
+    // floor evidence is kept at `retention`, non-floor evidence at
+    // `nonfloor_retention` (H carries a non-floor pixel onto the floor that
+    // its object hid: see the option).
     cv::Mat deviation = log_odds_ - prior_;
     cv::Mat warped;
     cv::warpPerspective(deviation, warped, ToCv(Hs), small_size_, cv::INTER_LINEAR,
                         cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::scaleAdd(warped, options_.retention, prior_cur, log_odds_);
+    const float keep_floor = static_cast<float>(options_.retention);
+    const float keep_nonfloor = static_cast<float>(options_.nonfloor_retention);
+    log_odds_.create(small_size_, CV_32FC1);
+    for (int y = 0; y < small_size_.height; ++y) {
+      const float* d = warped.ptr<float>(y);
+      const float* l0 = prior_cur.ptr<float>(y);
+      float* L = log_odds_.ptr<float>(y);
+      for (int x = 0; x < small_size_.width; ++x) {
+        L[x] = l0[x] + (d[x] > 0.0f ? keep_floor : keep_nonfloor) * d[x];
+      }
+    }
 
     // Seeds: corners below the baseline frame's horizon, tracked into this
     // frame (history_ holds the reference frame last).

@@ -20,8 +20,12 @@
 //  2. Prediction. The per-pixel floor log-odds L of the previous frame is
 //     warped into the current frame by H (floor pixels move exactly so).
 //     Precisely, the deviation from the prior, L − L0, is warped and scaled
-//     by `retention` (forgetting, so the belief adapts); pixels entering the
-//     view get the prior L0 (P = prior_below_horizon / prior_above_horizon).
+//     by `retention` (forgetting, so the belief adapts) where it is floor
+//     evidence (L > L0) and by `nonfloor_retention` (default 0) where it is
+//     non-floor evidence: H moves only floor pixels right, and a pixel of a
+//     wall or a leg warped by it lands on the floor that the object hid from
+//     the previous view. Pixels entering the view get the prior L0
+//     (P = prior_below_horizon / prior_above_horizon).
 //  1b. Shading normalisation (shading_normalisation_sigma > 0, default on).
 //     The images that steps 3 and 3b compare across the baseline are the
 //     grey image divided by its local mean. Vignetting, light falling off
@@ -316,9 +320,26 @@ struct FloorSegmentationOptions {
   double min_update_translation = 0.005;
   // ... or turned this far, radians, >= 0. Default 0.005 (0.3°).
   double min_update_rotation = 0.005;
-  // Fraction of the log-odds deviation from the prior kept per update, (0, 1].
-  // Default 0.95 (1 = never forget).
+  // Fraction of the log-odds deviation from the prior kept per update where
+  // it is floor evidence (L > L0), (0, 1]. Default 0.95 (1 = never forget).
   double retention = 0.95;
+  // The same where it is non-floor evidence (L < L0), [0, 1]. The prediction
+  // warps the belief by the ground homography, which moves floor pixels
+  // exactly and anything else wrongly: a non-floor pixel (a wall, a desk leg,
+  // a jamb) is carried to where the floor behind it would appear, and that is
+  // where the floor that the object hid from the previous view appears as
+  // the camera moves past it: the floor spreading out from behind an
+  // occluding edge, which the floor cues read (DESIGN §2.4). Carried at
+  // 0.95, an occluder's non-floor belief stayed on that floor for dozens of
+  // frames. On ten train runs such floor (visible now, hidden from the
+  // camera 8 frames back) stood at mean P(floor) 0.42, below the non-floor
+  // pixels' 0.48; not carried (0), at 0.66, with the non-floor pixels at
+  // 0.49, since their non-floor evidence is found again in every frame (the
+  // dense ground consistency, the non-floor points, the column boundary).
+  // The price is where that evidence is weak and only its sum over frames
+  // rejects a wall: textured walls that look exactly like the floor (the
+  // FloorSegmenter tests). Default 0, chosen on the train suite (DESIGN §2.3).
+  double nonfloor_retention = 0.0;
   // |log-odds| clamp, > 0. Default 4 (P within [0.018, 0.982]).
   double max_log_odds = 4.0;
   // Prior P(floor) of pixels below the horizon, (0, 1). Default 0.6.

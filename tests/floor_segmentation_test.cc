@@ -39,6 +39,28 @@ struct Scene {
   // With similar_walls: walls of exactly the tiles' colour (no hue apart),
   // as occlusion-darkened walls of the realistic renders are.
   bool grey_walls = false;
+  // A square pillar standing on the floor (surface 3), 1.2 m tall: an
+  // occluding edge that the camera drives past, with floor behind it.
+  bool pillar = false;
+  double pillar_x = 2.0, pillar_y = 0.35, pillar_half = 0.1, pillar_height = 1.2;
+
+  // Distance along the ray c + t d to the pillar, or +inf.
+  double PillarHit(const Eigen::Vector3d& c, const Eigen::Vector3d& d) const {
+    double t0 = 0.0, t1 = 1e9;
+    const double lo[3] = {pillar_x - pillar_half, pillar_y - pillar_half, 0.0};
+    const double hi[3] = {pillar_x + pillar_half, pillar_y + pillar_half, pillar_height};
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(d[k]) < 1e-12) {
+        if (c[k] < lo[k] || c[k] > hi[k]) return 1e18;
+        continue;
+      }
+      double a = (lo[k] - c[k]) / d[k], b = (hi[k] - c[k]) / d[k];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+    }
+    return t0 <= t1 ? t0 : 1e18;
+  }
 
   // Gaussian blur of a tiling texture that stays seamless (OpenCV filters
   // have no BORDER_WRAP).
@@ -74,7 +96,7 @@ struct Scene {
   }
 
   // The surface of each pixel of the last Render(): 0 floor, 1 left wall,
-  // 2 front wall, 255 none.
+  // 2 front wall, 3 pillar, 255 none.
   mutable cv::Mat surface;
 
   // Renders BGR and the true floor mask (255 = floor).
@@ -104,6 +126,10 @@ struct Scene {
           const double t = (kFrontWall - c.x()) / d.x();
           if (t < best) best = t, what = 2;
         }
+        if (pillar) {
+          const double t = PillarHit(c, d);
+          if (t < best) best = t, what = 3;
+        }
         const Eigen::Vector3d p = c + best * d;
         cv::Vec3f colour(0, 0, 0);
         if (similar_walls) {
@@ -127,6 +153,8 @@ struct Scene {
           colour = cv::Vec3f(190, 185, 170) * (0.75f + 0.5f * Sample(wall_texture, p.x(), p.z()));
         } else if (what == 2) {
           colour = cv::Vec3f(160, 190, 200) * (0.75f + 0.5f * Sample(wall_texture, p.y(), p.z()));
+        } else if (what == 3) {
+          colour = cv::Vec3f(60, 120, 200) * (0.75f + 0.5f * Sample(wall_texture, p.x() + p.y(), p.z()));
         }
         row[u] = cv::Vec3b(cv::saturate_cast<uchar>(colour[0]), cv::saturate_cast<uchar>(colour[1]),
                            cv::saturate_cast<uchar>(colour[2]));
@@ -303,6 +331,11 @@ TEST(FloorSegmenter, GroundConsistencyRejectsWallsThatLookLikeTheFloor) {
   on.ground_consistency_log_odds = 1.0;
   on.ground_consistency_baseline = 0.15;  // three frames of this scene's 5 cm steps
   on.ground_consistency_min_gradient = 2.0;
+  // The dense cue's evidence summed over the frames: kept, as the floor
+  // evidence is. With the default nonfloor_retention 0 a single frame's
+  // evidence leaves this wall at P 0.579: on walls this like the floor
+  // only the sum rejects them (DESIGN §2.3).
+  on.nonfloor_retention = on.retention;
   FloorSegmentationOptions off = on;
   off.ground_consistency_log_odds = 0.0;
   Scene scene_on(9), scene_off(9);
@@ -352,6 +385,70 @@ TEST(FloorSegmenter, DefaultsRejectWallsOfTheFloorsColourBetterThanTheColourMode
   // Measured: walls 0.406 against 0.492; IoU 0.896 against 0.329.
   EXPECT_LT(defaults.wall_below_horizon_mean, colour.wall_below_horizon_mean - 0.05);
   EXPECT_GT(defaults.iou, colour.iou + 0.3);
+}
+
+// Driving past a pillar, the floor behind its inner edge comes into view.
+// The prediction warps the belief by the ground homography, which carries
+// the pillar's non-floor pixels onto exactly that floor. Kept at the floor
+// evidence's retention, that belief stays there; not kept (the default),
+// the uncovered floor is floor.
+TEST(FloorSegmenter, NonFloorBeliefIsNotCarriedOntoTheFloorAnOccluderUncovers) {
+  const CameraIntrinsics K;
+  const CameraMount mount;
+  constexpr int kFrames = 24, kBack = 8;
+  auto run = [&](double nonfloor_retention, double* uncovered, double* pillar_p, double* iou) {
+    Scene scene(11);
+    scene.pillar = true;
+    FloorSegmentationOptions o;
+    o.nonfloor_retention = nonfloor_retention;
+    auto seg = FloorSegmenter::Create(o, K, mount);
+    ASSERT_TRUE(seg.ok()) << seg.error().message;
+    cv::Mat bgr, mask, gray;
+    auto pose_at = [&](int i) { return WorldFromCamera(Pose2{0.04 * i, -0.015 * i, 0.0}, mount); };
+    for (int i = 0; i < kFrames; ++i) {
+      scene.Render(K, pose_at(i), &bgr, &mask);
+      cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+      ASSERT_TRUE(seg->Update(bgr, gray, pose_at(i)).ok());
+    }
+    const cv::Mat& prob = seg->FloorProbability();
+    // Floor pixels of the last frame whose floor point the pillar hid from
+    // the camera kBack frames back.
+    const Eigen::Isometry3d now = pose_at(kFrames - 1), back = pose_at(kFrames - 1 - kBack);
+    double sum = 0.0;
+    int n = 0;
+    for (int v = 0; v < K.height; ++v) {
+      for (int u = 0; u < K.width; ++u) {
+        if (scene.surface.at<uchar>(v, u) != 0) continue;
+        const Eigen::Vector3d d =
+            now.linear() * Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+        const Eigen::Vector3d X = now.translation() + (-now.translation().z() / d.z()) * d;
+        const Eigen::Vector3d from = back.translation(), to = X - back.translation();
+        if (scene.PillarHit(from, to) < 1.0) sum += prob.at<float>(v, u), ++n;
+      }
+    }
+    ASSERT_GT(n, 500) << "the pillar uncovers floor";
+    *uncovered = sum / n;
+    *pillar_p = cv::mean(prob, scene.surface == 3)[0];
+    *iou = Iou(prob > 0.5f, mask);
+  };
+  double uncovered_kept = 0, pillar_kept = 0, iou_kept = 0;
+  double uncovered = 0, pillar_p = 0, iou = 0;
+  run(0.95, &uncovered_kept, &pillar_kept, &iou_kept);
+  run(FloorSegmentationOptions{}.nonfloor_retention, &uncovered, &pillar_p, &iou);
+  std::printf("[ floor ] uncovered floor P %.3f (non-floor kept: %.3f), pillar P %.3f (%.3f), "
+              "IoU %.3f (%.3f)\n",
+              uncovered, uncovered_kept, pillar_p, pillar_kept, iou, iou_kept);
+  EXPECT_EQ(FloorSegmentationOptions{}.nonfloor_retention, 0.0);
+  EXPECT_LT(uncovered_kept, 0.5) << "kept, the pillar's belief covers the floor it uncovers";
+  EXPECT_GT(uncovered, 0.6);
+  EXPECT_GT(uncovered, uncovered_kept + 0.15);
+  EXPECT_LT(pillar_p, 0.4) << "the pillar itself stays non-floor";
+  // Measured: uncovered floor 0.720 (0.416 kept), pillar 0.280 (0.186),
+  // IoU 0.794 (0.841). The price of not summing non-floor evidence over
+  // frames is on this scene's textured walls, whose evidence per frame is
+  // weak; on the rendered worlds the non-floor pixels barely moved
+  // (DESIGN §2.3).
+  EXPECT_GT(iou, 0.75);
 }
 
 TEST(FloorSegmenter, StationaryCameraKeepsThePrior) {
@@ -608,6 +705,8 @@ TEST(FloorSegmentationOptions, CheckMessagesNameTheField) {
             "floor_segmentation.felzenszwalb_k: must be > 0, got -5");
   EXPECT_EQ(message([](auto& o) { o.retention = 1.5; }),
             "floor_segmentation.retention: must be in (0, 1], got 1.5");
+  EXPECT_EQ(message([](auto& o) { o.nonfloor_retention = -0.1; }),
+            "floor_segmentation.nonfloor_retention: must be in [0, 1], got -0.1");
   EXPECT_EQ(message([](auto& o) { o.prior_below_horizon = 1.0; }),
             "floor_segmentation.prior_below_horizon: must be in (0, 1), got 1");
   EXPECT_EQ(message([](auto& o) { o.footprint_rows = 0.4; }),
