@@ -82,9 +82,20 @@ TEST(FloorSegmenterGl, KinectFramesOfTheCarpetedDeskRoom) {
   off.shading_normalisation_sigma = 0.0;
   const double with = FloorIou(*reader, defaults), without = FloorIou(*reader, off);
   std::printf("[ floor ] kinect_v1 desk room: IoU %.3f normalised, %.3f not\n", with, without);
-  // Measured 0.910 and 0.719 (segment support off, the default).
+  // Measured 0.895 and 0.882: with the non-floor evidence not carried from
+  // frame to frame (the default, DESIGN §2.3) the evidence that the
+  // unnormalised image gets wrong no longer sums up over the frames.
   EXPECT_GT(with, 0.85);
-  EXPECT_GT(with, without + 0.15);
+  EXPECT_GT(with, without - 0.03);
+  // Carried (nonfloor_retention 0.95, the default before), it does: measured
+  // 0.900 and 0.650.
+  FloorSegmentationOptions carried = defaults, carried_off = off;
+  carried.nonfloor_retention = carried_off.nonfloor_retention = carried.retention;
+  const double with_c = FloorIou(*reader, carried), without_c = FloorIou(*reader, carried_off);
+  std::printf("[ floor ] non-floor evidence carried: IoU %.3f normalised, %.3f not\n", with_c,
+              without_c);
+  EXPECT_GT(with_c, 0.85);
+  EXPECT_GT(with_c, without_c + 0.15);
   // With the segment support on, the floor seeds that the unnormalised
   // image loses take the carpet's whole segment with them: measured 0.89
   // and 0.07.
