@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,14 +45,15 @@ struct Scene {
   bool pillar = false;
   double pillar_x = 2.0, pillar_y = 0.35, pillar_half = 0.1, pillar_height = 1.2;
 
-  // Distance along the ray c + t d to the pillar, or +inf.
+  // The smallest t >= 0 at which the ray c + t d meets the pillar, or +inf.
   double PillarHit(const Eigen::Vector3d& c, const Eigen::Vector3d& d) const {
-    double t0 = 0.0, t1 = 1e9;
+    constexpr double kMiss = std::numeric_limits<double>::infinity();
+    double t0 = 0.0, t1 = kMiss;
     const double lo[3] = {pillar_x - pillar_half, pillar_y - pillar_half, 0.0};
     const double hi[3] = {pillar_x + pillar_half, pillar_y + pillar_half, pillar_height};
     for (int k = 0; k < 3; ++k) {
       if (std::abs(d[k]) < 1e-12) {
-        if (c[k] < lo[k] || c[k] > hi[k]) return 1e18;
+        if (c[k] < lo[k] || c[k] > hi[k]) return kMiss;
         continue;
       }
       double a = (lo[k] - c[k]) / d[k], b = (hi[k] - c[k]) / d[k];
@@ -59,7 +61,7 @@ struct Scene {
       t0 = std::max(t0, a);
       t1 = std::min(t1, b);
     }
-    return t0 <= t1 ? t0 : 1e18;
+    return t0 <= t1 ? t0 : kMiss;
   }
 
   // Gaussian blur of a tiling texture that stays seamless (OpenCV filters
@@ -433,7 +435,7 @@ TEST(FloorSegmenter, NonFloorBeliefIsNotCarriedOntoTheFloorAnOccluderUncovers) {
   };
   double uncovered_kept = 0, pillar_kept = 0, iou_kept = 0;
   double uncovered = 0, pillar_p = 0, iou = 0;
-  run(0.95, &uncovered_kept, &pillar_kept, &iou_kept);
+  run(FloorSegmentationOptions{}.retention, &uncovered_kept, &pillar_kept, &iou_kept);
   run(FloorSegmentationOptions{}.nonfloor_retention, &uncovered, &pillar_p, &iou);
   std::printf("[ floor ] uncovered floor P %.3f (non-floor kept: %.3f), pillar P %.3f (%.3f), "
               "IoU %.3f (%.3f)\n",
