@@ -46,7 +46,11 @@ Status VerticalLineOptions::Check() const {
       .In("scale", scale, 0, 1, OptionCheck::kOpenClosed)
       .In("vertical_scale", vertical_scale, 0, 1, OptionCheck::kOpenClosed)
       .Gt("vedge_min_gradient", vedge_min_gradient, 0)
-      .Gt("vedge_link_px", vedge_link_px, 0);
+      .Gt("vedge_link_px", vedge_link_px, 0)
+      .Ge("vedge_faint_rows", vedge_faint_rows, 0)
+      .Ge("vedge_faint_half_width", vedge_faint_half_width, 1)
+      .Gt("vedge_faint_link_px", vedge_faint_link_px, 0)
+      .Gt("vedge_faint_min_gradient", vedge_faint_min_gradient, 0);
 }
 
 Result<VerticalLineOptions::Method> ParseVerticalLineMethod(const std::string& name) {
@@ -88,33 +92,14 @@ double AngleToVanishingPointDeg(const LineSegment& segment, const Eigen::Vector3
   return std::acos(cos_angle) * 180.0 / kPi;
 }
 
-std::vector<cv::Vec4f> DetectVerticalEdgeChains(const cv::Mat& image, double min_gradient,
-                                                double link_px, int max_gap_rows) {
+namespace {
+
+// The chain linking of the kVedge detector: local maxima of |grad| (a w × h
+// row-major horizontal gradient, zero where undefined) of at least
+// `threshold`, linked down the rows (DetectVerticalEdgeChains()).
+std::vector<cv::Vec4f> LinkGradientMaxima(const std::vector<float>& grad, int w, int h,
+                                          double threshold, double link_px, int max_gap_rows) {
   std::vector<cv::Vec4f> out;
-  if (image.empty() || image.type() != CV_8UC1 || image.cols < 3) return out;
-  const int w = image.cols, h = image.rows;
-  // Horizontal gradient of every row, and its noise level: most pixels lie
-  // on flat surfaces, so the median |gradient| is the noise's (sigma =
-  // 1.4826 median for Gaussian noise). Maxima must clear 3.5 sigma as well
-  // as min_gradient (about 1 in 2000 noise pixels do).
-  std::vector<int16_t> grad(static_cast<size_t>(w) * h, 0);
-  std::array<int, 256> histogram{};
-  for (int r = 0; r < h; ++r) {
-    const uint8_t* row = image.ptr<uint8_t>(r);
-    int16_t* g = grad.data() + static_cast<size_t>(r) * w;
-    for (int u = 1; u + 1 < w; ++u) {
-      g[u] = static_cast<int16_t>(static_cast<int>(row[u + 1]) - row[u - 1]);
-      ++histogram[std::abs(g[u])];
-    }
-  }
-  const int64_t total = static_cast<int64_t>(h) * (w - 2);
-  int median = 0;
-  for (int64_t seen = 0; median < 256; ++median) {
-    seen += histogram[median];
-    if (2 * seen >= total) break;
-  }
-  const double noise_sigma = 1.4826 * median;
-  const int threshold = static_cast<int>(std::ceil(std::max(min_gradient, 3.5 * noise_sigma)));
 
   // Least-squares line u = a + b·v through (u, v) points, unit weights.
   struct LineFit {
@@ -174,13 +159,13 @@ std::vector<cv::Vec4f> DetectVerticalEdgeChains(const cv::Mat& image, double min
                      static_cast<float>(fit.At(bottom_v)), static_cast<float>(bottom_v));
   };
   for (int r = 0; r < h; ++r) {
-    const int16_t* g = grad.data() + static_cast<size_t>(r) * w;
+    const float* g = grad.data() + static_cast<size_t>(r) * w;
     // Local maxima of |gradient| (>= left, > right: one per plateau of two).
     points.clear();
     for (int u = 1; u + 1 < w; ++u) {
-      const int m = std::abs(g[u]);
+      const float m = std::abs(g[u]);
       if (m < threshold) continue;
-      const int ml = std::abs(g[u - 1]), mr = std::abs(g[u + 1]);
+      const float ml = std::abs(g[u - 1]), mr = std::abs(g[u + 1]);
       if (m < ml || m <= mr) continue;
       const double denom = ml - 2.0 * m + mr;
       const double offset = denom < 0 ? 0.5 * (ml - mr) / denom : 0.0;
@@ -237,6 +222,79 @@ std::vector<cv::Vec4f> DetectVerticalEdgeChains(const cv::Mat& image, double min
   }
   for (int idx : active) close(chains[idx]);
   return out;
+}
+
+// Lower median of `values` (reordered), the element the sorted order puts
+// at index (n - 1) / 2; 0 when empty.
+float LowerMedian(std::vector<float>* values) {
+  if (values->empty()) return 0.0f;
+  auto mid = values->begin() + static_cast<std::ptrdiff_t>((values->size() - 1) / 2);
+  std::nth_element(values->begin(), mid, values->end());
+  return *mid;
+}
+
+}  // namespace
+
+std::vector<cv::Vec4f> DetectVerticalEdgeChains(const cv::Mat& image, double min_gradient,
+                                                double link_px, int max_gap_rows) {
+  if (image.empty() || image.type() != CV_8UC1 || image.cols < 3) return {};
+  const int w = image.cols, h = image.rows;
+  // Horizontal gradient of every row, and its noise level: most pixels lie
+  // on flat surfaces, so the median |gradient| is the noise's (sigma =
+  // 1.4826 median for Gaussian noise). Maxima must clear 3.5 sigma as well
+  // as min_gradient (about 1 in 2000 noise pixels do).
+  std::vector<float> grad(static_cast<size_t>(w) * h, 0.0f);
+  std::array<int, 256> histogram{};
+  for (int r = 0; r < h; ++r) {
+    const uint8_t* row = image.ptr<uint8_t>(r);
+    float* g = grad.data() + static_cast<size_t>(r) * w;
+    for (int u = 1; u + 1 < w; ++u) {
+      const int d = static_cast<int>(row[u + 1]) - row[u - 1];
+      g[u] = static_cast<float>(d);
+      ++histogram[std::abs(d)];
+    }
+  }
+  const int64_t total = static_cast<int64_t>(h) * (w - 2);
+  int median = 0;
+  for (int64_t seen = 0; median < 256; ++median) {
+    seen += histogram[median];
+    if (2 * seen >= total) break;
+  }
+  const double noise_sigma = 1.4826 * median;
+  const int threshold = static_cast<int>(std::ceil(std::max(min_gradient, 3.5 * noise_sigma)));
+  return LinkGradientMaxima(grad, w, h, threshold, link_px, max_gap_rows);
+}
+
+std::vector<cv::Vec4f> DetectFaintVerticalEdgeChains(const cv::Mat& image, int half_width,
+                                                     double min_gradient, double link_px,
+                                                     int max_gap_rows) {
+  if (image.empty() || image.type() != CV_32FC1 || half_width < 1 || image.cols < 2 * half_width + 1) {
+    return {};
+  }
+  const int w = image.cols, h = image.rows, k = half_width;
+  // Box derivative: the mean of the k pixels right of u minus the mean of
+  // the k pixels left of it, by a running sum per row. A step of contrast C
+  // gives C at the step as I(u+1) - I(u-1) does, its noise sqrt(2/k) sigma
+  // instead of sqrt(2) sigma.
+  std::vector<float> grad(static_cast<size_t>(w) * h, 0.0f);
+  std::vector<float> magnitudes;
+  magnitudes.reserve(static_cast<size_t>(w - 2 * k) * h);
+  std::vector<double> prefix(static_cast<size_t>(w) + 1);
+  for (int r = 0; r < h; ++r) {
+    const float* row = image.ptr<float>(r);
+    prefix[0] = 0.0;
+    for (int u = 0; u < w; ++u) prefix[u + 1] = prefix[u] + row[u];
+    float* g = grad.data() + static_cast<size_t>(r) * w;
+    for (int u = k; u + k < w; ++u) {
+      const double right = prefix[u + k + 1] - prefix[u + 1];
+      const double left = prefix[u] - prefix[u - k];
+      g[u] = static_cast<float>((right - left) / k);
+      magnitudes.push_back(std::abs(g[u]));
+    }
+  }
+  const double noise_sigma = 1.4826 * LowerMedian(&magnitudes);
+  const double threshold = std::max(min_gradient, 3.5 * noise_sigma);
+  return LinkGradientMaxima(grad, w, h, threshold, link_px, max_gap_rows);
 }
 
 std::vector<LineSegment> MergeCollinearSegments(const std::vector<LineSegment>& segments,
@@ -312,6 +370,7 @@ struct VerticalLineDetector::Impl {
   cv::Mat chroma_buffer;
   cv::Mat gray_buffer;
   cv::Mat small;
+  cv::Mat faint_float, faint_small;
   std::vector<cv::Vec4f> raw;
   std::vector<LineSegment> raw_segments;
 };
@@ -412,11 +471,26 @@ std::vector<LineSegment> VerticalLineDetector::Detect(const cv::Mat& gray_in,
   const double sx = static_cast<double>(ws) / gray->cols;
   const double sy = static_cast<double>(hs) / gray->rows;
   d.raw.clear();
-  auto detect_on = [&](const cv::Mat& full) {
+  auto detect_on = [&](const cv::Mat& full, bool faint) {
     const cv::Mat* input_image = &full;
     if (ws != full.cols || hs != full.rows) {
       cv::resize(full, d.small, cv::Size(ws, hs), 0, 0, cv::INTER_AREA);
       input_image = &d.small;
+    }
+    if (faint && o.method == VerticalLineOptions::Method::kVedge && o.vedge_faint_rows > 1) {
+      // The faint-edge pass: rows averaged again by vedge_faint_rows, in
+      // float, and its chains mapped back to the detection image's rows.
+      const int hf = std::max(1, static_cast<int>(std::lround(static_cast<double>(hs) / o.vedge_faint_rows)));
+      input_image->convertTo(d.faint_float, CV_32F);
+      cv::resize(d.faint_float, d.faint_small, cv::Size(ws, hf), 0, 0, cv::INTER_AREA);
+      const double fy = static_cast<double>(hs) / hf;
+      for (cv::Vec4f r : DetectFaintVerticalEdgeChains(
+               d.faint_small, o.vedge_faint_half_width, o.vedge_faint_min_gradient, o.vedge_faint_link_px,
+               std::max(1, static_cast<int>(std::floor(o.merge_gap_px * sy / fy))))) {
+        r[1] = static_cast<float>((r[1] + 0.5) * fy - 0.5);
+        r[3] = static_cast<float>((r[3] + 0.5) * fy - 0.5);
+        d.raw.push_back(r);
+      }
     }
     std::vector<cv::Vec4f> found;
     switch (o.method) {
@@ -443,15 +517,15 @@ std::vector<LineSegment> VerticalLineDetector::Detect(const cv::Mat& gray_in,
     cv::Mat small_bgr, small_gray;
     cv::resize(gray_in, small_bgr, cv::Size(ws, hs), 0, 0, cv::INTER_AREA);
     cv::cvtColor(small_bgr, small_gray, cv::COLOR_BGR2GRAY);
-    detect_on(small_gray);
+    detect_on(small_gray, true);
     if (o.chroma) {
       std::vector<cv::Mat> channels;
       cv::split(small_bgr, channels);
       cv::addWeighted(channels[2], 2.0, channels[0], -2.0, 128.0, d.chroma_buffer);
-      detect_on(d.chroma_buffer);
+      detect_on(d.chroma_buffer, false);
     }
   } else {
-    detect_on(*gray);
+    detect_on(*gray, true);
   }
 
   // Back to full resolution (pixel centres: u = (u_s + 0.5) / s - 0.5) and

@@ -59,6 +59,41 @@ struct VerticalLineOptions {
   // Largest distance across the line, detection-scale pixels, of a maximum
   // that continues a chain; default 1. > 0.
   double vedge_link_px = 1.0;
+  // kVedge's faint-edge pass, on the grey image only: the detection image's
+  // rows averaged again by vedge_faint_rows (in float: 640x30 for the
+  // default 640x120), the horizontal gradient a box derivative (the mean of
+  // the vedge_faint_half_width pixels right of a column minus the mean of as
+  // many left of it), its local maxima of at least vedge_faint_min_gradient
+  // grey levels and 3.5 times its own noise (1.4826 × the median |box
+  // derivative|) linked as above. Its chains join the fine pass's fragments
+  // before merging. The noise of a box derivative over k columns and 4·R
+  // rows is sqrt(1 / (k·R)) of the fine pass's: a corner between two walls
+  // of one paint on a noisy sensor, 3–7 grey levels spread over 3 px under
+  // a per-pixel gradient noise of 3–4 levels (kinect_v1 corridors), clears
+  // it where the fine pass's 3.5 sigma does not. Its chains are at least 3
+  // of its rows long (48 px), bridge a gap of one of its rows (or of
+  // merge_gap_px, if longer), and their ends are known to a row (16 px).
+  // 0 or 1 = off. Default 0 (off): on the train suite's 4-fold cross-
+  // validation, the model refitted, it found the kinect_v1 corridors' corners
+  // (line recall of 8 such runs 0.207 -> 0.569; their frontier corners 422
+  // -> 686 of 747 edge-frames) but the decisions did not gain: FP 476/4707 =
+  // 10.1 % -> 639/5425 = 11.8 %, FN 154/981 = 15.7 % -> 143/969 = 14.8 %;
+  // the kinect_v1 corridors' frontier corners, now tracked, are all still
+  // missed (the floor segmenter calls the plain lower wall beside them floor,
+  // DESIGN §2.1). `detect --faint-lines` and `train --faint-lines` set 4.
+  int vedge_faint_rows = 0;
+  // Columns on each side of the box derivative, >= 1. Default 3.
+  int vedge_faint_half_width = 3;
+  // Largest distance across the line, detection-scale pixels, of a maximum
+  // that continues a faint chain, > 0. Default 2: the box derivative's peak
+  // is 2k px wide and flat at its top, so noise moves its maximum by a pixel
+  // where the fine pass's stays put.
+  double vedge_faint_link_px = 2.0;
+  // Smallest maximum, grey levels, > 0. Default 4, as the fine pass: the
+  // pass then adds lines where the noise, not the contrast, stopped the
+  // fine pass (on 8 ideal-sensor train runs at 2 it added 98 tracks to 147,
+  // at 4 18, at the same line recall).
+  double vedge_faint_min_gradient = 4.0;
   // FLD and EDLines: use scale = vertical_scale = 1 (~2 ms at 640×480); their
   // ends stop up to ~15 px short of corners, and at reduced scales they lose
   // up to ~20 px along and 3 px across the line (measured on box images).
@@ -166,6 +201,12 @@ double AngleToVanishingPointDeg(const LineSegment& segment, const Eigen::Vector3
 // segments as (x0, y0, x1, y1) in that image's pixels, top end first.
 std::vector<cv::Vec4f> DetectVerticalEdgeChains(const cv::Mat& image, double min_gradient,
                                                 double link_px, int max_gap_rows);
+// The faint-edge pass of kVedge on one CV_32FC1 image (VerticalLineOptions::
+// vedge_faint_rows): box-derivative maxima of at least min_gradient and 3.5
+// times their noise, linked as DetectVerticalEdgeChains() links them.
+std::vector<cv::Vec4f> DetectFaintVerticalEdgeChains(const cv::Mat& image, int half_width,
+                                                     double min_gradient, double link_px,
+                                                     int max_gap_rows);
 // Merges collinear fragments (gap <= gap_px, lateral offset <= offset_px);
 // bottom/top ordering kept.
 std::vector<LineSegment> MergeCollinearSegments(const std::vector<LineSegment>& segments,

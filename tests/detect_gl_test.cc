@@ -206,6 +206,94 @@ TEST_F(DetectGlTest, BaseTriangulationMovesTheCornersLowerEndsToItsBase) {
 // --show-floor: one P(floor) image per frame, 255 = floor, of the frame's
 // size: above the horizon the segmenter's prior 0.02 (5/255), the floor
 // ahead of the robot well above it; the overlays are tinted blue there.
+// --faint-lines (DESIGN §2.1) on 60 frames of the worked example: kinect_v1
+// frames of the realistic corridor, whose corners between walls of one
+// paint lie under the fine pass's noise threshold. Counted per frame: the
+// oracle's edges at least 40 px tall that a detected line matches (within
+// 8 px across over half the shorter one, as DESIGN §5.2). The frontier
+// corner, 2 m ahead at 30°, is found by both (59 and 60 of 60 frames); the
+// far corners of the corridor, 3–4 m away, only with the faint-edge pass
+// (53 -> 102 of 120 edge-frames). The pass also adds lines that match no
+// edge of the oracle (26 -> 75 line-frames), which the CRF has to reject.
+TEST_F(DetectGlTest, FaintLinesFindTheSamePaintCornersOfKinectFrames) {
+  ASSERT_TRUE(RenderExample(root_ + "/faint60", 60).ok());
+  const std::string run = root_ + "/faint60/corridor_30deg_2m";
+  std::ostringstream log;
+  struct Segment {
+    double u, top, bottom;
+  };
+  auto read_lines = [](const std::string& path) {
+    std::map<int, std::vector<Segment>> lines;  // per frame
+    std::ifstream in(path);
+    std::string text;
+    while (std::getline(in, text)) {
+      const nlohmann::json j = nlohmann::json::parse(text);
+      if (!j.contains("line") || !j.value("detected", false)) continue;
+      const auto& l = j["line"];  // [bottom, top]
+      lines[j["frame"].get<int>()].push_back(
+          {0.5 * (l[0][0].get<double>() + l[1][0].get<double>()), l[1][1].get<double>(),
+           l[0][1].get<double>()});
+    }
+    return lines;
+  };
+  struct Counts {
+    int frontier_seen = 0, frontier_found = 0, other_seen = 0, other_found = 0, lines = 0,
+        unmatched = 0;
+  };
+  auto count = [&](const std::map<int, std::vector<Segment>>& lines) {
+    Counts c;
+    std::ifstream in(run + "/edges.jsonl");
+    std::string text;
+    while (std::getline(in, text)) {
+      const nlohmann::json frame = nlohmann::json::parse(text);
+      const int f = frame["frame"].get<int>();
+      const auto it = lines.find(f);
+      std::vector<char> used(it == lines.end() ? 0 : it->second.size(), 0);
+      for (const auto& e : frame["edges"]) {
+        const double u = e["image"][0][0].get<double>();
+        const double bottom = std::min(479.5, e["image"][0][1].get<double>());
+        const double top = std::max(-0.5, e["image"][1][1].get<double>());
+        if (bottom - top < 40) continue;
+        bool found = false;
+        if (it != lines.end()) {
+          for (size_t k = 0; k < it->second.size(); ++k) {
+            const Segment& s = it->second[k];
+            const double overlap = std::min(bottom, s.bottom) - std::max(top, s.top);
+            if (std::abs(s.u - u) <= 8 && overlap >= 0.5 * std::min(bottom - top, s.bottom - s.top)) {
+              found = true;
+              used[k] = 1;
+            }
+          }
+        }
+        const bool frontier = e["label"] == "frontier";
+        (frontier ? c.frontier_seen : c.other_seen) += 1;
+        (frontier ? c.frontier_found : c.other_found) += found;
+      }
+      for (char u : used) c.unmatched += !u;
+      c.lines += static_cast<int>(used.size());
+    }
+    return c;
+  };
+  DetectCommandOptions plain = Options(run, root_ + "/faint_off"), on = Options(run, root_ + "/faint_on");
+  plain.overlays = on.overlays = false;
+  on.faint_lines = true;
+  ASSERT_TRUE(RunDetect(plain, log).ok());
+  ASSERT_TRUE(RunDetect(on, log).ok());
+  const Counts a = count(read_lines(plain.out + "/tracks.jsonl"));
+  const Counts b = count(read_lines(on.out + "/tracks.jsonl"));
+  std::printf("frontier edge-frames found %d/%d -> %d/%d, other %d/%d -> %d/%d, lines %d -> %d, "
+              "unmatched %d -> %d\n",
+              a.frontier_found, a.frontier_seen, b.frontier_found, b.frontier_seen, a.other_found,
+              a.other_seen, b.other_found, b.other_seen, a.lines, b.lines, a.unmatched, b.unmatched);
+  ASSERT_EQ(a.frontier_seen, b.frontier_seen);
+  ASSERT_GE(a.frontier_seen, 50);
+  EXPECT_GE(b.frontier_found, a.frontier_found);
+  EXPECT_GE(b.frontier_found, 55);
+  EXPECT_LE(a.other_found, 70);
+  EXPECT_GE(b.other_found, 90);
+  EXPECT_LE(b.unmatched - a.unmatched, 70);
+}
+
 TEST_F(DetectGlTest, ShowFloorWritesTheFloorProbability) {
   const std::string out = root_ + "/out_floor";
   std::ostringstream log;

@@ -157,6 +157,82 @@ TEST(VerticalLineDetector, VedgeFindsALowContrastCornerThatLsdMisses) {
             nullptr);
 }
 
+// A corner between two walls of one paint on a noisy sensor (the kinect_v1
+// corridors): a step of 6 grey levels spread over 4 px under a per-pixel
+// noise of sigma 3. The fine pass's threshold (3.5 times the gradient noise
+// of rows averaged by 4, about 7 levels here, against a gradient of 3) misses
+// it; the faint-edge pass (rows averaged by 16, a box derivative over 3
+// columns a side: a peak of 5, noise about 0.6 levels) finds it to 1 px, and
+// finds nothing in the noise alone.
+cv::Mat FaintCornerImage(bool with_step, unsigned seed) {
+  cv::Mat img(480, 640, CV_8UC1, cv::Scalar(120));
+  if (with_step) {
+    for (int u = 0; u < 640; ++u) {
+      // ramp from 120 to 126 over columns 318..320: the edge at 319
+      const double level = 120.0 + 6.0 * std::clamp((u - 317) / 4.0, 0.0, 1.0);
+      img.col(u).setTo(cv::Scalar(level));
+    }
+  }
+  cv::Mat noise(img.size(), CV_16SC1);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 3);
+  cv::Mat noisy;
+  cv::add(img, noise, noisy, cv::noArray(), CV_8UC1);
+  return noisy;
+}
+
+TEST(VerticalLineDetector, FaintPassFindsASameColourCornerUnderSensorNoise) {
+  const cv::Mat corner = FaintCornerImage(true, 11u);
+  VerticalLineOptions off = VedgeOptions();
+  EXPECT_EQ(FindNearX(MakeDetector(off).Detect(corner, kLevelUp, CameraIntrinsics{}, {}), 319.0, 3.0),
+            nullptr);
+  VerticalLineOptions on = VedgeOptions();
+  on.vedge_faint_rows = 4;
+  VerticalLineDetector faint = MakeDetector(on);
+  const std::vector<LineSegment> lines = faint.Detect(corner, kLevelUp, CameraIntrinsics{}, {});
+  const LineSegment* s = FindNearX(lines, 319.0, 1.0);
+  ASSERT_NE(s, nullptr);
+  EXPECT_GE(s->Length(), 400.0);
+  EXPECT_NEAR(s->top.x(), 319.0, 1.0);
+  EXPECT_NEAR(s->bottom.x(), 319.0, 1.0);
+  EXPECT_EQ(lines.size(), 1u);
+  // Noise alone: no line, in either pass, for several noise images.
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    EXPECT_TRUE(faint.Detect(FaintCornerImage(false, seed), kLevelUp, CameraIntrinsics{}, {}).empty())
+        << "seed " << seed;
+  }
+}
+
+// The faint-edge pass on its own: a box derivative's maxima, to sub-pixel,
+// its threshold, and the inputs it refuses.
+TEST(VerticalEdgeChains, FaintPassBoxDerivative) {
+  cv::Mat img(30, 200, CV_32FC1, cv::Scalar(50.0f));
+  img(cv::Rect(100, 5, 50, 20)).setTo(53.0f);  // rising edge at 99.5, falling at 149.5, rows 5-24
+  const std::vector<cv::Vec4f> chains = DetectFaintVerticalEdgeChains(img, 3, 2.0, 1.0, 0);
+  ASSERT_EQ(chains.size(), 2u);
+  std::vector<double> xs;
+  for (const cv::Vec4f& c : chains) {
+    EXPECT_FLOAT_EQ(c[1], 4.5f);
+    EXPECT_FLOAT_EQ(c[3], 24.5f);
+    EXPECT_NEAR(c[0], c[2], 1e-4);
+    xs.push_back(c[0]);
+  }
+  std::sort(xs.begin(), xs.end());
+  // The box derivative of a step is a triangle whose peak lies on the
+  // pixel at the step's right (3 columns of a side: 100 and 150, the
+  // maximum's plateau of two broken to the left by the >= test).
+  EXPECT_NEAR(xs[0], 99.5, 0.51);
+  EXPECT_NEAR(xs[1], 149.5, 0.51);
+  // A contrast of 3 is below a minimum of 3.5 (the noise is 0 here).
+  EXPECT_TRUE(DetectFaintVerticalEdgeChains(img, 3, 3.5, 1.0, 0).empty());
+  // Refused: 8-bit input, a half width under 1, an image narrower than the box.
+  cv::Mat bytes;
+  img.convertTo(bytes, CV_8U);
+  EXPECT_TRUE(DetectFaintVerticalEdgeChains(bytes, 3, 2.0, 1.0, 0).empty());
+  EXPECT_TRUE(DetectFaintVerticalEdgeChains(img, 0, 2.0, 1.0, 0).empty());
+  EXPECT_TRUE(DetectFaintVerticalEdgeChains(img(cv::Rect(0, 0, 6, 30)).clone(), 3, 2.0, 1.0, 0).empty());
+}
+
 // The chain linker on its own, in detection-scale pixels.
 TEST(VerticalEdgeChains, LinksRowsBySignAndFitAndBridgesShortGaps) {
   cv::Mat img(60, 200, CV_8UC1, cv::Scalar(50));
@@ -416,6 +492,14 @@ TEST(VerticalLineOptions, CheckMessages) {
             "vertical_lines.vedge_min_gradient: must be > 0, got 0");
   EXPECT_EQ(message([](auto& o) { o.vedge_link_px = -1; }),
             "vertical_lines.vedge_link_px: must be > 0, got -1");
+  EXPECT_EQ(message([](auto& o) { o.vedge_faint_rows = -1; }),
+            "vertical_lines.vedge_faint_rows: must be >= 0, got -1");
+  EXPECT_EQ(message([](auto& o) { o.vedge_faint_half_width = 0; }),
+            "vertical_lines.vedge_faint_half_width: must be >= 1, got 0");
+  EXPECT_EQ(message([](auto& o) { o.vedge_faint_link_px = 0; }),
+            "vertical_lines.vedge_faint_link_px: must be > 0, got 0");
+  EXPECT_EQ(message([](auto& o) { o.vedge_faint_min_gradient = 0; }),
+            "vertical_lines.vedge_faint_min_gradient: must be > 0, got 0");
   EXPECT_EQ(message([](auto& o) { o.method = static_cast<VerticalLineOptions::Method>(7); }),
             "vertical_lines.method: unknown value 7");
 

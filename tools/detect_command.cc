@@ -181,8 +181,11 @@ Result<std::unique_ptr<FrameSource>> OpenSource(const DetectCommandOptions& o) {
 
 Result<detector::DetectorOptions> OptionsWithFlow(const std::string& flow,
                                                   bool base_triangulation = false,
-                                                  bool clip_windows = false) {
+                                                  bool clip_windows = false,
+                                                  bool faint_lines = false) {
   detector::DetectorOptions options;
+  // The faint-edge pass at the setting measured in DESIGN §2.1.
+  if (faint_lines) options.lines.vedge_faint_rows = 4;
   MF_ASSIGN_OR_RETURN(auto method, detector::ParseFlowMethod(flow));
   options.flow.method = method;
   options.base.enabled = base_triangulation;
@@ -281,7 +284,8 @@ Result<DetectSummary> RunDetect(const DetectCommandOptions& options, std::ostrea
   MF_RETURN_IF_ERROR(options.Check());
   const ScopedOpenCvThreads threads(options.opencv_threads);
   MF_ASSIGN_OR_RETURN(auto detector_options,
-                      OptionsWithFlow(options.flow, options.base_triangulation, options.clip_windows));
+                      OptionsWithFlow(options.flow, options.base_triangulation, options.clip_windows,
+                                      options.faint_lines));
   MF_ASSIGN_OR_RETURN(auto model, LoadModel(options.model));
   MF_ASSIGN_OR_RETURN(auto source, OpenSource(options));
   FrameSource& frames = *source;
@@ -374,9 +378,11 @@ Status TrainCommandOptions::Check() const {
     return Error{"train: --sequences-out writes what the detector observes; with --sequences "
                  "the input is already sequence files"};
   }
-  if (sequences && (base_triangulation || clip_windows)) {
+  if (sequences && (base_triangulation || clip_windows || faint_lines)) {
     return Error{std::string("train: ") +
-                 (base_triangulation ? "--base-triangulation" : "--clip-windows") +
+                 (base_triangulation ? "--base-triangulation"
+                  : clip_windows     ? "--clip-windows"
+                                     : "--faint-lines") +
                  " is a detector option; with --sequences no detector runs (the sequence files "
                  "hold what it observed)"};
   }
@@ -421,7 +427,8 @@ Status RunTrain(const TrainCommandOptions& options, std::ostream& log) {
   train.jobs = options.jobs;
   train.sequences_out = options.sequences_out;
   MF_ASSIGN_OR_RETURN(auto detector_options,
-                      OptionsWithFlow(options.flow, options.base_triangulation, options.clip_windows));
+                      OptionsWithFlow(options.flow, options.base_triangulation, options.clip_windows,
+                                      options.faint_lines));
   train.detector = detector_options;
   // The fit's options first, so that a bad --features fails before rendering.
   train.runs = {options.input};

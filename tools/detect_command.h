@@ -28,6 +28,7 @@ struct DetectCommandOptions {
   std::string flow = "dis";      // dis | deepflow | dualtvl1 | farneback
   bool base_triangulation = false;  // DetectorOptions::base.enabled
   bool clip_windows = false;  // DetectorOptions::observations.clip_at_neighbours
+  bool faint_lines = false;   // DetectorOptions::lines.vedge_faint_rows = 4
   bool overlays = true;          // overlay PNGs and overlay.avi
   bool show_floor = false;       // tint the overlays by the segmenter's P(floor)
   int max_frames = 0;            // > 0: stop after N frames
@@ -53,6 +54,7 @@ struct TrainCommandOptions {
   std::string flow = "dis";
   bool base_triangulation = false;  // DetectorOptions::base.enabled
   bool clip_windows = false;  // DetectorOptions::observations.clip_at_neighbours
+  bool faint_lines = false;   // DetectorOptions::lines.vedge_faint_rows = 4
   // The model's features, ObservationCues() names (--features a,b,c);
   // empty = every cue.
   std::vector<std::string> features;

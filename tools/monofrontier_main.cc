@@ -357,6 +357,10 @@ int Main(int argc, char** argv, CLI::App& app) {
   detect_cmd->add_flag("--clip-windows", detect_opts.clip_windows,
                        "Clip the parallax strips and floor boxes of a line at its neighbouring "
                        "tracked lines (off by default: DESIGN §2.2)");
+  detect_cmd->add_flag("--faint-lines", detect_opts.faint_lines,
+                       "Also find vertical edges too faint for the line stage under sensor "
+                       "noise (rows averaged by 16, a box derivative; off by default: DESIGN "
+                       "§2.1)");
   detect_cmd->add_flag("--no-overlays{false}", detect_opts.overlays,
                        "Skip overlay images and overlay.avi");
   detect_cmd->add_flag("--show-floor", detect_opts.show_floor,
@@ -389,6 +393,8 @@ int Main(int argc, char** argv, CLI::App& app) {
                       "Run the detector with detect's --base-triangulation (not with --sequences)");
   train_cmd->add_flag("--clip-windows", train_opts.clip_windows,
                       "Run the detector with detect's --clip-windows (not with --sequences)");
+  train_cmd->add_flag("--faint-lines", train_opts.faint_lines,
+                      "Run the detector with detect's --faint-lines (not with --sequences)");
   train_cmd
       ->add_option("--features", train_opts.features,
                    "The model's features, comma-separated cue names (default: every cue of the "
