@@ -86,6 +86,7 @@ const std::vector<CueInfo>& ObservationCues() {
       {"parallax_contrast", -1.0, 2.0},
       {"floor_beyond", 0.0, 1.0},
       {"floor_side_max", 0.0, 1.0},
+      {"top_height", 0.0, 3.0},
   };
   MF_CHECK(kCues.size() == static_cast<size_t>(kCueCount));
   return kCues;
@@ -95,7 +96,7 @@ CueVector CueValues(const Observation& z) {
   const double z1 = z.valid ? z.floor_spread : kNaN, z2 = z.valid ? z.flow_spread : kNaN;
   return {z1,          std::abs(z1),          z2,
           std::abs(z2), z.parallax,           z.parallax_contrast,
-          z.floor_beyond, z.floor_side_max};
+          z.floor_beyond, z.floor_side_max, z.top_height};
 }
 
 Status ObservationOptions::Check() const {
@@ -127,7 +128,9 @@ Status ObservationOptions::Check() const {
       .AtLeast("floor_beyond_height", floor_beyond_height, 1, "pixel")
       .AtLeast("floor_beyond_lift", floor_beyond_lift, 0, "pixels")
       .That(neighbour_margin_px >= 0.0 && std::isfinite(neighbour_margin_px),
-            "neighbour_margin_px", ">= 0 pixels", neighbour_margin_px);
+            "neighbour_margin_px", ">= 0 pixels", neighbour_margin_px)
+      .That(top_height_max > 0.0 && std::isfinite(top_height_max), "top_height_max", "> 0 metres",
+            top_height_max);
 }
 
 Result<ObservationExtractor> ObservationExtractor::Create(const ObservationOptions& options) {
@@ -531,6 +534,25 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
     obs->floor_side_max = std::max(std::isfinite(floor[0]) ? floor[0] : 0.0,
                                    std::isfinite(floor[1]) ? floor[1] : 0.0);
   }
+  // The upper end's height: the floor point B under the current lower end,
+  // the vertical through it, and the point of the upper end's ray c + s·r
+  // whose horizontal distance from c is B's along the ray's direction.
+  {
+    const Eigen::Vector3d c = m.world_from_cur.translation();
+    const Eigen::Matrix3d R = m.world_from_cur.linear();
+    const Eigen::Vector3d rb = R * ray_of(track.line.bottom);
+    const Eigen::Vector3d rt = R * ray_of(track.line.top);
+    const Eigen::Vector2d across(rt.x(), rt.y());
+    if (rb.z() < -1e-9 && c.z() > 0 && across.squaredNorm() > 1e-12) {
+      const Eigen::Vector3d base = c + (c.z() / -rb.z()) * rb;
+      const double s = across.dot((base - c).head<2>()) / across.squaredNorm();
+      if (s > 0) {
+        const double height = c.z() + s * rt.z();
+        if (std::isfinite(height) && !(height <= st->top_height)) st->top_height = height;
+      }
+    }
+  }
+  obs->top_height = std::min(st->top_height, o.top_height_max);
 }
 
 std::vector<Observation> ObservationSequence::UpdateImpl(const std::vector<Track>& tracks,

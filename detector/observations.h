@@ -74,6 +74,19 @@
 // closed door stands there otherwise). floor_beyond takes the far side (the
 // larger α; the side with more floor while α is undefined).
 //
+// top_height: the height above the floor of the line's upper end, the
+// largest over the track's frames so far. The line stands on the floor
+// point B under its current lower end (the lower end's ray meets the floor
+// plane); the upper end's ray c + s·r meets the vertical through B where its
+// horizontal distance from the camera centre c is B's (s from the ray's
+// horizontal direction), at height c_z + s·r_z. For a level camera at
+// height H that is H (v_b − v_t) / (v_b − c_y). A line whose upper end
+// stays below the horizon all its life stands lower than the camera: the
+// short lines on lower walls, skirting and the floor's grout; an edge that
+// hides floor from the camera for more than a few of its own widths stands
+// higher (walls, jambs, desks). NaN until measured (the lower end on or
+// above the horizon); at most `top_height_max`.
+//
 // With `clip_at_neighbours`, a side's parallax strip and floor box stop
 // `neighbour_margin_px` short of the nearest other tracked line on that
 // side (at the same frame: the baseline frame's lines for the strips, the
@@ -95,6 +108,7 @@
 
 #include <array>
 #include <deque>
+#include <limits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -220,6 +234,15 @@ struct ObservationOptions {
   // The clearance kept from a neighbouring line, pixels, >= 0. Default 3
   // (the flow is smoothed across an edge over a few pixels).
   double neighbour_margin_px = 3.0;
+  // top_height above this is reported as this, metres, > 0. Default 1: an
+  // edge standing higher is a wall's, a door's or a desk's whatever its
+  // height, and above it the height of a line cut off by the image's top
+  // row grows with the line's distance (0.3 + 0.46 Z m for the TurtleBot
+  // camera), a prior on distance that the cue should not carry. On the
+  // train suite's 4-fold cross-validation (the model refitted): uncapped
+  // FP 264/4707, FN 163/981; 1 m 290 and 157 (within those intervals);
+  // 0.6 m 393 and 159.
+  double top_height_max = 1.0;
 
   // Returns an error naming the first bad field, e.g.
   // "observations.patch_size: must be within 4..256 pixels, got 2".
@@ -232,7 +255,7 @@ struct CueInfo {
   const char* name;
   double lo, hi;
 };
-inline constexpr int kCueCount = 8;  // ObservationCues().size()
+inline constexpr int kCueCount = 9;  // ObservationCues().size()
 const std::vector<CueInfo>& ObservationCues();
 // The values of ObservationCues() for `z`, in that order (NaN when not
 // measured). A fixed-size array: the CRF evaluates it at every step of
@@ -330,6 +353,7 @@ class ObservationSequence {
     // of the parallax fraction (NaN when not measured that frame).
     std::deque<std::array<double, 4>> parallax;
     int frames = 0;  // GeometricCues calls so far (the track's age in frames)
+    double top_height = std::numeric_limits<double>::quiet_NaN();  // the largest so far
   };
   // Adds the geometric cues to `obs` for `track` (state `st` before this
   // frame's line is appended).

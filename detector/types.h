@@ -41,6 +41,11 @@ struct Observation {
   double floor_beyond = std::numeric_limits<double>::quiet_NaN();
   // The larger of the two sides' mean P(floor) above the base row, [0, 1].
   double floor_side_max = std::numeric_limits<double>::quiet_NaN();
+  // Height above the floor of the line's upper end, metres, the largest
+  // over the track's frames so far: the line stands on the floor point
+  // under its lower end, and its upper end's ray meets that vertical
+  // (detector/observations.h). NaN until measured.
+  double top_height = std::numeric_limits<double>::quiet_NaN();
 };
 
 // One tracked vertical line at the current frame.

@@ -504,8 +504,9 @@ TEST(CrfModel, ShippedModelIsVersion2WithItsTrainedFeatures) {
   const std::string path = std::string(MF_SOURCE_DIR) + "/detector/models/default.yaml";
   const Result<CrfModel> model = LoadCrfModel(path);
   ASSERT_TRUE(model.ok()) << Message(model);
-  const std::vector<std::string> expected = {"floor_spread",      "flow_spread",  "parallax",
-                                             "parallax_contrast", "floor_beyond", "floor_side_max"};
+  const std::vector<std::string> expected = {"floor_spread",   "flow_spread",    "parallax",
+                                             "parallax_contrast", "floor_beyond", "floor_side_max",
+                                             "top_height"};
   ASSERT_EQ(model->features.size(), expected.size());
   for (size_t k = 0; k < expected.size(); ++k) {
     EXPECT_EQ(model->features[k].name, expected[k]);
@@ -515,7 +516,7 @@ TEST(CrfModel, ShippedModelIsVersion2WithItsTrainedFeatures) {
   EXPECT_NE(model->header_comment.find("monofrontier train out/train_data/train --out "
                                        "detector/models/default.yaml --features "),
             std::string::npos);
-  EXPECT_NE(model->header_comment.find("validation FP 106/1329"), std::string::npos);
+  EXPECT_NE(model->header_comment.find("validation FP 73/1329"), std::string::npos);
   EXPECT_EQ(model->lambda_steps, (std::vector<int>{10, 25}));
   // The file is in the writer's canonical layout.
   const Result<std::string> text = ReadFile(path);

@@ -374,6 +374,51 @@ TEST(ObservationExtractor, PrintsTimings) {
               best, best_floor, best_flow);
 }
 
+// top_height: a level camera 0.3 m above the floor, an edge standing at
+// depth 2 m (its base at v = 239.5 + 525 * 0.3 / 2). Its upper end at v =
+// 150 is 0.3 + 2 * 89.5 / 525 m above the floor; a later, shorter line of
+// the same track (upper end at v = 250, below the horizon) does not lower
+// the track's largest height; a track that only ever shows the short line
+// stands 0.3 * (v_b - 250) / (v_b - 239.5) m high, lower than the camera; a
+// lower end above the horizon gives no height.
+TEST(ObservationSequence, TopHeightIsTheLargestHeightOfTheUpperEndSoFar) {
+  const ObservationSequence::CameraMotion motion = SidewaysMotion();
+  const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
+  const cv::Mat floor(480, 640, CV_32FC1, cv::Scalar(0));
+  const Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+  ObservationSequence sequence{ObservationExtractor(ObservationOptions{})};
+  Track tall = EdgeTrack(4, v_base);
+  std::vector<Observation> zs = sequence.Update({tall}, floor, floor, h, motion);
+  ASSERT_EQ(zs.size(), 1u);
+  const double tall_height = 0.3 + 2.0 * 89.5 / 525.0;
+  EXPECT_NEAR(zs[0].top_height, tall_height, 1e-9);
+  Track cut = tall;
+  cut.line.top = Eigen::Vector2d(400, 250);
+  zs = sequence.Update({cut}, floor, floor, h, motion);
+  EXPECT_NEAR(zs[0].top_height, tall_height, 1e-9);
+  ObservationSequence fresh{ObservationExtractor(ObservationOptions{})};
+  zs = fresh.Update({cut}, floor, floor, h, motion);
+  EXPECT_NEAR(zs[0].top_height, 0.3 * (v_base - 250.0) / (v_base - 239.5), 1e-9);
+  EXPECT_LT(zs[0].top_height, 0.3);
+  ObservationSequence high{ObservationExtractor(ObservationOptions{})};
+  Track above = EdgeTrack(5, 200.0);
+  above.line.top = Eigen::Vector2d(400, 100);
+  zs = high.Update({above}, floor, floor, h, motion);
+  EXPECT_TRUE(std::isnan(zs[0].top_height));
+  // Capped at top_height_max: the same track reads the cap, its state keeps
+  // the height.
+  ObservationOptions low_cap;
+  low_cap.top_height_max = 0.5;
+  ObservationSequence capped{ObservationExtractor(low_cap)};
+  EXPECT_EQ(capped.Update({tall}, floor, floor, h, motion)[0].top_height, 0.5);
+  EXPECT_EQ(capped.Update({cut}, floor, floor, h, motion)[0].top_height, 0.5);
+  // The cue by name, in CueValues.
+  const std::vector<CueInfo>& cues = ObservationCues();
+  EXPECT_EQ(std::string(cues.back().name), "top_height");
+  EXPECT_NEAR(CueValues(sequence.Update({tall}, floor, floor, h, motion)[0]).back(), tall_height,
+              1e-9);
+}
+
 // A level camera 0.3 m above the floor looking along world x, moved 5 cm
 // to its right (camera x): a point at depth Z moves -525 * 0.05 / Z px. An
 // edge whose base sits at depth 2 m (v = 239.5 + 525 * 0.3 / 2): its left
@@ -658,6 +703,9 @@ TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
   o.neighbour_margin_px = -0.5;
   EXPECT_EQ(o.Check().error().message,
             "observations.neighbour_margin_px: must be >= 0 pixels, got -0.5");
+  o = {};
+  o.top_height_max = 0;
+  EXPECT_EQ(o.Check().error().message, "observations.top_height_max: must be > 0 metres, got 0");
 }
 
 }  // namespace

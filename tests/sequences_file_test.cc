@@ -35,6 +35,7 @@ std::vector<detector::TrainingSequence> TwoTracks() {
   z.parallax_contrast = kNaN;
   z.floor_beyond = 0.125;
   z.floor_side_max = 1.0;
+  z.top_height = 0.875;
   a.observations.push_back(z);
   a.labels = {0, 1};
   detector::TrainingSequence b;
@@ -46,8 +47,8 @@ std::vector<detector::TrainingSequence> TwoTracks() {
 TEST(SequencesFile, RoundTripKeepsEveryValue) {
   const std::string text = FormatSequences(TwoTracks(), {7, 9});
   EXPECT_EQ(text.substr(0, text.find('\n')),
-            "{\"format\":\"monofrontier-sequence\",\"version\":1,\"track\":7,\"labels\":[0,1],"
-            "\"steps\":[[0.0,0.0,0,null,null,null,null],[0.25,-1.5,1,0.75,null,0.125,1.0]]}");
+            "{\"format\":\"monofrontier-sequence\",\"version\":2,\"track\":7,\"labels\":[0,1],"
+            "\"steps\":[[0.0,0.0,0,null,null,null,null,null],[0.25,-1.5,1,0.75,null,0.125,1.0,0.875]]}");
   auto back = ParseSequences(text, "x.jsonl");
   ASSERT_TRUE(back.ok()) << back.error().message;
   ASSERT_EQ(back->size(), 2u);
@@ -63,9 +64,32 @@ TEST(SequencesFile, RoundTripKeepsEveryValue) {
   EXPECT_TRUE(std::isnan(a.observations[1].parallax_contrast));
   EXPECT_EQ(a.observations[1].floor_beyond, 0.125);
   EXPECT_EQ(a.observations[1].floor_side_max, 1.0);
+  EXPECT_EQ(a.observations[1].top_height, 0.875);
+  EXPECT_TRUE(std::isnan(a.observations[0].top_height));
   EXPECT_EQ((*back)[1].labels, (std::vector<int>{1}));
   // Deterministic: formatting the parsed sequences gives the same bytes.
   EXPECT_EQ(FormatSequences(*back, {7, 9}), text);
+}
+
+// Files written before top_height (version 1, seven fields per step) are
+// still read, the cue not measured; version 1 with eight fields is not.
+TEST(SequencesFile, VersionOneFilesAreReadWithoutTopHeight) {
+  auto v1 = ParseSequences(
+      "{\"format\":\"monofrontier-sequence\",\"version\":1,\"track\":3,\"labels\":[1],"
+      "\"steps\":[[0.25,-1.5,1,0.75,null,0.125,1.0]]}\n",
+      "old.jsonl");
+  ASSERT_TRUE(v1.ok()) << v1.error().message;
+  ASSERT_EQ(v1->size(), 1u);
+  const detector::Observation& z = (*v1)[0].observations[0];
+  EXPECT_EQ(z.floor_side_max, 1.0);
+  EXPECT_EQ(z.floor_beyond, 0.125);
+  EXPECT_TRUE(std::isnan(z.top_height));
+  auto wrong = ParseSequences(
+      "{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[1],"
+      "\"steps\":[[0.25,-1.5,1,0.75,null,0.125,1.0,0.5]]}\n",
+      "old.jsonl");
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_EQ(wrong.error().message, "old.jsonl:1: steps[0]: expected an array of 7 values");
 }
 
 TEST(SequencesFile, MalformedLinesAreLocated) {
@@ -75,14 +99,14 @@ TEST(SequencesFile, MalformedLinesAreLocated) {
     return r.ok() ? std::string("ok") : r.error().message;
   };
   EXPECT_EQ(error(good), "ok");
-  EXPECT_EQ(error(good + "{\"format\":\"monofrontier-sequence\",\"version\":2}\n"),
-            "s.jsonl:3: version: must be 1, got 2");
+  EXPECT_EQ(error(good + "{\"format\":\"monofrontier-sequence\",\"version\":3}\n"),
+            "s.jsonl:3: version: must be 1 or 2, got 3");
   EXPECT_EQ(error("\n{\"format\":\"other\"}\n"), "s.jsonl:2: format: must be \"monofrontier-sequence\", got \"other\"");
   EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0,2],\"steps\":[]}"),
             "s.jsonl:1: labels[1]: must be 0 or 1, got 2");
-  EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0],"
-                  "\"steps\":[[0,0,0,null,null,null]]}"),
-            "s.jsonl:1: steps[0]: expected an array of 7 values");
+  EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":2,\"labels\":[0],"
+                  "\"steps\":[[0,0,0,null,null,null,null]]}"),
+            "s.jsonl:1: steps[0]: expected an array of 8 values");
   EXPECT_EQ(error("{\"format\":\"monofrontier-sequence\",\"version\":1,\"labels\":[0],"
                   "\"steps\":[[0,\"a\",0,null,null,null,null]]}"),
             "s.jsonl:1: steps[0][1]: expected a number or null");

@@ -14,8 +14,11 @@ namespace monofrontier::training {
 namespace {
 
 constexpr const char* kFormat = "monofrontier-sequence";
-constexpr int kVersion = 1;
-constexpr size_t kStepFields = 7;
+// Version 2 added top_height as the eighth step field; version 1 files
+// (seven fields) are still read, with top_height not measured.
+constexpr int kVersion = 2;
+constexpr size_t kStepFields = 8;
+constexpr size_t kStepFieldsV1 = 7;
 
 nlohmann::json Number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -43,7 +46,7 @@ std::string FormatSequences(const std::vector<detector::TrainingSequence>& seque
     for (const detector::Observation& z : s.observations) {
       steps.push_back({Number(z.floor_spread), Number(z.flow_spread), z.valid ? 1 : 0,
                        Number(z.parallax), Number(z.parallax_contrast), Number(z.floor_beyond),
-                       Number(z.floor_side_max)});
+                       Number(z.floor_side_max), Number(z.top_height)});
     }
     line["steps"] = std::move(steps);
     out += line.dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
@@ -77,10 +80,11 @@ Result<std::vector<detector::TrainingSequence>> ParseSequences(const std::string
         jf::Fields::Fail("format", std::string("must be \"") + kFormat + "\", got \"" + format + "\"");
       }
       fields.Required("version", &version);
-      if (version != kVersion) {
-        jf::Fields::Fail("version", "must be " + std::to_string(kVersion) + ", got " +
+      if (version != kVersion && version != 1) {
+        jf::Fields::Fail("version", "must be 1 or " + std::to_string(kVersion) + ", got " +
                                         std::to_string(version));
       }
+      const size_t step_fields = version == 1 ? kStepFieldsV1 : kStepFields;
       detector::TrainingSequence s;
       fields.Required("labels", &s.labels);
       for (size_t k = 0; k < s.labels.size(); ++k) {
@@ -96,8 +100,8 @@ Result<std::vector<detector::TrainingSequence>> ParseSequences(const std::string
       for (size_t k = 0; k < steps.size(); ++k) {
         const std::string at = "steps[" + std::to_string(k) + "]";
         const nlohmann::json& st = steps[k];
-        if (!st.is_array() || st.size() != kStepFields) {
-          throw jf::FieldError{at, "expected an array of " + std::to_string(kStepFields) +
+        if (!st.is_array() || st.size() != step_fields) {
+          throw jf::FieldError{at, "expected an array of " + std::to_string(step_fields) +
                                        " values"};
         }
         detector::Observation z;
@@ -115,6 +119,7 @@ Result<std::vector<detector::TrainingSequence>> ParseSequences(const std::string
         z.parallax_contrast = field(4);
         z.floor_beyond = field(5);
         z.floor_side_max = field(6);
+        if (step_fields > 7) z.top_height = field(7);
         s.observations.push_back(z);
       }
       if (s.observations.size() != s.labels.size()) {

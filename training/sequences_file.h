@@ -6,12 +6,13 @@
 // cue distributions differ from the real stages' and need their own model.
 //
 // Line format (one JSON object per line, keys in this order):
-//   {"format":"monofrontier-sequence","version":1,"track":7,
+//   {"format":"monofrontier-sequence","version":2,"track":7,
 //    "labels":[0,0,1,...],
 //    "steps":[[floor_spread, flow_spread, valid, parallax, parallax_contrast,
-//              floor_beyond, floor_side_max], ...]}
+//              floor_beyond, floor_side_max, top_height], ...]}
 // one step per label; `valid` is 0 or 1; a cue that was not measured is
-// null. The run is the file: a file's stem is its run name (the train /
+// null. Version 1 (before top_height: seven fields) is still read, its
+// top_height not measured. The run is the file: a file's stem is its run name (the train /
 // validation split hashes it, detector::IsValidationRun).
 
 #include <string>
@@ -30,7 +31,7 @@ std::string FormatSequences(const std::vector<detector::TrainingSequence>& seque
 // Parses a file written by FormatSequences. Errors are located:
 // "<path>:<line>: steps[3][0]: expected a number", "<path>:<line>: labels
 // and steps differ in length (12 and 11)", "<path>:<line>: version: must be
-// 1, got 2". Empty lines are skipped.
+// 1 or 2, got 3". Empty lines are skipped.
 Result<std::vector<detector::TrainingSequence>> ParseSequences(const std::string& text,
                                                                const std::string& path);
 // ReadFile + ParseSequences.
