@@ -3,6 +3,12 @@
 # scenario tests (tests/ci_scenarios_gl_test.cc, DESIGN §6.5) hold the shipped
 # crf to them, and show that labellers which know nothing break them.
 #
+# Measured 2026-12-25 (later) with the cue top_height (the height of a line's
+# upper end above the floor, DESIGN §2.4) and the shipped model refitted with
+# it, otherwise as below:
+#   monofrontier suite scenarios/ci.yaml --out out/ci --methods crf,always_frontier,random_labels
+# pooled FP 5/102, FN 3/25; always-frontier FP 102/102; random labels FP
+# 58/102, FN 10/25. Before:
 # Measured 2026-12-25 (evening) with the floor segmenter's non-floor belief
 # no longer carried from frame to frame (DESIGN §2.3) and the shipped model
 # refitted on it, otherwise as below:
@@ -38,12 +44,12 @@
 # detector, its model or the oracle's labels change.
 methods:
   crf:
-    pooled: {max_fp_rate: 12/102, max_fn_rate: 4/25}      # measured 10/102, 2/25
+    pooled: {max_fp_rate: 7/102, max_fn_rate: 5/25}      # measured 5/102, 3/25
     cells:
       - {frontier_type: corridor, angle_deg: 0, distance_m: 2, max_fp_rate: 1/13, max_fn_rate: 1}  # FP 0/13, FN 0/1
-      - {frontier_type: corridor, angle_deg: 30, distance_m: 2, max_fp_rate: 4/20, max_fn_rate: 1}  # FP 3/20, FN 2/3
-      - {frontier_type: door, angle_deg: 0, distance_m: 2, max_fp_rate: 5/26, max_fn_rate: 1}  # FP 4/26, FN 0/1
-      - {frontier_type: door, angle_deg: 30, distance_m: 2, max_fp_rate: 2/13, max_fn_rate: 1/3}  # FP 1/13, FN 0/3
+      - {frontier_type: corridor, angle_deg: 30, distance_m: 2, max_fp_rate: 2/20, max_fn_rate: 1}  # FP 1/20, FN 2/3
+      - {frontier_type: door, angle_deg: 0, distance_m: 2, max_fp_rate: 3/26, max_fn_rate: 1}  # FP 2/26, FN 0/1
+      - {frontier_type: door, angle_deg: 30, distance_m: 2, max_fp_rate: 1/13, max_fn_rate: 2/3}  # FP 0/13, FN 1/3
       - {frontier_type: desk, angle_deg: 0, distance_m: 2, max_fp_rate: 1/2, max_fn_rate: 1/5}  # FP 0/2, FN 0/5
       - {frontier_type: desk, angle_deg: 30, distance_m: 2, max_fp_rate: 3/7, max_fn_rate: 1/12}  # FP 2/7, FN 0/12
       - {frontier_type: door_closed, angle_deg: 15, distance_m: 2, max_fp_rate: 1/21, max_fn_rate: 1}  # FP 0/21, FN 0/0
