@@ -407,6 +407,15 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
   const auto ray_of = [&m](const Eigen::Vector2d& p) {
     return Eigen::Vector3d((p.x() - m.cx) / m.fx, (p.y() - m.cy) / m.fy, 1.0);
   };
+  // The floor point under the current line's lower end (world z = 0 on its
+  // ray from the current camera); false when the ray does not go down.
+  const auto floor_under_current = [&](Eigen::Vector3d* base) {
+    const Eigen::Vector3d c_cur = m.world_from_cur.translation();
+    const Eigen::Vector3d ray_cur = m.world_from_cur.linear() * ray_of(track.line.bottom);
+    if (!(ray_cur.z() < -1e-9 && c_cur.z() > 0)) return false;
+    *base = c_cur + (c_cur.z() / -ray_cur.z()) * ray_cur;
+    return true;
+  };
   const double down = (R_wp * ray_of(prev_line.bottom)).z();
   const double dv = prev_line.bottom.y() - prev_line.top.y();
   // The edge's depth in the frame the flow starts from: from that frame's
@@ -415,12 +424,8 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
   double z_e = down < -1e-9 && centre.z() > 0 ? centre.z() / -down : kNaN;
   if (o.parallax_depth_from_current) {
     z_e = kNaN;
-    const Eigen::Vector3d c_cur = m.world_from_cur.translation();
-    const Eigen::Vector3d ray_cur = m.world_from_cur.linear() * ray_of(track.line.bottom);
-    if (ray_cur.z() < -1e-9 && c_cur.z() > 0) {
-      const Eigen::Vector3d base = c_cur + (c_cur.z() / -ray_cur.z()) * ray_cur;
-      z_e = (world_from_prev.inverse() * base).z();
-    }
+    Eigen::Vector3d base;
+    if (floor_under_current(&base)) z_e = (world_from_prev.inverse() * base).z();
   }
   if (flow_ptr != nullptr && z_e > 0 && !flow_ptr->empty() &&
       flow_ptr->type() == CV_32FC2 && flow_ptr->size() == patch.size() && dv >= 1.0) {
@@ -539,12 +544,10 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
   // whose horizontal distance from c is B's along the ray's direction.
   {
     const Eigen::Vector3d c = m.world_from_cur.translation();
-    const Eigen::Matrix3d R = m.world_from_cur.linear();
-    const Eigen::Vector3d rb = R * ray_of(track.line.bottom);
-    const Eigen::Vector3d rt = R * ray_of(track.line.top);
+    const Eigen::Vector3d rt = m.world_from_cur.linear() * ray_of(track.line.top);
     const Eigen::Vector2d across(rt.x(), rt.y());
-    if (rb.z() < -1e-9 && c.z() > 0 && across.squaredNorm() > 1e-12) {
-      const Eigen::Vector3d base = c + (c.z() / -rb.z()) * rb;
+    Eigen::Vector3d base;
+    if (across.squaredNorm() > 1e-12 && floor_under_current(&base)) {
       const double s = across.dot((base - c).head<2>()) / across.squaredNorm();
       if (s > 0) {
         const double height = c.z() + s * rt.z();

@@ -119,7 +119,7 @@ Result<std::vector<detector::TrainingSequence>> ParseSequences(const std::string
         z.parallax_contrast = field(4);
         z.floor_beyond = field(5);
         z.floor_side_max = field(6);
-        if (step_fields > 7) z.top_height = field(7);
+        if (step_fields > kStepFieldsV1) z.top_height = field(kStepFieldsV1);
         s.observations.push_back(z);
       }
       if (s.observations.size() != s.labels.size()) {
