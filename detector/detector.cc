@@ -109,6 +109,10 @@ Status Detector::SetExternalBaselineFlow(const cv::Mat& flow) {
   if (baseline_flow_ == nullptr) {
     return Error{"detector: an external baseline flow needs observations.parallax_baseline_frames > 1"};
   }
+  if (options_.observations.parallax_sweep) {
+    return Error{"detector: an external baseline flow is not read with observations.parallax_sweep "
+                 "(the sweep matches the images; set it false)"};
+  }
   return baseline_flow_->SetExternalFlow(flow);
 }
 
@@ -181,6 +185,13 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
     reported = &corrected_;
   }
   const std::vector<Track>& tracks = *reported;
+  // The parallax sweep matches smoothed images (ObservationOptions::
+  // parallax_sweep_blur_sigma); the history then keeps them.
+  if (options_.observations.parallax_sweep && options_.observations.parallax_sweep_blur_sigma > 0) {
+    cv::GaussianBlur(gray_, sweep_gray_, cv::Size(0, 0), options_.observations.parallax_sweep_blur_sigma);
+  } else {
+    sweep_gray_.release();
+  }
   ObservationSequence::CameraMotion motion;
   motion.world_from_prev = frame_ > 0 ? prev_pose_ : world_from_camera;
   motion.world_from_cur = world_from_camera;
@@ -191,7 +202,7 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   if (past_.full()) {
     motion.world_from_baseline = past_.oldest_pose();
     motion.baseline_gray = &past_.oldest_image();
-    motion.current_gray = &gray_;
+    motion.current_gray = sweep_gray_.empty() ? &gray_ : &sweep_gray_;
     motion.baseline_flow = baseline_flow_.get();
   }
   const std::vector<Observation> zs =
@@ -284,7 +295,7 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   }
   result.times.crf = MsSince(t0);
 
-  past_.Push(gray_, world_from_camera);  // nothing kept without a baseline
+  past_.Push(sweep_gray_.empty() ? gray_ : sweep_gray_, world_from_camera);  // nothing kept without a baseline
   std::swap(prev_gray_, gray_);
   prev_pose_ = world_from_camera;
   last_timestamp_ = timestamp;

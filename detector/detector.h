@@ -154,6 +154,7 @@ class Detector {
   std::unique_ptr<ObservationSequence> observations_;
   std::vector<std::unique_ptr<Live>> live_;
   cv::Mat prev_gray_, gray_;
+  cv::Mat sweep_gray_;  // gray_ smoothed for the parallax sweep, or empty
   Eigen::Isometry3d prev_pose_ = Eigen::Isometry3d::Identity();
   // The last parallax_baseline_frames grey images and odometry poses (only
   // kept when that is > 1).

@@ -12,6 +12,11 @@ namespace monofrontier::detector {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The parallax sweep's range of α and its most grid values (DESIGN §2.4):
+// from a surface twice as near as the edge (−1) to beyond infinity (1.5; an
+// occluded background lies within (0, 1)).
+constexpr double kSweepAlphaMin = -1.0, kSweepAlphaMax = 1.5;
+constexpr int kMaxSweepSteps = 96;
 
 // Bilinear sample of a CV_32FC1 map; the point must be within the map's
 // pixel centres (callers clamp).
@@ -74,6 +79,78 @@ double ClippedOuter(const LineSegment& line, int self, double sign, double v0, d
   return outer;
 }
 
+
+// Bilinear sample of a CV_8UC1 image at a point inside its pixel centres.
+inline float BilinearU8(const cv::Mat& img, float x, float y) {
+  const int x0 = std::min(static_cast<int>(x), img.cols - 2), y0 = std::min(static_cast<int>(y), img.rows - 2);
+  const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+  const uint8_t* r0 = img.ptr<uint8_t>(y0);
+  const uint8_t* r1 = img.ptr<uint8_t>(y0 + 1);
+  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+}
+
+// One strip pixel of the parallax sweep: its grey value in the baseline
+// frame, where a point at the edge's depth lands in the current frame (q_e)
+// and the step to where a point at infinity lands (d = q_∞ − q_e).
+struct SweepPixel {
+  float a, qx, qy, dx, dy;
+};
+
+// The parallax fraction α of one strip by a sweep along the epipolar
+// direction (DESIGN §2.4): the current image is sampled at q_e + α d for α on
+// a grid over [alpha_min, alpha_max] with `n` values, and α is the one whose
+// samples correlate best (zero-mean normalised cross-correlation, so gain
+// and offset changes of the exposure do not matter) with the strip's
+// baseline values, refined by a parabola through the best and its
+// neighbours. NaN when the strip has no texture (variance of its values
+// below `min_variance`), when no α reaches `min_ncc`, or when fewer than
+// `min_pixels` of the pixels stay inside the image over the whole range.
+double SweepAlpha(const std::vector<SweepPixel>& pixels, const cv::Mat& cur, double alpha_min,
+                  double alpha_max, int n, double min_ncc, double min_variance, int min_pixels,
+                  std::vector<SweepPixel>* inside, std::vector<double>* score) {
+  inside->clear();
+  const float xmax = static_cast<float>(cur.cols - 1), ymax = static_cast<float>(cur.rows - 1);
+  const auto in = [&](float x, float y) { return x >= 0 && y >= 0 && x <= xmax && y <= ymax; };
+  double sa = 0.0, saa = 0.0;
+  for (const SweepPixel& p : pixels) {
+    const float a0 = static_cast<float>(alpha_min), a1 = static_cast<float>(alpha_max);
+    if (!in(p.qx + a0 * p.dx, p.qy + a0 * p.dy) || !in(p.qx + a1 * p.dx, p.qy + a1 * p.dy)) continue;
+    inside->push_back(p);
+    sa += p.a;
+    saa += static_cast<double>(p.a) * p.a;
+  }
+  const double m = static_cast<double>(inside->size());
+  if (inside->size() < static_cast<size_t>(std::max(min_pixels, 2))) return kNaN;
+  const double var_a = saa - sa * sa / m;
+  if (!(var_a / m >= min_variance)) return kNaN;
+  score->assign(static_cast<size_t>(n), -2.0);
+  int best = -1;
+  for (int i = 0; i < n; ++i) {
+    const float alpha =
+        static_cast<float>(n == 1 ? alpha_min : alpha_min + (alpha_max - alpha_min) * i / (n - 1));
+    double sb = 0.0, sbb = 0.0, sab = 0.0;
+    for (const SweepPixel& p : *inside) {
+      const double b = BilinearU8(cur, p.qx + alpha * p.dx, p.qy + alpha * p.dy);
+      sb += b;
+      sbb += b * b;
+      sab += p.a * b;
+    }
+    const double var_b = sbb - sb * sb / m;
+    if (!(var_b > 1e-9)) continue;
+    (*score)[static_cast<size_t>(i)] = (sab - sa * sb / m) / std::sqrt(var_a * var_b);
+    if (best < 0 || (*score)[static_cast<size_t>(i)] > (*score)[static_cast<size_t>(best)]) best = i;
+  }
+  if (best < 0 || (*score)[static_cast<size_t>(best)] < min_ncc) return kNaN;
+  double offset = 0.0;
+  if (best > 0 && best < n - 1) {
+    const double l = (*score)[static_cast<size_t>(best - 1)], c = (*score)[static_cast<size_t>(best)],
+                 r = (*score)[static_cast<size_t>(best + 1)];
+    const double curv = l - 2.0 * c + r;
+    if (l > -2.0 && r > -2.0 && curv < 0.0) offset = std::clamp(0.5 * (l - r) / curv, -0.5, 0.5);
+  }
+  return alpha_min + (alpha_max - alpha_min) * (best + offset) / std::max(n - 1, 1);
+}
+
 }  // namespace
 
 const std::vector<CueInfo>& ObservationCues() {
@@ -129,6 +206,13 @@ Status ObservationOptions::Check() const {
       .AtLeast("floor_beyond_lift", floor_beyond_lift, 0, "pixels")
       .That(neighbour_margin_px >= 0.0 && std::isfinite(neighbour_margin_px),
             "neighbour_margin_px", ">= 0 pixels", neighbour_margin_px)
+      .That(parallax_sweep_step_px > 0.0 && std::isfinite(parallax_sweep_step_px),
+            "parallax_sweep_step_px", "> 0 pixels", parallax_sweep_step_px)
+      .In("parallax_sweep_min_ncc", parallax_sweep_min_ncc, -1, 1, OptionCheck::kClosed)
+      .That(parallax_sweep_min_variance >= 0.0 && std::isfinite(parallax_sweep_min_variance),
+            "parallax_sweep_min_variance", ">= 0 grey levels^2", parallax_sweep_min_variance)
+      .That(parallax_sweep_blur_sigma >= 0.0 && std::isfinite(parallax_sweep_blur_sigma),
+            "parallax_sweep_blur_sigma", ">= 0 pixels", parallax_sweep_blur_sigma)
       .That(top_height_max > 0.0 && std::isfinite(top_height_max), "top_height_max", "> 0 metres",
             top_height_max);
 }
@@ -378,10 +462,14 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
   cv::Rect patch = track.patch;
   const cv::Mat* flow_ptr = &track.patch_flow;
   thread_local cv::Mat baseline_flow;
+  // With parallax_sweep the strips are matched between the two grey images
+  // directly (SweepAlpha), no flow.
+  bool sweep = false;
   if (k > 1) {
     flow_ptr = nullptr;
     // st->lines: oldest first, the newest is the previous frame's.
-    if (m.baseline_gray != nullptr && m.current_gray != nullptr && m.baseline_flow != nullptr &&
+    if (m.baseline_gray != nullptr && m.current_gray != nullptr &&
+        (m.baseline_flow != nullptr || o.parallax_sweep) &&
         st->lines.size() >= static_cast<size_t>(k) && st->frames >= k &&
         (st->frames - k) % o.parallax_baseline_stride == 0 && !m.baseline_gray->empty() &&
         m.baseline_gray->size() == m.current_gray->size()) {
@@ -396,9 +484,14 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
       patch = cv::Rect(cv::Point(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0))),
                        cv::Point(static_cast<int>(std::ceil(x1)) + 1, static_cast<int>(std::ceil(y1)) + 1)) &
               image;
-      if (patch.width >= 2 && patch.height >= 2 &&
-          m.baseline_flow->Compute(*m.baseline_gray, *m.current_gray, patch, &baseline_flow).ok()) {
-        flow_ptr = &baseline_flow;
+      if (patch.width >= 2 && patch.height >= 2) {
+        if (o.parallax_sweep) {
+          sweep = m.baseline_gray->type() == CV_8UC1 && m.current_gray->type() == CV_8UC1 &&
+                  m.current_gray->cols >= 2 && m.current_gray->rows >= 2;
+        } else if (m.baseline_flow->Compute(*m.baseline_gray, *m.current_gray, patch, &baseline_flow)
+                       .ok()) {
+          flow_ptr = &baseline_flow;
+        }
       }
     }
   }
@@ -427,9 +520,10 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
     Eigen::Vector3d base;
     if (floor_under_current(&base)) z_e = (world_from_prev.inverse() * base).z();
   }
-  if (flow_ptr != nullptr && z_e > 0 && !flow_ptr->empty() &&
-      flow_ptr->type() == CV_32FC2 && flow_ptr->size() == patch.size() && dv >= 1.0) {
-    const cv::Mat& flow = *flow_ptr;
+  const bool have_flow = flow_ptr != nullptr && !flow_ptr->empty() &&
+                         flow_ptr->type() == CV_32FC2 && flow_ptr->size() == patch.size();
+  if ((have_flow || sweep) && z_e > 0 && dv >= 1.0) {
+    const cv::Mat& flow = have_flow ? *flow_ptr : baseline_flow;
     const Eigen::Isometry3d cur_from_prev = m.world_from_cur.inverse() * world_from_prev;
     const auto project = [&m](const Eigen::Vector3d& x, Eigen::Vector2d* q) {
       if (!(x.z() > 1e-9)) return false;
@@ -440,6 +534,10 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
     const int v1 = std::min(patch.y + patch.height - 1,
                             static_cast<int>(std::floor(prev_line.bottom.y())));
     thread_local std::vector<float> fx, fy;
+    thread_local std::vector<SweepPixel> sweep_pixels, sweep_inside;
+    thread_local std::vector<double> sweep_score;
+    const Eigen::Matrix3d R_cp = cur_from_prev.linear();
+    const Eigen::Vector3d t_cp = cur_from_prev.translation();
     for (int side = 0; side < 2 && v1 >= v0; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
       double outer = o.parallax_strip_gap + o.parallax_strip_width;
@@ -450,6 +548,7 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
       }
       fx.clear();
       fy.clear();
+      sweep_pixels.clear();
       for (int v = v0; v <= v1; v += o.sample_step) {
         const double u_line =
             prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv * (prev_line.top.x() - prev_line.bottom.x());
@@ -457,6 +556,21 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
         const int c0 = std::max(patch.x, static_cast<int>(std::ceil(std::min(a, b))));
         const int c1 = std::min(patch.x + patch.width - 1,
                                 static_cast<int>(std::floor(std::max(a, b))));
+        if (sweep) {
+          // Each pixel's own q_e and d (they vary across the strip).
+          const uint8_t* row = m.baseline_gray->ptr<uint8_t>(v);
+          for (int c = c0; c <= c1; c += o.sample_step) {
+            const Eigen::Vector3d ray = ray_of(Eigen::Vector2d(c, v));
+            const Eigen::Vector3d xe = R_cp * (ray * z_e) + t_cp, xi = R_cp * ray;
+            if (!(xe.z() > 1e-9) || !(xi.z() > 1e-9)) continue;
+            const double qx = m.fx * xe.x() / xe.z() + m.cx, qy = m.fy * xe.y() / xe.z() + m.cy;
+            const double ix = m.fx * xi.x() / xi.z() + m.cx, iy = m.fy * xi.y() / xi.z() + m.cy;
+            sweep_pixels.push_back({static_cast<float>(row[c]), static_cast<float>(qx),
+                                    static_cast<float>(qy), static_cast<float>(ix - qx),
+                                    static_cast<float>(iy - qy)});
+          }
+          continue;
+        }
         const float* row = flow.ptr<float>(v - patch.y);
         for (int c = c0; c <= c1; ++c) {
           const float x = row[2 * (c - patch.x)], y = row[2 * (c - patch.x) + 1];
@@ -465,8 +579,8 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
           fy.push_back(y);
         }
       }
-      if (fx.size() < static_cast<size_t>(o.min_strip_pixels)) continue;
-      const Eigen::Vector2d f_obs = Median(&fx, &fy);
+      if (!sweep && fx.size() < static_cast<size_t>(o.min_strip_pixels)) continue;
+      const Eigen::Vector2d f_obs = sweep ? Eigen::Vector2d::Zero() : Median(&fx, &fy);
       const double v_mid = 0.5 * (v0 + v1);
       const double u_mid = prev_line.bottom.x() +
                            (prev_line.bottom.y() - v_mid) / dv * (prev_line.top.x() - prev_line.bottom.x()) +
@@ -481,7 +595,21 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
         continue;
       }
       const Eigen::Vector2d f_e = q_e - p, d = q_inf - q_e;
-      sums[2 * side] = (f_obs - f_e).dot(d);
+      if (sweep) {
+        // The grid's step is parallax_sweep_step_px along d at the strip's
+        // middle, at most kMaxSweepSteps values.
+        const double span = kSweepAlphaMax - kSweepAlphaMin;
+        const int n = std::clamp(static_cast<int>(std::ceil(span * d.norm() / o.parallax_sweep_step_px)) + 1,
+                                 3, kMaxSweepSteps);
+        const double alpha = SweepAlpha(sweep_pixels, *m.current_gray, kSweepAlphaMin, kSweepAlphaMax, n,
+                                        o.parallax_sweep_min_ncc, o.parallax_sweep_min_variance,
+                                        o.min_strip_pixels / (o.sample_step * o.sample_step) + 1,
+                                        &sweep_inside, &sweep_score);
+        if (!std::isfinite(alpha)) continue;
+        sums[2 * side] = alpha * d.squaredNorm();
+      } else {
+        sums[2 * side] = (f_obs - f_e).dot(d);
+      }
       sums[2 * side + 1] = d.squaredNorm();
     }
   }

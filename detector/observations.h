@@ -66,6 +66,24 @@
 // world_from_baseline -> world_from_cur. The parallax grows with the
 // baseline while the flow's error does not: on sensor-noisy frames the
 // one-frame parallax is at chance.
+// With `parallax_sweep` (k > 1) no flow is computed: each side's α is found
+// by matching the strip between the two grey images along the epipolar
+// direction. A strip pixel p of the baseline frame at depth Z lands at
+// q_e(p) + α (q_∞(p) − q_e(p)) in the current one (the same linear
+// interpolation between the edge's depth and infinity that α reads from a
+// flow), with q_e and q_∞ from the odometry for every pixel. For α on a grid
+// over [−1, 1.5], `parallax_sweep_step_px` apart along q_∞ − q_e at the
+// strip's middle (at most 96 values), the current image is sampled
+// bilinearly there, and α is the value whose samples correlate best with
+// the strip's baseline values (zero-mean normalised cross-correlation: an
+// exposure's gain and offset do not matter), refined by a parabola. One
+// unknown per strip instead of a 2-D flow per pixel: a plain wall has no
+// aperture to fill in from the edge beside it, and sensor noise averages
+// out over the strip's pixels instead of biasing a median of per-pixel
+// flows. A strip with no texture (variance below
+// `parallax_sweep_min_variance`) or no match (best correlation below
+// `parallax_sweep_min_ncc`) has no α that frame; the frame's
+// Σ|f_∞ − f_e|² weight is that of the strip's middle pixel, as with flow.
 // floor_beyond / floor_side_max: mean P(floor) of the current floor map in
 // a `floor_beyond_width` × `floor_beyond_height` box on each side of the
 // current line, `patch_gap` from it, whose bottom is `floor_beyond_lift`
@@ -189,12 +207,16 @@ struct ObservationOptions {
   // Frames summed into the parallax fraction, 1..60. Default 10.
   int parallax_window_frames = 10;
   // The parallax strips beside the line, pixels: gap from the line >= 0 and
-  // width >= 1. Defaults 10 and 12: dense flow is smoothed across an
-  // occluding edge (DIS's 8-px patches), so the far side's own motion shows
-  // only a little away from it (a 5-px gap, 14 wide, measured worse on the
-  // train suite); the strips stay inside the tracker's patch
+  // width >= 1. Defaults 5 and 12, chosen on the train suite with the sweep
+  // (parallax_sweep): 4-fold cross-validation FP 185 -> 195 of 4707, FN 181
+  // -> 165 of 981 at gap 10 -> 5; at 157 misses 229 -> 217 false positives
+  // (per-step AUC parallax 0.808 -> 0.784, parallax_contrast 0.632 -> 0.658).
+  // The flow reading wants 10: dense flow is smoothed across an occluding
+  // edge (DIS's 8-px patches), so the far side's own motion shows only a
+  // little away from it (a 5-px gap, 14 wide, measured worse on the train
+  // suite with DIS). The strips stay inside the tracker's patch
   // (TrackerOptions::patch_half_width_px, 24 px).
-  double parallax_strip_gap = 10.0;
+  double parallax_strip_gap = 5.0;
   double parallax_strip_width = 12.0;
   // Baseline of the parallax, frames, 1..30: 1 = the tracker's flow between
   // consecutive frames; k > 1 = a flow of its own from the frame k back (the
@@ -234,6 +256,32 @@ struct ObservationOptions {
   // The clearance kept from a neighbouring line, pixels, >= 0. Default 3
   // (the flow is smoothed across an edge over a few pixels).
   double neighbour_margin_px = 3.0;
+  // Measure the parallax (with parallax_baseline_frames > 1) by a sweep
+  // along the epipolar direction instead of from a dense flow (see the
+  // header). Default true, chosen on the train suite (DESIGN §2.5): per-step
+  // AUC of parallax on its training runs 0.721 with DIS, 0.808 with the
+  // sweep on images smoothed by σ 1 (0.790 unsmoothed; strips 10 px from
+  // the line); parallax_contrast 0.466 -> 0.632; 4-fold
+  // cross-validation, the model refitted, FP 290 -> 185 of 4707, FN 157 ->
+  // 181 of 981 (within the intervals); at the same 157 misses 229 false
+  // positives instead of 286 (strips 10 px from the line; at 5 px, the
+  // default, 195 and 165, and 217 at 157 misses). No DIS per track for it.
+  bool parallax_sweep = true;
+  // The sweep's grid step along f_∞ − f_e at the strip's middle, pixels, > 0.
+  // Default 0.5 (the best value is refined by a parabola).
+  double parallax_sweep_step_px = 0.5;
+  // The least correlation of the best α, -1..1; below it the strip has no
+  // match (noise, an occlusion) and no parallax that frame. Default 0.3.
+  double parallax_sweep_min_ncc = 0.3;
+  // The least variance of a strip's baseline grey values, grey levels²,
+  // >= 0; a plainer strip says nothing about its depth. Default 1.
+  double parallax_sweep_min_variance = 1.0;
+  // Gaussian σ of the images the sweep matches (the detector smooths each
+  // frame once), pixels, >= 0; 0 = the raw grey images. Default 1 (per-step
+  // AUC of parallax on the train suite's training runs 0.790 at 0, 0.808 at
+  // 1, 0.805 at 2; 4-fold cross-validation FP 204, 185, 187 of 4707, FN 174,
+  // 181, 180 of 981).
+  double parallax_sweep_blur_sigma = 1.0;
   // top_height above this is reported as this, metres, > 0. Default 1: an
   // edge standing higher is a wall's, a door's or a desk's whatever its
   // height, and above it the height of a line cut off by the image's top

@@ -453,9 +453,16 @@ const std::map<std::string, MethodBuilder>& Builders() {
        })},
       {"crf_oracle_floor", Crf([](CrfSetup* s) { s->stages.floor = true; })},
       {"crf_oracle_lines", Crf([](CrfSetup* s) { s->stages.lines = true; })},
-      {"crf_oracle_flow", Crf([](CrfSetup* s) { s->stages.flow = true; })},
+      // The exact flow in the parallax too: its flow reading, not the sweep.
+      {"crf_oracle_flow", Crf([](CrfSetup* s) {
+         s->stages.flow = true;
+         s->options.observations.parallax_sweep = false;
+       })},
       {"crf_oracle_odometry", Crf([](CrfSetup* s) { s->stages.odometry = true; })},
-      {"crf_oracle_all", Crf([](CrfSetup* s) { s->stages = {true, true, true, true}; })},
+      {"crf_oracle_all", Crf([](CrfSetup* s) {
+         s->stages = {true, true, true, true};
+         s->options.observations.parallax_sweep = false;
+       })},
       {"always_frontier",
        Crf([](CrfSetup* s) { s->labels = CrfRunner::Labels::kAlwaysFrontier; })},
       {"random_labels", Crf([](CrfSetup* s) { s->labels = CrfRunner::Labels::kRandom; })},

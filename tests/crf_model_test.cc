@@ -516,7 +516,7 @@ TEST(CrfModel, ShippedModelIsVersion2WithItsTrainedFeatures) {
   EXPECT_NE(model->header_comment.find("monofrontier train out/train_data/train --out "
                                        "detector/models/default.yaml --features "),
             std::string::npos);
-  EXPECT_NE(model->header_comment.find("validation FP 73/1329"), std::string::npos);
+  EXPECT_NE(model->header_comment.find("validation FP 46/1329"), std::string::npos);
   EXPECT_EQ(model->lambda_steps, (std::vector<int>{10, 25}));
   // The file is in the writer's canonical layout.
   const Result<std::string> text = ReadFile(path);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -475,6 +476,68 @@ TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
 }
 
 // The same geometry over a baseline of k = 3 frames, with the parallax's own
+// The camera of the baseline-parallax tests: level, 0.3 m above the floor,
+// looking along world x and moving 1 cm to its right (world -y) per frame.
+Eigen::Isometry3d SlidingCamera(int frame) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  p.translation() = Eigen::Vector3d(0, -0.01 * frame, 0.3);
+  return p;
+}
+
+// Uniform grey noise blurred by σ 1.5: a texture DIS and the sweep can follow.
+cv::Mat BlurredNoise(int rows, int cols, cv::RNG* rng) {
+  cv::Mat texture(rows, cols, CV_8UC1);
+  rng->fill(texture, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.5);
+  return texture;
+}
+
+// The scene of the baseline-parallax tests: an edge 2 m in front of the
+// SlidingCamera (its base at v = 239.5 + 525 * 0.3 / 2), `texture` on its
+// left moving with it (2.625 px left per frame), `background(frame)` on its
+// right; frames 0 .. kSlidingBaseline + 1, the parallax's baseline
+// kSlidingBaseline frames (the images, and `flow` when not null). `*zs` are
+// the last frame's observations; no parallax before the baseline is full.
+constexpr int kSlidingBaseline = 3;
+void PlaySlidingEdge(const ObservationOptions& options, FlowEstimator* flow, const cv::Mat& texture,
+                     const std::function<cv::Mat(int)>& background, std::vector<Observation>* zs) {
+  const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
+  const double shift = -525.0 * 0.01 / 2.0;
+  ObservationSequence sequence{ObservationExtractor(options)};
+  const cv::Mat floor(480, 640, CV_32FC1, cv::Scalar(0));
+  std::vector<cv::Mat> grays;
+  for (int frame = 0; frame <= kSlidingBaseline + 1; ++frame) {
+    cv::Mat img = background(frame);
+    const double edge = 400 + frame * shift;
+    cv::Mat shifted;
+    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, frame * shift - 60, 0, 1, 0);
+    cv::warpAffine(texture, shifted, m, img.size(), cv::INTER_LINEAR);
+    const cv::Rect near(0, 0, static_cast<int>(std::floor(edge)), 480);
+    shifted(near).copyTo(img(near));
+    grays.push_back(img);
+    Track track;
+    track.id = 2;
+    track.line.top = Eigen::Vector2d(edge, 150);
+    track.line.bottom = Eigen::Vector2d(edge, v_base);
+    track.patch = cv::Rect(static_cast<int>(edge) - 30, 140, 60, 200);
+    ObservationSequence::CameraMotion motion;
+    motion.world_from_prev = SlidingCamera(std::max(0, frame - 1));
+    motion.world_from_cur = SlidingCamera(frame);
+    if (frame >= kSlidingBaseline) {
+      motion.world_from_baseline = SlidingCamera(frame - kSlidingBaseline);
+      motion.baseline_gray = &grays[static_cast<size_t>(frame - kSlidingBaseline)];
+      motion.current_gray = &grays[static_cast<size_t>(frame)];
+      motion.baseline_flow = flow;
+    }
+    *zs = sequence.Update({track}, floor, floor, Eigen::Matrix3d::Identity(), motion);
+    ASSERT_EQ(zs->size(), 1u);
+    if (frame < kSlidingBaseline) {
+      EXPECT_TRUE(std::isnan((*zs)[0].parallax)) << "frame " << frame;
+    }
+  }
+}
+
 // DIS flow on rendered-like images: a textured surface at the edge's depth
 // (2 m) left of the edge moves 525 * 0.01 / 2 = 2.625 px left per frame as
 // the camera moves 1 cm right; the textured background right of it is at
@@ -482,68 +545,22 @@ TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
 // frame t - 3 gives parallax fractions near 0 (left) and 1 (right); the
 // tracker's patch flow (empty here) is not read.
 TEST(ObservationSequence, ParallaxOverABaselineOfFramesUsesItsOwnFlow) {
-  constexpr int kBaseline = 3;
-  Eigen::Matrix3d r;
-  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  const auto pose = [&r](int frame) {
-    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-    p.linear() = r;
-    p.translation() = Eigen::Vector3d(0, -0.01 * frame, 0.3);
-    return p;
-  };
-  const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
-  const double shift = -525.0 * 0.01 / 2.0;
-  cv::Mat texture(480, 760, CV_8UC1);
-  cv::RNG rng(7);
-  rng.fill(texture, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.5);
-  cv::Mat background(480, 640, CV_8UC1);
-  rng.fill(background, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(background, background, cv::Size(0, 0), 1.5);
-  const auto image = [&](int frame) {
-    // Left of the edge (u < 400 + frame * shift) the near surface, shifted.
-    cv::Mat img = background.clone();
-    const double edge = 400 + frame * shift;
-    cv::Mat shifted;
-    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, frame * shift - 60, 0, 1, 0);
-    cv::warpAffine(texture, shifted, m, img.size(), cv::INTER_LINEAR);
-    shifted(cv::Rect(0, 0, static_cast<int>(std::floor(edge)), 480))
-        .copyTo(img(cv::Rect(0, 0, static_cast<int>(std::floor(edge)), 480)));
-    return img;
-  };
   ObservationOptions options;
-  options.parallax_baseline_frames = kBaseline;
+  options.parallax_baseline_frames = kSlidingBaseline;
   options.parallax_baseline_stride = 1;
-  ObservationSequence sequence{ObservationExtractor(options)};
+  options.parallax_sweep = false;  // the flow reading of the parallax
   auto flow = FlowEstimator::Create(FlowOptions{});
   ASSERT_TRUE(flow.ok());
+  cv::RNG rng(7);
+  const cv::Mat texture = BlurredNoise(480, 760, &rng);
+  const cv::Mat background = BlurredNoise(480, 640, &rng);
+  std::vector<Observation> zs;
+  PlaySlidingEdge(options, &*flow, texture, [&](int) { return background.clone(); }, &zs);
+  const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
+  const auto pose = SlidingCamera;
   cv::Mat floor(480, 640, CV_32FC1, cv::Scalar(0));
   const Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
-  std::vector<cv::Mat> grays;
-  std::vector<Observation> zs;
-  for (int frame = 0; frame <= kBaseline + 1; ++frame) {
-    grays.push_back(image(frame));
-    Track track;
-    track.id = 2;
-    const double u = 400 + frame * shift;
-    track.line.top = Eigen::Vector2d(u, 150);
-    track.line.bottom = Eigen::Vector2d(u, v_base);
-    track.patch = cv::Rect(static_cast<int>(u) - 30, 140, 60, 200);
-    ObservationSequence::CameraMotion motion;
-    motion.world_from_prev = pose(std::max(0, frame - 1));
-    motion.world_from_cur = pose(frame);
-    if (frame >= kBaseline) {
-      motion.world_from_baseline = pose(frame - kBaseline);
-      motion.baseline_gray = &grays[frame - kBaseline];
-      motion.current_gray = &grays[frame];
-      motion.baseline_flow = &*flow;
-    }
-    zs = sequence.Update({track}, floor, floor, h, motion);
-    ASSERT_EQ(zs.size(), 1u);
-    if (frame < kBaseline) {
-      EXPECT_TRUE(std::isnan(zs[0].parallax)) << "frame " << frame;
-    }
-  }
+  constexpr int kBaseline = kSlidingBaseline;
   // Two measurements (frames 3 and 4) summed.
   EXPECT_NEAR(zs[0].parallax, 1.0, 0.02) << "contrast " << zs[0].parallax_contrast;
   EXPECT_NEAR(zs[0].parallax_contrast, 1.0, 0.03);
@@ -556,6 +573,44 @@ TEST(ObservationSequence, ParallaxOverABaselineOfFramesUsesItsOwnFlow) {
   motion.world_from_cur = pose(1);
   for (int frame = 0; frame <= kBaseline + 1; ++frame) zs = blind.Update({track}, floor, floor, h, motion);
   EXPECT_TRUE(std::isnan(zs[0].parallax));
+}
+
+// The scene of ParallaxOverABaselineOfFramesUsesItsOwnFlow measured by the
+// sweep along the epipolar direction, no flow (DESIGN §2.4): the camera
+// moves 1 cm to its right per frame, an edge 2 m away with a textured near
+// surface on its left moving with it (α = 0) and a background on its right
+// that does not move (at infinity, α = 1). The sweep finds both; a plain
+// background gives no parallax on its side (the near side's α is the only
+// one, no contrast); a background of fresh noise every frame matches
+// nothing (NCC under parallax_sweep_min_ncc).
+TEST(ObservationSequence, ParallaxSweepMatchesTheStripsAlongTheEpipolarLine) {
+  cv::RNG rng(7);
+  const cv::Mat texture = BlurredNoise(480, 760, &rng);
+  const cv::Mat textured = BlurredNoise(480, 640, &rng);
+  enum class Background { kTextured, kPlain, kNoise };
+  const auto run = [&](Background kind, std::vector<Observation>* zs) {
+    ObservationOptions options;
+    options.parallax_baseline_frames = kSlidingBaseline;
+    options.parallax_baseline_stride = 1;
+    options.parallax_sweep = true;
+    PlaySlidingEdge(options, nullptr, texture, [&](int) {
+      if (kind == Background::kTextured) return textured.clone();
+      if (kind == Background::kPlain) return cv::Mat(480, 640, CV_8UC1, cv::Scalar(128));
+      cv::Mat noise(480, 640, CV_8UC1);
+      rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+      return noise;
+    }, zs);
+  };
+  std::vector<Observation> zs;
+  run(Background::kTextured, &zs);
+  EXPECT_NEAR(zs[0].parallax, 1.0, 0.02) << "contrast " << zs[0].parallax_contrast;
+  EXPECT_NEAR(zs[0].parallax_contrast, 1.0, 0.03);
+  run(Background::kPlain, &zs);
+  EXPECT_NEAR(zs[0].parallax, 0.0, 0.02);
+  EXPECT_TRUE(std::isnan(zs[0].parallax_contrast));
+  run(Background::kNoise, &zs);
+  EXPECT_NEAR(zs[0].parallax, 0.0, 0.02);
+  EXPECT_TRUE(std::isnan(zs[0].parallax_contrast));
 }
 
 // The edge of ParallaxOfTheFarSideAndFloorBeyondTheBase, whose line of the
@@ -640,6 +695,7 @@ TEST(ObservationSequence, ClippedWindowsStopShortOfTheNeighbouringLine) {
   };
   ObservationOptions plain;
   plain.parallax_baseline_frames = 1;
+  plain.parallax_strip_gap = 10;  // the strips 10..22 px from the line
   Observation z = second_frame(plain, architrave);
   EXPECT_NEAR(z.parallax, 1.0, 1e-6);
   EXPECT_NEAR(z.parallax_contrast, 1.0, 1e-6);
@@ -703,6 +759,18 @@ TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
   o.neighbour_margin_px = -0.5;
   EXPECT_EQ(o.Check().error().message,
             "observations.neighbour_margin_px: must be >= 0 pixels, got -0.5");
+  o = {};
+  o.parallax_sweep_step_px = 0;
+  EXPECT_EQ(o.Check().error().message,
+            "observations.parallax_sweep_step_px: must be > 0 pixels, got 0");
+  o = {};
+  o.parallax_sweep_min_ncc = 1.5;
+  EXPECT_EQ(o.Check().error().message,
+            "observations.parallax_sweep_min_ncc: must be in [-1, 1], got 1.5");
+  o = {};
+  o.parallax_sweep_min_variance = -1;
+  EXPECT_EQ(o.Check().error().message,
+            "observations.parallax_sweep_min_variance: must be >= 0 grey levels^2, got -1");
   o = {};
   o.top_height_max = 0;
   EXPECT_EQ(o.Check().error().message, "observations.top_height_max: must be > 0 metres, got 0");
