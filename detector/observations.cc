@@ -208,6 +208,7 @@ Status ObservationOptions::Check() const {
             "neighbour_margin_px", ">= 0 pixels", neighbour_margin_px)
       .That(parallax_sweep_step_px > 0.0 && std::isfinite(parallax_sweep_step_px),
             "parallax_sweep_step_px", "> 0 pixels", parallax_sweep_step_px)
+      .InRange("parallax_sweep_strips", parallax_sweep_strips, 1, 8)
       .In("parallax_sweep_min_ncc", parallax_sweep_min_ncc, -1, 1, OptionCheck::kClosed)
       .That(parallax_sweep_min_variance >= 0.0 && std::isfinite(parallax_sweep_min_variance),
             "parallax_sweep_min_variance", ">= 0 grey levels^2", parallax_sweep_min_variance)
@@ -475,7 +476,9 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
         m.baseline_gray->size() == m.current_gray->size()) {
       prev_line = st->lines[st->lines.size() - static_cast<size_t>(k)];
       world_from_prev = m.world_from_baseline;
-      const double reach = o.parallax_strip_gap + o.parallax_strip_width + 2.0;
+      const double reach =
+          o.parallax_strip_gap +
+          (o.parallax_sweep ? o.parallax_sweep_strips : 1) * o.parallax_strip_width + 2.0;
       const double x0 = std::min(prev_line.top.x(), prev_line.bottom.x()) - reach,
                    x1 = std::max(prev_line.top.x(), prev_line.bottom.x()) + reach;
       const double y0 = std::min(prev_line.top.y(), prev_line.bottom.y()),
@@ -540,15 +543,79 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
     const Eigen::Vector3d t_cp = cur_from_prev.translation();
     for (int side = 0; side < 2 && v1 >= v0; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
-      double outer = o.parallax_strip_gap + o.parallax_strip_width;
+      double outer =
+          o.parallax_strip_gap + (sweep ? o.parallax_sweep_strips : 1) * o.parallax_strip_width;
       if (o.clip_at_neighbours) {
         outer = ClippedOuter(prev_line, track.id, sign, v0, v1, outer, o.neighbour_margin_px,
                              neighbours_then);
         if (!(outer > o.parallax_strip_gap)) continue;
       }
+      if (sweep) {
+        // parallax_sweep_strips strips side by side from the gap (clipped
+        // at `outer` with clip_at_neighbours); the side's α is the largest
+        // of theirs, weighed by its strip's |f_∞ − f_e|².
+        const double limit = o.clip_at_neighbours
+                                 ? outer
+                                 : o.parallax_strip_gap + o.parallax_sweep_strips * o.parallax_strip_width;
+        double best = kNaN, best_weight = kNaN;
+        for (int j = 0; j < o.parallax_sweep_strips; ++j) {
+          const double inner = o.parallax_strip_gap + j * o.parallax_strip_width;
+          const double out = std::min(inner + o.parallax_strip_width, limit);
+          if (!(out > inner)) break;
+          sweep_pixels.clear();
+          for (int v = v0; v <= v1; v += o.sample_step) {
+            const double u_line = prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv *
+                                                             (prev_line.top.x() - prev_line.bottom.x());
+            const double a = u_line + sign * inner, b = u_line + sign * out;
+            const int c0 = std::max(patch.x, static_cast<int>(std::ceil(std::min(a, b))));
+            const int c1 = std::min(patch.x + patch.width - 1, static_cast<int>(std::floor(std::max(a, b))));
+            // Each pixel's own q_e and d (they vary across the strip).
+            const uint8_t* row = m.baseline_gray->ptr<uint8_t>(v);
+            for (int c = c0; c <= c1; c += o.sample_step) {
+              const Eigen::Vector3d ray = ray_of(Eigen::Vector2d(c, v));
+              const Eigen::Vector3d xe = R_cp * (ray * z_e) + t_cp, xi = R_cp * ray;
+              if (!(xe.z() > 1e-9) || !(xi.z() > 1e-9)) continue;
+              const double qx = m.fx * xe.x() / xe.z() + m.cx, qy = m.fy * xe.y() / xe.z() + m.cy;
+              const double ix = m.fx * xi.x() / xi.z() + m.cx, iy = m.fy * xi.y() / xi.z() + m.cy;
+              sweep_pixels.push_back({static_cast<float>(row[c]), static_cast<float>(qx),
+                                      static_cast<float>(qy), static_cast<float>(ix - qx),
+                                      static_cast<float>(iy - qy)});
+            }
+          }
+          const double v_mid = 0.5 * (v0 + v1);
+          const Eigen::Vector2d p(prev_line.bottom.x() +
+                                      (prev_line.bottom.y() - v_mid) / dv *
+                                          (prev_line.top.x() - prev_line.bottom.x()) +
+                                      sign * 0.5 * (inner + out),
+                                  v_mid);
+          Eigen::Vector2d q_e, q_inf;
+          if (!project(cur_from_prev * (ray_of(p) * z_e), &q_e) ||
+              !project(cur_from_prev.linear() * ray_of(p), &q_inf)) {
+            continue;
+          }
+          const Eigen::Vector2d d = q_inf - q_e;
+          // The grid's step is parallax_sweep_step_px along d at the strip's
+          // middle, at most kMaxSweepSteps values.
+          const double span = kSweepAlphaMax - kSweepAlphaMin;
+          const int n = std::clamp(static_cast<int>(std::ceil(span * d.norm() / o.parallax_sweep_step_px)) + 1,
+                                   3, kMaxSweepSteps);
+          const double alpha = SweepAlpha(sweep_pixels, *m.current_gray, kSweepAlphaMin, kSweepAlphaMax, n,
+                                          o.parallax_sweep_min_ncc, o.parallax_sweep_min_variance,
+                                          o.min_strip_pixels / (o.sample_step * o.sample_step) + 1,
+                                          &sweep_inside, &sweep_score);
+          if (std::isfinite(alpha) && !(alpha <= best)) {
+            best = alpha;
+            best_weight = d.squaredNorm();
+          }
+        }
+        if (std::isfinite(best)) {
+          sums[2 * side] = best * best_weight;
+          sums[2 * side + 1] = best_weight;
+        }
+        continue;
+      }
       fx.clear();
       fy.clear();
-      sweep_pixels.clear();
       for (int v = v0; v <= v1; v += o.sample_step) {
         const double u_line =
             prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv * (prev_line.top.x() - prev_line.bottom.x());
@@ -556,21 +623,6 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
         const int c0 = std::max(patch.x, static_cast<int>(std::ceil(std::min(a, b))));
         const int c1 = std::min(patch.x + patch.width - 1,
                                 static_cast<int>(std::floor(std::max(a, b))));
-        if (sweep) {
-          // Each pixel's own q_e and d (they vary across the strip).
-          const uint8_t* row = m.baseline_gray->ptr<uint8_t>(v);
-          for (int c = c0; c <= c1; c += o.sample_step) {
-            const Eigen::Vector3d ray = ray_of(Eigen::Vector2d(c, v));
-            const Eigen::Vector3d xe = R_cp * (ray * z_e) + t_cp, xi = R_cp * ray;
-            if (!(xe.z() > 1e-9) || !(xi.z() > 1e-9)) continue;
-            const double qx = m.fx * xe.x() / xe.z() + m.cx, qy = m.fy * xe.y() / xe.z() + m.cy;
-            const double ix = m.fx * xi.x() / xi.z() + m.cx, iy = m.fy * xi.y() / xi.z() + m.cy;
-            sweep_pixels.push_back({static_cast<float>(row[c]), static_cast<float>(qx),
-                                    static_cast<float>(qy), static_cast<float>(ix - qx),
-                                    static_cast<float>(iy - qy)});
-          }
-          continue;
-        }
         const float* row = flow.ptr<float>(v - patch.y);
         for (int c = c0; c <= c1; ++c) {
           const float x = row[2 * (c - patch.x)], y = row[2 * (c - patch.x) + 1];
@@ -579,8 +631,8 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
           fy.push_back(y);
         }
       }
-      if (!sweep && fx.size() < static_cast<size_t>(o.min_strip_pixels)) continue;
-      const Eigen::Vector2d f_obs = sweep ? Eigen::Vector2d::Zero() : Median(&fx, &fy);
+      if (fx.size() < static_cast<size_t>(o.min_strip_pixels)) continue;
+      const Eigen::Vector2d f_obs = Median(&fx, &fy);
       const double v_mid = 0.5 * (v0 + v1);
       const double u_mid = prev_line.bottom.x() +
                            (prev_line.bottom.y() - v_mid) / dv * (prev_line.top.x() - prev_line.bottom.x()) +
@@ -595,21 +647,7 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
         continue;
       }
       const Eigen::Vector2d f_e = q_e - p, d = q_inf - q_e;
-      if (sweep) {
-        // The grid's step is parallax_sweep_step_px along d at the strip's
-        // middle, at most kMaxSweepSteps values.
-        const double span = kSweepAlphaMax - kSweepAlphaMin;
-        const int n = std::clamp(static_cast<int>(std::ceil(span * d.norm() / o.parallax_sweep_step_px)) + 1,
-                                 3, kMaxSweepSteps);
-        const double alpha = SweepAlpha(sweep_pixels, *m.current_gray, kSweepAlphaMin, kSweepAlphaMax, n,
-                                        o.parallax_sweep_min_ncc, o.parallax_sweep_min_variance,
-                                        o.min_strip_pixels / (o.sample_step * o.sample_step) + 1,
-                                        &sweep_inside, &sweep_score);
-        if (!std::isfinite(alpha)) continue;
-        sums[2 * side] = alpha * d.squaredNorm();
-      } else {
-        sums[2 * side] = (f_obs - f_e).dot(d);
-      }
+      sums[2 * side] = (f_obs - f_e).dot(d);
       sums[2 * side + 1] = d.squaredNorm();
     }
   }

@@ -267,6 +267,12 @@ struct ObservationOptions {
   // positives instead of 286 (strips 10 px from the line; at 5 px, the
   // default, 195 and 165, and 217 at 157 misses). No DIS per track for it.
   bool parallax_sweep = true;
+  // Strips per side for the sweep, side by side from parallax_strip_gap,
+  // each parallax_strip_width wide, 1..8; the side's α is the largest of
+  // theirs (the background shows past a jamb's reveal). Default 1: with 2,
+  // 4-fold cross-validation on the train suite FP 195 -> 216 of 4707, FN
+  // 165 -> 169 of 981 (the open doors' misses 15 -> 18 of 67).
+  int parallax_sweep_strips = 1;
   // The sweep's grid step along f_∞ − f_e at the strip's middle, pixels, > 0.
   // Default 0.5 (the best value is refined by a parabola).
   double parallax_sweep_step_px = 0.5;

@@ -500,8 +500,11 @@ cv::Mat BlurredNoise(int rows, int cols, cv::RNG* rng) {
 // kSlidingBaseline frames (the images, and `flow` when not null). `*zs` are
 // the last frame's observations; no parallax before the baseline is full.
 constexpr int kSlidingBaseline = 3;
+// With `near_right_px` > 0 the near surface also covers that many columns
+// right of the edge (a door's reveal at the edge's depth).
 void PlaySlidingEdge(const ObservationOptions& options, FlowEstimator* flow, const cv::Mat& texture,
-                     const std::function<cv::Mat(int)>& background, std::vector<Observation>* zs) {
+                     const std::function<cv::Mat(int)>& background, std::vector<Observation>* zs,
+                     int near_right_px = 0) {
   const double v_base = 239.5 + 525.0 * 0.3 / 2.0;
   const double shift = -525.0 * 0.01 / 2.0;
   ObservationSequence sequence{ObservationExtractor(options)};
@@ -513,7 +516,7 @@ void PlaySlidingEdge(const ObservationOptions& options, FlowEstimator* flow, con
     cv::Mat shifted;
     const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, frame * shift - 60, 0, 1, 0);
     cv::warpAffine(texture, shifted, m, img.size(), cv::INTER_LINEAR);
-    const cv::Rect near(0, 0, static_cast<int>(std::floor(edge)), 480);
+    const cv::Rect near(0, 0, static_cast<int>(std::floor(edge)) + near_right_px, 480);
     shifted(near).copyTo(img(near));
     grays.push_back(img);
     Track track;
@@ -611,6 +614,29 @@ TEST(ObservationSequence, ParallaxSweepMatchesTheStripsAlongTheEpipolarLine) {
   run(Background::kNoise, &zs);
   EXPECT_NEAR(zs[0].parallax, 0.0, 0.02);
   EXPECT_TRUE(std::isnan(zs[0].parallax_contrast));
+}
+
+// parallax_sweep_strips: the near surface reaches 18 px right of the edge
+// (a reveal at the edge's depth) and the background at infinity lies
+// beyond. One strip (5..17 px) sees only the reveal: both sides at the
+// edge's depth, α 0. A second strip (17..29 px) sees the background, and the
+// side's α is the larger, 1.
+TEST(ObservationSequence, ParallaxSweepStripsReachPastARevealBesideTheEdge) {
+  cv::RNG rng(7);
+  const cv::Mat texture = BlurredNoise(480, 760, &rng);
+  const cv::Mat background = BlurredNoise(480, 640, &rng);
+  ObservationOptions options;
+  options.parallax_baseline_frames = kSlidingBaseline;
+  options.parallax_baseline_stride = 1;
+  options.parallax_sweep = true;
+  std::vector<Observation> zs;
+  PlaySlidingEdge(options, nullptr, texture, [&](int) { return background.clone(); }, &zs, 18);
+  EXPECT_NEAR(zs[0].parallax, 0.0, 0.03);
+  EXPECT_NEAR(zs[0].parallax_contrast, 0.0, 0.05);
+  options.parallax_sweep_strips = 2;
+  PlaySlidingEdge(options, nullptr, texture, [&](int) { return background.clone(); }, &zs, 18);
+  EXPECT_NEAR(zs[0].parallax, 1.0, 0.05);
+  EXPECT_NEAR(zs[0].parallax_contrast, 1.0, 0.06);
 }
 
 // The edge of ParallaxOfTheFarSideAndFloorBeyondTheBase, whose line of the
@@ -759,6 +785,9 @@ TEST(ObservationOptions, GeometricCueOptionsAreChecked) {
   o.neighbour_margin_px = -0.5;
   EXPECT_EQ(o.Check().error().message,
             "observations.neighbour_margin_px: must be >= 0 pixels, got -0.5");
+  o = {};
+  o.parallax_sweep_strips = 0;
+  EXPECT_EQ(o.Check().error().message, "observations.parallax_sweep_strips: must be in 1..8, got 0");
   o = {};
   o.parallax_sweep_step_px = 0;
   EXPECT_EQ(o.Check().error().message,
