@@ -186,9 +186,11 @@ Result<FrameResult> Detector::Run(const cv::Mat& image, const Eigen::Isometry3d&
   }
   const std::vector<Track>& tracks = *reported;
   // The parallax sweep matches smoothed images (ObservationOptions::
-  // parallax_sweep_blur_sigma); the history then keeps them.
-  if (options_.observations.parallax_sweep && options_.observations.parallax_sweep_blur_sigma > 0) {
-    cv::GaussianBlur(gray_, sweep_gray_, cv::Size(0, 0), options_.observations.parallax_sweep_blur_sigma);
+  // parallax_sweep_blur_sigma); the history then keeps them. Without a
+  // baseline (parallax_baseline_frames 1) there is no sweep.
+  const ObservationOptions& oo = options_.observations;
+  if (oo.parallax_sweep && oo.parallax_baseline_frames > 1 && oo.parallax_sweep_blur_sigma > 0) {
+    cv::GaussianBlur(gray_, sweep_gray_, cv::Size(0, 0), oo.parallax_sweep_blur_sigma);
   } else {
     sweep_gray_.release();
   }

@@ -12,7 +12,7 @@ namespace monofrontier::detector {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// The parallax sweep's range of α and its most grid values (DESIGN §2.4):
+// The parallax sweep's range of α and its most grid values (DESIGN §2.5):
 // from a surface twice as near as the edge (−1) to beyond infinity (1.5; an
 // occluded background lies within (0, 1)).
 constexpr double kSweepAlphaMin = -1.0, kSweepAlphaMax = 1.5;
@@ -97,7 +97,7 @@ struct SweepPixel {
 };
 
 // The parallax fraction α of one strip by a sweep along the epipolar
-// direction (DESIGN §2.4): the current image is sampled at q_e + α d for α on
+// direction (DESIGN §2.5): the current image is sampled at q_e + α d for α on
 // a grid over [alpha_min, alpha_max] with `n` values, and α is the one whose
 // samples correlate best (zero-mean normalised cross-correlation, so gain
 // and offset changes of the exposure do not matter) with the strip's
@@ -111,9 +111,9 @@ double SweepAlpha(const std::vector<SweepPixel>& pixels, const cv::Mat& cur, dou
   inside->clear();
   const float xmax = static_cast<float>(cur.cols - 1), ymax = static_cast<float>(cur.rows - 1);
   const auto in = [&](float x, float y) { return x >= 0 && y >= 0 && x <= xmax && y <= ymax; };
+  const float a0 = static_cast<float>(alpha_min), a1 = static_cast<float>(alpha_max);
   double sa = 0.0, saa = 0.0;
   for (const SweepPixel& p : pixels) {
-    const float a0 = static_cast<float>(alpha_min), a1 = static_cast<float>(alpha_max);
     if (!in(p.qx + a0 * p.dx, p.qy + a0 * p.dy) || !in(p.qx + a1 * p.dx, p.qy + a1 * p.dy)) continue;
     inside->push_back(p);
     sa += p.a;
@@ -526,7 +526,6 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
   const bool have_flow = flow_ptr != nullptr && !flow_ptr->empty() &&
                          flow_ptr->type() == CV_32FC2 && flow_ptr->size() == patch.size();
   if ((have_flow || sweep) && z_e > 0 && dv >= 1.0) {
-    const cv::Mat& flow = have_flow ? *flow_ptr : baseline_flow;
     const Eigen::Isometry3d cur_from_prev = m.world_from_cur.inverse() * world_from_prev;
     const auto project = [&m](const Eigen::Vector3d& x, Eigen::Vector2d* q) {
       if (!(x.z() > 1e-9)) return false;
@@ -536,6 +535,10 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
     const int v0 = std::max(patch.y, static_cast<int>(std::ceil(prev_line.top.y())));
     const int v1 = std::min(patch.y + patch.height - 1,
                             static_cast<int>(std::floor(prev_line.bottom.y())));
+    // The column of the line then at row v (extrapolated past its ends).
+    const auto u_at = [&](double v) {
+      return prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv * (prev_line.top.x() - prev_line.bottom.x());
+    };
     thread_local std::vector<float> fx, fy;
     thread_local std::vector<SweepPixel> sweep_pixels, sweep_inside;
     thread_local std::vector<double> sweep_score;
@@ -564,8 +567,7 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
           if (!(out > inner)) break;
           sweep_pixels.clear();
           for (int v = v0; v <= v1; v += o.sample_step) {
-            const double u_line = prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv *
-                                                             (prev_line.top.x() - prev_line.bottom.x());
+            const double u_line = u_at(v);
             const double a = u_line + sign * inner, b = u_line + sign * out;
             const int c0 = std::max(patch.x, static_cast<int>(std::ceil(std::min(a, b))));
             const int c1 = std::min(patch.x + patch.width - 1, static_cast<int>(std::floor(std::max(a, b))));
@@ -583,11 +585,7 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
             }
           }
           const double v_mid = 0.5 * (v0 + v1);
-          const Eigen::Vector2d p(prev_line.bottom.x() +
-                                      (prev_line.bottom.y() - v_mid) / dv *
-                                          (prev_line.top.x() - prev_line.bottom.x()) +
-                                      sign * 0.5 * (inner + out),
-                                  v_mid);
+          const Eigen::Vector2d p(u_at(v_mid) + sign * 0.5 * (inner + out), v_mid);
           Eigen::Vector2d q_e, q_inf;
           if (!project(cur_from_prev * (ray_of(p) * z_e), &q_e) ||
               !project(cur_from_prev.linear() * ray_of(p), &q_inf)) {
@@ -614,11 +612,11 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
         }
         continue;
       }
+      const cv::Mat& flow = *flow_ptr;  // have_flow: no sweep
       fx.clear();
       fy.clear();
       for (int v = v0; v <= v1; v += o.sample_step) {
-        const double u_line =
-            prev_line.bottom.x() + (prev_line.bottom.y() - v) / dv * (prev_line.top.x() - prev_line.bottom.x());
+        const double u_line = u_at(v);
         const double a = u_line + sign * o.parallax_strip_gap, b = u_line + sign * outer;
         const int c0 = std::max(patch.x, static_cast<int>(std::ceil(std::min(a, b))));
         const int c1 = std::min(patch.x + patch.width - 1,
@@ -634,8 +632,7 @@ void ObservationSequence::GeometricCues(const Track& track, const LineSegment& p
       if (fx.size() < static_cast<size_t>(o.min_strip_pixels)) continue;
       const Eigen::Vector2d f_obs = Median(&fx, &fy);
       const double v_mid = 0.5 * (v0 + v1);
-      const double u_mid = prev_line.bottom.x() +
-                           (prev_line.bottom.y() - v_mid) / dv * (prev_line.top.x() - prev_line.bottom.x()) +
+      const double u_mid = u_at(v_mid) +
                            sign * (outer < o.parallax_strip_gap + o.parallax_strip_width
                                        ? 0.5 * (o.parallax_strip_gap + outer)
                                        : o.parallax_strip_gap + 0.5 * o.parallax_strip_width);
