@@ -517,6 +517,7 @@ FrameTruth Oracle::Observe(const Pose2& base_pose) {
     e.owner = edge.owner;
     e.base = edge.base;
     e.distance_m = distance;
+    e.silhouette = Silhouette(camera, base_pose.yaw, edge.base);
     if (edge.kind != EdgeKind::kWindowFrame && robot_component_ > 0) {
       const Eigen::Vector2i center = CellOf(edge.base);
       const uint8_t* known = known_.ptr<uint8_t>();
@@ -536,7 +537,10 @@ FrameTruth Oracle::Observe(const Pose2& base_pose) {
             for (int nc = -1; nc <= 1 && !e.frontier_v2; ++nc) {
               if ((nr == 0 && nc == 0) || !InGrid(c + nc, r + nr)) continue;
               const int n = (r + nr) * cols_ + (c + nc);
-              if (trav[n] == 0 || known[n] != 0 || comp[n] != robot_component_) continue;
+              if ((options_.silhouette_labels && !e.silhouette) || trav[n] == 0 || known[n] != 0 ||
+                  comp[n] != robot_component_) {
+                continue;
+              }
               e.frontier_v2 = HiddenBy(camera, base_pose.yaw, n, edge.base);
             }
           }
@@ -547,6 +551,26 @@ FrameTruth Oracle::Observe(const Pose2& base_pose) {
     truth.visible_edges.push_back(std::move(e));
   }
   return truth;
+}
+
+bool Oracle::Silhouette(const Vector2d& camera, double yaw, const Vector2d& base) const {
+  const Vector2d offset = base - camera;
+  const double distance = offset.norm();
+  // The base's depth along the camera's heading (the optical axis is level
+  // up to the mount's pitch) sets the pixels' size there.
+  const double depth = offset.dot(Vector2d(std::cos(yaw), std::sin(yaw)));
+  const double beside_m = std::max(kSilhouetteMinOffset, kSilhouettePixels * depth / intrinsics_.fx);
+  if (!(distance > beside_m)) return false;
+  const Vector2d u = offset / distance, side(-u.y(), u.x());
+  for (const double s : {-1.0, 1.0}) {
+    const Vector2d beside = base + s * beside_m * side;
+    const Vector2d dir = (beside - camera).normalized();
+    // On beyond the base along the ray.
+    const double reach =
+        (beside - camera).norm() + std::max(kSilhouetteReach, kSilhouetteReachPerOffset * beside_m);
+    if (SegmentClear(camera, camera + reach * dir)) return true;
+  }
+  return false;
 }
 
 bool Oracle::HiddenBy(const Vector2d& camera, double yaw, int unknown_index,

@@ -43,10 +43,22 @@
 //     camera's floor position at this frame to u's centre is blocked (it enters an occupied cell, the
 //     occluders of step 2, the camera's own cell excepted) at a point
 //     within frontier_radius_m of b, and passes b within occlusion_radius_m
-//     before reaching u. (Measured as the ray's closest approach to b, not
-//     its entry point: a ray grazing a wall at a shallow angle enters the
-//     wall's cells a cell width / tan(angle) before the corner it passes,
-//     0.28 m at 10 degrees.) Frontier cells that exist only because the
+//     before reaching u (its closest approach to b, not its entry point: a
+//     ray grazing a wall at a shallow angle enters the wall's cells a cell
+//     width / tan(angle) before the corner it passes, 0.28 m at 10
+//     degrees). With silhouette_labels (off by default: measured, not
+//     adopted, DESIGN §4.5) the edge must also be a silhouette from the
+//     camera at
+//     the image's resolution: of the two floor rays from the camera that
+//     pass b kSilhouettePixels either side in the image (that many pixels
+//     at b's depth, at least kSilhouetteMinOffset), at least one goes on
+//     beyond b unblocked (kSilhouetteReach, kSilhouetteReachPerOffset). A corner whose two faces the
+//     camera both sees, or a concave one, hides nothing: both rays stop at
+//     its faces; e.g. the corridor-side corner of a door jamb whose reveal
+//     the camera sees, 0.15 m from the room-side corner that does hide the
+//     room. A corner of a thin obstacle (a 5 cm desk leg 2 m away is 13 px
+//     wide) hides what the obstacle hides once the rays pass it. Frontier
+//     cells that exist only because the
 //     cells beside them were never inside the field of view or range (the
 //     sides and far arc of the view cone) label nothing.
 //     Version 1 (label_version 1, selectable for one round): a visible edge
@@ -83,6 +95,20 @@ constexpr double kFloorEdgeTolerance = 0.05;
 // The camera-to-base segment of an edge is tested for occlusion up to this
 // many metres short of the base (the base lies on its own obstacle).
 constexpr double kEdgeOcclusionSlack = 0.01;
+// The silhouette test of step 6: the two rays pass the base this many
+// pixels either side in the image (16 px at 2 m: 6.1 cm), at least this
+// many metres, and an open one goes on beyond the base unblocked for
+// kSilhouetteReach metres or four times that offset, the longer (a face
+// the ray meets at 14 degrees or more stops it within four offsets).
+// Structure narrower than that beside an edge counts as part of the edge:
+// 16 px is about what the detector's cues read beside a line (the parallax
+// strips end 17 px from it, DESIGN §2.5); with 6 px the front corners of
+// the desk legs closer than 3 m became non-frontier while their strips see
+// past the leg (`train` cross-validation: desk FP 25 -> 76 of 181).
+constexpr double kSilhouettePixels = 16.0;
+constexpr double kSilhouetteMinOffset = 0.01;
+constexpr double kSilhouetteReach = 0.10;
+constexpr double kSilhouetteReachPerOffset = 4.0;
 
 struct OracleOptions {
   double cell_m = 0.05;             // metres, grid cell side, > 0; default 0.05
@@ -105,6 +131,8 @@ struct OracleOptions {
   double occlusion_radius_m = 0.15; // metres, r_occ: the ray to the hidden
                                     // cell must be blocked this close to the
                                     // base (version 2), >= 0; default 0.15
+  bool silhouette_labels = false;   // version 2 also requires the edge to be
+                                    // a silhouette (step 6); default false
 
   // Errors name the field: "cell_m: must be > 0 metres, got 0".
   Status Check() const;
@@ -119,6 +147,7 @@ struct EdgeTruth {
   bool frontier = false;      // the label of options().label_version (DESIGN §4 step 5)
   bool frontier_v1 = false;   // version 1: a frontier cell within r_f of the base
   bool frontier_v2 = false;   // version 2: this edge hides unknown space beside a frontier cell
+  bool silhouette = false;    // the edge is a silhouette from the camera (step 6), always computed
   double distance_m = 0.0;    // metres, camera centre to base on the floor plan
   // Pixels: projections of the lower and upper end of the part of the edge
   // that lies inside the image (distortion included).
@@ -201,6 +230,8 @@ class Oracle {
   bool ProjectEdge(const Eigen::Isometry3d& cam_from_world, const worlds::VerticalEdge& edge,
                    Eigen::Vector2d* bottom, Eigen::Vector2d* top) const;
   bool InsideImage(const Eigen::Vector3d& point_in_cam, Eigen::Vector2d* pixel) const;
+  // Step 6's silhouette test of the edge at `base` from `camera`.
+  bool Silhouette(const Eigen::Vector2d& camera, double yaw, const Eigen::Vector2d& base) const;
   // Version 2 test for the cell `unknown_index` behind frontier cells near `base`.
   bool HiddenBy(const Eigen::Vector2d& camera, double yaw, int unknown_index,
                 const Eigen::Vector2d& base) const;

@@ -39,6 +39,7 @@ py::dict EdgeDict(const oracle::EdgeTruth& e) {
   d["frontier"] = e.frontier;
   d["frontier_v1"] = e.frontier_v1;
   d["frontier_v2"] = e.frontier_v2;
+  d["silhouette"] = e.silhouette;
   d["distance_m"] = e.distance_m;
   d["image_bottom"] = Point(e.image_bottom);
   d["image_top"] = Point(e.image_top);
@@ -111,7 +112,7 @@ void BindOracle(py::module_& m) {
       .def("observe", &Oracle::Observe, py::arg("pose"),
            "Adds the view from the base pose (x, y, yaw_deg) to the known space and labels "
            "the visible candidate edges: {'frame', 'frontier_cells', 'known_cells', 'edges': "
-           "[{'id', 'kind', 'owner', 'base', 'frontier', 'frontier_v1', 'frontier_v2', "
+           "[{'id', 'kind', 'owner', 'base', 'frontier', 'frontier_v1', 'frontier_v2', 'silhouette', "
            "'distance_m', 'image_bottom', 'image_top'}]}")
       .def("reset", [](Oracle& o) { o.get().Reset(); }, "Forgets all known space")
       .def_property_readonly("cell_m", [](Oracle& o) { return o.get().cell_m(); })

@@ -475,7 +475,6 @@ TEST(ObservationSequence, ParallaxOfTheFarSideAndFloorBeyondTheBase) {
   EXPECT_TRUE(std::isnan(sky.Update({high}, floor, floor, h, motion)[0].parallax));
 }
 
-// The same geometry over a baseline of k = 3 frames, with the parallax's own
 // The camera of the baseline-parallax tests: level, 0.3 m above the floor,
 // looking along world x and moving 1 cm to its right (world -y) per frame.
 Eigen::Isometry3d SlidingCamera(int frame) {

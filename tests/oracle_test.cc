@@ -97,6 +97,17 @@ World BigRoom() {
   return world;
 }
 
+// BigRoom with a four-legged desk (the default 1.2 x 0.6 m, legs 5 cm)
+// centred at (4, 8.2).
+World RoomWithDesk() {
+  World world = BigRoom();
+  worlds::Desk desk;
+  desk.name = "desk";
+  desk.center = {4.0, 8.2};
+  world.desks.push_back(desk);
+  return world;
+}
+
 Oracle MakeOracle(const World& world, const OracleOptions& options = {},
                   const CameraIntrinsics& intrinsics = {}) {
   auto oracle = Oracle::Create(world, intrinsics, CameraMount{}, options);
@@ -489,11 +500,7 @@ TEST(OracleLabelV2, DeskOnTheConeSideIsNotFrontier) {
   // of the view cone; the floor beyond the border was never in view. The
   // legs hide no floor a robot could reach and no desk edge is frontier,
   // while version 1 calls the legs by the cone's side frontier.
-  World world = BigRoom();
-  worlds::Desk desk;
-  desk.name = "desk";
-  desk.center = {4.0, 8.2};
-  world.desks.push_back(desk);
+  const World world = RoomWithDesk();
   Oracle oracle = MakeOracle(world);
   // The left border through (4.6, 8.6) at the last pose: just past the
   // rear right leg at (4.57, 8.47).
@@ -565,6 +572,72 @@ TEST(OracleLabelV2, BothJambsOfAnOpenDoor) {
   for (const EdgeTruth& e : closed.Observe(Looking(3.3, 0.7, 3.0, 2.0)).visible_edges) {
     EXPECT_FALSE(e.frontier_v1) << EdgeKindName(e.kind) << " at " << e.base.transpose();
     EXPECT_FALSE(e.frontier_v2) << EdgeKindName(e.kind) << " at " << e.base.transpose();
+  }
+}
+
+// Seen obliquely from room A, the latch jamb's reveal (0.12 m, the wall's
+// thickness) faces the camera: its room-A corner is convex with both faces
+// in view and hides nothing, only its room-B corner hides room B (with
+// silhouette_labels, step 6). Version 1 and the closest approach alone
+// (r_occ 0.15 m is more than the 0.12 m between the corners) label both.
+// The hinge jamb's room-A corner is a silhouette with room B behind it.
+TEST(OracleLabelV2, OnlyTheHidingCornerOfAJambWhoseRevealIsSeen) {
+  OracleOptions options;
+  options.silhouette_labels = true;
+  Oracle oracle = MakeOracle(DoorWorld(M_PI / 2, Door::Swing::kLeft), options);
+  LookAround(&oracle, 1.5, 1.0);
+  const FrameTruth truth = oracle.Observe(Looking(1.5, 0.9, 3.45, 2.0));
+  const EdgeTruth* room_a = Find(truth, {3.45, 1.94});
+  const EdgeTruth* room_b = Find(truth, {3.45, 2.06});
+  const EdgeTruth* hinge = Find(truth, {2.55, 1.94});
+  ASSERT_NE(room_a, nullptr);
+  ASSERT_NE(room_b, nullptr);
+  ASSERT_NE(hinge, nullptr);
+  EXPECT_FALSE(room_a->silhouette);
+  EXPECT_FALSE(room_a->frontier_v2);
+  EXPECT_TRUE(room_a->frontier_v1);
+  EXPECT_TRUE(room_b->silhouette);
+  EXPECT_TRUE(room_b->frontier_v2);
+  EXPECT_TRUE(hinge->silhouette);
+  EXPECT_TRUE(hinge->frontier_v2);
+  // A concave corner is never a silhouette: the room's own corners.
+  for (const EdgeTruth& e : truth.visible_edges) {
+    if (e.kind == EdgeKind::kConcaveCorner) EXPECT_FALSE(e.silhouette) << e.base.transpose();
+  }
+  // Without silhouette_labels (the default) the closest approach alone
+  // labels the room-A corner frontier too; the silhouette is still reported.
+  Oracle plain = MakeOracle(DoorWorld(M_PI / 2, Door::Swing::kLeft));
+  LookAround(&plain, 1.5, 1.0);
+  const FrameTruth plain_truth = plain.Observe(Looking(1.5, 0.9, 3.45, 2.0));
+  const EdgeTruth* plain_room_a = Find(plain_truth, {3.45, 1.94});
+  ASSERT_NE(plain_room_a, nullptr);
+  EXPECT_TRUE(plain_room_a->frontier_v2);
+  EXPECT_FALSE(plain_room_a->silhouette);
+}
+
+// The silhouette test works at the image's resolution (16 px either side
+// of the base). A 5 cm leg seen along its diagonal from 3 m spans 7 cm,
+// 12 px: the rays 9 cm either side of its front corner both pass it, and
+// that corner hides what the leg hides. From 0.8 m (46 px) the rays, 2.4 cm
+// either side, stop at the leg's two faces: the front corner hides nothing,
+// only the two side corners do.
+TEST(OracleLabelV2, ALegsFrontCornerIsASilhouetteOnlyWhenTheLegIsThinInTheImage) {
+  const World world = RoomWithDesk();
+  // The front-left leg: x in [3.45, 3.5], y in [7.95, 8.0].
+  const Vector2d front(3.45, 7.95), left(3.45, 8.0), right(3.5, 7.95);
+  for (const double away : {3.0, 0.8}) {
+    Oracle oracle = MakeOracle(world);
+    const double d = away / std::sqrt(2.0);
+    const FrameTruth truth = oracle.Observe(Looking(front.x() - d, front.y() - d, front.x(), front.y()));
+    const EdgeTruth* f = Find(truth, front);
+    const EdgeTruth* l = Find(truth, left);
+    const EdgeTruth* r = Find(truth, right);
+    ASSERT_NE(f, nullptr) << away;
+    ASSERT_NE(l, nullptr) << away;
+    ASSERT_NE(r, nullptr) << away;
+    EXPECT_EQ(f->silhouette, away > 2.0) << away;
+    EXPECT_TRUE(l->silhouette) << away;
+    EXPECT_TRUE(r->silhouette) << away;
   }
 }
 

@@ -102,7 +102,7 @@ def test_oracle_matches_the_dataset_edges(resolved, dataset):
     assert resolved.target_edge in ids
     edge = truth["edges"][0]
     assert set(edge) == {"id", "kind", "owner", "base", "frontier", "frontier_v1", "frontier_v2",
-                         "distance_m", "image_bottom", "image_top"}
+                         "silhouette", "distance_m", "image_bottom", "image_top"}
     oracle.reset()
     assert oracle.frames_observed == 0
     assert oracle.observe(resolved.poses[0])["frame"] == 0
