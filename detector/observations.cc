@@ -79,7 +79,6 @@ double ClippedOuter(const LineSegment& line, int self, double sign, double v0, d
   return outer;
 }
 
-
 // Bilinear sample of a CV_8UC1 image at a point inside its pixel centres.
 inline float BilinearU8(const cv::Mat& img, float x, float y) {
   const int x0 = std::min(static_cast<int>(x), img.cols - 2), y0 = std::min(static_cast<int>(y), img.rows - 2);

@@ -48,17 +48,17 @@
 //     width / tan(angle) before the corner it passes, 0.28 m at 10
 //     degrees). With silhouette_labels (off by default: measured, not
 //     adopted, DESIGN §4.5) the edge must also be a silhouette from the
-//     camera at
-//     the image's resolution: of the two floor rays from the camera that
-//     pass b kSilhouettePixels either side in the image (that many pixels
-//     at b's depth, at least kSilhouetteMinOffset), at least one goes on
-//     beyond b unblocked (kSilhouetteReach, kSilhouetteReachPerOffset). A corner whose two faces the
-//     camera both sees, or a concave one, hides nothing: both rays stop at
-//     its faces; e.g. the corridor-side corner of a door jamb whose reveal
-//     the camera sees, 0.15 m from the room-side corner that does hide the
-//     room. A corner of a thin obstacle (a 5 cm desk leg 2 m away is 13 px
-//     wide) hides what the obstacle hides once the rays pass it. Frontier
-//     cells that exist only because the
+//     camera at the image's resolution: of the two floor rays from the
+//     camera that pass b kSilhouettePixels either side in the image (that
+//     many pixels at b's depth, at least kSilhouetteMinOffset), at least one
+//     goes on beyond b unblocked (kSilhouetteReach,
+//     kSilhouetteReachPerOffset). A corner whose two faces the camera both
+//     sees, or a concave one, hides nothing: both rays stop at its faces;
+//     e.g. the corridor-side corner of a door jamb whose reveal the camera
+//     sees, 0.15 m from the room-side corner that does hide the room. A
+//     corner of a thin obstacle (a 5 cm desk leg 2 m away is 13 px wide)
+//     hides what the obstacle hides once the rays pass it. Frontier cells
+//     that exist only because the
 //     cells beside them were never inside the field of view or range (the
 //     sides and far arc of the view cone) label nothing.
 //     Version 1 (label_version 1, selectable for one round): a visible edge

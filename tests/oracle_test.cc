@@ -575,8 +575,8 @@ TEST(OracleLabelV2, BothJambsOfAnOpenDoor) {
   }
 }
 
-// Seen obliquely from room A, the latch jamb's reveal (0.12 m, the wall's
-// thickness) faces the camera: its room-A corner is convex with both faces
+// Seen obliquely from room A, the latch jamb's reveal (0.12 m deep, the
+// wall and its casing) faces the camera: its room-A corner is convex with both faces
 // in view and hides nothing, only its room-B corner hides room B (with
 // silhouette_labels, step 6). Version 1 and the closest approach alone
 // (r_occ 0.15 m is more than the 0.12 m between the corners) label both.
@@ -600,10 +600,15 @@ TEST(OracleLabelV2, OnlyTheHidingCornerOfAJambWhoseRevealIsSeen) {
   EXPECT_TRUE(room_b->frontier_v2);
   EXPECT_TRUE(hinge->silhouette);
   EXPECT_TRUE(hinge->frontier_v2);
-  // A concave corner is never a silhouette: the room's own corners.
-  for (const EdgeTruth& e : truth.visible_edges) {
-    if (e.kind == EdgeKind::kConcaveCorner) EXPECT_FALSE(e.silhouette) << e.base.transpose();
+  // A concave corner is never a silhouette: room A's south-east corner,
+  // looked at from inside the room.
+  int concave = 0;
+  for (const EdgeTruth& e : oracle.Observe(Looking(3.0, 1.0, 6.0, 0.0)).visible_edges) {
+    if (e.kind != EdgeKind::kConcaveCorner) continue;
+    ++concave;
+    EXPECT_FALSE(e.silhouette) << e.base.transpose();
   }
+  EXPECT_GT(concave, 0);
   // Without silhouette_labels (the default) the closest approach alone
   // labels the room-A corner frontier too; the silhouette is still reported.
   Oracle plain = MakeOracle(DoorWorld(M_PI / 2, Door::Swing::kLeft));
